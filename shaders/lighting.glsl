@@ -1,0 +1,32 @@
+// Blinn-Phong with two lights, positional (w = 1) or directional (w = 0), and a local or
+// infinite viewer (E5, E6). Everything is in eye space.
+uniform vec4 uLightPosition[2];  // eye space; w = 0: the light shines from this direction
+uniform vec3 uLightAmbient[2];
+uniform vec3 uLightDiffuse[2];
+uniform vec3 uLightSpecular[2];
+uniform vec3 uGlobalAmbient;
+uniform vec3 uMatAmbient;
+uniform vec3 uMatSpecular;
+uniform float uMatShininess;
+uniform bool uLocalViewer;
+
+vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {
+    vec3 toEye = normalize(-posEye);
+    vec3 N = normalize(normalEye);
+    if (dot(N, toEye) < 0.0) N = -N;  // two-sided: face the side being viewed
+    vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);
+
+    vec3 color = uGlobalAmbient * uMatAmbient;
+    for (int i = 0; i < 2; ++i) {
+        vec3 L = uLightPosition[i].w == 0.0
+            ? normalize(uLightPosition[i].xyz)
+            : normalize(uLightPosition[i].xyz - posEye);
+        float NdotL = max(dot(N, L), 0.0);
+        color += uLightAmbient[i] * uMatAmbient + uLightDiffuse[i] * matDiffuse * NdotL;
+        if (NdotL > 0.0) {
+            vec3 H = normalize(L + V);
+            color += uLightSpecular[i] * uMatSpecular * pow(max(dot(N, H), 0.0), uMatShininess);
+        }
+    }
+    return color;
+}

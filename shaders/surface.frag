@@ -1,0 +1,33 @@
+#version 410 core
+// Lights the surface, or writes the numeric outputs (world position or normal, float32).
+#include "surface_common.glsl"
+#include "lighting.glsl"
+
+in vec3 vWorldPos;
+in vec3 vNormal;
+in vec2 vParam;
+
+uniform mat4 uView;
+uniform vec3 uMatDiffuse;
+uniform bool uShowNormals;  // key n
+uniform int uOutput;        // 0: lit colour, 1: world position, 2: world normal
+
+out vec4 fragColor;
+
+void main() {
+    if (uOutput != 0) {
+        // Evaluate the exact surface at this pixel's (x, y), not its tessellated chords,
+        // so that tests can compare every pixel with the CPU function.
+        vec3 p = surfacePoint(vParam);
+        if (abs(p.z) > 2.0) discard;
+        fragColor = vec4(uOutput == 1 ? p : surfaceNormal(vParam), 1.0);
+        return;
+    }
+    vec3 n = normalize(vNormal);
+    if (uShowNormals) {
+        fragColor = vec4(0.5 + 0.5 * n, 1.0);
+        return;
+    }
+    vec3 posEye = (uView * vec4(vWorldPos, 1.0)).xyz;
+    fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, uMatDiffuse), 1.0);
+}

@@ -1,0 +1,37 @@
+#version 410 core
+// Evaluates the subdivided square: model matrix first, then z = facteurZ * Fct(x, y), the
+// numerical normal, and the two clip distances that keep -2 <= z <= 2 (E1-E4).
+layout(quads, equal_spacing, ccw) in;
+
+#include "surface_common.glsl"
+
+uniform mat4 uModel;
+uniform mat4 uView;
+uniform mat4 uProj;
+
+out vec3 vWorldPos;
+out vec3 vNormal;   // world space, as SPEC §1 computes it (z component negative)
+out vec2 vParam;    // (x, y) before displacement
+
+out gl_PerVertex {
+    vec4 gl_Position;
+    float gl_ClipDistance[2];
+};
+
+const vec4 CLIP_TOP = vec4(0.0, 0.0, -1.0, 2.0);
+const vec4 CLIP_BOTTOM = vec4(0.0, 0.0, 1.0, 2.0);
+
+void main() {
+    vec4 a = mix(gl_in[0].gl_Position, gl_in[1].gl_Position, gl_TessCoord.x);
+    vec4 b = mix(gl_in[3].gl_Position, gl_in[2].gl_Position, gl_TessCoord.x);
+    vec2 xy = (uModel * mix(a, b, gl_TessCoord.y)).xy;
+
+    vec3 world = surfacePoint(xy);
+    vWorldPos = world;
+    vNormal = surfaceNormal(xy);
+    vParam = xy;
+
+    gl_ClipDistance[0] = dot(CLIP_TOP, vec4(world, 1.0));
+    gl_ClipDistance[1] = dot(CLIP_BOTTOM, vec4(world, 1.0));
+    gl_Position = uProj * uView * vec4(world, 1.0);
+}

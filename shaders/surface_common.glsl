@@ -1,0 +1,28 @@
+// The displaced surface, shared by the evaluation and fragment stages so that the numeric
+// outputs (AOVs) evaluate exactly the surface that the tessellation draws.
+#include "functions.glsl"
+
+uniform int uFunction;   // which Fct
+uniform float uZScale;   // facteurZ
+uniform bool uDisplace;  // key z: apply the displacement or keep the square flat
+
+const float EPSILON = 0.01;  // finite-difference step, in world units
+
+// F: the displacement actually applied (before the z key decides whether to use it).
+float displacement(vec2 p) {
+    return uZScale * Fct(uFunction, p);
+}
+
+// N = normalize([ (F(x+e,y) - F(x-e,y)) / 2e, (F(x,y+e) - F(x,y-e)) / 2e, -1 ]) (E4).
+vec3 surfaceNormal(vec2 p) {
+    vec2 dx = vec2(EPSILON, 0.0);
+    vec2 dy = vec2(0.0, EPSILON);
+    float gx = (displacement(p + dx) - displacement(p - dx)) / (2.0 * EPSILON);
+    float gy = (displacement(p + dy) - displacement(p - dy)) / (2.0 * EPSILON);
+    return normalize(vec3(gx, gy, -1.0));
+}
+
+// The world position of parameter p = (x, y) in [-2, 2]^2.
+vec3 surfacePoint(vec2 p) {
+    return vec3(p, uDisplace ? displacement(p) : 0.0);
+}

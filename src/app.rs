@@ -1,0 +1,284 @@
+//! The window: a winit `ApplicationHandler` that turns events into [`Command`]s, applies them
+//! to the [`Scene`] and draws with the shared [`Renderer`]. It holds no behaviour of its own.
+
+use crate::capture::{self, Frame};
+use crate::gpu::window::WindowGl;
+use crate::gpu::Target;
+use crate::render::{Output, Renderer};
+use crate::scene::{Command, Effect, Key, Scene};
+use crate::workspace::Workspace;
+use std::time::Instant;
+use winit::application::ApplicationHandler;
+use winit::dpi::LogicalSize;
+use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{Key as WinitKey, KeyCode, NamedKey, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+pub const TITLE: &str = "relief";
+
+/// Maps a winit key event to a key of the table (numpad PLUS/MINUS included).
+pub fn map_key(event: &KeyEvent) -> Option<Key> {
+    if let PhysicalKey::Code(code) = event.physical_key {
+        match code {
+            KeyCode::NumpadAdd => return Some(Key::Plus),
+            KeyCode::NumpadSubtract => return Some(Key::Minus),
+            _ => {}
+        }
+    }
+    match &event.logical_key {
+        WinitKey::Named(named) => Some(match named {
+            NamedKey::Home => Key::Home,
+            NamedKey::ArrowUp => Key::Up,
+            NamedKey::ArrowDown => Key::Down,
+            NamedKey::ArrowLeft => Key::Left,
+            NamedKey::ArrowRight => Key::Right,
+            NamedKey::PageUp => Key::PageUp,
+            NamedKey::PageDown => Key::PageDown,
+            NamedKey::Space => Key::Space,
+            NamedKey::Escape => Key::Escape,
+            NamedKey::F1 => Key::F1,
+            NamedKey::F12 => Key::F12,
+            _ => return None,
+        }),
+        // '=' shares its key with '+' on most layouts.
+        WinitKey::Character(s) if s.as_str() == "=" => Some(Key::Plus),
+        WinitKey::Character(s) => Key::parse(s).ok(),
+        _ => None,
+    }
+}
+
+#[derive(Default)]
+struct Mouse {
+    position: Option<(f64, f64)>,
+    left: bool,
+    middle: bool,
+    right: bool,
+}
+
+struct App {
+    workspace: Workspace,
+    scene: Scene,
+    // Drop order: renderer before the window's context.
+    renderer: Option<Renderer>,
+    gl: Option<WindowGl>,
+    fatal: Option<String>,
+    mouse: Mouse,
+    last_frame: Instant,
+    shots: u32,
+}
+
+/// Opens the window and runs until it is closed. Returns an error line on failure.
+pub fn run(workspace: Workspace, scene: Scene) -> Result<(), String> {
+    let event_loop = EventLoop::new().map_err(|e| {
+        format!("cannot open a window: {e} (no display? `relief shot` renders headless)")
+    })?;
+    event_loop.set_control_flow(ControlFlow::Wait);
+    let mut app = App {
+        workspace,
+        scene,
+        renderer: None,
+        gl: None,
+        fatal: None,
+        mouse: Mouse::default(),
+        last_frame: Instant::now(),
+        shots: 0,
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| format!("window event loop: {e}"))?;
+    match app.fatal {
+        Some(message) => Err(message),
+        None => Ok(()),
+    }
+}
+
+impl App {
+    fn window(&self) -> Option<&Window> {
+        self.gl.as_ref().map(|g| &g.window)
+    }
+
+    fn redraw(&self) {
+        if let Some(w) = self.window() {
+            w.request_redraw();
+        }
+    }
+
+    fn command(&mut self, event_loop: &ActiveEventLoop, command: Command) {
+        match self.scene.apply(command) {
+            Effect::None => {}
+            Effect::Quit => event_loop.exit(),
+            Effect::Reload => self.reload(),
+            Effect::ToggleHud => log::info!("the overlay is not built yet"),
+            Effect::Screenshot => self.screenshot(),
+        }
+        self.redraw();
+    }
+
+    fn reload(&mut self) {
+        let (Some(gl), Some(renderer)) = (&self.gl, &mut self.renderer) else {
+            return;
+        };
+        match renderer.reload(&gl.gpu, &self.workspace) {
+            Ok(()) => {
+                eprintln!("relief: reloaded {}", self.workspace.describe());
+                gl.window.set_title(TITLE);
+            }
+            Err(e) => {
+                // The last good program stays on screen.
+                eprintln!("{e}");
+                gl.window
+                    .set_title(&format!("{TITLE} — shader error (see terminal)"));
+            }
+        }
+    }
+
+    /// F12: the current frame through the same off-screen path as `relief shot`.
+    fn screenshot(&mut self) {
+        let (Some(gl), Some(renderer)) = (&self.gl, &self.renderer) else {
+            return;
+        };
+        self.shots += 1;
+        let path = self
+            .workspace
+            .root()
+            .join(format!("relief-{:03}.png", self.shots));
+        let result = capture::render_frame(&gl.gpu, renderer, &self.scene, Output::Color)
+            .map_err(|e| e.to_string())
+            .and_then(|frame: Frame| frame.save(&path).map_err(|e| e.to_string()));
+        match result {
+            Ok(()) => eprintln!("relief: saved {}", path.display()),
+            Err(e) => eprintln!("relief: screenshot failed: {e}"),
+        }
+    }
+
+    fn draw(&mut self) {
+        let now = Instant::now();
+        let dt = now.duration_since(self.last_frame).as_secs_f64();
+        self.last_frame = now;
+        // Long stalls (a dragged window, a debugger) should not make the animation jump.
+        self.scene.apply(Command::Advance(dt.min(0.1)));
+        let (Some(gl), Some(renderer)) = (&self.gl, &self.renderer) else {
+            return;
+        };
+        let (width, height) = gl.size();
+        renderer.draw(
+            &gl.gpu,
+            &self.scene,
+            &Target::Window { width, height },
+            Output::Color,
+        );
+        if let Err(e) = gl.present() {
+            log::warn!("{e}");
+        }
+        if !self.scene.paused {
+            gl.window.request_redraw();
+        }
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gl.is_some() {
+            return;
+        }
+        let attributes = Window::default_attributes()
+            .with_title(TITLE)
+            .with_inner_size(LogicalSize::new(900.0, 600.0));
+        let gl = match WindowGl::new(event_loop, attributes) {
+            Ok(gl) => gl,
+            Err(e) => {
+                self.fatal = Some(e.to_string());
+                event_loop.exit();
+                return;
+            }
+        };
+        match Renderer::new(&gl.gpu, &self.workspace) {
+            Ok(r) => self.renderer = Some(r),
+            Err(e) => {
+                self.fatal = Some(e.to_string());
+                event_loop.exit();
+                return;
+            }
+        }
+        let (width, height) = gl.size();
+        self.scene.apply(Command::Resize { width, height });
+        self.gl = Some(gl);
+        self.last_frame = Instant::now();
+        self.redraw();
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if let Some(gl) = &self.gl {
+                    gl.resize(size.width, size.height);
+                }
+                let command = Command::Resize {
+                    width: size.width,
+                    height: size.height,
+                };
+                self.command(event_loop, command);
+            }
+            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+                if let Some(key) = map_key(&event) {
+                    if !event.repeat || key.repeats() {
+                        self.command(event_loop, Command::Key(key));
+                    }
+                }
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let (x, y) = (position.x, position.y);
+                if let Some((px, py)) = self.mouse.position {
+                    let (dx, dy) = ((x - px) as f32, (y - py) as f32);
+                    if self.mouse.left {
+                        self.command(event_loop, Command::Orbit { dx, dy });
+                    }
+                    if self.mouse.middle {
+                        self.command(event_loop, Command::LightDepth { dy });
+                    }
+                    if self.mouse.right {
+                        let (x, y) = (x as f32, y as f32);
+                        self.command(event_loop, Command::LightToCursor { x, y });
+                    }
+                }
+                self.mouse.position = Some((x, y));
+            }
+            WindowEvent::MouseInput { state, button, .. } => {
+                let pressed = state == ElementState::Pressed;
+                match button {
+                    MouseButton::Left => self.mouse.left = pressed,
+                    MouseButton::Middle => self.mouse.middle = pressed,
+                    MouseButton::Right => self.mouse.right = pressed,
+                    _ => {}
+                }
+                if pressed && matches!(button, MouseButton::Middle | MouseButton::Right) {
+                    if let Some((x, y)) = self.mouse.position {
+                        let (x, y) = (x as f32, y as f32);
+                        self.command(event_loop, Command::PickLight { x, y });
+                        if button == MouseButton::Right {
+                            self.command(event_loop, Command::LightToCursor { x, y });
+                        }
+                    }
+                }
+            }
+            WindowEvent::MouseWheel { delta, .. } => {
+                let notches = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => (p.y / 50.0) as f32,
+                };
+                if notches != 0.0 {
+                    self.command(event_loop, Command::Wheel(notches));
+                }
+            }
+            WindowEvent::RedrawRequested => self.draw(),
+            _ => {}
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        // GL objects go while the context is still current.
+        self.renderer = None;
+    }
+}

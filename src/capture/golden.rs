@@ -1,0 +1,216 @@
+//! Golden-image comparison with a tolerance (image-compare's per-channel RMS similarity).
+//!
+//! A comparison passes when the overall score is high enough *and* few pixels differ by more
+//! than a per-pixel threshold, so neither a faint global drift nor a small missing object
+//! slips through. A failure writes `<name>.actual.png` and `<name>.diff.png` and names them.
+
+use image::{RgbImage, RgbaImage};
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerance {
+    /// Minimum image-compare RMS score (1.0 is identical).
+    pub min_score: f64,
+    /// A pixel differs when a channel differs by more than this (0..1).
+    pub pixel_threshold: f32,
+    /// Largest fraction of differing pixels allowed.
+    pub max_bad_fraction: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance {
+            min_score: 0.99,
+            pixel_threshold: 0.1,
+            max_bad_fraction: 0.002,
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    pub score: f64,
+    pub bad_pixels: usize,
+    pub total_pixels: usize,
+}
+
+impl Comparison {
+    pub fn passes(&self, tol: &Tolerance) -> bool {
+        self.score >= tol.min_score
+            && (self.bad_pixels as f64) <= tol.max_bad_fraction * self.total_pixels as f64
+    }
+}
+
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "score {:.5}, {} of {} pixels differ ({:.3}%)",
+            self.score,
+            self.bad_pixels,
+            self.total_pixels,
+            100.0 * self.bad_pixels as f64 / self.total_pixels.max(1) as f64
+        )
+    }
+}
+
+fn rgb(img: &RgbaImage) -> RgbImage {
+    image::DynamicImage::ImageRgba8(img.clone()).into_rgb8()
+}
+
+/// Compares two images of the same size; returns the numbers and a diff image.
+pub fn compare(
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+    tol: &Tolerance,
+) -> Result<(Comparison, RgbImage), String> {
+    if actual.dimensions() != expected.dimensions() {
+        return Err(format!(
+            "size differs: actual {}x{}, golden {}x{}",
+            actual.width(),
+            actual.height(),
+            expected.width(),
+            expected.height()
+        ));
+    }
+    let sim = image_compare::rgb_similarity_structure(
+        &image_compare::Algorithm::RootMeanSquared,
+        &rgb(actual),
+        &rgb(expected),
+    )
+    .map_err(|e| e.to_string())?;
+    let threshold = tol.pixel_threshold;
+    let bad_pixels = actual
+        .pixels()
+        .zip(expected.pixels())
+        .filter(|(a, b)| (0..3).any(|c| (a[c] as f32 - b[c] as f32).abs() / 255.0 > threshold))
+        .count();
+    let diff = sim.image.to_color_map().into_rgb8();
+    let comparison = Comparison {
+        score: sim.score,
+        bad_pixels,
+        total_pixels: (actual.width() * actual.height()) as usize,
+    };
+    Ok((comparison, diff))
+}
+
+/// Where failing comparisons leave their images.
+pub fn failure_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("target"))
+        .join("relief-test")
+}
+
+/// Checks `actual` against the golden PNG. With `bless`, a missing or differing golden is
+/// (re)written instead. On failure the error says why and where the images went.
+pub fn check(
+    actual: &RgbaImage,
+    golden: &Path,
+    name: &str,
+    tol: &Tolerance,
+    bless: bool,
+) -> Result<Comparison, String> {
+    let write_golden = || -> Result<Comparison, String> {
+        if let Some(dir) = golden.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        actual
+            .save(golden)
+            .map_err(|e| format!("{}: cannot write golden: {e}", golden.display()))?;
+        Ok(Comparison {
+            score: 1.0,
+            bad_pixels: 0,
+            total_pixels: (actual.width() * actual.height()) as usize,
+        })
+    };
+    let expected = match image::open(golden) {
+        Ok(img) => img.into_rgba8(),
+        Err(_) if bless => return write_golden(),
+        Err(e) => {
+            let dir = failure_dir();
+            let actual_path = dir.join(format!("{name}.actual.png"));
+            let _ = std::fs::create_dir_all(&dir);
+            let _ = actual.save(&actual_path);
+            return Err(format!(
+                "{}: cannot read golden ({e}); the actual image is {}; bless it with RELIEF_BLESS=1",
+                golden.display(),
+                actual_path.display()
+            ));
+        }
+    };
+    let outcome = compare(actual, &expected, tol);
+    if let Ok((c, _)) = &outcome {
+        if c.passes(tol) {
+            return Ok(c.clone());
+        }
+    }
+    if bless {
+        return write_golden();
+    }
+    let dir = failure_dir();
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let actual_path = dir.join(format!("{name}.actual.png"));
+    let diff_path = dir.join(format!("{name}.diff.png"));
+    let _ = actual.save(&actual_path);
+    let summary = match outcome {
+        Ok((c, diff)) => {
+            let _ = diff.save(&diff_path);
+            c.to_string()
+        }
+        Err(e) => e,
+    };
+    Err(format!(
+        "{name}: differs from {}: {summary}; see {} and {}",
+        golden.display(),
+        actual_path.display(),
+        diff_path.display()
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solid(w: u32, h: u32, v: u8) -> RgbaImage {
+        RgbaImage::from_pixel(w, h, image::Rgba([v, v, v, 255]))
+    }
+
+    #[test]
+    fn identical_images_pass_and_a_small_object_fails() {
+        let tol = Tolerance::default();
+        let a = solid(100, 100, 50);
+        let (c, _) = compare(&a, &a, &tol).unwrap();
+        assert!(c.passes(&tol) && c.score == 1.0 && c.bad_pixels == 0);
+        // A 10x10 white square: 1% of pixels, barely moves the RMS score, must still fail.
+        let mut b = a.clone();
+        for y in 0..10 {
+            for x in 0..10 {
+                b.put_pixel(x, y, image::Rgba([255, 255, 255, 255]));
+            }
+        }
+        let (c, _) = compare(&b, &a, &tol).unwrap();
+        assert_eq!(c.bad_pixels, 100);
+        assert!(!c.passes(&tol), "{c}");
+        // A faint drift of 2 levels everywhere passes.
+        let (c, _) = compare(&solid(100, 100, 52), &a, &tol).unwrap();
+        assert!(c.passes(&tol), "{c}");
+        assert!(compare(&solid(10, 10, 0), &a, &tol).is_err());
+    }
+
+    #[test]
+    fn a_failure_writes_and_names_actual_and_diff() {
+        let dir = std::env::temp_dir().join(format!("relief-golden-{}", std::process::id()));
+        let golden = dir.join("g.png");
+        let tol = Tolerance::default();
+        check(&solid(8, 8, 0), &golden, "unit-g", &tol, true).unwrap();
+        assert!(check(&solid(8, 8, 0), &golden, "unit-g", &tol, false).is_ok());
+        let err = check(&solid(8, 8, 255), &golden, "unit-g", &tol, false).unwrap_err();
+        assert!(
+            err.contains("unit-g.actual.png") && err.contains("unit-g.diff.png"),
+            "{err}"
+        );
+        assert!(failure_dir().join("unit-g.diff.png").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

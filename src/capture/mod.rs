@@ -1,0 +1,107 @@
+//! Frames off the GPU: render a scene off-screen, read it back, write PNG or float32 EXR, and
+//! compare images with goldens (image-compare), writing actual and diff images on failure.
+
+pub mod golden;
+
+use crate::gpu::headless::Headless;
+use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
+use crate::render::{Output, RenderError, Renderer};
+use crate::scene::Scene;
+use crate::shader_pp::Loader;
+use image::{Rgba32FImage, RgbaImage};
+use std::path::Path;
+
+/// One frame read back from the GPU.
+pub enum Frame {
+    Color(RgbaImage),
+    /// Position or normal per pixel; alpha is 0 where nothing was drawn.
+    Float(Rgba32FImage),
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CaptureError {
+    #[error("{path}: cannot write: {reason}")]
+    Write { path: String, reason: String },
+    #[error("{path}: cannot read: {reason}")]
+    Read { path: String, reason: String },
+}
+
+impl Frame {
+    /// Writes a colour frame as PNG (or any format the extension names) and a float frame as
+    /// OpenEXR (float32 RGBA).
+    pub fn save(&self, path: &Path) -> Result<(), CaptureError> {
+        let result = match self {
+            Frame::Color(img) => img.save(path),
+            Frame::Float(img) => img.save_with_format(path, image::ImageFormat::OpenExr),
+        };
+        result.map_err(|e| CaptureError::Write {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })
+    }
+}
+
+/// Draws `scene` off-screen at its viewport size and reads the result back.
+pub fn render_frame(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    scene: &Scene,
+    output: Output,
+) -> Result<Frame, GpuError> {
+    let (w, h) = scene.viewport;
+    let format = match output {
+        Output::Color => PixelFormat::Rgba8,
+        _ => PixelFormat::Rgba32F,
+    };
+    let fb = Framebuffer::new(gpu, w, h, format)?;
+    renderer.draw(gpu, scene, &Target::Offscreen(&fb), output);
+    Ok(match format {
+        PixelFormat::Rgba8 => Frame::Color(fb.read_rgba8()),
+        PixelFormat::Rgba32F => Frame::Float(fb.read_rgba32f()),
+    })
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum OffscreenError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// A headless context with a renderer: what `shot`, `record` and the tests draw with.
+pub struct Offscreen {
+    // Drop order: the renderer's GL objects before the context.
+    pub renderer: Renderer,
+    pub headless: Headless,
+}
+
+impl Offscreen {
+    pub fn new(loader: &dyn Loader) -> Result<Offscreen, OffscreenError> {
+        let headless = Headless::new()?;
+        let renderer = Renderer::new(&headless.gpu, loader)?;
+        Ok(Offscreen { renderer, headless })
+    }
+
+    pub fn gpu(&self) -> &Gpu {
+        &self.headless.gpu
+    }
+
+    pub fn render(&self, scene: &Scene, output: Output) -> Result<Frame, GpuError> {
+        render_frame(&self.headless.gpu, &self.renderer, scene, output)
+    }
+
+    pub fn color(&self, scene: &Scene) -> Result<RgbaImage, GpuError> {
+        match self.render(scene, Output::Color)? {
+            Frame::Color(img) => Ok(img),
+            Frame::Float(_) => unreachable!("colour output gives an 8-bit frame"),
+        }
+    }
+
+    pub fn floats(&self, scene: &Scene, output: Output) -> Result<Rgba32FImage, GpuError> {
+        match self.render(scene, output)? {
+            Frame::Float(img) => Ok(img),
+            Frame::Color(img) => Ok(image::DynamicImage::ImageRgba8(img).into_rgba32f()),
+        }
+    }
+}

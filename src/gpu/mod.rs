@@ -1,0 +1,224 @@
+//! The GL layer: the only place with `unsafe` and raw `glow` calls.
+//!
+//! It owns context creation ([`headless`] through an EGL device, [`window`] through
+//! glutin-winit), programs, meshes, framebuffers and readback. Everything above it speaks in
+//! the safe types defined here.
+
+pub mod framebuffer;
+pub mod headless;
+pub mod mesh;
+pub mod program;
+pub mod window;
+
+use glow::HasContext;
+use std::rc::Rc;
+
+pub use framebuffer::{Framebuffer, PixelFormat};
+pub use mesh::{Mesh, Primitive};
+pub use program::{Program, ProgramError, Stage};
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error("OpenGL 4.1 core with tessellation is required, but this context is {found}")]
+    Version { found: String },
+    #[error("no OpenGL context: {0}")]
+    Context(String),
+    #[error("framebuffer {width}x{height}: {reason}")]
+    Framebuffer {
+        width: u32,
+        height: u32,
+        reason: String,
+    },
+}
+
+/// What the driver says about itself (for logs and failure messages).
+#[derive(Clone, Debug)]
+pub struct GlInfo {
+    pub version: String,
+    pub renderer: String,
+    pub major: u32,
+    pub minor: u32,
+}
+
+impl std::fmt::Display for GlInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "OpenGL {} on {}", self.version, self.renderer)
+    }
+}
+
+/// Parses "4.5 (Core Profile) Mesa 22.3.6" or "4.1 ATI-4.14" into (4, 5).
+fn parse_version(text: &str) -> Option<(u32, u32)> {
+    let head = text.split_whitespace().next()?;
+    let mut parts = head.split('.');
+    Some((parts.next()?.parse().ok()?, parts.next()?.parse().ok()?))
+}
+
+/// A current GL context and the state-setting calls the renderer needs.
+pub struct Gpu {
+    gl: Rc<glow::Context>,
+    info: GlInfo,
+}
+
+/// The framebuffer a frame is drawn into.
+#[derive(Clone, Copy)]
+pub enum Target<'a> {
+    /// The window's default framebuffer.
+    Window {
+        width: u32,
+        height: u32,
+    },
+    Offscreen(&'a Framebuffer),
+}
+
+impl Target<'_> {
+    pub fn size(&self) -> (u32, u32) {
+        match self {
+            Target::Window { width, height } => (*width, *height),
+            Target::Offscreen(fb) => fb.size(),
+        }
+    }
+}
+
+impl Gpu {
+    /// Wraps a freshly loaded context; fails unless it is OpenGL 4.1 or newer.
+    pub fn new(gl: glow::Context) -> Result<Gpu, GpuError> {
+        // SAFETY: the context is current on this thread (the callers just made it so).
+        let (version, renderer) = unsafe {
+            (
+                gl.get_parameter_string(glow::VERSION),
+                gl.get_parameter_string(glow::RENDERER),
+            )
+        };
+        let (major, minor) = parse_version(&version).unwrap_or((0, 0));
+        let info = GlInfo {
+            version,
+            renderer,
+            major,
+            minor,
+        };
+        if (major, minor) < (4, 1) {
+            return Err(GpuError::Version {
+                found: info.to_string(),
+            });
+        }
+        Ok(Gpu {
+            gl: Rc::new(gl),
+            info,
+        })
+    }
+
+    pub fn info(&self) -> &GlInfo {
+        &self.info
+    }
+
+    /// Binds the target's framebuffer and sets the viewport to all of it.
+    pub fn bind_target(&self, target: &Target) {
+        let (w, h) = target.size();
+        // SAFETY: plain state calls on the current context with a framebuffer we own.
+        unsafe {
+            match target {
+                Target::Window { .. } => self.gl.bind_framebuffer(glow::FRAMEBUFFER, None),
+                Target::Offscreen(fb) => {
+                    self.gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fb.raw()))
+                }
+            }
+        }
+        self.viewport(0, 0, w, h);
+    }
+
+    pub fn viewport(&self, x: u32, y: u32, w: u32, h: u32) {
+        // SAFETY: state call.
+        unsafe { self.gl.viewport(x as i32, y as i32, w as i32, h as i32) }
+    }
+
+    pub fn clear(&self, color: [f32; 4]) {
+        // SAFETY: state calls; the mask is reset so the clear reaches every channel.
+        unsafe {
+            self.gl.color_mask(true, true, true, true);
+            self.gl.depth_mask(true);
+            self.gl.clear_color(color[0], color[1], color[2], color[3]);
+            self.gl
+                .clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+    }
+
+    pub fn clear_depth(&self) {
+        // SAFETY: state call.
+        unsafe { self.gl.clear(glow::DEPTH_BUFFER_BIT) }
+    }
+
+    pub fn color_mask(&self, r: bool, g: bool, b: bool) {
+        // SAFETY: state call.
+        unsafe { self.gl.color_mask(r, g, b, true) }
+    }
+
+    /// The fixed state every frame starts from: depth test, no blending or culling.
+    pub fn frame_state(&self) {
+        // SAFETY: state calls.
+        unsafe {
+            self.gl.enable(glow::DEPTH_TEST);
+            self.gl.depth_func(glow::LESS);
+            self.gl.disable(glow::BLEND);
+            self.gl.disable(glow::CULL_FACE);
+        }
+    }
+
+    /// The two clip planes (E2): on for the surface, off for shaders that write no distances.
+    pub fn clip_planes(&self, on: bool) {
+        // SAFETY: state calls.
+        unsafe {
+            for plane in [glow::CLIP_DISTANCE0, glow::CLIP_DISTANCE1] {
+                if on {
+                    self.gl.enable(plane);
+                } else {
+                    self.gl.disable(plane);
+                }
+            }
+        }
+    }
+
+    pub fn wireframe(&self, on: bool) {
+        let mode = if on { glow::LINE } else { glow::FILL };
+        // SAFETY: state call.
+        unsafe { self.gl.polygon_mode(glow::FRONT_AND_BACK, mode) }
+    }
+
+    pub fn line_width(&self, width: f32) {
+        // SAFETY: state call; widths above 1 are clamped by drivers that lack wide lines.
+        unsafe { self.gl.line_width(width) }
+    }
+
+    /// Waits until the GPU has finished every command (for benchmarks and readback).
+    pub fn finish(&self) {
+        // SAFETY: synchronisation call.
+        unsafe { self.gl.finish() }
+    }
+
+    /// GL errors since the last call, as names (debug aid; empty when all is well).
+    pub fn errors(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for _ in 0..16 {
+            // SAFETY: error query.
+            let e = unsafe { self.gl.get_error() };
+            if e == glow::NO_ERROR {
+                break;
+            }
+            out.push(format!("0x{e:04x}"));
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn versions_parse() {
+        assert_eq!(
+            super::parse_version("4.5 (Core Profile) Mesa 22.3.6"),
+            Some((4, 5))
+        );
+        assert_eq!(super::parse_version("4.1 ATI-4.14.1"), Some((4, 1)));
+        assert_eq!(super::parse_version("3.3.0 NVIDIA 535"), Some((3, 3)));
+        assert_eq!(super::parse_version("garbage"), None);
+    }
+}

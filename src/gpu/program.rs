@@ -1,0 +1,191 @@
+//! Shader programs: compile assembled sources stage by stage, link, report driver logs mapped
+//! back to the user's files, and set uniforms by name (locations are looked up once).
+
+use super::Gpu;
+use crate::shader_pp::{Assembled, Diagnostic};
+use glam::{Mat4, Vec3, Vec4};
+use glow::HasContext;
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Programs alive right now (leak checks).
+pub static LIVE_PROGRAMS: AtomicUsize = AtomicUsize::new(0);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Vertex,
+    TessControl,
+    TessEval,
+    Fragment,
+}
+
+impl Stage {
+    fn gl(self) -> u32 {
+        match self {
+            Stage::Vertex => glow::VERTEX_SHADER,
+            Stage::TessControl => glow::TESS_CONTROL_SHADER,
+            Stage::TessEval => glow::TESS_EVALUATION_SHADER,
+            Stage::Fragment => glow::FRAGMENT_SHADER,
+        }
+    }
+}
+
+/// A failed compile or link, with every message in `file:line:col: error: text` form.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{}", diagnostics.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n"))]
+pub struct ProgramError {
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// One stage's source: the assembled text and the file it is named after in messages.
+pub struct StageSource<'a> {
+    pub stage: Stage,
+    pub source: &'a Assembled,
+    pub file: &'a str,
+}
+
+pub struct Program {
+    gl: Rc<glow::Context>,
+    raw: glow::Program,
+    locations: RefCell<HashMap<&'static str, Option<glow::UniformLocation>>>,
+}
+
+fn error(file: &str, message: String) -> ProgramError {
+    ProgramError {
+        diagnostics: vec![Diagnostic {
+            file: file.to_string(),
+            line: None,
+            col: None,
+            severity: "error".to_string(),
+            message,
+        }],
+    }
+}
+
+impl Program {
+    pub fn new(gpu: &Gpu, stages: &[StageSource]) -> Result<Program, ProgramError> {
+        let gl = gpu.gl.clone();
+        let first = stages.first().map_or("<program>", |s| s.file);
+        // SAFETY: object creation and queries on the current context; every object created
+        // here is deleted on every path out.
+        unsafe {
+            let program = gl.create_program().map_err(|e| error(first, e))?;
+            let mut shaders = Vec::new();
+            let mut diagnostics = Vec::new();
+            for s in stages {
+                let shader = match gl.create_shader(s.stage.gl()) {
+                    Ok(sh) => sh,
+                    Err(e) => {
+                        diagnostics.push(error(s.file, e).diagnostics.remove(0));
+                        continue;
+                    }
+                };
+                gl.shader_source(shader, &s.source.source);
+                gl.compile_shader(shader);
+                if !gl.get_shader_compile_status(shader) {
+                    let log = gl.get_shader_info_log(shader);
+                    let mut d = s.source.diagnostics(&log, s.file);
+                    if d.is_empty() {
+                        d = error(s.file, "compile failed with an empty log".into()).diagnostics;
+                    }
+                    diagnostics.extend(d);
+                }
+                gl.attach_shader(program, shader);
+                shaders.push(shader);
+            }
+            if diagnostics.is_empty() {
+                gl.link_program(program);
+                if !gl.get_program_link_status(program) {
+                    let log = gl.get_program_info_log(program);
+                    diagnostics = log
+                        .lines()
+                        .filter(|l| !l.trim().is_empty())
+                        .map(|l| {
+                            error(first, format!("link: {}", l.trim()))
+                                .diagnostics
+                                .remove(0)
+                        })
+                        .collect();
+                    if diagnostics.is_empty() {
+                        diagnostics =
+                            error(first, "link failed with an empty log".into()).diagnostics;
+                    }
+                }
+            }
+            for sh in shaders {
+                gl.detach_shader(program, sh);
+                gl.delete_shader(sh);
+            }
+            if !diagnostics.is_empty() {
+                gl.delete_program(program);
+                return Err(ProgramError { diagnostics });
+            }
+            LIVE_PROGRAMS.fetch_add(1, Ordering::Relaxed);
+            Ok(Program {
+                gl,
+                raw: program,
+                locations: RefCell::new(HashMap::new()),
+            })
+        }
+    }
+
+    pub fn bind(&self) {
+        // SAFETY: binding a program we own.
+        unsafe { self.gl.use_program(Some(self.raw)) }
+    }
+
+    fn location(&self, name: &'static str) -> Option<glow::UniformLocation> {
+        *self
+            .locations
+            .borrow_mut()
+            .entry(name)
+            // SAFETY: a query on a program we own.
+            .or_insert_with(|| unsafe { self.gl.get_uniform_location(self.raw, name) })
+    }
+
+    // The setters below assume the program is bound (the renderer binds before setting).
+    // SAFETY for all: uniform calls with a location of this program, or none (a no-op when
+    // the uniform was optimised away).
+
+    pub fn set_mat4(&self, name: &'static str, m: &Mat4) {
+        let loc = self.location(name);
+        unsafe {
+            self.gl
+                .uniform_matrix_4_f32_slice(loc.as_ref(), false, &m.to_cols_array())
+        }
+    }
+
+    pub fn set_f32(&self, name: &'static str, v: f32) {
+        let loc = self.location(name);
+        unsafe { self.gl.uniform_1_f32(loc.as_ref(), v) }
+    }
+
+    pub fn set_i32(&self, name: &'static str, v: i32) {
+        let loc = self.location(name);
+        unsafe { self.gl.uniform_1_i32(loc.as_ref(), v) }
+    }
+
+    pub fn set_bool(&self, name: &'static str, v: bool) {
+        self.set_i32(name, v as i32)
+    }
+
+    pub fn set_vec3(&self, name: &'static str, v: Vec3) {
+        let loc = self.location(name);
+        unsafe { self.gl.uniform_3_f32(loc.as_ref(), v.x, v.y, v.z) }
+    }
+
+    pub fn set_vec4(&self, name: &'static str, v: Vec4) {
+        let loc = self.location(name);
+        unsafe { self.gl.uniform_4_f32(loc.as_ref(), v.x, v.y, v.z, v.w) }
+    }
+}
+
+impl Drop for Program {
+    fn drop(&mut self) {
+        LIVE_PROGRAMS.fetch_sub(1, Ordering::Relaxed);
+        // SAFETY: deleting our own program; the owner keeps the context current until then.
+        unsafe { self.gl.delete_program(self.raw) }
+    }
+}

@@ -1,0 +1,13 @@
+//! relief: a live playground for tessellated, displaced surfaces.
+//!
+//! The flow (see DESIGN.md): input → [`scene::Command`] → [`scene::Scene`] (plain data) →
+//! [`render::Renderer::draw`] into a window or an off-screen target → readback
+//! ([`capture`]). GL lives in [`gpu`] only.
+
+pub mod app;
+pub mod capture;
+pub mod gpu;
+pub mod render;
+pub mod scene;
+pub mod shader_pp;
+pub mod workspace;

@@ -1,0 +1,252 @@
+//! The command line (SPEC §4): parses arguments, picks a mode, nothing else.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use relief::capture::Offscreen;
+use relief::render::Output;
+use relief::scene::{Command, Scene};
+use relief::workspace::Workspace;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "relief",
+    version,
+    about = "A live playground for tessellated, displaced surfaces"
+)]
+#[command(args_conflicts_with_subcommands = true)]
+struct Cli {
+    #[command(subcommand)]
+    verb: Option<Verb>,
+    /// A Rhai scene script (not supported yet).
+    script: Option<PathBuf>,
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    scene: SceneArgs,
+}
+
+#[derive(Args, Clone)]
+struct Common {
+    /// The workspace folder (shaders/, scripts/, textures/); default: the current directory.
+    #[arg(long, global = true, value_name = "DIR", default_value = ".")]
+    root: PathBuf,
+}
+
+#[derive(Args, Clone, Default)]
+struct SceneArgs {
+    /// Key presses applied in order, e.g. "f f g PAGEUP" (the window's key names).
+    #[arg(long, value_name = "KEYS", default_value = "")]
+    keys: String,
+    /// Set a scene property, e.g. --set z_scale=2 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    sets: Vec<String>,
+    /// Scene time in seconds (runs the animation when it is unpaused).
+    #[arg(long, value_name = "SECONDS")]
+    time: Option<f64>,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum Aov {
+    Color,
+    Position,
+    Normal,
+}
+
+#[derive(Subcommand)]
+enum Verb {
+    /// Render one frame headless to a PNG (or, with --aov position|normal, a float32 EXR).
+    Shot {
+        /// A Rhai scene script (not supported yet).
+        script: Option<PathBuf>,
+        /// Where to write the image.
+        #[arg(short = 'o', long = "output", value_name = "OUT")]
+        output: Option<PathBuf>,
+        /// Image size in pixels.
+        #[arg(long, value_name = "WxH", default_value = "900x600", value_parser = parse_size)]
+        size: (u32, u32),
+        /// What to write: the lit colour image, or world position/normal per pixel.
+        #[arg(long, value_enum, default_value = "color")]
+        aov: Aov,
+        /// Print the scene state (name=value lines) after the keys and sets.
+        #[arg(long)]
+        print_state: bool,
+        #[command(flatten)]
+        scene: SceneArgs,
+    },
+    /// Write the default shaders/, scripts/ and textures/ into DIR to edit.
+    Init {
+        /// The folder to create or fill (existing files are kept).
+        dir: PathBuf,
+    },
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("expected WIDTHxHEIGHT such as 900x600, each 1..=16384, got {text:?}");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// A failure: the message (one line per problem) and the exit code.
+struct Failure(String, u8);
+
+fn usage(message: impl ToString) -> Failure {
+    Failure(message.to_string(), 2)
+}
+
+fn no_scripts_yet(script: &Option<PathBuf>) -> Result<(), Failure> {
+    match script {
+        Some(path) => Err(usage(format!(
+            "{}: Rhai scene scripts are not supported by this version of relief yet",
+            path.display()
+        ))),
+        None => Ok(()),
+    }
+}
+
+fn scene_from(args: &SceneArgs, size: (u32, u32)) -> Result<Scene, Failure> {
+    let mut scene = Scene::default();
+    scene.apply(Command::Resize {
+        width: size.0,
+        height: size.1,
+    });
+    scene
+        .configure(&args.sets, &args.keys, args.time)
+        .map_err(usage)?;
+    Ok(scene)
+}
+
+fn check_extension(path: &Path, aov: Aov) -> Result<(), Failure> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let ok = match aov {
+        Aov::Color => matches!(ext.as_str(), "png" | "jpg" | "jpeg" | "bmp"),
+        Aov::Position | Aov::Normal => ext == "exr",
+    };
+    if ok {
+        return Ok(());
+    }
+    Err(usage(match aov {
+        Aov::Color => format!(
+            "-o {}: a colour shot is written as .png (or .jpg, .bmp)",
+            path.display()
+        ),
+        _ => format!(
+            "-o {}: --aov position/normal writes float32 OpenEXR: name the file .exr",
+            path.display()
+        ),
+    }))
+}
+
+fn shot(
+    root: &Path,
+    output: Option<PathBuf>,
+    size: (u32, u32),
+    aov: Aov,
+    print_state: bool,
+    args: &SceneArgs,
+) -> Result<(), Failure> {
+    let workspace = Workspace::open(root).map_err(usage)?;
+    let scene = scene_from(args, size)?;
+    let print = || {
+        for line in scene.state_lines() {
+            println!("{line}");
+        }
+    };
+    let Some(output) = output else {
+        if print_state {
+            print();
+            return Ok(());
+        }
+        return Err(usage("shot: give -o OUT.png (or --print-state)"));
+    };
+    check_extension(&output, aov)?;
+    let offscreen = Offscreen::new(&workspace).map_err(usage)?;
+    let mode = match aov {
+        Aov::Color => Output::Color,
+        Aov::Position => Output::Position,
+        Aov::Normal => Output::Normal,
+    };
+    let frame = offscreen.render(&scene, mode).map_err(usage)?;
+    frame.save(&output).map_err(usage)?;
+    if print_state {
+        print();
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    let root = cli.common.root;
+    match cli.verb {
+        None => {
+            no_scripts_yet(&cli.script)?;
+            let workspace = Workspace::open(&root).map_err(usage)?;
+            let scene = scene_from(&cli.scene, (900, 600))?;
+            relief::app::run(workspace, scene).map_err(usage)
+        }
+        Some(Verb::Shot {
+            script,
+            output,
+            size,
+            aov,
+            print_state,
+            scene,
+        }) => {
+            no_scripts_yet(&script)?;
+            shot(&root, output, size, aov, print_state, &scene)
+        }
+        Some(Verb::Init { dir }) => {
+            let (written, kept) = Workspace::init(&dir).map_err(usage)?;
+            println!(
+                "relief: wrote {} files into {} ({} existing kept); run `relief --root {}` to edit them live",
+                written.len(),
+                dir.display(),
+                kept.len(),
+                dir.display()
+            );
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("relief: internal error (please report): {info}");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // One clear line: clap's first line, without the usage block.
+            let text = e.render().to_string();
+            let first = text
+                .lines()
+                .find(|l| !l.trim().is_empty())
+                .unwrap_or("bad usage");
+            eprintln!("relief: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(message, code)) => {
+            for line in message.lines() {
+                eprintln!("relief: {line}");
+            }
+            ExitCode::from(code)
+        }
+    }
+}

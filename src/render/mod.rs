@@ -1,0 +1,217 @@
+//! The one renderer: draws a [`Scene`] into any [`Target`] (window or off-screen), in colour
+//! or as numeric outputs. The window, `relief shot` and the tests all call [`Renderer::draw`].
+
+pub mod geometry;
+
+use crate::gpu::program::StageSource;
+use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Stage, Target};
+use crate::scene::camera::{self, Eye};
+use crate::scene::{self, Scene, Stereo};
+use crate::shader_pp::{self, Loader, PpError};
+use glam::{Mat4, Vec3, Vec4};
+
+/// What a frame writes into its target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Output {
+    /// The lit image with decorations.
+    #[default]
+    Color,
+    /// World position per pixel (alpha 0 on the background); needs a float target.
+    Position,
+    /// World normal per pixel, as SPEC §1 computes it (z < 0); needs a float target.
+    Normal,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    #[error(transparent)]
+    Source(#[from] PpError),
+    #[error(transparent)]
+    Program(#[from] ProgramError),
+    #[error("cannot upload geometry: {0}")]
+    Mesh(String),
+}
+
+pub const SURFACE_STAGES: [(Stage, &str); 4] = [
+    (Stage::Vertex, "surface.vert"),
+    (Stage::TessControl, "surface.tesc"),
+    (Stage::TessEval, "surface.tese"),
+    (Stage::Fragment, "surface.frag"),
+];
+pub const DECO_STAGES: [(Stage, &str); 2] =
+    [(Stage::Vertex, "deco.vert"), (Stage::Fragment, "deco.frag")];
+
+/// Assembles and links one program from shader files.
+pub fn build_program(
+    gpu: &Gpu,
+    loader: &dyn Loader,
+    stages: &[(Stage, &str)],
+) -> Result<Program, RenderError> {
+    let mut assembled = Vec::new();
+    for (stage, file) in stages {
+        let source = shader_pp::assemble(loader, file, &[])?;
+        let shown = source
+            .origin(1)
+            .map(|o| o.file.clone())
+            .unwrap_or_else(|| file.to_string());
+        assembled.push((*stage, source, shown));
+    }
+    let sources: Vec<StageSource> = assembled
+        .iter()
+        .map(|(stage, source, file)| StageSource {
+            stage: *stage,
+            source,
+            file,
+        })
+        .collect();
+    Ok(Program::new(gpu, &sources)?)
+}
+
+pub struct Renderer {
+    surface: Program,
+    deco: Program,
+    patch: Mesh,
+    cube: Mesh,
+    axes: Mesh,
+    sphere: Mesh,
+    ray: Mesh,
+}
+
+impl Renderer {
+    pub fn new(gpu: &Gpu, loader: &dyn Loader) -> Result<Renderer, RenderError> {
+        let surface = build_program(gpu, loader, &SURFACE_STAGES)?;
+        let deco = build_program(gpu, loader, &DECO_STAGES)?;
+        let (sphere_v, sphere_i) = geometry::sphere(12, 24);
+        let mesh = |p, v: &[f32], layout: &[i32], i: Option<&[u32]>| {
+            Mesh::new(gpu, p, v, layout, i).map_err(RenderError::Mesh)
+        };
+        Ok(Renderer {
+            surface,
+            deco,
+            patch: mesh(Primitive::Patches4, &geometry::PATCH, &[2], None)?,
+            cube: mesh(Primitive::Lines, &geometry::box_lines(), &[3, 3], None)?,
+            axes: mesh(Primitive::Lines, &geometry::axes_lines(), &[3, 3], None)?,
+            sphere: mesh(Primitive::Triangles, &sphere_v, &[3, 3], Some(&sphere_i))?,
+            ray: mesh(Primitive::Lines, &geometry::unit_ray(), &[3, 3], None)?,
+        })
+    }
+
+    /// Rebuilds both programs from the files; on any error the old programs stay.
+    pub fn reload(&mut self, gpu: &Gpu, loader: &dyn Loader) -> Result<(), RenderError> {
+        let surface = build_program(gpu, loader, &SURFACE_STAGES)?;
+        let deco = build_program(gpu, loader, &DECO_STAGES)?;
+        self.surface = surface;
+        self.deco = deco;
+        Ok(())
+    }
+
+    /// Draws one frame of `scene` into `target`.
+    pub fn draw(&self, gpu: &Gpu, scene: &Scene, target: &Target, output: Output) {
+        let (w, h) = target.size();
+        gpu.bind_target(target);
+        gpu.frame_state();
+        gpu.clear(match output {
+            Output::Color => scene::CLEAR_COLOR,
+            _ => [0.0; 4],
+        });
+        let view = scene.view();
+        for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
+            match scene.stereo {
+                Stereo::Mono => {}
+                Stereo::Anaglyph => {
+                    if index == 1 {
+                        gpu.clear_depth();
+                    }
+                    let left = eye == Eye::Left;
+                    gpu.color_mask(left, !left, !left);
+                }
+                Stereo::Double => {
+                    let half = w / 2;
+                    let x = if eye == Eye::Left { 0 } else { half };
+                    let width = if eye == Eye::Left { half } else { w - half };
+                    gpu.viewport(x, 0, width, h);
+                }
+            }
+            // Each eye keeps the full-target frustum (half side-by-side squeezes the image).
+            let proj = camera::projection(w, h, eye);
+            self.draw_surface(gpu, scene, view, proj, output);
+            if output == Output::Color {
+                self.draw_decorations(gpu, scene, view, proj);
+            }
+        }
+        gpu.color_mask(true, true, true);
+    }
+
+    fn draw_surface(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4, output: Output) {
+        let p = &self.surface;
+        p.bind();
+        p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
+        p.set_mat4("uView", &view);
+        p.set_mat4("uProj", &proj);
+        p.set_f32("uTessInner", scene.tess_inner as f32);
+        p.set_f32("uTessOuter", scene.tess_outer as f32);
+        p.set_i32("uFunction", scene.active_function() as i32);
+        p.set_f32("uZScale", scene.z_scale);
+        p.set_bool("uDisplace", scene.displace);
+        p.set_bool("uShowNormals", scene.show_normals);
+        p.set_bool("uLocalViewer", scene.local_viewer);
+        p.set_i32(
+            "uOutput",
+            match output {
+                Output::Color => 0,
+                Output::Position => 1,
+                Output::Normal => 2,
+            },
+        );
+        let w = if scene.light_positional { 1.0 } else { 0.0 };
+        const POSITION: [&str; 2] = ["uLightPosition[0]", "uLightPosition[1]"];
+        const AMBIENT: [&str; 2] = ["uLightAmbient[0]", "uLightAmbient[1]"];
+        const DIFFUSE: [&str; 2] = ["uLightDiffuse[0]", "uLightDiffuse[1]"];
+        const SPECULAR: [&str; 2] = ["uLightSpecular[0]", "uLightSpecular[1]"];
+        for i in 0..2 {
+            p.set_vec4(POSITION[i], view * Vec4::from((scene.lights[i], w)));
+            p.set_vec3(AMBIENT[i], Vec3::splat(scene::LIGHT_AMBIENT));
+            p.set_vec3(DIFFUSE[i], Vec3::splat(scene::LIGHT_DIFFUSE));
+            p.set_vec3(SPECULAR[i], Vec3::splat(scene::LIGHT_SPECULAR));
+        }
+        p.set_vec3("uGlobalAmbient", Vec3::ZERO);
+        p.set_vec3("uMatAmbient", Vec3::splat(scene::MATERIAL_AMBIENT));
+        p.set_vec3("uMatDiffuse", Vec3::splat(scene::MATERIAL_DIFFUSE));
+        p.set_vec3("uMatSpecular", Vec3::splat(scene::MATERIAL_SPECULAR));
+        p.set_f32("uMatShininess", scene::MATERIAL_SHININESS);
+        gpu.clip_planes(true);
+        gpu.wireframe(scene.wireframe);
+        self.patch.draw();
+        gpu.wireframe(false);
+        gpu.clip_planes(false);
+    }
+
+    fn draw_decorations(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4) {
+        let d = &self.deco;
+        d.bind();
+        d.set_mat4("uView", &view);
+        d.set_mat4("uProj", &proj);
+        d.set_mat4("uModel", &Mat4::IDENTITY);
+        d.set_i32("uMode", 0);
+        gpu.line_width(1.0);
+        self.cube.draw();
+        if scene.axes {
+            gpu.line_width(2.0);
+            self.axes.draw();
+            gpu.line_width(1.0);
+        }
+        for light in scene.lights {
+            d.set_i32("uMode", 1);
+            d.set_vec3("uColor", Vec3::new(1.0, 1.0, 0.5));
+            let model = Mat4::from_translation(light) * Mat4::from_scale(Vec3::splat(0.1));
+            d.set_mat4("uModel", &model);
+            self.sphere.draw();
+            if !scene.light_positional {
+                d.set_i32("uMode", 2);
+                d.set_vec3("uColor", Vec3::new(1.0, 1.0, 0.0));
+                d.set_mat4("uModel", &Mat4::from_scale(2.0 * light));
+                self.ray.draw();
+            }
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! Key names: the vocabulary shared by the window, `--keys` and (later) the script `press()`.
+//!
+//! A key is a single character of the key table (SPEC §2) or one of the named keys. Parsing a
+//! name never panics: an unknown name is an error that quotes it.
+
+use std::fmt;
+
+/// A key of the key table, independent of any windowing library.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Key {
+    /// A printable key, stored lower-case (`f`, `0`, `q`, ...).
+    Char(char),
+    Plus,
+    Minus,
+    Home,
+    Up,
+    Down,
+    Left,
+    Right,
+    PageUp,
+    PageDown,
+    Space,
+    Escape,
+    /// Toggles the help/state overlay (added key; no collision with SPEC §2).
+    F1,
+    /// Saves a screenshot of the window (added key).
+    F12,
+}
+
+/// Named keys and their canonical spelling, as `--keys` accepts them.
+const NAMED: &[(&str, Key)] = &[
+    ("PLUS", Key::Plus),
+    ("MINUS", Key::Minus),
+    ("HOME", Key::Home),
+    ("UP", Key::Up),
+    ("DOWN", Key::Down),
+    ("LEFT", Key::Left),
+    ("RIGHT", Key::Right),
+    ("PAGEUP", Key::PageUp),
+    ("PAGEDOWN", Key::PageDown),
+    ("SPACE", Key::Space),
+    ("ESCAPE", Key::Escape),
+    ("F1", Key::F1),
+    ("F12", Key::F12),
+];
+
+/// The single-character keys that mean something (SPEC §2).
+pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnz";
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnz\" or {named}")]
+pub struct UnknownKey {
+    pub name: String,
+    named: String,
+}
+
+impl Key {
+    /// Parses one key name: a single key character, `+`/`-`, or a named key (any case).
+    pub fn parse(name: &str) -> Result<Key, UnknownKey> {
+        let mut chars = name.chars();
+        if let (Some(c), None) = (chars.next(), chars.clone().next()) {
+            let c = c.to_ascii_lowercase();
+            return match c {
+                '+' => Ok(Key::Plus),
+                '-' => Ok(Key::Minus),
+                ' ' => Ok(Key::Space),
+                c if CHAR_KEYS.contains(c) => Ok(Key::Char(c)),
+                _ => Err(Self::unknown(name)),
+            };
+        }
+        NAMED
+            .iter()
+            .find(|(n, _)| n.eq_ignore_ascii_case(name))
+            .map(|(_, k)| *k)
+            .ok_or_else(|| Self::unknown(name))
+    }
+
+    /// Parses a whitespace-separated key sequence such as `"f f g PAGEUP"`.
+    pub fn parse_sequence(text: &str) -> Result<Vec<Key>, UnknownKey> {
+        text.split_whitespace().map(Key::parse).collect()
+    }
+
+    fn unknown(name: &str) -> UnknownKey {
+        let named: Vec<&str> = NAMED.iter().map(|(n, _)| *n).collect();
+        UnknownKey {
+            name: name.to_string(),
+            named: named.join(" "),
+        }
+    }
+
+    /// Keys whose action makes sense when the key auto-repeats (steps, not toggles).
+    pub fn repeats(self) -> bool {
+        matches!(
+            self,
+            Key::Char('i' | 'k' | 'o' | 'l' | 'u' | 'j')
+                | Key::Plus
+                | Key::Minus
+                | Key::Up
+                | Key::Down
+                | Key::Left
+                | Key::Right
+                | Key::PageUp
+                | Key::PageDown
+        )
+    }
+}
+
+impl fmt::Display for Key {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Key::Char(c) => write!(f, "{c}"),
+            other => {
+                let name = NAMED
+                    .iter()
+                    .find(|(_, k)| k == other)
+                    .map(|(n, _)| *n)
+                    .unwrap_or("?");
+                f.write_str(name)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_chars_and_names() {
+        assert_eq!(Key::parse("f"), Ok(Key::Char('f')));
+        assert_eq!(Key::parse("F"), Ok(Key::Char('f')));
+        assert_eq!(Key::parse("0"), Ok(Key::Char('0')));
+        assert_eq!(Key::parse("+"), Ok(Key::Plus));
+        assert_eq!(Key::parse("PLUS"), Ok(Key::Plus));
+        assert_eq!(Key::parse("pageup"), Ok(Key::PageUp));
+        assert_eq!(Key::parse("F1"), Ok(Key::F1));
+        assert_eq!(
+            Key::parse_sequence("f f  g\tHOME").unwrap(),
+            vec![Key::Char('f'), Key::Char('f'), Key::Char('g'), Key::Home]
+        );
+    }
+
+    #[test]
+    fn unknown_keys_are_named_in_the_error() {
+        let err = Key::parse("y").unwrap_err();
+        assert!(err.to_string().starts_with("unknown key \"y\""), "{err}");
+        let err = Key::parse_sequence("f PGUP g").unwrap_err();
+        assert_eq!(err.name, "PGUP");
+    }
+
+    #[test]
+    fn display_round_trips() {
+        for name in ["f", "PLUS", "PAGEDOWN", "SPACE", "F12", "0"] {
+            assert_eq!(Key::parse(name).unwrap().to_string(), name);
+        }
+    }
+}

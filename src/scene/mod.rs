@@ -1,0 +1,425 @@
+//! The scene: plain data plus `apply(Command)`, holding all the behaviour of the key table.
+//!
+//! Nothing here touches GL. The window, `relief shot --keys`, and scripts all turn their input
+//! into [`Command`]s and feed them to [`Scene::apply`], so each behaviour exists once and is
+//! unit-tested without a context.
+
+pub mod camera;
+pub mod functions;
+pub mod keys;
+pub mod props;
+
+use camera::{Camera, Eye};
+use glam::{Mat4, Vec3};
+pub use keys::Key;
+
+pub const TESS_MIN: u32 = 1;
+pub const TESS_MAX: u32 = 64;
+pub const TESS_DEFAULT: u32 = 40;
+/// facteurZ step for PLUS/MINUS and one wheel notch.
+pub const Z_SCALE_STEP: f32 = 0.1;
+/// facteurZ stays within ±this.
+pub const Z_SCALE_LIMIT: f32 = 10.0;
+/// A light moves by this much per arrow/page key.
+pub const LIGHT_STEP: f32 = 0.1;
+/// Middle drag: world units of depth per pixel of vertical motion.
+pub const LIGHT_DEPTH_PER_PX: f32 = 0.01;
+
+/// Animation rates, per second of scene time (the course's 0.01, 0.4° and 0.7° per frame at 60 Hz).
+pub const ANIM_Z_RATE: f32 = 0.6;
+pub const ANIM_THETA_RATE: f32 = 24.0;
+pub const ANIM_PHI_RATE: f32 = 42.0;
+pub const ANIM_PHI_RANGE: (f32, f32) = (5.0, 175.0);
+
+/// The light positions at start and after key `0`, in world space.
+pub const LIGHT_DEFAULTS: [Vec3; 2] = [Vec3::new(-0.7, -1.0, 1.5), Vec3::new(0.7, -1.0, 1.5)];
+pub const LIGHT_AMBIENT: f32 = 0.2;
+pub const LIGHT_DIFFUSE: f32 = 0.4;
+pub const LIGHT_SPECULAR: f32 = 0.6;
+pub const MATERIAL_AMBIENT: f32 = 0.2;
+pub const MATERIAL_DIFFUSE: f32 = 1.0;
+pub const MATERIAL_SPECULAR: f32 = 1.0;
+pub const MATERIAL_SHININESS: f32 = 500.0;
+pub const CLEAR_COLOR: [f32; 4] = [0.2, 0.2, 0.2, 1.0];
+
+/// Stereo display modes, cycled by `s`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Stereo {
+    #[default]
+    Mono,
+    Anaglyph,
+    Double,
+}
+
+impl Stereo {
+    pub const NAMES: [&'static str; 3] = ["mono", "anaglyph", "double"];
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    pub fn next(self) -> Stereo {
+        match self {
+            Stereo::Mono => Stereo::Anaglyph,
+            Stereo::Anaglyph => Stereo::Double,
+            Stereo::Double => Stereo::Mono,
+        }
+    }
+
+    /// The eyes drawn in this mode, in drawing order.
+    pub fn eyes(self) -> &'static [Eye] {
+        match self {
+            Stereo::Mono => &[Eye::Mono],
+            _ => &[Eye::Left, Eye::Right],
+        }
+    }
+}
+
+/// Everything an input can ask of the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// A key of the key table; see [`Scene::apply`] for what each does.
+    Key(Key),
+    /// Left drag by (dx, dy) pixels.
+    Orbit { dx: f32, dy: f32 },
+    /// Mouse wheel, in notches (positive away from the user).
+    Wheel(f32),
+    /// Middle or right press at a window pixel: selects the nearest light on screen.
+    PickLight { x: f32, y: f32 },
+    /// Middle drag: moves the selected light in depth by dy pixels.
+    LightDepth { dy: f32 },
+    /// Right button: moves the selected light under the cursor, keeping its depth.
+    LightToCursor { x: f32, y: f32 },
+    /// The window (or off-screen target) is now this many pixels.
+    Resize { width: u32, height: u32 },
+    /// Scene time passes; the animation moves only when it is not paused.
+    Advance(f64),
+    /// How many textures are loaded (the t/c/e cycles are 0..=count).
+    TextureCount(usize),
+}
+
+/// What a command asks of the program around the scene (things that are not scene state).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Effect {
+    None,
+    Quit,
+    Reload,
+    ToggleHud,
+    Screenshot,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub tess_inner: u32,
+    pub tess_outer: u32,
+    /// facteurZ.
+    pub z_scale: f32,
+    pub function: usize,
+    pub function_count: usize,
+    /// 0 = none, else 1-based texture index.
+    pub displace_texture: usize,
+    pub color_texture: usize,
+    pub texture_count: usize,
+    pub displace: bool,
+    pub show_normals: bool,
+    pub wireframe: bool,
+    pub axes: bool,
+    pub stereo: Stereo,
+    pub lights: [Vec3; 2],
+    /// The light that the keys and the mouse move.
+    pub light: usize,
+    pub light_positional: bool,
+    pub local_viewer: bool,
+    pub camera: Camera,
+    pub paused: bool,
+    /// Scene time in seconds; it runs while the animation is not paused.
+    pub time: f64,
+    pub viewport: (u32, u32),
+    anim_z_dir: f32,
+    anim_phi_dir: f32,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            tess_inner: TESS_DEFAULT,
+            tess_outer: TESS_DEFAULT,
+            z_scale: 1.0,
+            function: 1,
+            function_count: functions::COUNT,
+            displace_texture: 0,
+            color_texture: 0,
+            texture_count: 0,
+            displace: true,
+            show_normals: false,
+            wireframe: false,
+            axes: true,
+            stereo: Stereo::Mono,
+            lights: LIGHT_DEFAULTS,
+            light: 0,
+            light_positional: true,
+            local_viewer: false,
+            camera: Camera::default(),
+            paused: true,
+            time: 0.0,
+            viewport: (900, 600),
+            anim_z_dir: 1.0,
+            anim_phi_dir: 1.0,
+        }
+    }
+}
+
+fn step_level(level: u32, delta: i32) -> u32 {
+    (level as i64 + delta as i64).clamp(TESS_MIN as i64, TESS_MAX as i64) as u32
+}
+
+fn cycle(value: usize, count: usize) -> usize {
+    (value + 1) % (count + 1)
+}
+
+/// Moves `p` at speed `rate` for `dt`, reflecting off `lo` and `hi`. Exact for any split of
+/// `dt`, so recordings do not depend on the frame rate.
+fn bounce(p: f32, dir: f32, rate: f32, dt: f32, lo: f32, hi: f32) -> (f32, f32) {
+    let span = hi - lo;
+    let period = 2.0 * span;
+    let p = p.clamp(lo, hi);
+    let s = if dir >= 0.0 {
+        p - lo
+    } else {
+        period - (p - lo)
+    };
+    let s = (s + rate * dt).rem_euclid(period);
+    if s <= span {
+        (lo + s, 1.0)
+    } else {
+        (hi - (s - span), -1.0)
+    }
+}
+
+impl Scene {
+    /// Applies one command. Returns what the caller must do beyond the state change.
+    pub fn apply(&mut self, command: Command) -> Effect {
+        match command {
+            Command::Key(key) => return self.key(key),
+            Command::Orbit { dx, dy } => self.camera.orbit(dx, dy),
+            Command::Wheel(notches) => self.step_z_scale(notches),
+            Command::PickLight { x, y } => self.pick_light(x, y),
+            Command::LightDepth { dy } => {
+                let forward = (-self.camera.eye()).normalize_or_zero();
+                self.lights[self.light] += forward * (-dy * LIGHT_DEPTH_PER_PX);
+            }
+            Command::LightToCursor { x, y } => self.light_to_cursor(x, y),
+            Command::Resize { width, height } => self.viewport = (width.max(1), height.max(1)),
+            Command::Advance(dt) => self.advance(dt),
+            Command::TextureCount(n) => {
+                self.texture_count = n;
+                if self.displace_texture > n {
+                    self.displace_texture = 0;
+                }
+                if self.color_texture > n {
+                    self.color_texture = 0;
+                }
+            }
+        }
+        Effect::None
+    }
+
+    fn key(&mut self, key: Key) -> Effect {
+        match key {
+            Key::Char('q') | Key::Escape => return Effect::Quit,
+            Key::Char('v') => return Effect::Reload,
+            Key::F1 => return Effect::ToggleHud,
+            Key::F12 => return Effect::Screenshot,
+            Key::Char('x') => self.axes = !self.axes,
+            Key::Char('i') => self.tess_inner = step_level(self.tess_inner, 1),
+            Key::Char('k') => self.tess_inner = step_level(self.tess_inner, -1),
+            Key::Char('o') => self.tess_outer = step_level(self.tess_outer, 1),
+            Key::Char('l') => self.tess_outer = step_level(self.tess_outer, -1),
+            Key::Char('u') | Key::Char('j') => {
+                let delta = if key == Key::Char('u') { 1 } else { -1 };
+                self.tess_outer = step_level(self.tess_outer, delta);
+                self.tess_inner = self.tess_outer;
+            }
+            Key::Plus => self.step_z_scale(1.0),
+            Key::Minus => self.step_z_scale(-1.0),
+            Key::Home => self.light = 1 - self.light,
+            Key::Up => self.lights[self.light].x -= LIGHT_STEP,
+            Key::Down => self.lights[self.light].x += LIGHT_STEP,
+            Key::Left => self.lights[self.light].y -= LIGHT_STEP,
+            Key::Right => self.lights[self.light].y += LIGHT_STEP,
+            Key::PageUp => self.lights[self.light].z += LIGHT_STEP,
+            Key::PageDown => self.lights[self.light].z -= LIGHT_STEP,
+            Key::Char('p') => self.light_positional = !self.light_positional,
+            Key::Char('w') => self.local_viewer = !self.local_viewer,
+            Key::Char('s') => self.stereo = self.stereo.next(),
+            Key::Char('0') => {
+                self.function = 0;
+                self.displace_texture = 0;
+                self.color_texture = 0;
+                self.lights = LIGHT_DEFAULTS;
+                self.light = 0;
+                self.light_positional = true;
+            }
+            Key::Char('f') => {
+                self.function = (self.function + 1) % self.function_count.max(1);
+                self.displace_texture = 0;
+            }
+            Key::Char('t') => {
+                self.displace_texture = cycle(self.displace_texture, self.texture_count);
+                if self.displace_texture != 0 {
+                    self.function = 0;
+                }
+            }
+            Key::Char('c') => self.color_texture = cycle(self.color_texture, self.texture_count),
+            Key::Char('e') => {
+                let next = cycle(
+                    self.displace_texture.max(self.color_texture),
+                    self.texture_count,
+                );
+                self.displace_texture = next;
+                self.color_texture = next;
+                if next != 0 {
+                    self.function = 0;
+                }
+            }
+            Key::Char('g') => self.wireframe = !self.wireframe,
+            Key::Char('n') => self.show_normals = !self.show_normals,
+            Key::Char('z') => self.displace = !self.displace,
+            Key::Space => self.paused = !self.paused,
+            Key::Char(_) => {}
+        }
+        Effect::None
+    }
+
+    fn step_z_scale(&mut self, steps: f32) {
+        let z = self.z_scale + steps * Z_SCALE_STEP;
+        // Snap to the step grid so that ten PLUS presses give exactly 2.0, not 1.9999999.
+        let z = (z / Z_SCALE_STEP).round() / Z_SCALE_STEP.recip().round();
+        self.z_scale = z.clamp(-Z_SCALE_LIMIT, Z_SCALE_LIMIT);
+    }
+
+    fn advance(&mut self, dt: f64) {
+        if self.paused || !dt.is_finite() || dt <= 0.0 {
+            return;
+        }
+        self.time += dt;
+        let dt = dt as f32;
+        (self.z_scale, self.anim_z_dir) =
+            bounce(self.z_scale, self.anim_z_dir, ANIM_Z_RATE, dt, -1.0, 1.0);
+        self.camera.theta =
+            (self.camera.theta + ANIM_THETA_RATE * dt + 180.0).rem_euclid(360.0) - 180.0;
+        let (lo, hi) = ANIM_PHI_RANGE;
+        (self.camera.phi, self.anim_phi_dir) = bounce(
+            self.camera.phi,
+            self.anim_phi_dir,
+            ANIM_PHI_RATE,
+            dt,
+            lo,
+            hi,
+        );
+    }
+
+    /// The view matrix and the projection for one eye over the full viewport.
+    pub fn view(&self) -> Mat4 {
+        self.camera.view()
+    }
+
+    pub fn projection(&self, eye: Eye) -> Mat4 {
+        camera::projection(self.viewport.0, self.viewport.1, eye)
+    }
+
+    fn mono_view_proj(&self) -> Mat4 {
+        self.projection(Eye::Mono) * self.view()
+    }
+
+    fn pick_light(&mut self, x: f32, y: f32) {
+        let vp = self.mono_view_proj();
+        let (w, h) = self.viewport;
+        let distance = |p: Vec3| {
+            camera::project(vp, w, h, p)
+                .map(|(px, py, _)| (px - x).hypot(py - y))
+                .unwrap_or(f32::INFINITY)
+        };
+        if distance(self.lights[1]) < distance(self.lights[0]) {
+            self.light = 1;
+        } else {
+            self.light = 0;
+        }
+    }
+
+    fn light_to_cursor(&mut self, x: f32, y: f32) {
+        let vp = self.mono_view_proj();
+        let (w, h) = self.viewport;
+        if let Some((_, _, depth)) = camera::project(vp, w, h, self.lights[self.light]) {
+            let p = camera::unproject(vp, w, h, x, y, depth);
+            if p.is_finite() {
+                self.lights[self.light] = p;
+            }
+        }
+    }
+
+    /// The function index actually used for displacement (0 while a texture displaces).
+    pub fn active_function(&self) -> usize {
+        if self.displace_texture != 0 {
+            0
+        } else {
+            self.function
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
+
+/// A bad `--set`, `--keys` or `--time` on the command line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    #[error("--set {text}: {error}")]
+    Set {
+        text: String,
+        error: props::PropError,
+    },
+    #[error("--keys: {0}")]
+    Keys(#[from] keys::UnknownKey),
+    #[error("--time {0}: expected a number of seconds >= 0")]
+    Time(f64),
+}
+
+impl Scene {
+    /// Applies command-line scene options: every `--set` in order, then the `--keys` through
+    /// the same [`Command`] path as the window, then `--time`. Nothing is applied unless all of
+    /// it parses. Returns the effects the keys asked for (quit, reload, ...).
+    pub fn configure(
+        &mut self,
+        sets: &[String],
+        keys: &str,
+        time: Option<f64>,
+    ) -> Result<Vec<Effect>, SetupError> {
+        let keys = Key::parse_sequence(keys)?;
+        let mut next = self.clone();
+        for text in sets {
+            let set_error = |error| SetupError::Set {
+                text: text.clone(),
+                error,
+            };
+            let (name, value) = props::parse_assignment(text).map_err(set_error)?;
+            next.set_str(name, value).map_err(set_error)?;
+        }
+        let effects = keys
+            .into_iter()
+            .map(|k| next.apply(Command::Key(k)))
+            .collect();
+        if let Some(t) = time {
+            if !t.is_finite() || t < 0.0 {
+                return Err(SetupError::Time(t));
+            }
+            next.set("time", props::Value::Float(t))
+                .map_err(|error| SetupError::Set {
+                    text: format!("time={t}"),
+                    error,
+                })?;
+        }
+        *self = next;
+        Ok(effects)
+    }
+}

@@ -1,0 +1,347 @@
+//! The shader preprocessor: `#include "file.glsl"`, defines, and a map from every assembled
+//! line back to the file and line it came from, so driver logs name the user's file.
+//!
+//! It is pure text processing; the GL layer compiles what it produces, and
+//! [`Assembled::diagnostics`] turns a driver log (Mesa, NVIDIA or AMD format) into
+//! `file:line:col: error: message` lines.
+
+use std::fmt;
+
+/// Where one assembled line came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Origin {
+    pub file: String,
+    pub line: u32,
+}
+
+/// A shader's assembled source and its line map (`origins[i]` is line i+1).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Assembled {
+    pub source: String,
+    pub origins: Vec<Origin>,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PpError {
+    #[error("{file}: {reason}")]
+    Read { file: String, reason: String },
+    #[error("{at}: cannot include {name:?}: {reason}")]
+    Include {
+        at: String,
+        name: String,
+        reason: String,
+    },
+    #[error("{at}: malformed #include (expected #include \"file.glsl\")")]
+    Syntax { at: String },
+}
+
+/// Reads one shader file by its name relative to shaders/; returns (text, display path).
+pub trait Loader {
+    fn load(&self, name: &str) -> Result<(String, String), PpError>;
+}
+
+const MAX_DEPTH: usize = 16;
+
+/// Assembles `entry` with its includes; `defines` go right after the `#version` line.
+pub fn assemble(
+    loader: &dyn Loader,
+    entry: &str,
+    defines: &[(String, String)],
+) -> Result<Assembled, PpError> {
+    let mut out = Assembled::default();
+    let mut stack = Vec::new();
+    let (text, display) = loader.load(entry)?;
+    let mut pending_defines = Some(defines);
+    include_into(
+        loader,
+        &text,
+        &display,
+        &mut out,
+        &mut stack,
+        &mut pending_defines,
+    )?;
+    Ok(out)
+}
+
+fn push(out: &mut Assembled, line: &str, file: &str, number: u32) {
+    out.source.push_str(line);
+    out.source.push('\n');
+    out.origins.push(Origin {
+        file: file.to_string(),
+        line: number,
+    });
+}
+
+fn include_into(
+    loader: &dyn Loader,
+    text: &str,
+    display: &str,
+    out: &mut Assembled,
+    stack: &mut Vec<String>,
+    defines: &mut Option<&[(String, String)]>,
+) -> Result<(), PpError> {
+    stack.push(display.to_string());
+    for (index, line) in text.lines().enumerate() {
+        let number = index as u32 + 1;
+        let trimmed = line.trim_start();
+        if let Some(rest) = trimmed.strip_prefix("#include") {
+            let at = format!("{display}:{number}");
+            let name = parse_include(rest).ok_or_else(|| PpError::Syntax { at: at.clone() })?;
+            if stack.len() >= MAX_DEPTH {
+                return Err(PpError::Include {
+                    at,
+                    name: name.to_string(),
+                    reason: format!("includes nest deeper than {MAX_DEPTH}"),
+                });
+            }
+            let (child, child_display) = loader.load(name).map_err(|e| PpError::Include {
+                at: at.clone(),
+                name: name.to_string(),
+                reason: match e {
+                    PpError::Read { reason, .. } => reason,
+                    other => other.to_string(),
+                },
+            })?;
+            if stack.contains(&child_display) {
+                return Err(PpError::Include {
+                    at,
+                    name: name.to_string(),
+                    reason: "it includes itself (an include cycle)".to_string(),
+                });
+            }
+            // Keep a marker line so that the include's own line maps somewhere sensible.
+            push(out, &format!("// {line}"), display, number);
+            include_into(loader, &child, &child_display, out, stack, defines)?;
+            continue;
+        }
+        push(out, line, display, number);
+        if trimmed.starts_with("#version") {
+            if let Some(defs) = defines.take() {
+                for (name, value) in defs {
+                    push(out, &format!("#define {name} {value}"), "<defines>", 0);
+                }
+            }
+        }
+    }
+    stack.pop();
+    Ok(())
+}
+
+fn parse_include(rest: &str) -> Option<&str> {
+    let rest = rest.trim();
+    let inner = rest.strip_prefix('"')?.strip_suffix('"')?;
+    (!inner.is_empty() && !inner.contains('"')).then_some(inner)
+}
+
+/// One compiler message, mapped back to the user's file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    pub file: String,
+    pub line: Option<u32>,
+    pub col: Option<u32>,
+    pub severity: String,
+    pub message: String,
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+            if let Some(col) = self.col {
+                write!(f, ":{col}")?;
+            }
+        }
+        write!(f, ": {}: {}", self.severity, self.message)
+    }
+}
+
+/// A location as the driver printed it: (line, column, severity, message).
+type Raw<'a> = (u32, Option<u32>, &'a str, &'a str);
+
+/// Mesa: `0:12(5): error: msg`.
+fn parse_mesa(l: &str) -> Option<Raw<'_>> {
+    let (_, rest) = l.split_once(':')?;
+    let (line, rest) = rest.split_once('(')?;
+    let (col, rest) = rest.split_once("):")?;
+    let (sev, msg) = rest.trim_start().split_once(':')?;
+    Some((line.parse().ok()?, col.parse().ok(), sev.trim(), msg.trim()))
+}
+
+/// NVIDIA: `0(12) : error C0000: msg`.
+fn parse_nvidia(l: &str) -> Option<Raw<'_>> {
+    let (_, rest) = l.split_once('(')?;
+    let (line, rest) = rest.split_once(')')?;
+    let rest = rest.trim_start().strip_prefix(':')?;
+    let (sev, msg) = rest.trim_start().split_once(':')?;
+    let sev = sev.split_whitespace().next()?;
+    Some((line.parse().ok()?, None, sev, msg.trim()))
+}
+
+/// AMD and others: `ERROR: 0:12: msg`.
+fn parse_amd(l: &str) -> Option<Raw<'_>> {
+    let (sev, rest) = l.split_once(':')?;
+    let sev = match sev.trim() {
+        "ERROR" => "error",
+        "WARNING" => "warning",
+        _ => return None,
+    };
+    let (_, rest) = rest.split_once(':')?;
+    let (line, msg) = rest.split_once(':')?;
+    Some((line.trim().parse().ok()?, None, sev, msg.trim()))
+}
+
+impl Assembled {
+    /// The file and line of assembled line `line` (1-based).
+    pub fn origin(&self, line: u32) -> Option<&Origin> {
+        self.origins.get((line as usize).checked_sub(1)?)
+    }
+
+    /// Turns a driver log into diagnostics against the user's files. `fallback` names the
+    /// file for messages that carry no line.
+    pub fn diagnostics(&self, log: &str, fallback: &str) -> Vec<Diagnostic> {
+        log.lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .map(|l| {
+                match parse_mesa(l)
+                    .or_else(|| parse_nvidia(l))
+                    .or_else(|| parse_amd(l))
+                {
+                    Some((line, col, sev, msg)) => {
+                        let origin = self.origin(line);
+                        Diagnostic {
+                            file: origin.map_or(fallback.to_string(), |o| o.file.clone()),
+                            line: origin.map(|o| o.line).or(Some(line)),
+                            col,
+                            severity: sev.to_lowercase(),
+                            message: msg.to_string(),
+                        }
+                    }
+                    None => Diagnostic {
+                        file: fallback.to_string(),
+                        line: None,
+                        col: None,
+                        severity: "error".to_string(),
+                        message: l.to_string(),
+                    },
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    struct Files(HashMap<&'static str, &'static str>);
+
+    impl Loader for Files {
+        fn load(&self, name: &str) -> Result<(String, String), PpError> {
+            self.0
+                .get(name)
+                .map(|t| (t.to_string(), format!("shaders/{name}")))
+                .ok_or_else(|| PpError::Read {
+                    file: format!("shaders/{name}"),
+                    reason: "No such file or directory".to_string(),
+                })
+        }
+    }
+
+    fn files(list: &[(&'static str, &'static str)]) -> Files {
+        Files(list.iter().copied().collect())
+    }
+
+    #[test]
+    fn includes_and_defines_keep_a_line_map() {
+        let fs = files(&[
+            (
+                "main.frag",
+                "#version 410 core\n#include \"lib.glsl\"\nvoid main() {}\n",
+            ),
+            ("lib.glsl", "float a;\nfloat b;\n"),
+        ]);
+        let defs = vec![("AOV".to_string(), "1".to_string())];
+        let a = assemble(&fs, "main.frag", &defs).unwrap();
+        let lines: Vec<&str> = a.source.lines().collect();
+        assert_eq!(lines[0], "#version 410 core");
+        assert_eq!(lines[1], "#define AOV 1");
+        assert_eq!(lines[3], "float a;");
+        assert_eq!(
+            a.origin(4).unwrap(),
+            &Origin {
+                file: "shaders/lib.glsl".into(),
+                line: 1
+            }
+        );
+        assert_eq!(
+            a.origin(6).unwrap(),
+            &Origin {
+                file: "shaders/main.frag".into(),
+                line: 3
+            }
+        );
+        assert_eq!(a.origins.len(), lines.len());
+    }
+
+    #[test]
+    fn driver_logs_map_through_includes() {
+        let fs = files(&[
+            (
+                "s.tese",
+                "#version 410 core\n#include \"f.glsl\"\nvoid main() {\n  x = 1;\n}\n",
+            ),
+            ("f.glsl", "float f(float x) {\n  return y;\n}\n"),
+        ]);
+        let a = assemble(&fs, "s.tese", &[]).unwrap();
+        // Assembled: 1 version, 2 marker, 3-5 f.glsl, 6 main, 7 `x = 1;`.
+        let mesa = "0:4(10): error: `y' undeclared\n0:7(3): error: `x' undeclared\n";
+        let d = a.diagnostics(mesa, "shaders/s.tese");
+        assert_eq!(
+            d[0].to_string(),
+            "shaders/f.glsl:2:10: error: `y' undeclared"
+        );
+        assert_eq!(
+            d[1].to_string(),
+            "shaders/s.tese:4:3: error: `x' undeclared"
+        );
+        let nv = "0(4) : error C1008: undefined variable \"y\"";
+        assert_eq!(
+            a.diagnostics(nv, "x")[0].to_string(),
+            "shaders/f.glsl:2: error: undefined variable \"y\""
+        );
+        let amd = "ERROR: 0:7: 'x' : undeclared identifier";
+        assert_eq!(
+            a.diagnostics(amd, "x")[0].to_string(),
+            "shaders/s.tese:4: error: 'x' : undeclared identifier"
+        );
+        let other = a.diagnostics("link failed somehow", "shaders/s.tese");
+        assert_eq!(
+            other[0].to_string(),
+            "shaders/s.tese: error: link failed somehow"
+        );
+    }
+
+    #[test]
+    fn include_errors_name_the_including_line() {
+        let fs = files(&[("a.glsl", "x\n#include \"missing.glsl\"\n")]);
+        let e = assemble(&fs, "a.glsl", &[]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "shaders/a.glsl:2: cannot include \"missing.glsl\": No such file or directory"
+        );
+        let fs = files(&[
+            ("a.glsl", "#include \"b.glsl\"\n"),
+            ("b.glsl", "#include \"a.glsl\"\n"),
+        ]);
+        let e = assemble(&fs, "a.glsl", &[]).unwrap_err();
+        assert!(e.to_string().contains("include cycle"), "{e}");
+        let fs = files(&[("a.glsl", "#include <b.glsl>\n")]);
+        assert!(matches!(
+            assemble(&fs, "a.glsl", &[]),
+            Err(PpError::Syntax { .. })
+        ));
+    }
+}

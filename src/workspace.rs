@@ -1,0 +1,170 @@
+//! The workspace: where relief finds shaders/, scripts/ and textures/ (SPEC §4).
+//!
+//! A workspace is a directory. Each of its three folders is used when it exists; otherwise the
+//! defaults embedded in the binary stand in, so an installed relief runs anywhere.
+//! `relief init DIR` writes those defaults out for editing.
+
+use crate::shader_pp::{Loader, PpError};
+use std::path::{Path, PathBuf};
+
+/// The default shader files, embedded at build time from the repo's own shaders/.
+pub const SHADERS: &[(&str, &str)] = &[
+    ("surface.vert", include_str!("../shaders/surface.vert")),
+    ("surface.tesc", include_str!("../shaders/surface.tesc")),
+    ("surface.tese", include_str!("../shaders/surface.tese")),
+    ("surface.frag", include_str!("../shaders/surface.frag")),
+    ("functions.glsl", include_str!("../shaders/functions.glsl")),
+    (
+        "surface_common.glsl",
+        include_str!("../shaders/surface_common.glsl"),
+    ),
+    ("lighting.glsl", include_str!("../shaders/lighting.glsl")),
+    ("deco.vert", include_str!("../shaders/deco.vert")),
+    ("deco.frag", include_str!("../shaders/deco.frag")),
+];
+
+#[derive(Debug, thiserror::Error)]
+pub enum WorkspaceError {
+    #[error("{0}: not a directory (give --root an existing folder)")]
+    NotADirectory(String),
+    #[error("{path}: {reason}")]
+    Write { path: String, reason: String },
+}
+
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    root: PathBuf,
+}
+
+/// Shows a path the way a user typed it: `shaders/x` rather than `./shaders/x`.
+fn display(path: &Path) -> String {
+    let s = path.display().to_string();
+    s.strip_prefix("./").map(str::to_string).unwrap_or(s)
+}
+
+impl Workspace {
+    pub fn open(root: impl Into<PathBuf>) -> Result<Workspace, WorkspaceError> {
+        let root = root.into();
+        if !root.is_dir() {
+            return Err(WorkspaceError::NotADirectory(display(&root)));
+        }
+        Ok(Workspace { root })
+    }
+
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// The workspace's shaders/ folder, if it has one (else the embedded defaults are used).
+    pub fn shader_dir(&self) -> Option<PathBuf> {
+        let dir = self.root.join("shaders");
+        dir.is_dir().then_some(dir)
+    }
+
+    /// A short description for logs and the overlay.
+    pub fn describe(&self) -> String {
+        match self.shader_dir() {
+            Some(dir) => display(&dir),
+            None => "embedded shaders".to_string(),
+        }
+    }
+
+    /// Writes the embedded defaults into `dir` (created if needed). Existing files are kept
+    /// and reported, never overwritten. Returns (written, kept) paths.
+    pub fn init(dir: &Path) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
+        let mut written = Vec::new();
+        let mut kept = Vec::new();
+        let werr = |p: &Path, e: std::io::Error| WorkspaceError::Write {
+            path: display(p),
+            reason: e.to_string(),
+        };
+        for sub in ["shaders", "scripts", "textures"] {
+            let d = dir.join(sub);
+            std::fs::create_dir_all(&d).map_err(|e| werr(&d, e))?;
+        }
+        for (name, text) in SHADERS {
+            let path = dir.join("shaders").join(name);
+            if path.exists() {
+                kept.push(display(&path));
+                continue;
+            }
+            std::fs::write(&path, text).map_err(|e| werr(&path, e))?;
+            written.push(display(&path));
+        }
+        Ok((written, kept))
+    }
+}
+
+impl Loader for Workspace {
+    fn load(&self, name: &str) -> Result<(String, String), PpError> {
+        match self.shader_dir() {
+            Some(dir) => {
+                let path = dir.join(name);
+                let shown = display(&path);
+                std::fs::read_to_string(&path)
+                    .map(|text| (text, shown.clone()))
+                    .map_err(|e| PpError::Read {
+                        file: shown,
+                        reason: e.to_string(),
+                    })
+            }
+            None => SHADERS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .map(|(n, text)| (text.to_string(), format!("<embedded>/shaders/{n}")))
+                .ok_or_else(|| PpError::Read {
+                    file: format!("<embedded>/shaders/{name}"),
+                    reason: "no such embedded shader".to_string(),
+                }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_dir(tag: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("relief-ws-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn falls_back_to_embedded_and_init_writes_them() {
+        let d = temp_dir("init");
+        let ws = Workspace::open(&d).unwrap();
+        let (text, shown) = ws.load("surface.tese").unwrap();
+        assert!(shown.starts_with("<embedded>"));
+        let (written, kept) = Workspace::init(&d).unwrap();
+        assert_eq!(written.len(), SHADERS.len());
+        assert!(kept.is_empty());
+        let (text2, shown2) = ws.load("surface.tese").unwrap();
+        assert_eq!(text, text2);
+        assert!(shown2.ends_with("shaders/surface.tese"), "{shown2}");
+        std::fs::write(d.join("shaders/surface.frag"), "edited").unwrap();
+        let (_, kept) = Workspace::init(&d).unwrap();
+        assert_eq!(kept.len(), SHADERS.len());
+        assert_eq!(
+            std::fs::read_to_string(d.join("shaders/surface.frag")).unwrap(),
+            "edited"
+        );
+        std::fs::remove_file(d.join("shaders/surface.tesc")).unwrap();
+        let err = ws.load("surface.tesc").unwrap_err().to_string();
+        assert!(
+            err.contains("shaders/surface.tesc") && err.contains("No such file"),
+            "{err}"
+        );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn a_missing_root_is_an_error() {
+        let err = Workspace::open("/definitely/not/here").unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "/definitely/not/here: not a directory (give --root an existing folder)"
+        );
+    }
+}
