@@ -71,7 +71,13 @@ struct App {
 /// Opens the window and runs until it is closed. Returns an error line on failure.
 pub fn run(workspace: Workspace, scene: Scene) -> Result<(), String> {
     let event_loop = EventLoop::new().map_err(|e| {
-        format!("cannot open a window: {e} (no display? `relief shot` renders headless)")
+        // winit prefixes its OS errors with a source location; users need only the reason.
+        let text = e.to_string();
+        let reason = match text.rsplit_once(".rs:") {
+            Some((_, rest)) => rest.split_once(": ").map_or(rest, |(_, m)| m).to_string(),
+            None => text,
+        };
+        format!("cannot open a window: {reason} (`relief shot` renders without one)")
     })?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let mut app = App {

@@ -1,0 +1,67 @@
+//! Shared helpers for the headless render tests.
+#![allow(dead_code)]
+
+use image::{Rgba32FImage, RgbaImage};
+use relief::capture::golden::{self, Tolerance};
+use relief::capture::Offscreen;
+use relief::render::Output;
+use relief::scene::{Command, Key, Scene};
+use relief::workspace::Workspace;
+use std::path::PathBuf;
+
+/// A headless context with the repo's shaders. Fails loudly (never skips) without GL.
+pub fn offscreen() -> Offscreen {
+    let ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).expect("the repo is a workspace");
+    Offscreen::new(&ws).unwrap_or_else(|e| {
+        panic!(
+            "cannot create a headless OpenGL 4.1 context: {e}\n\
+             install Mesa's EGL and GL drivers: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri"
+        )
+    })
+}
+
+/// The default scene at `w`×`h` after `keys` and `sets`.
+pub fn scene(w: u32, h: u32, keys: &str, sets: &[&str]) -> Scene {
+    let mut s = Scene::default();
+    s.apply(Command::Resize {
+        width: w,
+        height: h,
+    });
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    s.configure(&sets, keys, None).expect("valid test input");
+    s
+}
+
+pub fn press(s: &mut Scene, keys: &str) {
+    for k in Key::parse_sequence(keys).unwrap() {
+        s.apply(Command::Key(k));
+    }
+}
+
+pub fn color(o: &Offscreen, s: &Scene) -> RgbaImage {
+    o.color(s).expect("render")
+}
+
+pub fn floats(o: &Offscreen, s: &Scene, output: Output) -> Rgba32FImage {
+    o.floats(s, output).expect("render")
+}
+
+/// Compares with tests/golden/NAME.png; `RELIEF_BLESS=1` writes the goldens instead.
+pub fn assert_golden(name: &str, img: &RgbaImage, gpu: &str) {
+    assert_golden_with(name, img, gpu, &Tolerance::default())
+}
+
+pub fn assert_golden_with(name: &str, img: &RgbaImage, gpu: &str, tol: &Tolerance) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(format!("{name}.png"));
+    let bless = std::env::var("RELIEF_BLESS").is_ok_and(|v| v == "1");
+    if let Err(e) = golden::check(img, &path, name, tol, bless) {
+        panic!("{e}\n(rendered with {gpu}; goldens were made with Mesa llvmpipe)");
+    }
+}
+
+/// The background colour, as the renderer clears it.
+pub fn is_background(p: &image::Rgba<u8>) -> bool {
+    p[0] == 51 && p[1] == 51 && p[2] == 51
+}
