@@ -28,7 +28,7 @@ fn main() {
         .unwrap_or(30);
     let root = env!("CARGO_MANIFEST_DIR");
     let ws = Workspace::open(root).expect("workspace");
-    let off = Offscreen::new(&ws).unwrap_or_else(|e| panic!("no headless GL: {e}"));
+    let (off, _) = Offscreen::new(&ws, &[]).unwrap_or_else(|e| panic!("no headless GL: {e}"));
     let gpu = off.gpu();
     let mut scene = Scene::default();
     scene.apply(Command::Resize {

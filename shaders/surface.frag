@@ -9,6 +9,8 @@ in vec2 vParam;
 
 uniform mat4 uView;
 uniform vec3 uMatDiffuse;
+uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
+uniform sampler2D uColorMap;
 uniform bool uShowNormals;  // key n
 uniform int uOutput;        // 0: lit colour, 1: world position, 2: world normal
 
@@ -29,5 +31,6 @@ void main() {
         return;
     }
     vec3 posEye = (uView * vec4(vWorldPos, 1.0)).xyz;
-    fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, uMatDiffuse), 1.0);
+    vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;
+    fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);
 }

@@ -5,11 +5,23 @@
 uniform int uFunction;   // which Fct
 uniform float uZScale;   // facteurZ
 uniform bool uDisplace;  // key z: apply the displacement or keep the square flat
+uniform bool uUseDisplaceMap;     // key t: displace by a texture instead of Fct
+uniform sampler2D uDisplaceMap;
+
+// The texture covers the square once: (x, y) in [-2, 2]^2 -> ((x + 2)/4, (y + 2)/4).
+vec2 textureCoord(vec2 p) {
+    return (p + 2.0) / 4.0;
+}
 
 const float EPSILON = 0.01;  // finite-difference step, in world units
 
 // F: the displacement actually applied (before the z key decides whether to use it).
 float displacement(vec2 p) {
+    if (uUseDisplaceMap) {
+        // Level 0 everywhere, so every stage sees the same bilinear height (E8).
+        vec3 t = textureLod(uDisplaceMap, textureCoord(p), 0.0).rgb;
+        return uZScale * (t.r + t.g + t.b) / 30.0;
+    }
     return uZScale * Fct(uFunction, p);
 }
 

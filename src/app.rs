@@ -6,6 +6,7 @@ use crate::gpu::window::WindowGl;
 use crate::gpu::Target;
 use crate::render::{Output, Renderer};
 use crate::scene::{Command, Effect, Key, Scene};
+use crate::textures::TextureImage;
 use crate::workspace::Workspace;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
@@ -66,10 +67,12 @@ struct App {
     mouse: Mouse,
     last_frame: Instant,
     shots: u32,
+    /// Decoded textures, uploaded once the context exists.
+    textures: Vec<TextureImage>,
 }
 
 /// Opens the window and runs until it is closed. Returns an error line on failure.
-pub fn run(workspace: Workspace, scene: Scene) -> Result<(), String> {
+pub fn run(workspace: Workspace, scene: Scene, textures: Vec<TextureImage>) -> Result<(), String> {
     let event_loop = EventLoop::new().map_err(|e| {
         // winit prefixes its OS errors with a source location; users need only the reason.
         let text = e.to_string();
@@ -89,6 +92,7 @@ pub fn run(workspace: Workspace, scene: Scene) -> Result<(), String> {
         mouse: Mouse::default(),
         last_frame: Instant::now(),
         shots: 0,
+        textures,
     };
     event_loop
         .run_app(&mut app)
@@ -200,7 +204,14 @@ impl ApplicationHandler for App {
             }
         };
         match Renderer::new(&gl.gpu, &self.workspace) {
-            Ok(r) => self.renderer = Some(r),
+            Ok(mut r) => {
+                for e in r.set_textures(&gl.gpu, &self.textures) {
+                    eprintln!("relief: {e} (skipped)");
+                }
+                self.scene.apply(Command::TextureCount(r.texture_count()));
+                self.textures.clear();
+                self.renderer = Some(r);
+            }
             Err(e) => {
                 self.fatal = Some(e.to_string());
                 event_loop.exit();

@@ -10,4 +10,6 @@ pub mod gpu;
 pub mod render;
 pub mod scene;
 pub mod shader_pp;
+pub mod texgen;
+pub mod textures;
 pub mod workspace;

@@ -4,6 +4,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use relief::capture::Offscreen;
 use relief::render::Output;
 use relief::scene::{Command, Scene};
+use relief::textures::TextureImage;
 use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -109,12 +110,22 @@ fn no_scripts_yet(script: &Option<PathBuf>) -> Result<(), Failure> {
     }
 }
 
-fn scene_from(args: &SceneArgs, size: (u32, u32)) -> Result<Scene, Failure> {
+/// Decodes the workspace's textures; a bad file is reported and skipped, never fatal.
+fn textures(workspace: &Workspace) -> Vec<TextureImage> {
+    let (good, bad) = workspace.load_textures();
+    for e in bad {
+        eprintln!("relief: {e} (skipped; the other textures stay)");
+    }
+    good
+}
+
+fn scene_from(args: &SceneArgs, size: (u32, u32), texture_count: usize) -> Result<Scene, Failure> {
     let mut scene = Scene::default();
     scene.apply(Command::Resize {
         width: size.0,
         height: size.1,
     });
+    scene.apply(Command::TextureCount(texture_count));
     scene
         .configure(&args.sets, &args.keys, args.time)
         .map_err(usage)?;
@@ -155,21 +166,29 @@ fn shot(
     args: &SceneArgs,
 ) -> Result<(), Failure> {
     let workspace = Workspace::open(root).map_err(usage)?;
-    let scene = scene_from(args, size)?;
-    let print = || {
+    let images = textures(&workspace);
+    let mut scene = scene_from(args, size, images.len())?;
+    let print = |scene: &Scene| {
         for line in scene.state_lines() {
             println!("{line}");
         }
     };
     let Some(output) = output else {
         if print_state {
-            print();
+            print(&scene);
             return Ok(());
         }
         return Err(usage("shot: give -o OUT.png (or --print-state)"));
     };
     check_extension(&output, aov)?;
-    let offscreen = Offscreen::new(&workspace).map_err(usage)?;
+    let (offscreen, refused) = Offscreen::new(&workspace, &images).map_err(usage)?;
+    for e in &refused {
+        eprintln!("relief: {e} (skipped)");
+    }
+    if !refused.is_empty() {
+        // Fewer textures made it to the GPU: re-apply the options against the real cycle.
+        scene = scene_from(args, size, offscreen.renderer.texture_count())?;
+    }
     let mode = match aov {
         Aov::Color => Output::Color,
         Aov::Position => Output::Position,
@@ -178,7 +197,7 @@ fn shot(
     let frame = offscreen.render(&scene, mode).map_err(usage)?;
     frame.save(&output).map_err(usage)?;
     if print_state {
-        print();
+        print(&scene);
     }
     Ok(())
 }
@@ -189,8 +208,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
         None => {
             no_scripts_yet(&cli.script)?;
             let workspace = Workspace::open(&root).map_err(usage)?;
-            let scene = scene_from(&cli.scene, (900, 600))?;
-            relief::app::run(workspace, scene).map_err(usage)
+            let images = textures(&workspace);
+            let scene = scene_from(&cli.scene, (900, 600), images.len())?;
+            relief::app::run(workspace, scene, images).map_err(usage)
         }
         Some(Verb::Shot {
             script,

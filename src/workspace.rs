@@ -5,6 +5,7 @@
 //! `relief init DIR` writes those defaults out for editing.
 
 use crate::shader_pp::{Loader, PpError};
+use crate::textures::{self, TextureError, TextureImage};
 use std::path::{Path, PathBuf};
 
 /// The default shader files, embedded at build time from the repo's own shaders/.
@@ -61,6 +62,17 @@ impl Workspace {
         dir.is_dir().then_some(dir)
     }
 
+    /// The workspace's textures/ folder, if it has one (else the embedded defaults are used).
+    pub fn texture_dir(&self) -> Option<PathBuf> {
+        let dir = self.root.join("textures");
+        dir.is_dir().then_some(dir)
+    }
+
+    /// Decodes the texture cycle: the good textures in order, one error per bad file.
+    pub fn load_textures(&self) -> (Vec<TextureImage>, Vec<TextureError>) {
+        textures::load_all(self.texture_dir().as_deref())
+    }
+
     /// A short description for logs and the overlay.
     pub fn describe(&self) -> String {
         match self.shader_dir() {
@@ -82,13 +94,15 @@ impl Workspace {
             let d = dir.join(sub);
             std::fs::create_dir_all(&d).map_err(|e| werr(&d, e))?;
         }
-        for (name, text) in SHADERS {
-            let path = dir.join("shaders").join(name);
+        let shaders = SHADERS.iter().map(|(n, t)| ("shaders", *n, t.as_bytes()));
+        let images = textures::EMBEDDED.iter().map(|(n, b)| ("textures", *n, *b));
+        for (sub, name, bytes) in shaders.chain(images) {
+            let path = dir.join(sub).join(name);
             if path.exists() {
                 kept.push(display(&path));
                 continue;
             }
-            std::fs::write(&path, text).map_err(|e| werr(&path, e))?;
+            std::fs::write(&path, bytes).map_err(|e| werr(&path, e))?;
             written.push(display(&path));
         }
         Ok((written, kept))
@@ -138,14 +152,14 @@ mod tests {
         let (text, shown) = ws.load("surface.tese").unwrap();
         assert!(shown.starts_with("<embedded>"));
         let (written, kept) = Workspace::init(&d).unwrap();
-        assert_eq!(written.len(), SHADERS.len());
+        assert_eq!(written.len(), SHADERS.len() + textures::EMBEDDED.len());
         assert!(kept.is_empty());
         let (text2, shown2) = ws.load("surface.tese").unwrap();
         assert_eq!(text, text2);
         assert!(shown2.ends_with("shaders/surface.tese"), "{shown2}");
         std::fs::write(d.join("shaders/surface.frag"), "edited").unwrap();
         let (_, kept) = Workspace::init(&d).unwrap();
-        assert_eq!(kept.len(), SHADERS.len());
+        assert_eq!(kept.len(), SHADERS.len() + textures::EMBEDDED.len());
         assert_eq!(
             std::fs::read_to_string(d.join("shaders/surface.frag")).unwrap(),
             "edited"

@@ -6,8 +6,10 @@ pub mod golden;
 use crate::gpu::headless::Headless;
 use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
 use crate::render::{Output, RenderError, Renderer};
+use crate::scene::Command;
 use crate::scene::Scene;
 use crate::shader_pp::Loader;
+use crate::textures::TextureImage;
 use image::{Rgba32FImage, RgbaImage};
 use std::path::Path;
 
@@ -77,10 +79,24 @@ pub struct Offscreen {
 }
 
 impl Offscreen {
-    pub fn new(loader: &dyn Loader) -> Result<Offscreen, OffscreenError> {
+    /// A context, the programs from `loader`'s shaders, and `textures` uploaded. Textures the
+    /// driver refuses are left out; their messages come back beside the result.
+    pub fn new(
+        loader: &dyn Loader,
+        textures: &[TextureImage],
+    ) -> Result<(Offscreen, Vec<String>), OffscreenError> {
         let headless = Headless::new()?;
-        let renderer = Renderer::new(&headless.gpu, loader)?;
-        Ok(Offscreen { renderer, headless })
+        let mut renderer = Renderer::new(&headless.gpu, loader)?;
+        let errors = renderer.set_textures(&headless.gpu, textures);
+        Ok((Offscreen { renderer, headless }, errors))
+    }
+
+    /// A default scene of `width`×`height` that knows this renderer's textures.
+    pub fn scene(&self, width: u32, height: u32) -> Scene {
+        let mut scene = Scene::default();
+        scene.apply(Command::Resize { width, height });
+        scene.apply(Command::TextureCount(self.renderer.texture_count()));
+        scene
     }
 
     pub fn gpu(&self) -> &Gpu {

@@ -4,10 +4,12 @@
 pub mod geometry;
 
 use crate::gpu::program::StageSource;
+use crate::gpu::texture::Texture;
 use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Stage, Target};
 use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{self, Loader, PpError};
+use crate::textures::TextureImage;
 use glam::{Mat4, Vec3, Vec4};
 
 /// What a frame writes into its target.
@@ -75,6 +77,7 @@ pub struct Renderer {
     axes: Mesh,
     sphere: Mesh,
     ray: Mesh,
+    textures: Vec<Texture>,
 }
 
 impl Renderer {
@@ -93,7 +96,32 @@ impl Renderer {
             axes: mesh(Primitive::Lines, &geometry::axes_lines(), &[3, 3], None)?,
             sphere: mesh(Primitive::Triangles, &sphere_v, &[3, 3], Some(&sphere_i))?,
             ray: mesh(Primitive::Lines, &geometry::unit_ray(), &[3, 3], None)?,
+            textures: Vec::new(),
         })
+    }
+
+    /// Uploads the texture cycle (1-based in the scene). Returns one error line per texture
+    /// the driver refused; those are left out and the others keep their order.
+    pub fn set_textures(&mut self, gpu: &Gpu, images: &[TextureImage]) -> Vec<String> {
+        let mut errors = Vec::new();
+        let mut textures = Vec::new();
+        for image in images {
+            match Texture::new(gpu, image) {
+                Ok(t) => textures.push(t),
+                Err(e) => errors.push(e),
+            }
+        }
+        self.textures = textures;
+        errors
+    }
+
+    pub fn texture_count(&self) -> usize {
+        self.textures.len()
+    }
+
+    /// The texture for a 1-based scene index, if it exists.
+    fn texture(&self, index: usize) -> Option<&Texture> {
+        index.checked_sub(1).and_then(|i| self.textures.get(i))
     }
 
     /// Rebuilds both programs from the files; on any error the old programs stay.
@@ -117,7 +145,7 @@ impl Renderer {
         let view = scene.view();
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
             match scene.stereo {
-                Stereo::Mono => {}
+                Stereo::Mono | Stereo::Left | Stereo::Right => {}
                 Stereo::Anaglyph => {
                     if index == 1 {
                         gpu.clear_depth();
@@ -154,6 +182,18 @@ impl Renderer {
         p.set_f32("uZScale", scene.z_scale);
         p.set_bool("uDisplace", scene.displace);
         p.set_bool("uShowNormals", scene.show_normals);
+        p.set_i32("uDisplaceMap", 0);
+        p.set_i32("uColorMap", 1);
+        let displace_map = self.texture(scene.displace_texture);
+        if let Some(t) = displace_map {
+            t.bind(0);
+        }
+        p.set_bool("uUseDisplaceMap", displace_map.is_some());
+        let color_map = self.texture(scene.color_texture);
+        if let Some(t) = color_map {
+            t.bind(1);
+        }
+        p.set_bool("uUseColorMap", color_map.is_some());
         p.set_bool("uLocalViewer", scene.local_viewer);
         p.set_i32(
             "uOutput",

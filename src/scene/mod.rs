@@ -49,20 +49,32 @@ pub enum Stereo {
     Mono,
     Anaglyph,
     Double,
+    /// Only the left eye, full frame (not in the `s` cycle; for stereo pairs and tests).
+    Left,
+    /// Only the right eye, full frame.
+    Right,
 }
 
 impl Stereo {
-    pub const NAMES: [&'static str; 3] = ["mono", "anaglyph", "double"];
+    pub const ALL: [Stereo; 5] = [
+        Stereo::Mono,
+        Stereo::Anaglyph,
+        Stereo::Double,
+        Stereo::Left,
+        Stereo::Right,
+    ];
+    pub const NAMES: [&'static str; 5] = ["mono", "anaglyph", "double", "left", "right"];
 
     pub fn name(self) -> &'static str {
         Self::NAMES[self as usize]
     }
 
+    /// The `s` key: mono → anaglyph → double → mono (a single eye goes back to mono).
     pub fn next(self) -> Stereo {
         match self {
             Stereo::Mono => Stereo::Anaglyph,
             Stereo::Anaglyph => Stereo::Double,
-            Stereo::Double => Stereo::Mono,
+            Stereo::Double | Stereo::Left | Stereo::Right => Stereo::Mono,
         }
     }
 
@@ -70,7 +82,9 @@ impl Stereo {
     pub fn eyes(self) -> &'static [Eye] {
         match self {
             Stereo::Mono => &[Eye::Mono],
-            _ => &[Eye::Left, Eye::Right],
+            Stereo::Left => &[Eye::Left],
+            Stereo::Right => &[Eye::Right],
+            Stereo::Anaglyph | Stereo::Double => &[Eye::Left, Eye::Right],
         }
     }
 }

@@ -186,9 +186,9 @@ impl Scene {
                     _ => None,
                 };
                 let Some(index) = found else {
-                    return Err(type_error("mono, anaglyph or double"));
+                    return Err(type_error("mono, anaglyph or double (or left, right)"));
                 };
-                self.stereo = [Stereo::Mono, Stereo::Anaglyph, Stereo::Double][index];
+                self.stereo = Stereo::ALL[index];
             }
         }
         Ok(())

@@ -12,12 +12,16 @@ use std::path::PathBuf;
 /// A headless context with the repo's shaders. Fails loudly (never skips) without GL.
 pub fn offscreen() -> Offscreen {
     let ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).expect("the repo is a workspace");
-    Offscreen::new(&ws).unwrap_or_else(|e| {
+    let (images, bad) = ws.load_textures();
+    assert!(bad.is_empty(), "the repo's textures decode: {bad:?}");
+    let (o, refused) = Offscreen::new(&ws, &images).unwrap_or_else(|e| {
         panic!(
             "cannot create a headless OpenGL 4.1 context: {e}\n\
              install Mesa's EGL and GL drivers: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri"
         )
-    })
+    });
+    assert!(refused.is_empty(), "{refused:?}");
+    o
 }
 
 /// The default scene at `w`×`h` after `keys` and `sets`.
@@ -27,6 +31,8 @@ pub fn scene(w: u32, h: u32, keys: &str, sets: &[&str]) -> Scene {
         width: w,
         height: h,
     });
+    // The repo ships nine textures (tests/textures.rs checks it).
+    s.apply(Command::TextureCount(9));
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     s.configure(&sets, keys, None).expect("valid test input");
     s

@@ -1,0 +1,93 @@
+//! 2D textures: RGBA16 upload with mipmaps, clamp-to-edge, bound to a unit for drawing.
+
+use super::Gpu;
+use crate::textures::TextureImage;
+use glow::HasContext;
+use std::rc::Rc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Textures alive right now (leak checks).
+pub static LIVE_TEXTURES: AtomicUsize = AtomicUsize::new(0);
+
+pub struct Texture {
+    gl: Rc<glow::Context>,
+    raw: glow::Texture,
+}
+
+impl Texture {
+    pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, String> {
+        let gl = gpu.gl.clone();
+        let bytes: &[u8] = {
+            let t = &image.texels;
+            // SAFETY: u16 texels viewed as bytes; any bit pattern is a valid u8.
+            unsafe {
+                std::slice::from_raw_parts(t.as_ptr().cast(), std::mem::size_of_val(t.as_slice()))
+            }
+        };
+        // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
+        unsafe {
+            let max = gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as u32;
+            if image.width > max || image.height > max {
+                return Err(format!(
+                    "{}: larger than this driver's {max} pixels a side",
+                    image.name
+                ));
+            }
+            let raw = gl.create_texture()?;
+            gl.bind_texture(glow::TEXTURE_2D, Some(raw));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 2);
+            gl.tex_image_2d(
+                glow::TEXTURE_2D,
+                0,
+                glow::RGBA16 as i32,
+                image.width as i32,
+                image.height as i32,
+                0,
+                glow::RGBA,
+                glow::UNSIGNED_SHORT,
+                glow::PixelUnpackData::Slice(Some(bytes)),
+            );
+            gl.generate_mipmap(glow::TEXTURE_2D);
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MIN_FILTER,
+                glow::LINEAR_MIPMAP_LINEAR as i32,
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_MAG_FILTER,
+                glow::LINEAR as i32,
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_WRAP_S,
+                glow::CLAMP_TO_EDGE as i32,
+            );
+            gl.tex_parameter_i32(
+                glow::TEXTURE_2D,
+                glow::TEXTURE_WRAP_T,
+                glow::CLAMP_TO_EDGE as i32,
+            );
+            gl.bind_texture(glow::TEXTURE_2D, None);
+            LIVE_TEXTURES.fetch_add(1, Ordering::Relaxed);
+            Ok(Texture { gl, raw })
+        }
+    }
+
+    /// Binds to texture unit `unit` (0-based).
+    pub fn bind(&self, unit: u32) {
+        // SAFETY: binding our own texture.
+        unsafe {
+            self.gl.active_texture(glow::TEXTURE0 + unit);
+            self.gl.bind_texture(glow::TEXTURE_2D, Some(self.raw));
+        }
+    }
+}
+
+impl Drop for Texture {
+    fn drop(&mut self) {
+        LIVE_TEXTURES.fetch_sub(1, Ordering::Relaxed);
+        // SAFETY: deleting our own texture while the context is current.
+        unsafe { self.gl.delete_texture(self.raw) }
+    }
+}
