@@ -13,7 +13,7 @@ vec2 textureCoord(vec2 p) {
     return (p + 2.0) / 4.0;
 }
 
-const float EPSILON = 0.01;  // finite-difference step, in world units
+const float EPSILON = RELIEF_EPSILON;  // finite-difference step in world units (0.01)
 
 // F: the displacement actually applied (before the z key decides whether to use it).
 float displacement(vec2 p) {

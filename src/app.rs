@@ -129,8 +129,8 @@ impl App {
         let (Some(gl), Some(renderer)) = (&self.gl, &mut self.renderer) else {
             return;
         };
-        match renderer.reload(&gl.gpu, &self.workspace) {
-            Ok(()) => {
+        match renderer.refresh_shaders(&gl.gpu, &self.workspace, true) {
+            Ok(_) => {
                 eprintln!("relief: reloaded {}", self.workspace.describe());
                 gl.window.set_title(TITLE);
             }

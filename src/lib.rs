@@ -12,4 +12,5 @@ pub mod scene;
 pub mod shader_pp;
 pub mod texgen;
 pub mod textures;
+pub mod watch;
 pub mod workspace;

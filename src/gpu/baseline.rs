@@ -33,7 +33,8 @@ fn compile(
     unsafe {
         let program = gl.create_program()?;
         for (stage, file) in stages {
-            let source = shader_pp::assemble(loader, file, &[]).map_err(|e| e.to_string())?;
+            let source = shader_pp::assemble(loader, file, &crate::render::programs::defines())
+                .map_err(|e| e.to_string())?;
             let shader = gl.create_shader(stage_enum(*stage))?;
             gl.shader_source(shader, &source.source);
             gl.compile_shader(shader);

@@ -3,7 +3,7 @@
 use super::{Gpu, GpuError};
 use glow::HasContext;
 use image::{Rgba32FImage, RgbaImage};
-use std::rc::Rc;
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PixelFormat {
@@ -14,7 +14,7 @@ pub enum PixelFormat {
 }
 
 pub struct Framebuffer {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     fbo: glow::Framebuffer,
     color: glow::Renderbuffer,
     depth: glow::Renderbuffer,

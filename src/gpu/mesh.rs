@@ -2,7 +2,7 @@
 
 use super::Gpu;
 use glow::HasContext;
-use std::rc::Rc;
+use std::sync::Arc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Primitive {
@@ -13,7 +13,7 @@ pub enum Primitive {
 }
 
 pub struct Mesh {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     vao: glow::VertexArray,
     vbo: glow::Buffer,
     ebo: Option<glow::Buffer>,

@@ -13,7 +13,7 @@ pub mod texture;
 pub mod window;
 
 use glow::HasContext;
-use std::rc::Rc;
+use std::sync::Arc;
 
 pub use framebuffer::{Framebuffer, PixelFormat};
 pub use mesh::{Mesh, Primitive};
@@ -57,7 +57,7 @@ fn parse_version(text: &str) -> Option<(u32, u32)> {
 
 /// A current GL context and the state-setting calls the renderer needs.
 pub struct Gpu {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     info: GlInfo,
 }
 
@@ -104,13 +104,18 @@ impl Gpu {
             });
         }
         Ok(Gpu {
-            gl: Rc::new(gl),
+            gl: Arc::new(gl),
             info,
         })
     }
 
     pub fn info(&self) -> &GlInfo {
         &self.info
+    }
+
+    /// The shared context, for libraries that draw with glow themselves (the egui overlay).
+    pub fn shared_context(&self) -> Arc<glow::Context> {
+        self.gl.clone()
     }
 
     /// Binds the target's framebuffer and sets the viewport to all of it.

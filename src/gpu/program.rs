@@ -7,8 +7,8 @@ use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::rc::Rc;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 
 /// Programs alive right now (leak checks).
 pub static LIVE_PROGRAMS: AtomicUsize = AtomicUsize::new(0);
@@ -47,7 +47,7 @@ pub struct StageSource<'a> {
 }
 
 pub struct Program {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     raw: glow::Program,
     locations: RefCell<HashMap<&'static str, Option<glow::UniformLocation>>>,
 }

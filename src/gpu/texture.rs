@@ -3,14 +3,14 @@
 use super::Gpu;
 use crate::textures::TextureImage;
 use glow::HasContext;
-use std::rc::Rc;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 
 /// Textures alive right now (leak checks).
 pub static LIVE_TEXTURES: AtomicUsize = AtomicUsize::new(0);
 
 pub struct Texture {
-    gl: Rc<glow::Context>,
+    gl: Arc<glow::Context>,
     raw: glow::Texture,
 }
 

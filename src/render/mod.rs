@@ -2,15 +2,17 @@
 //! or as numeric outputs. The window, `relief shot` and the tests all call [`Renderer::draw`].
 
 pub mod geometry;
+pub mod programs;
 
-use crate::gpu::program::StageSource;
 use crate::gpu::texture::Texture;
-use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Stage, Target};
+use crate::gpu::{Gpu, Mesh, Primitive, ProgramError, Target};
 use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo};
-use crate::shader_pp::{self, Loader, PpError};
+use crate::shader_pp::{Loader, PpError};
 use crate::textures::TextureImage;
 use glam::{Mat4, Vec3, Vec4};
+pub use programs::{LiveProgram, Sources, DECO_STAGES, SURFACE_STAGES};
+use std::time::Instant;
 
 /// What a frame writes into its target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -34,44 +36,18 @@ pub enum RenderError {
     Mesh(String),
 }
 
-pub const SURFACE_STAGES: [(Stage, &str); 4] = [
-    (Stage::Vertex, "surface.vert"),
-    (Stage::TessControl, "surface.tesc"),
-    (Stage::TessEval, "surface.tese"),
-    (Stage::Fragment, "surface.frag"),
-];
-pub const DECO_STAGES: [(Stage, &str); 2] =
-    [(Stage::Vertex, "deco.vert"), (Stage::Fragment, "deco.frag")];
-
-/// Assembles and links one program from shader files.
-pub fn build_program(
-    gpu: &Gpu,
-    loader: &dyn Loader,
-    stages: &[(Stage, &str)],
-) -> Result<Program, RenderError> {
-    let mut assembled = Vec::new();
-    for (stage, file) in stages {
-        let source = shader_pp::assemble(loader, file, &[])?;
-        let shown = source
-            .origin(1)
-            .map(|o| o.file.clone())
-            .unwrap_or_else(|| file.to_string());
-        assembled.push((*stage, source, shown));
-    }
-    let sources: Vec<StageSource> = assembled
-        .iter()
-        .map(|(stage, source, file)| StageSource {
-            stage: *stage,
-            source,
-            file,
-        })
-        .collect();
-    Ok(Program::new(gpu, &sources)?)
+/// What a shader refresh did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Refresh {
+    /// The assembled sources are the ones already live: nothing was compiled.
+    Unchanged,
+    /// New programs are live; compile + link took this long.
+    Rebuilt { compile_ms: f64 },
 }
 
 pub struct Renderer {
-    surface: Program,
-    deco: Program,
+    surface: LiveProgram,
+    deco: LiveProgram,
     patch: Mesh,
     cube: Mesh,
     axes: Mesh,
@@ -82,8 +58,8 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(gpu: &Gpu, loader: &dyn Loader) -> Result<Renderer, RenderError> {
-        let surface = build_program(gpu, loader, &SURFACE_STAGES)?;
-        let deco = build_program(gpu, loader, &DECO_STAGES)?;
+        let surface = LiveProgram::build(gpu, loader, &SURFACE_STAGES)?;
+        let deco = LiveProgram::build(gpu, loader, &DECO_STAGES)?;
         let (sphere_v, sphere_i) = geometry::sphere(12, 24);
         let mesh = |p, v: &[f32], layout: &[i32], i: Option<&[u32]>| {
             Mesh::new(gpu, p, v, layout, i).map_err(RenderError::Mesh)
@@ -124,13 +100,63 @@ impl Renderer {
         index.checked_sub(1).and_then(|i| self.textures.get(i))
     }
 
-    /// Rebuilds both programs from the files; on any error the old programs stay.
-    pub fn reload(&mut self, gpu: &Gpu, loader: &dyn Loader) -> Result<(), RenderError> {
-        let surface = build_program(gpu, loader, &SURFACE_STAGES)?;
-        let deco = build_program(gpu, loader, &DECO_STAGES)?;
-        self.surface = surface;
-        self.deco = deco;
-        Ok(())
+    /// Re-reads the shader files and rebuilds the programs whose assembled source changed
+    /// (all of them with `force`). On any error nothing is swapped: the last good programs
+    /// stay live and the error comes back.
+    pub fn refresh_shaders(
+        &mut self,
+        gpu: &Gpu,
+        loader: &dyn Loader,
+        force: bool,
+    ) -> Result<Refresh, RenderError> {
+        let surface = Sources::assemble(loader, &SURFACE_STAGES)?;
+        let deco = Sources::assemble(loader, &DECO_STAGES)?;
+        let surface_changed = force || surface.hash != self.surface.hash;
+        let deco_changed = force || deco.hash != self.deco.hash;
+        if !surface_changed && !deco_changed {
+            return Ok(Refresh::Unchanged);
+        }
+        let started = Instant::now();
+        let new_surface = if surface_changed {
+            Some(surface.link(gpu)?)
+        } else {
+            None
+        };
+        let new_deco = if deco_changed {
+            Some(deco.link(gpu)?)
+        } else {
+            None
+        };
+        let compile_ms = started.elapsed().as_secs_f64() * 1e3;
+        if let Some(program) = new_surface {
+            self.surface = LiveProgram {
+                program,
+                hash: surface.hash,
+                files: surface.files(),
+            };
+        }
+        if let Some(program) = new_deco {
+            self.deco = LiveProgram {
+                program,
+                hash: deco.hash,
+                files: deco.files(),
+            };
+        }
+        Ok(Refresh::Rebuilt { compile_ms })
+    }
+
+    /// The shader files the live programs were built from (includes too).
+    pub fn shader_files(&self) -> Vec<String> {
+        let mut files = self.surface.files.clone();
+        files.extend(self.deco.files.iter().cloned());
+        files.sort();
+        files.dedup();
+        files
+    }
+
+    /// Identifies the live programs' sources (changes exactly when a rebuild went live).
+    pub fn program_hashes(&self) -> (u64, u64) {
+        (self.surface.hash, self.deco.hash)
     }
 
     /// Draws one frame of `scene` into `target`.
@@ -171,7 +197,7 @@ impl Renderer {
     }
 
     fn draw_surface(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4, output: Output) {
-        let p = &self.surface;
+        let p = &self.surface.program;
         p.bind();
         p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
         p.set_mat4("uView", &view);
@@ -227,7 +253,7 @@ impl Renderer {
     }
 
     fn draw_decorations(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4) {
-        let d = &self.deco;
+        let d = &self.deco.program;
         d.bind();
         d.set_mat4("uView", &view);
         d.set_mat4("uProj", &proj);
