@@ -117,8 +117,13 @@ fn include_into(
         push(out, line, display, number);
         if trimmed.starts_with("#version") {
             if let Some(defs) = defines.take() {
-                for (name, value) in defs {
-                    push(out, &format!("#define {name} {value}"), "<defines>", 0);
+                for (k, (name, value)) in defs.iter().enumerate() {
+                    push(
+                        out,
+                        &format!("#define {name} {value}"),
+                        "<defines>",
+                        k as u32 + 1,
+                    );
                 }
             }
         }
@@ -191,6 +196,33 @@ fn parse_amd(l: &str) -> Option<Raw<'_>> {
     Some((line.trim().parse().ok()?, None, sev, msg.trim()))
 }
 
+/// How a driver counts columns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Columns {
+    /// Columns are characters from the line start, 1-based.
+    #[default]
+    Exact,
+    /// Mesa 22 counts each run of blanks as one column; we convert back to real columns.
+    CollapsedBlanks,
+}
+
+/// Converts a column counted with every run of blanks as one (Mesa) to a real 1-based column.
+pub fn real_column(line: &str, collapsed: u32) -> u32 {
+    let mut counted = 0u32;
+    let mut in_blank = false;
+    for (i, ch) in line.chars().enumerate() {
+        let blank = ch == ' ' || ch == '\t';
+        if !(blank && in_blank) {
+            counted += 1;
+        }
+        in_blank = blank;
+        if counted >= collapsed {
+            return i as u32 + 1;
+        }
+    }
+    collapsed.max(1)
+}
+
 impl Assembled {
     /// The file and line of assembled line `line` (1-based).
     pub fn origin(&self, line: u32) -> Option<&Origin> {
@@ -199,7 +231,7 @@ impl Assembled {
 
     /// Turns a driver log into diagnostics against the user's files. `fallback` names the
     /// file for messages that carry no line.
-    pub fn diagnostics(&self, log: &str, fallback: &str) -> Vec<Diagnostic> {
+    pub fn diagnostics(&self, log: &str, fallback: &str, columns: Columns) -> Vec<Diagnostic> {
         log.lines()
             .map(str::trim)
             .filter(|l| !l.is_empty())
@@ -210,6 +242,15 @@ impl Assembled {
                 {
                     Some((line, col, sev, msg)) => {
                         let origin = self.origin(line);
+                        let col = match (columns, col) {
+                            (Columns::CollapsedBlanks, Some(c)) => self
+                                .source
+                                .lines()
+                                .nth((line as usize).saturating_sub(1))
+                                .map(|text| real_column(text, c))
+                                .or(Some(c)),
+                            _ => col,
+                        };
                         Diagnostic {
                             file: origin.map_or(fallback.to_string(), |o| o.file.clone()),
                             line: origin.map(|o| o.line).or(Some(line)),
@@ -298,7 +339,7 @@ mod tests {
         let a = assemble(&fs, "s.tese", &[]).unwrap();
         // Assembled: 1 version, 2 marker, 3-5 f.glsl, 6 main, 7 `x = 1;`.
         let mesa = "0:4(10): error: `y' undeclared\n0:7(3): error: `x' undeclared\n";
-        let d = a.diagnostics(mesa, "shaders/s.tese");
+        let d = a.diagnostics(mesa, "shaders/s.tese", Columns::Exact);
         assert_eq!(
             d[0].to_string(),
             "shaders/f.glsl:2:10: error: `y' undeclared"
@@ -309,19 +350,45 @@ mod tests {
         );
         let nv = "0(4) : error C1008: undefined variable \"y\"";
         assert_eq!(
-            a.diagnostics(nv, "x")[0].to_string(),
+            a.diagnostics(nv, "x", Columns::Exact)[0].to_string(),
             "shaders/f.glsl:2: error: undefined variable \"y\""
         );
         let amd = "ERROR: 0:7: 'x' : undeclared identifier";
         assert_eq!(
-            a.diagnostics(amd, "x")[0].to_string(),
+            a.diagnostics(amd, "x", Columns::Exact)[0].to_string(),
             "shaders/s.tese:4: error: 'x' : undeclared identifier"
         );
-        let other = a.diagnostics("link failed somehow", "shaders/s.tese");
+        // Through generated lines: the defines shift the user's lines and map to themselves.
+        let defs = vec![
+            ("A".to_string(), "1".to_string()),
+            ("B".to_string(), "2 +".to_string()),
+        ];
+        let g = assemble(&fs, "s.tese", &defs).unwrap();
+        let d = g.diagnostics(
+            "0:9(3): error: `x' undeclared\n0:3(11): error: syntax error",
+            "s",
+            Columns::Exact,
+        );
+        assert_eq!(
+            d[0].to_string(),
+            "shaders/s.tese:4:3: error: `x' undeclared"
+        );
+        assert_eq!(d[1].to_string(), "<defines>:2:11: error: syntax error");
+        let other = a.diagnostics("link failed somehow", "shaders/s.tese", Columns::Exact);
         assert_eq!(
             other[0].to_string(),
             "shaders/s.tese: error: link failed somehow"
         );
+    }
+
+    #[test]
+    fn collapsed_blank_columns_become_real_columns() {
+        // Mesa 22 reports `nope` here at column 19 (each blank run counts once); it is at 22.
+        assert_eq!(real_column("    fragColor = vec4(nope);", 19), 22);
+        assert_eq!(real_column("fragColor  =   vec4(  nope);", 19), 23);
+        assert_eq!(real_column("\tfragColor = vec4(nope);", 19), 19);
+        assert_eq!(real_column("x", 1), 1);
+        assert_eq!(real_column("", 4), 4, "past the end: left as is");
     }
 
     #[test]

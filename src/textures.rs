@@ -51,6 +51,8 @@ pub struct TextureError {
 #[derive(Clone, Debug)]
 pub struct TextureImage {
     pub name: String,
+    /// Hash of the file's bytes (reloads skip files whose bytes did not change).
+    pub hash: u64,
     pub width: u32,
     pub height: u32,
     pub texels: Vec<u16>,
@@ -69,6 +71,13 @@ fn limits() -> image::Limits {
     limits.max_image_height = Some(MAX_SIDE);
     limits.max_alloc = Some(1 << 30);
     limits
+}
+
+pub fn hash_bytes(bytes: &[u8]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    bytes.hash(&mut h);
+    h.finish()
 }
 
 /// `head` is the file's first bytes: the format is judged by content, not by the extension,
@@ -100,26 +109,28 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
     image::imageops::flip_vertical_in_place(&mut rgba);
     Ok(TextureImage {
         name: name.to_string(),
+        hash: 0,
         width: rgba.width(),
         height: rgba.height(),
         texels: rgba.into_raw(),
     })
 }
 
+/// A path as messages show it: `textures/x.png` rather than `./textures/x.png`.
+pub fn shown(path: &Path) -> String {
+    let s = path.display().to_string();
+    s.strip_prefix("./").map(str::to_string).unwrap_or(s)
+}
+
 /// Decodes one file.
 pub fn load_file(path: &Path) -> Result<TextureImage, TextureError> {
-    let name = path.display().to_string();
-    let name = name.strip_prefix("./").unwrap_or(&name).to_string();
+    let name = shown(path);
     let meta = std::fs::metadata(path).map_err(|e| error(&name, e))?;
     if meta.len() == 0 {
         return Err(error(&name, "the file is empty"));
     }
-    let mut head = Vec::with_capacity(32);
-    std::fs::File::open(path)
-        .and_then(|f| std::io::Read::read_to_end(&mut std::io::Read::take(f, 32), &mut head))
-        .map_err(|e| error(&name, e))?;
-    let reader = image::ImageReader::open(path).map_err(|e| error(&name, e))?;
-    decode(&name, &head, reader)
+    let bytes = std::fs::read(path).map_err(|e| error(&name, e))?;
+    load_bytes(&name, &bytes)
 }
 
 /// Decodes an in-memory image (the embedded defaults).
@@ -215,6 +226,7 @@ mod tests {
         // 2x1: black on the left, white on the right.
         TextureImage {
             name: "t".into(),
+            hash: 0,
             width: 2,
             height: 1,
             texels: vec![0, 0, 0, 65535, 65535, 65535, 65535, 65535],

@@ -17,6 +17,11 @@ use std::time::{Duration, Instant};
 pub const DEBOUNCE: Duration = Duration::from_millis(8);
 /// A burst that never goes quiet (a script saving in a loop) is still delivered this often.
 pub const MAX_DELAY: Duration = Duration::from_millis(150);
+/// Saves that come back within this time of the last delivery are a rapid-fire series
+/// (a formatter, a script): they wait for [`BURST_QUIET`] instead, so a hundred saves a
+/// second cost a handful of compiles, while a lone save still goes out after [`DEBOUNCE`].
+pub const BURST_WINDOW: Duration = Duration::from_millis(100);
+pub const BURST_QUIET: Duration = Duration::from_millis(40);
 
 /// One delivered burst: the paths touched and when its first event arrived.
 #[derive(Debug, Clone)]
@@ -85,10 +90,17 @@ impl Watcher {
 /// delivers them as one batch. Ends when the watcher is dropped.
 fn debounce_loop(
     rx: mpsc::Receiver<(Instant, Vec<PathBuf>)>,
-    quiet: Duration,
+    debounce: Duration,
     sink: impl Fn(Batch),
 ) {
+    let mut last_delivery: Option<Instant> = None;
     while let Ok((first_event, paths)) = rx.recv() {
+        let rapid = last_delivery.is_some_and(|t| first_event.duration_since(t) < BURST_WINDOW);
+        let quiet = if rapid {
+            BURST_QUIET.max(debounce)
+        } else {
+            debounce
+        };
         let mut set: BTreeSet<PathBuf> = paths.into_iter().collect();
         loop {
             let waited = first_event.elapsed();
@@ -111,5 +123,6 @@ fn debounce_loop(
             paths: set.into_iter().collect(),
             first_event,
         });
+        last_delivery = Some(Instant::now());
     }
 }

@@ -2,7 +2,7 @@
 //! back to the user's files, and set uniforms by name (locations are looked up once).
 
 use super::Gpu;
-use crate::shader_pp::{Assembled, Diagnostic};
+use crate::shader_pp::{Assembled, Columns, Diagnostic};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 use std::cell::RefCell;
@@ -37,6 +37,32 @@ impl Stage {
 #[error("{}", diagnostics.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("\n"))]
 pub struct ProgramError {
     pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Finds out once how this driver counts columns, by compiling a shader whose error sits
+/// after a run of blanks (Mesa 22 counts such a run as one column).
+fn column_style(gl: &glow::Context) -> Columns {
+    static STYLE: std::sync::OnceLock<Columns> = std::sync::OnceLock::new();
+    *STYLE.get_or_init(|| {
+        const PROBE: &str = "#version 410 core\nvoid main() {\n      relief_probe_undeclared;\n}\n";
+        // SAFETY: a throwaway shader object, deleted before returning.
+        let log = unsafe {
+            let Ok(sh) = gl.create_shader(glow::FRAGMENT_SHADER) else {
+                return Columns::Exact;
+            };
+            gl.shader_source(sh, PROBE);
+            gl.compile_shader(sh);
+            let log = gl.get_shader_info_log(sh);
+            gl.delete_shader(sh);
+            log
+        };
+        // The identifier starts at column 7; a driver that collapses blanks says 2.
+        if log.contains("3(2)") {
+            Columns::CollapsedBlanks
+        } else {
+            Columns::Exact
+        }
+    })
 }
 
 /// One stage's source: the assembled text and the file it is named after in messages.
@@ -86,7 +112,7 @@ impl Program {
                 gl.compile_shader(shader);
                 if !gl.get_shader_compile_status(shader) {
                     let log = gl.get_shader_info_log(shader);
-                    let mut d = s.source.diagnostics(&log, s.file);
+                    let mut d = s.source.diagnostics(&log, s.file, column_style(&gl));
                     if d.is_empty() {
                         d = error(s.file, "compile failed with an empty log".into()).diagnostics;
                     }

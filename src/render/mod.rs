@@ -9,7 +9,7 @@ use crate::gpu::{Gpu, Mesh, Primitive, ProgramError, Target};
 use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{Loader, PpError};
-use crate::textures::TextureImage;
+use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
 pub use programs::{LiveProgram, Sources, DECO_STAGES, SURFACE_STAGES};
 use std::time::Instant;
@@ -53,7 +53,14 @@ pub struct Renderer {
     axes: Mesh,
     sphere: Mesh,
     ray: Mesh,
-    textures: Vec<Texture>,
+    textures: Vec<LiveTexture>,
+}
+
+/// An uploaded texture and the file it came from.
+struct LiveTexture {
+    name: String,
+    hash: u64,
+    texture: Texture,
 }
 
 impl Renderer {
@@ -83,12 +90,67 @@ impl Renderer {
         let mut textures = Vec::new();
         for image in images {
             match Texture::new(gpu, image) {
-                Ok(t) => textures.push(t),
+                Ok(texture) => textures.push(LiveTexture {
+                    name: image.name.clone(),
+                    hash: image.hash,
+                    texture,
+                }),
                 Err(e) => errors.push(e),
             }
         }
         self.textures = textures;
         errors
+    }
+
+    /// Re-reads a textures/ folder: unchanged files keep their texture, changed ones are
+    /// decoded and uploaded, and a file that fails keeps its previous texture. Returns
+    /// whether the cycle changed and one line per problem.
+    pub fn refresh_textures(&mut self, gpu: &Gpu, dir: &std::path::Path) -> (bool, Vec<String>) {
+        let files = match textures::list_dir(dir) {
+            Ok(f) => f,
+            Err(e) => return (false, vec![e.to_string()]),
+        };
+        let mut old: std::collections::HashMap<String, LiveTexture> = self
+            .textures
+            .drain(..)
+            .map(|t| (t.name.clone(), t))
+            .collect();
+        let (mut changed, mut errors, mut next) = (false, Vec::new(), Vec::new());
+        for path in files {
+            let name = textures::shown(&path);
+            let previous = old.remove(&name);
+            let loaded = std::fs::read(&path)
+                .map_err(|e| format!("{name}: {e}"))
+                .and_then(|bytes| {
+                    let hash = textures::hash_bytes(&bytes);
+                    if previous.as_ref().is_some_and(|p| p.hash == hash) {
+                        return Ok(None);
+                    }
+                    let image = textures::load_bytes(&name, &bytes).map_err(|e| e.to_string())?;
+                    let texture = Texture::new(gpu, &image)?;
+                    Ok(Some(LiveTexture {
+                        name: name.clone(),
+                        hash,
+                        texture,
+                    }))
+                });
+            match (loaded, previous) {
+                (Ok(None), Some(prev)) => next.push(prev),
+                (Ok(Some(fresh)), _) => {
+                    changed = true;
+                    next.push(fresh);
+                }
+                (Err(e), Some(prev)) => {
+                    errors.push(format!("{e} (the previous version stays)"));
+                    next.push(prev);
+                }
+                (Err(e), None) => errors.push(format!("{e} (skipped)")),
+                (Ok(None), None) => {}
+            }
+        }
+        changed |= !old.is_empty();
+        self.textures = next;
+        (changed, errors)
     }
 
     pub fn texture_count(&self) -> usize {
@@ -97,7 +159,10 @@ impl Renderer {
 
     /// The texture for a 1-based scene index, if it exists.
     fn texture(&self, index: usize) -> Option<&Texture> {
-        index.checked_sub(1).and_then(|i| self.textures.get(i))
+        index
+            .checked_sub(1)
+            .and_then(|i| self.textures.get(i))
+            .map(|t| &t.texture)
     }
 
     /// Re-reads the shader files and rebuilds the programs whose assembled source changed

@@ -1,0 +1,164 @@
+//! Live reload: what a watcher batch touched, and the refresh it triggers on the GL thread.
+//!
+//! The window, the reload tests and the latency benchmark all go through [`Live`], so "a save
+//! goes live" means one thing everywhere. Errors never replace what is on screen: the last
+//! good programs and textures stay, and [`Status`] carries the messages until the next good
+//! build dismisses them.
+
+use crate::gpu::Gpu;
+use crate::render::{Refresh, Renderer};
+use crate::watch::{self, Batch, WatchError, Watcher};
+use crate::workspace::Workspace;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// What the user sees of the reload machinery (overlay, title, HUD).
+#[derive(Clone, Debug, Default)]
+pub struct Status {
+    /// Current shader errors, `file:line:col: error: message` each; empty when all is well.
+    pub shader_errors: Vec<String>,
+    /// Texture problems from the last texture reload.
+    pub texture_errors: Vec<String>,
+    pub last_compile_ms: Option<f64>,
+    /// Programs compiled since start (a rebuild of unchanged sources is not counted).
+    pub compiles: u32,
+    pub last_reload: Option<Instant>,
+}
+
+/// What a batch or a forced reload changed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outcome {
+    pub shaders: Option<Refresh>,
+    pub shaders_failed: bool,
+    pub textures_changed: bool,
+}
+
+pub struct Live {
+    shader_dir: Option<PathBuf>,
+    texture_dir: Option<PathBuf>,
+    /// Folders of included files outside shaders/ (includes may use sub-folders).
+    include_dirs: Vec<PathBuf>,
+    pub status: Status,
+}
+
+fn canonical(p: &Path) -> PathBuf {
+    p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
+}
+
+impl Live {
+    pub fn new(workspace: &Workspace, renderer: &Renderer) -> Live {
+        let mut live = Live {
+            shader_dir: workspace.shader_dir().map(|d| canonical(&d)),
+            texture_dir: workspace.texture_dir().map(|d| canonical(&d)),
+            include_dirs: Vec::new(),
+            status: Status::default(),
+        };
+        live.track(renderer);
+        live
+    }
+
+    fn track(&mut self, renderer: &Renderer) {
+        let mut dirs: Vec<PathBuf> = renderer
+            .shader_files()
+            .iter()
+            .filter_map(|f| Path::new(f).parent().map(canonical))
+            .filter(|d| Some(d) != self.shader_dir.as_ref())
+            .collect();
+        dirs.sort();
+        dirs.dedup();
+        self.include_dirs = dirs;
+    }
+
+    /// The folders to watch: shaders/ and any include folders, textures/, scripts/.
+    pub fn watch_dirs(&self, workspace: &Workspace) -> Vec<PathBuf> {
+        let scripts = workspace.root().join("scripts");
+        let mut dirs: Vec<PathBuf> = self
+            .shader_dir
+            .iter()
+            .chain(&self.include_dirs)
+            .cloned()
+            .collect();
+        dirs.extend(self.texture_dir.iter().cloned());
+        if scripts.is_dir() {
+            dirs.push(canonical(&scripts));
+        }
+        dirs
+    }
+
+    /// Starts a watcher on [`Self::watch_dirs`] that hands each batch to `sink`.
+    pub fn watch(
+        &self,
+        workspace: &Workspace,
+        sink: impl Fn(Batch) + Send + 'static,
+    ) -> Result<Watcher, WatchError> {
+        Watcher::start(self.watch_dirs(workspace), watch::DEBOUNCE, sink)
+    }
+
+    fn is_shader_path(&self, p: &Path) -> bool {
+        let parent = p.parent().map(canonical);
+        parent.is_some()
+            && (parent == self.shader_dir
+                || self.include_dirs.iter().any(|d| Some(d) == parent.as_ref()))
+    }
+
+    fn is_texture_path(&self, p: &Path) -> bool {
+        self.texture_dir.is_some() && p.parent().map(canonical) == self.texture_dir
+    }
+
+    /// Reacts to one watcher batch.
+    pub fn on_batch(
+        &mut self,
+        batch: &Batch,
+        gpu: &Gpu,
+        renderer: &mut Renderer,
+        workspace: &Workspace,
+    ) -> Outcome {
+        let shaders = batch.paths.iter().any(|p| self.is_shader_path(p));
+        let textures = batch.paths.iter().any(|p| self.is_texture_path(p));
+        self.reload(gpu, renderer, workspace, shaders, textures, false)
+    }
+
+    /// Key `v`: re-read and rebuild everything now, changed or not.
+    pub fn force(&mut self, gpu: &Gpu, renderer: &mut Renderer, workspace: &Workspace) -> Outcome {
+        self.reload(gpu, renderer, workspace, true, true, true)
+    }
+
+    fn reload(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &mut Renderer,
+        workspace: &Workspace,
+        shaders: bool,
+        textures: bool,
+        force: bool,
+    ) -> Outcome {
+        let mut outcome = Outcome::default();
+        if shaders {
+            match renderer.refresh_shaders(gpu, workspace, force) {
+                Ok(refresh) => {
+                    if let Refresh::Rebuilt { compile_ms } = refresh {
+                        self.status.compiles += 1;
+                        self.status.last_compile_ms = Some(compile_ms);
+                        self.status.last_reload = Some(Instant::now());
+                        self.track(renderer);
+                    }
+                    // A good build (or sources back to the live ones) dismisses the error.
+                    self.status.shader_errors.clear();
+                    outcome.shaders = Some(refresh);
+                }
+                Err(e) => {
+                    self.status.shader_errors = e.to_string().lines().map(str::to_string).collect();
+                    outcome.shaders_failed = true;
+                }
+            }
+        }
+        if textures {
+            if let Some(dir) = &self.texture_dir {
+                let (changed, errors) = renderer.refresh_textures(gpu, dir);
+                self.status.texture_errors = errors;
+                outcome.textures_changed = changed;
+            }
+        }
+        outcome
+    }
+}
