@@ -4,15 +4,18 @@
 use crate::capture::{self, Frame};
 use crate::gpu::window::WindowGl;
 use crate::gpu::Target;
+use crate::live::{Live, Outcome};
+use crate::overlay::{Figures, Overlay};
 use crate::render::{Output, Renderer};
 use crate::scene::{Command, Effect, Key, Scene};
 use crate::textures::TextureImage;
+use crate::watch::{Batch, Watcher};
 use crate::workspace::Workspace;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
 use winit::dpi::LogicalSize;
 use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
-use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::keyboard::{Key as WinitKey, KeyCode, NamedKey, PhysicalKey};
 use winit::window::{Window, WindowId};
 
@@ -57,10 +60,21 @@ struct Mouse {
     right: bool,
 }
 
+/// Events from other threads, delivered on the GL thread.
+#[derive(Debug)]
+pub enum UserEvent {
+    /// The watcher saw files change.
+    Files(Batch),
+}
+
 struct App {
     workspace: Workspace,
     scene: Scene,
-    // Drop order: renderer before the window's context.
+    proxy: EventLoopProxy<UserEvent>,
+    live: Option<Live>,
+    watcher: Option<Watcher>,
+    // Drop order: GL users before the window's context.
+    overlay: Option<Overlay>,
     renderer: Option<Renderer>,
     gl: Option<WindowGl>,
     fatal: Option<String>,
@@ -69,23 +83,32 @@ struct App {
     shots: u32,
     /// Decoded textures, uploaded once the context exists.
     textures: Vec<TextureImage>,
+    frame_ms: f64,
+    /// The errors last printed to stderr, so each is printed once.
+    reported: Vec<String>,
 }
 
 /// Opens the window and runs until it is closed. Returns an error line on failure.
 pub fn run(workspace: Workspace, scene: Scene, textures: Vec<TextureImage>) -> Result<(), String> {
-    let event_loop = EventLoop::new().map_err(|e| {
-        // winit prefixes its OS errors with a source location; users need only the reason.
-        let text = e.to_string();
-        let reason = match text.rsplit_once(".rs:") {
-            Some((_, rest)) => rest.split_once(": ").map_or(rest, |(_, m)| m).to_string(),
-            None => text,
-        };
-        format!("cannot open a window: {reason} (`relief shot` renders without one)")
-    })?;
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .map_err(|e| {
+            // winit prefixes its OS errors with a source location; users need only the reason.
+            let text = e.to_string();
+            let reason = match text.rsplit_once(".rs:") {
+                Some((_, rest)) => rest.split_once(": ").map_or(rest, |(_, m)| m).to_string(),
+                None => text,
+            };
+            format!("cannot open a window: {reason} (`relief shot` renders without one)")
+        })?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let mut app = App {
         workspace,
         scene,
+        proxy: event_loop.create_proxy(),
+        live: None,
+        watcher: None,
+        overlay: None,
         renderer: None,
         gl: None,
         fatal: None,
@@ -93,6 +116,8 @@ pub fn run(workspace: Workspace, scene: Scene, textures: Vec<TextureImage>) -> R
         last_frame: Instant::now(),
         shots: 0,
         textures,
+        frame_ms: 0.0,
+        reported: Vec::new(),
     };
     event_loop
         .run_app(&mut app)
@@ -119,28 +144,75 @@ impl App {
             Effect::None => {}
             Effect::Quit => event_loop.exit(),
             Effect::Reload => self.reload(),
-            Effect::ToggleHud => log::info!("the overlay is not built yet"),
+            Effect::ToggleHud => {
+                if let Some(o) = &mut self.overlay {
+                    o.hud = !o.hud;
+                }
+            }
             Effect::Screenshot => self.screenshot(),
         }
         self.redraw();
     }
 
+    /// Key `v`: re-read everything now.
     fn reload(&mut self) {
-        let (Some(gl), Some(renderer)) = (&self.gl, &mut self.renderer) else {
+        let (Some(gl), Some(renderer), Some(live)) = (&self.gl, &mut self.renderer, &mut self.live)
+        else {
             return;
         };
-        match renderer.refresh_shaders(&gl.gpu, &self.workspace, true) {
-            Ok(_) => {
-                eprintln!("relief: reloaded {}", self.workspace.describe());
-                gl.window.set_title(TITLE);
-            }
-            Err(e) => {
-                // The last good program stays on screen.
-                eprintln!("{e}");
-                gl.window
-                    .set_title(&format!("{TITLE} — shader error (see terminal)"));
-            }
+        let outcome = live.force(&gl.gpu, renderer, &self.workspace);
+        self.after_reload(outcome);
+    }
+
+    fn on_files(&mut self, batch: Batch) {
+        let (Some(gl), Some(renderer), Some(live)) = (&self.gl, &mut self.renderer, &mut self.live)
+        else {
+            return;
+        };
+        let outcome = live.on_batch(&batch, &gl.gpu, renderer, &self.workspace);
+        if outcome != Outcome::default() {
+            log::info!(
+                "reload {:.1} ms after the first file event",
+                batch.first_event.elapsed().as_secs_f64() * 1e3
+            );
+            self.after_reload(outcome);
         }
+    }
+
+    /// Reports the reload on stderr (each error once) and in the title, and redraws.
+    fn after_reload(&mut self, outcome: Outcome) {
+        let (Some(gl), Some(renderer), Some(live)) = (&self.gl, &self.renderer, &self.live) else {
+            return;
+        };
+        if outcome.textures_changed {
+            self.scene
+                .apply(Command::TextureCount(renderer.texture_count()));
+        }
+        let status = &live.status;
+        let errors: Vec<String> = status
+            .shader_errors
+            .iter()
+            .chain(&status.texture_errors)
+            .cloned()
+            .collect();
+        if errors != self.reported {
+            for e in errors.iter().filter(|e| !self.reported.contains(e)) {
+                eprintln!("{e}");
+            }
+            if errors.is_empty() {
+                eprintln!("relief: all good again");
+            }
+            self.reported = errors;
+        }
+        if let Some(crate::render::Refresh::Rebuilt { compile_ms }) = outcome.shaders {
+            eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
+        }
+        let title = match status.shader_errors.first() {
+            Some(first) => format!("{TITLE} — error: {first}"),
+            None => TITLE.to_string(),
+        };
+        gl.window.set_title(&title);
+        gl.window.request_redraw();
     }
 
     /// F12: the current frame through the same off-screen path as `relief shot`.
@@ -178,6 +250,21 @@ impl App {
             &Target::Window { width, height },
             Output::Color,
         );
+        if let (Some(overlay), Some(live)) = (&mut self.overlay, &self.live) {
+            let names = renderer.texture_names();
+            let workspace = self.workspace.describe();
+            let figures = Figures {
+                status: &live.status,
+                frame_ms: self.frame_ms,
+                texture_names: &names,
+                workspace: &workspace,
+            };
+            if overlay.paint(&gl.window, (width, height), &self.scene, &figures) {
+                gl.window.request_redraw();
+            }
+        }
+        // The frame time the HUD shows: drawing, before the wait for the swap.
+        self.frame_ms = now.elapsed().as_secs_f64() * 1e3;
         if let Err(e) = gl.present() {
             log::warn!("{e}");
         }
@@ -187,7 +274,7 @@ impl App {
     }
 }
 
-impl ApplicationHandler for App {
+impl ApplicationHandler<UserEvent> for App {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.gl.is_some() {
             return;
@@ -210,6 +297,17 @@ impl ApplicationHandler for App {
                 }
                 self.scene.apply(Command::TextureCount(r.texture_count()));
                 self.textures.clear();
+                let live = Live::new(&self.workspace, &r);
+                let proxy = self.proxy.clone();
+                match live.watch(&self.workspace, move |batch| {
+                    let _ = proxy.send_event(UserEvent::Files(batch));
+                }) {
+                    Ok(w) => self.watcher = Some(w),
+                    Err(e) => {
+                        eprintln!("relief: {e}; saves will not reload by themselves (press v)")
+                    }
+                }
+                self.live = Some(live);
                 self.renderer = Some(r);
             }
             Err(e) => {
@@ -218,6 +316,10 @@ impl ApplicationHandler for App {
                 return;
             }
         }
+        match Overlay::new(&gl.gpu, &gl.window) {
+            Ok(o) => self.overlay = Some(o),
+            Err(e) => eprintln!("relief: {e} (running without the overlay)"),
+        }
         let (width, height) = gl.size();
         self.scene.apply(Command::Resize { width, height });
         self.gl = Some(gl);
@@ -225,7 +327,16 @@ impl ApplicationHandler for App {
         self.redraw();
     }
 
+    fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: UserEvent) {
+        match event {
+            UserEvent::Files(batch) => self.on_files(batch),
+        }
+    }
+
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if let (Some(overlay), Some(gl)) = (&mut self.overlay, &self.gl) {
+            overlay.on_event(&gl.window, &event);
+        }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
@@ -296,6 +407,10 @@ impl ApplicationHandler for App {
 
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
         // GL objects go while the context is still current.
+        self.watcher = None;
+        if let Some(mut o) = self.overlay.take() {
+            o.destroy();
+        }
         self.renderer = None;
     }
 }

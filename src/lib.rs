@@ -8,6 +8,7 @@ pub mod app;
 pub mod capture;
 pub mod gpu;
 pub mod live;
+pub mod overlay;
 pub mod render;
 pub mod scene;
 pub mod shader_pp;

@@ -167,6 +167,8 @@ impl Gpu {
             self.gl.depth_func(glow::LESS);
             self.gl.disable(glow::BLEND);
             self.gl.disable(glow::CULL_FACE);
+            // The overlay (egui) leaves a scissor box behind.
+            self.gl.disable(glow::SCISSOR_TEST);
         }
     }
 

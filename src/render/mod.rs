@@ -157,6 +157,11 @@ impl Renderer {
         self.textures.len()
     }
 
+    /// The texture files in cycle order (for the HUD).
+    pub fn texture_names(&self) -> Vec<String> {
+        self.textures.iter().map(|t| t.name.clone()).collect()
+    }
+
     /// The texture for a 1-based scene index, if it exists.
     fn texture(&self, index: usize) -> Option<&Texture> {
         index

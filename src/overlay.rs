@@ -1,0 +1,183 @@
+//! The window's overlay (egui): the shader-error panel, shown whenever the live build has
+//! errors, and the F1 HUD with the scene state and reload figures. Window only: shots and
+//! recordings never contain it.
+
+use crate::gpu::Gpu;
+use crate::live::Status;
+use crate::scene::{functions, Scene};
+use egui::{Align2, Color32, RichText};
+use winit::event::WindowEvent;
+use winit::window::Window;
+
+pub struct Overlay {
+    ctx: egui::Context,
+    state: egui_winit::State,
+    painter: egui_glow::Painter,
+    pub hud: bool,
+}
+
+/// What the HUD shows besides the scene.
+pub struct Figures<'a> {
+    pub status: &'a Status,
+    pub frame_ms: f64,
+    pub texture_names: &'a [String],
+    pub workspace: &'a str,
+}
+
+impl Overlay {
+    pub fn new(gpu: &Gpu, window: &Window) -> Result<Overlay, String> {
+        let ctx = egui::Context::default();
+        let state = egui_winit::State::new(
+            ctx.clone(),
+            egui::ViewportId::ROOT,
+            window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        let painter = egui_glow::Painter::new(gpu.shared_context(), "", None, false)
+            .map_err(|e| format!("overlay: {e}"))?;
+        Ok(Overlay {
+            ctx,
+            state,
+            painter,
+            hud: false,
+        })
+    }
+
+    /// Feeds a window event to egui (the overlay is passive: it never takes keys away).
+    pub fn on_event(&mut self, window: &Window, event: &WindowEvent) {
+        let _ = self.state.on_window_event(window, event);
+    }
+
+    /// Draws the overlay over the current frame in the window's framebuffer. Returns true
+    /// when egui wants another frame soon (a new panel is sized on its first pass).
+    pub fn paint(
+        &mut self,
+        window: &Window,
+        size: (u32, u32),
+        scene: &Scene,
+        figures: &Figures,
+    ) -> bool {
+        if !self.hud
+            && figures.status.shader_errors.is_empty()
+            && figures.status.texture_errors.is_empty()
+        {
+            return false;
+        }
+        let input = self.state.take_egui_input(window);
+        let hud = self.hud;
+        let output = self.ctx.run_pass(input, |ctx| {
+            if hud {
+                hud_window(ctx, scene, figures);
+            }
+            errors_window(ctx, figures.status);
+        });
+        self.state
+            .handle_platform_output(window, output.platform_output);
+        let ppp = output.pixels_per_point;
+        let primitives = self.ctx.tessellate(output.shapes, ppp);
+        let mut textures = output.textures_delta;
+        self.painter
+            .paint_and_update_textures([size.0, size.1], ppp, &primitives, &mut textures);
+        output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .is_some_and(|v| v.repaint_delay.is_zero())
+    }
+
+    pub fn destroy(&mut self) {
+        self.painter.destroy();
+    }
+}
+
+fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures) {
+    egui::Area::new(egui::Id::unique("relief-hud"))
+        .anchor(Align2::LEFT_TOP, [8.0, 8.0])
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style()).show(ui, |ui| {
+                let texture = |i: usize| match i {
+                    0 => "none".to_string(),
+                    i => f
+                        .texture_names
+                        .get(i - 1)
+                        .map(|n| format!("{i} {}", n.rsplit('/').next().unwrap_or(n)))
+                        .unwrap_or_else(|| i.to_string()),
+                };
+                let function = functions::NAMES.get(scene.function).copied().unwrap_or("?");
+                let lines = [
+                    format!("function    {} {function}", scene.function),
+                    format!(
+                        "displace    {}{}",
+                        texture(scene.displace_texture),
+                        if scene.displace { "" } else { " (z off)" }
+                    ),
+                    format!("colour      {}", texture(scene.color_texture)),
+                    format!(
+                        "tessellation inner {} outer {}",
+                        scene.tess_inner, scene.tess_outer
+                    ),
+                    format!("facteurZ    {:.2}", scene.z_scale),
+                    format!(
+                        "lights      {}, light {} selected, local viewer {}",
+                        if scene.light_positional {
+                            "positional"
+                        } else {
+                            "directional"
+                        },
+                        scene.light,
+                        if scene.local_viewer { "on" } else { "off" }
+                    ),
+                    format!("stereo      {}", scene.stereo.name()),
+                    format!("frame       {:.1} ms", f.frame_ms),
+                    format!(
+                        "compile     {}",
+                        f.status
+                            .last_compile_ms
+                            .map_or("-".into(), |ms| format!("{ms:.1} ms"))
+                    ),
+                    format!(
+                        "reload      {} ({} builds, watching {})",
+                        if f.status.shader_errors.is_empty() {
+                            "ok"
+                        } else {
+                            "ERROR"
+                        },
+                        f.status.compiles,
+                        f.workspace
+                    ),
+                ];
+                for line in lines {
+                    ui.label(RichText::new(line).monospace());
+                }
+                ui.label(RichText::new("F1 hides this").small());
+            });
+        });
+}
+
+fn errors_window(ctx: &egui::Context, status: &Status) {
+    if status.shader_errors.is_empty() && status.texture_errors.is_empty() {
+        return;
+    }
+    egui::Area::new(egui::Id::unique("relief-errors"))
+        .anchor(Align2::LEFT_BOTTOM, [8.0, -8.0])
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style())
+                .fill(Color32::from_black_alpha(220))
+                .show(ui, |ui| {
+                    if !status.shader_errors.is_empty() {
+                        ui.label(
+                            RichText::new("shader error: the last good program stays on screen")
+                                .strong(),
+                        );
+                    }
+                    for line in status.shader_errors.iter().chain(&status.texture_errors) {
+                        ui.label(
+                            RichText::new(line)
+                                .monospace()
+                                .color(Color32::from_rgb(255, 120, 110)),
+                        );
+                    }
+                });
+        });
+}
