@@ -12,19 +12,18 @@ uniform vec3 uMatDiffuse;
 uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
 uniform sampler2D uColorMap;
 uniform bool uShowNormals;  // key n
-uniform int uOutput;        // 0: lit colour, 1: world position, 2: world normal
+uniform int uOutput;        // with RELIEF_AOV: 1 world position, 2 world normal
 
 out vec4 fragColor;
 
 void main() {
-    if (uOutput != 0) {
-        // Evaluate the exact surface at this pixel's (x, y), not its tessellated chords,
-        // so that tests can compare every pixel with the CPU function.
-        vec3 p = surfacePoint(vParam);
-        if (abs(p.z) > 2.0) discard;
-        fragColor = vec4(uOutput == 1 ? p : surfaceNormal(vParam), 1.0);
-        return;
-    }
+#if RELIEF_AOV
+    // Numeric outputs: the exact surface at this pixel's (x, y), not its tessellated
+    // chords, so tests can compare every pixel with the CPU function.
+    vec3 p = surfacePoint(vParam);
+    if (abs(p.z) > 2.0) discard;
+    fragColor = vec4(uOutput == 1 ? p : surfaceNormal(vParam), 1.0);
+#else
     vec3 n = normalize(vNormal);
     if (uShowNormals) {
         fragColor = vec4(0.5 + 0.5 * n, 1.0);
@@ -33,4 +32,5 @@ void main() {
     vec3 posEye = (uView * vec4(vWorldPos, 1.0)).xyz;
     vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;
     fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);
+#endif
 }

@@ -6,6 +6,7 @@
 
 pub mod app;
 pub mod capture;
+pub mod check;
 pub mod gpu;
 pub mod live;
 pub mod overlay;

@@ -51,7 +51,10 @@ impl Live {
             shader_dir: workspace.shader_dir().map(|d| canonical(&d)),
             texture_dir: workspace.texture_dir().map(|d| canonical(&d)),
             include_dirs: Vec::new(),
-            status: Status::default(),
+            status: Status {
+                last_compile_ms: Some(renderer.compile_ms),
+                ..Status::default()
+            },
         };
         live.track(renderer);
         live

@@ -75,6 +75,11 @@ enum Verb {
         #[command(flatten)]
         scene: SceneArgs,
     },
+    /// Compile every shader program headless and print all diagnostics (exit 1 on errors).
+    Check {
+        /// Workspace folders, shaders/ folders or shader files (default: the workspace).
+        paths: Vec<PathBuf>,
+    },
     /// Write the default shaders/, scripts/ and textures/ into DIR to edit.
     Init {
         /// The folder to create or fill (existing files are kept).
@@ -165,8 +170,16 @@ fn shot(
     print_state: bool,
     args: &SceneArgs,
 ) -> Result<(), Failure> {
+    let started = std::time::Instant::now();
+    let since = |what: &str| {
+        log::info!(
+            "shot: {what} at {:.1} ms",
+            started.elapsed().as_secs_f64() * 1e3
+        )
+    };
     let workspace = Workspace::open(root).map_err(usage)?;
     let images = textures(&workspace);
+    since("textures decoded");
     let mut scene = scene_from(args, size, images.len())?;
     let print = |scene: &Scene| {
         for line in scene.state_lines() {
@@ -182,6 +195,7 @@ fn shot(
     };
     check_extension(&output, aov)?;
     let (offscreen, refused) = Offscreen::new(&workspace, &images).map_err(usage)?;
+    since("context, programs and textures ready");
     for e in &refused {
         eprintln!("relief: {e} (skipped)");
     }
@@ -195,10 +209,46 @@ fn shot(
         Aov::Normal => Output::Normal,
     };
     let frame = offscreen.render(&scene, mode).map_err(usage)?;
+    since("frame read back");
     frame.save(&output).map_err(usage)?;
+    since("image written");
     if print_state {
         print(&scene);
     }
+    Ok(())
+}
+
+fn check(root: &Path, paths: &[PathBuf]) -> Result<(), Failure> {
+    let targets: Vec<(PathBuf, Option<PathBuf>)> = if paths.is_empty() {
+        vec![(root.to_path_buf(), None)]
+    } else {
+        paths
+            .iter()
+            .map(|p| relief::check::resolve(p))
+            .collect::<Result<_, _>>()
+            .map_err(usage)?
+    };
+    let workspaces: Vec<(Workspace, Option<PathBuf>)> = targets
+        .into_iter()
+        .map(|(r, f)| Workspace::open(&r).map(|w| (w, f)))
+        .collect::<Result<_, _>>()
+        .map_err(usage)?;
+    let headless = relief::gpu::headless::Headless::new().map_err(usage)?;
+    let mut report = relief::check::Report::default();
+    for (ws, file) in &workspaces {
+        relief::check::check_workspace(&headless.gpu, ws, file.as_deref(), &mut report);
+    }
+    for line in &report.lines {
+        println!("{line}");
+    }
+    let summary = format!(
+        "relief check: {} program(s), {} error(s)",
+        report.programs, report.errors
+    );
+    if report.errors > 0 {
+        return Err(Failure(summary, 1));
+    }
+    eprintln!("{summary}");
     Ok(())
 }
 
@@ -223,6 +273,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             no_scripts_yet(&script)?;
             shot(&root, output, size, aov, print_state, &scene)
         }
+        Some(Verb::Check { paths }) => check(&root, &paths),
         Some(Verb::Init { dir }) => {
             let (written, kept) = Workspace::init(&dir).map_err(usage)?;
             println!(
@@ -237,7 +288,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
 }
 
+/// Mesa's llvmpipe compiles shaders far faster without LLVM's optimisation passes, and
+/// relief's frames are bound by rasterisation, not shader code: take that default unless the
+/// user chose otherwise. Must run before any thread starts (it edits the environment).
+fn software_rendering_defaults() {
+    if std::env::var_os("GALLIVM_PERF").is_none() {
+        // SAFETY (edition 2021: safe, but documented as unsound with concurrent readers):
+        // called first thing in main, while the process has one thread.
+        std::env::set_var("GALLIVM_PERF", "no_opt");
+    }
+}
+
 fn main() -> ExitCode {
+    software_rendering_defaults();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     std::panic::set_hook(Box::new(|info| {
         eprintln!("relief: internal error (please report): {info}");
@@ -264,7 +327,11 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure(message, code)) => {
             for line in message.lines() {
-                eprintln!("relief: {line}");
+                if line.starts_with("relief") {
+                    eprintln!("{line}");
+                } else {
+                    eprintln!("relief: {line}");
+                }
             }
             ExitCode::from(code)
         }

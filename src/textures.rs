@@ -182,6 +182,37 @@ pub fn load_all(dir: Option<&Path>) -> (Vec<TextureImage>, Vec<TextureError>) {
 }
 
 impl TextureImage {
+    /// The next mipmap level: each texel the mean of a 2×2 block (edges clamp for odd sizes).
+    /// Done on the CPU because llvmpipe's glGenerateMipmap JIT-compiles a blit per format,
+    /// which cost ~18 ms per texture at start-up.
+    pub fn half(&self) -> TextureImage {
+        let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
+        let mut texels = Vec::with_capacity((w * h * 4) as usize);
+        for j in 0..h {
+            for i in 0..w {
+                let (i0, j0) = ((2 * i).min(self.width - 1), (2 * j).min(self.height - 1));
+                let (i1, j1) = (
+                    (2 * i + 1).min(self.width - 1),
+                    (2 * j + 1).min(self.height - 1),
+                );
+                for c in 0..4 {
+                    let at = |x: u32, y: u32| {
+                        self.texels[4 * (y as usize * self.width as usize + x as usize) + c] as u32
+                    };
+                    let sum = at(i0, j0) + at(i1, j0) + at(i0, j1) + at(i1, j1);
+                    texels.push(((sum + 2) / 4) as u16);
+                }
+            }
+        }
+        TextureImage {
+            name: self.name.clone(),
+            hash: self.hash,
+            width: w,
+            height: h,
+            texels,
+        }
+    }
+
     /// The texel at column i, row j (GL orientation), RGBA in [0, 1].
     pub fn texel(&self, i: u32, j: u32) -> [f32; 4] {
         let k = 4 * (j as usize * self.width as usize + i as usize);
@@ -245,6 +276,26 @@ mod tests {
             (t.displacement(1.0, 2.0, 0.0) - 0.1).abs() < 1e-6,
             "white gives 3/30"
         );
+    }
+
+    #[test]
+    fn half_averages_blocks_and_clamps_odd_edges() {
+        let t = tiny().half();
+        assert_eq!((t.width, t.height), (1, 1));
+        assert_eq!(
+            t.texel(0, 0)[0],
+            32768.0 / 65535.0,
+            "black and white average to grey"
+        );
+        let odd = TextureImage {
+            name: "o".into(),
+            hash: 0,
+            width: 3,
+            height: 1,
+            texels: vec![0; 12],
+        }
+        .half();
+        assert_eq!((odd.width, odd.height), (1, 1));
     }
 
     #[test]

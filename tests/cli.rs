@@ -296,3 +296,50 @@ fn no_gl_driver_at_all_is_one_clear_line() {
     assert!(err.contains("EGL"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn check_lints_every_program_and_sets_the_exit_code() {
+    let ws = temp("check");
+    let root = ws.to_str().unwrap();
+    assert!(relief(&["init", root]).status.success());
+    let clean = relief(&["check", root]);
+    assert_eq!(clean.status.code(), Some(0), "{}", stderr(&clean));
+    assert!(
+        clean.stdout.is_empty(),
+        "a clean check prints no diagnostics"
+    );
+    // One error in each program, one of them inside an include.
+    let tese = ws.join("shaders/surface.tese");
+    let text = std::fs::read_to_string(&tese)
+        .unwrap()
+        .replace("vParam = xy;", "vParam = xyz;");
+    let line = text
+        .lines()
+        .position(|l| l.contains("vParam = xyz;"))
+        .unwrap()
+        + 1;
+    std::fs::write(&tese, text).unwrap();
+    let deco = ws.join("shaders/deco.frag");
+    std::fs::write(
+        &deco,
+        "#version 410 core\nout vec4 fragColor;\nvoid main() {\n    fragColor = nothing;\n}\n",
+    )
+    .unwrap();
+    let o = relief(&["check", root]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(o.status.code(), Some(1), "{out}{}", stderr(&o));
+    let tese_line = format!("{}:{line}:14: error: `xyz' undeclared", tese.display());
+    let deco_line = format!("{}:4:17: error: `nothing' undeclared", deco.display());
+    assert!(out.lines().any(|l| l == tese_line), "{tese_line} in\n{out}");
+    assert!(out.lines().any(|l| l == deco_line), "{deco_line} in\n{out}");
+    assert!(
+        stderr(&o).contains("3 program(s), 2 error(s)"),
+        "{}",
+        stderr(&o)
+    );
+    // A file path checks its workspace; an unknown path is bad usage.
+    let o = relief(&["check", deco.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_bad_input(&["check", "/no/such/path"], "/no/such/path");
+    let _ = std::fs::remove_dir_all(&ws);
+}

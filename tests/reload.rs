@@ -3,7 +3,7 @@
 
 use relief::capture::Offscreen;
 use relief::live::Live;
-use relief::render::{Sources, SURFACE_STAGES};
+use relief::render::{Kind, Sources};
 use relief::scene::{Command, Scene};
 use relief::watch::{Batch, Watcher};
 use relief::workspace::Workspace;
@@ -118,9 +118,9 @@ impl Harness {
             "{:?}",
             self.live.status.shader_errors
         );
-        let on_disk = Sources::assemble(&self.ws, &SURFACE_STAGES).unwrap().hash;
+        let on_disk = Sources::assemble(&self.ws, Kind::Surface).unwrap().hash;
         assert_eq!(
-            self.o.renderer.program_hashes().0,
+            self.o.renderer.program_hash(Kind::Surface),
             on_disk,
             "the live program is the file's content"
         );

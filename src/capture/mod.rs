@@ -85,9 +85,13 @@ impl Offscreen {
         loader: &dyn Loader,
         textures: &[TextureImage],
     ) -> Result<(Offscreen, Vec<String>), OffscreenError> {
+        let t = std::time::Instant::now();
         let headless = Headless::new()?;
+        log::debug!("context in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let mut renderer = Renderer::new(&headless.gpu, loader)?;
+        log::debug!("+ programs at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let errors = renderer.set_textures(&headless.gpu, textures);
+        log::debug!("+ textures at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         Ok((Offscreen { renderer, headless }, errors))
     }
 

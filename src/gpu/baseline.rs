@@ -5,7 +5,7 @@
 //! times this against [`crate::render::Renderer::draw`] to price the renderer's structure.
 
 use super::{Gpu, Target};
-use crate::render::{geometry, DECO_STAGES, SURFACE_STAGES};
+use crate::render::{geometry, Kind};
 use crate::scene::{self, camera::Eye, Scene};
 use crate::shader_pp::{self, Loader};
 use glam::{Mat4, Vec3, Vec4};
@@ -24,17 +24,13 @@ pub struct Baseline {
     lights: [Vec3; 2],
 }
 
-fn compile(
-    gl: &glow::Context,
-    loader: &dyn Loader,
-    stages: &[(super::Stage, &str)],
-) -> Result<glow::Program, String> {
+fn compile(gl: &glow::Context, loader: &dyn Loader, kind: Kind) -> Result<glow::Program, String> {
     // SAFETY: object creation on the current context; failures return before use.
     unsafe {
         let program = gl.create_program()?;
-        for (stage, file) in stages {
-            let source = shader_pp::assemble(loader, file, &crate::render::programs::defines())
-                .map_err(|e| e.to_string())?;
+        for (stage, file) in kind.stages() {
+            let source =
+                shader_pp::assemble(loader, file, &kind.defines()).map_err(|e| e.to_string())?;
             let shader = gl.create_shader(stage_enum(*stage))?;
             gl.shader_source(shader, &source.source);
             gl.compile_shader(shader);
@@ -99,8 +95,8 @@ impl Baseline {
     /// Compiles the shaders and sets every uniform for `scene` once (mono, colour output).
     pub fn new(gpu: &Gpu, loader: &dyn Loader, scene: &Scene) -> Result<Baseline, String> {
         let gl = &*gpu.gl;
-        let surface = compile(gl, loader, &SURFACE_STAGES)?;
-        let deco = compile(gl, loader, &DECO_STAGES)?;
+        let surface = compile(gl, loader, Kind::Surface)?;
+        let deco = compile(gl, loader, Kind::Deco)?;
         let view = scene.view();
         let proj = scene.projection(Eye::Mono);
         let (sv, si) = geometry::sphere(12, 24);

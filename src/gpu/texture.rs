@@ -17,13 +17,10 @@ pub struct Texture {
 impl Texture {
     pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, String> {
         let gl = gpu.gl.clone();
-        let bytes: &[u8] = {
-            let t = &image.texels;
+        fn bytes(t: &[u16]) -> &[u8] {
             // SAFETY: u16 texels viewed as bytes; any bit pattern is a valid u8.
-            unsafe {
-                std::slice::from_raw_parts(t.as_ptr().cast(), std::mem::size_of_val(t.as_slice()))
-            }
-        };
+            unsafe { std::slice::from_raw_parts(t.as_ptr().cast(), std::mem::size_of_val(t)) }
+        }
         // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
         unsafe {
             let max = gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as u32;
@@ -36,18 +33,27 @@ impl Texture {
             let raw = gl.create_texture()?;
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 2);
-            gl.tex_image_2d(
-                glow::TEXTURE_2D,
-                0,
-                glow::RGBA16 as i32,
-                image.width as i32,
-                image.height as i32,
-                0,
-                glow::RGBA,
-                glow::UNSIGNED_SHORT,
-                glow::PixelUnpackData::Slice(Some(bytes)),
-            );
-            gl.generate_mipmap(glow::TEXTURE_2D);
+            // Every mipmap level, made on the CPU (see TextureImage::half).
+            let mut level_image = std::borrow::Cow::Borrowed(image);
+            let mut level = 0;
+            loop {
+                gl.tex_image_2d(
+                    glow::TEXTURE_2D,
+                    level,
+                    glow::RGBA16 as i32,
+                    level_image.width as i32,
+                    level_image.height as i32,
+                    0,
+                    glow::RGBA,
+                    glow::UNSIGNED_SHORT,
+                    glow::PixelUnpackData::Slice(Some(bytes(&level_image.texels))),
+                );
+                if level_image.width == 1 && level_image.height == 1 {
+                    break;
+                }
+                level_image = std::borrow::Cow::Owned(level_image.half());
+                level += 1;
+            }
             gl.tex_parameter_i32(
                 glow::TEXTURE_2D,
                 glow::TEXTURE_MIN_FILTER,

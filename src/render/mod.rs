@@ -11,7 +11,7 @@ use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
-pub use programs::{LiveProgram, Sources, DECO_STAGES, SURFACE_STAGES};
+pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, SURFACE_STAGES};
 use std::time::Instant;
 
 /// What a frame writes into its target.
@@ -46,8 +46,10 @@ pub enum Refresh {
 }
 
 pub struct Renderer {
-    surface: LiveProgram,
-    deco: LiveProgram,
+    /// Indexed by [`Kind`]: colour surface, numeric-output surface, decorations.
+    programs: Vec<LiveProgram>,
+    /// How long the first build of all programs took.
+    pub compile_ms: f64,
     patch: Mesh,
     cube: Mesh,
     axes: Mesh,
@@ -65,15 +67,19 @@ struct LiveTexture {
 
 impl Renderer {
     pub fn new(gpu: &Gpu, loader: &dyn Loader) -> Result<Renderer, RenderError> {
-        let surface = LiveProgram::build(gpu, loader, &SURFACE_STAGES)?;
-        let deco = LiveProgram::build(gpu, loader, &DECO_STAGES)?;
+        let started = Instant::now();
+        let programs = Kind::ALL
+            .iter()
+            .map(|&kind| LiveProgram::build(gpu, loader, kind))
+            .collect::<Result<Vec<_>, _>>()?;
+        let compile_ms = started.elapsed().as_secs_f64() * 1e3;
         let (sphere_v, sphere_i) = geometry::sphere(12, 24);
         let mesh = |p, v: &[f32], layout: &[i32], i: Option<&[u32]>| {
             Mesh::new(gpu, p, v, layout, i).map_err(RenderError::Mesh)
         };
         Ok(Renderer {
-            surface,
-            deco,
+            programs,
+            compile_ms,
             patch: mesh(Primitive::Patches4, &geometry::PATCH, &[2], None)?,
             cube: mesh(Primitive::Lines, &geometry::box_lines(), &[3, 3], None)?,
             axes: mesh(Primitive::Lines, &geometry::axes_lines(), &[3, 3], None)?,
@@ -179,54 +185,57 @@ impl Renderer {
         loader: &dyn Loader,
         force: bool,
     ) -> Result<Refresh, RenderError> {
-        let surface = Sources::assemble(loader, &SURFACE_STAGES)?;
-        let deco = Sources::assemble(loader, &DECO_STAGES)?;
-        let surface_changed = force || surface.hash != self.surface.hash;
-        let deco_changed = force || deco.hash != self.deco.hash;
-        if !surface_changed && !deco_changed {
+        let sources = Kind::ALL
+            .iter()
+            .map(|&kind| Sources::assemble(loader, kind))
+            .collect::<Result<Vec<_>, _>>()?;
+        let changed: Vec<bool> = sources
+            .iter()
+            .zip(&self.programs)
+            .map(|(s, live)| force || s.hash != live.hash)
+            .collect();
+        if !changed.contains(&true) {
             return Ok(Refresh::Unchanged);
         }
         let started = Instant::now();
-        let new_surface = if surface_changed {
-            Some(surface.link(gpu)?)
-        } else {
-            None
-        };
-        let new_deco = if deco_changed {
-            Some(deco.link(gpu)?)
-        } else {
-            None
-        };
-        let compile_ms = started.elapsed().as_secs_f64() * 1e3;
-        if let Some(program) = new_surface {
-            self.surface = LiveProgram {
-                program,
-                hash: surface.hash,
-                files: surface.files(),
-            };
+        let mut linked = Vec::new();
+        for (source, &changed) in sources.iter().zip(&changed) {
+            linked.push(if changed {
+                Some(source.link(gpu)?)
+            } else {
+                None
+            });
         }
-        if let Some(program) = new_deco {
-            self.deco = LiveProgram {
-                program,
-                hash: deco.hash,
-                files: deco.files(),
-            };
+        let compile_ms = started.elapsed().as_secs_f64() * 1e3;
+        // Everything linked: swap the new programs in.
+        for ((slot, source), program) in self.programs.iter_mut().zip(sources).zip(linked) {
+            if let Some(program) = program {
+                *slot = LiveProgram {
+                    program,
+                    hash: source.hash,
+                    files: source.files(),
+                };
+            }
         }
         Ok(Refresh::Rebuilt { compile_ms })
     }
 
     /// The shader files the live programs were built from (includes too).
     pub fn shader_files(&self) -> Vec<String> {
-        let mut files = self.surface.files.clone();
-        files.extend(self.deco.files.iter().cloned());
+        let mut files: Vec<String> = self
+            .programs
+            .iter()
+            .flat_map(|p| p.files.iter().cloned())
+            .collect();
         files.sort();
         files.dedup();
         files
     }
 
-    /// Identifies the live programs' sources (changes exactly when a rebuild went live).
-    pub fn program_hashes(&self) -> (u64, u64) {
-        (self.surface.hash, self.deco.hash)
+    /// Identifies the live program of `kind` by its source (changes exactly when a rebuild
+    /// of it went live).
+    pub fn program_hash(&self, kind: Kind) -> u64 {
+        self.programs[kind as usize].hash
     }
 
     /// Draws one frame of `scene` into `target`.
@@ -267,7 +276,12 @@ impl Renderer {
     }
 
     fn draw_surface(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4, output: Output) {
-        let p = &self.surface.program;
+        let kind = if output == Output::Color {
+            Kind::Surface
+        } else {
+            Kind::SurfaceAov
+        };
+        let p = &self.programs[kind as usize].program;
         p.bind();
         p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
         p.set_mat4("uView", &view);
@@ -323,7 +337,7 @@ impl Renderer {
     }
 
     fn draw_decorations(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4) {
-        let d = &self.deco.program;
+        let d = &self.programs[Kind::Deco as usize].program;
         d.bind();
         d.set_mat4("uView", &view);
         d.set_mat4("uProj", &proj);

@@ -16,13 +16,35 @@ pub const SURFACE_STAGES: [(Stage, &str); 4] = [
 pub const DECO_STAGES: [(Stage, &str); 2] =
     [(Stage::Vertex, "deco.vert"), (Stage::Fragment, "deco.frag")];
 
-/// Lines the preprocessor adds after `#version` (their origin is `<defines>`).
-pub fn defines() -> Vec<(String, String)> {
-    vec![
-        ("RELIEF".to_string(), "1".to_string()),
-        // The finite-difference step of the normals, in world units (SPEC §1).
-        ("RELIEF_EPSILON".to_string(), "0.01".to_string()),
-    ]
+/// The renderer's programs. The numeric outputs are a variant of the surface program
+/// (`RELIEF_AOV 1`), so the colour program carries none of their per-pixel evaluation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Surface,
+    SurfaceAov,
+    Deco,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 3] = [Kind::Surface, Kind::SurfaceAov, Kind::Deco];
+
+    pub fn stages(self) -> &'static [(Stage, &'static str)] {
+        match self {
+            Kind::Surface | Kind::SurfaceAov => &SURFACE_STAGES,
+            Kind::Deco => &DECO_STAGES,
+        }
+    }
+
+    /// Lines the preprocessor adds after `#version` (their origin is `<defines>`).
+    pub fn defines(self) -> Vec<(String, String)> {
+        let aov = if self == Kind::SurfaceAov { "1" } else { "0" };
+        vec![
+            ("RELIEF".to_string(), "1".to_string()),
+            // The finite-difference step of the normals, in world units (SPEC §1).
+            ("RELIEF_EPSILON".to_string(), "0.01".to_string()),
+            ("RELIEF_AOV".to_string(), aov.to_string()),
+        ]
+    }
 }
 
 /// A program's assembled stages, with a hash of all their text.
@@ -32,8 +54,9 @@ pub struct Sources {
 }
 
 impl Sources {
-    pub fn assemble(loader: &dyn Loader, stages: &[(Stage, &str)]) -> Result<Sources, RenderError> {
-        let defines = defines();
+    pub fn assemble(loader: &dyn Loader, kind: Kind) -> Result<Sources, RenderError> {
+        let defines = kind.defines();
+        let stages = kind.stages();
         let mut hasher = std::collections::hash_map::DefaultHasher::new();
         let mut out = Vec::new();
         for (stage, file) in stages {
@@ -85,12 +108,8 @@ pub struct LiveProgram {
 }
 
 impl LiveProgram {
-    pub fn build(
-        gpu: &Gpu,
-        loader: &dyn Loader,
-        stages: &[(Stage, &str)],
-    ) -> Result<LiveProgram, RenderError> {
-        let sources = Sources::assemble(loader, stages)?;
+    pub fn build(gpu: &Gpu, loader: &dyn Loader, kind: Kind) -> Result<LiveProgram, RenderError> {
+        let sources = Sources::assemble(loader, kind)?;
         Ok(LiveProgram {
             program: sources.link(gpu)?,
             hash: sources.hash,
