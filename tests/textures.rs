@@ -155,6 +155,21 @@ fn anaglyph_is_the_left_eye_in_red_and_the_right_eye_in_cyan() {
     assert!(channel_mismatch(&left, &mono, &[0, 1, 2]) > n / 100);
 }
 
+/// Mean absolute difference over the colour channels, in 8-bit levels.
+fn mean_abs_diff(a: &RgbaImage, b: &RgbaImage) -> f64 {
+    let total: f64 = a
+        .pixels()
+        .zip(b.pixels())
+        .map(|(p, q)| {
+            (0..3)
+                .map(|c| (p[c] as f64 - q[c] as f64).abs())
+                .sum::<f64>()
+                / 3.0
+        })
+        .sum();
+    total / (a.width() * a.height()) as f64
+}
+
 #[test]
 fn double_is_each_eye_squeezed_into_half_the_width() {
     let o = offscreen();
@@ -170,33 +185,13 @@ fn double_is_each_eye_squeezed_into_half_the_width() {
             image::Rgba([0, 1, 2, 3].map(|c| ((a[c] as u16 + b[c] as u16) / 2) as u8))
         });
         let half = image::imageops::crop_imm(&double, x0, 0, 450, 600).to_image();
-        let diff: f64 = half
-            .pixels()
-            .zip(squeezed.pixels())
-            .map(|(p, q)| {
-                (0..3)
-                    .map(|c| (p[c] as f64 - q[c] as f64).abs())
-                    .sum::<f64>()
-                    / 3.0
-            })
-            .sum::<f64>()
-            / (450.0 * 600.0);
+        let diff = mean_abs_diff(&half, &squeezed);
         assert!(
             diff < 4.0,
             "{stereo:?} half differs from the squeezed eye by {diff:.2} levels on average"
         );
         let other = image::imageops::crop_imm(&double, 450 - x0, 0, 450, 600).to_image();
-        let wrong: f64 = other
-            .pixels()
-            .zip(squeezed.pixels())
-            .map(|(p, q)| {
-                (0..3)
-                    .map(|c| (p[c] as f64 - q[c] as f64).abs())
-                    .sum::<f64>()
-                    / 3.0
-            })
-            .sum::<f64>()
-            / (450.0 * 600.0);
+        let wrong = mean_abs_diff(&other, &squeezed);
         assert!(
             wrong > diff * 1.5,
             "{stereo:?}: the other half is a different eye ({wrong:.2} vs {diff:.2})"
