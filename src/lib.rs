@@ -12,6 +12,7 @@ pub mod live;
 pub mod overlay;
 pub mod render;
 pub mod scene;
+pub mod script;
 pub mod shader_pp;
 pub mod texgen;
 pub mod textures;

@@ -75,6 +75,12 @@ enum Verb {
         #[command(flatten)]
         scene: SceneArgs,
     },
+    /// Print the GLSL that relief generates from a script's surfaces (preview: the renderer
+    /// does not use script surfaces yet).
+    Transpile {
+        /// The Rhai script.
+        script: PathBuf,
+    },
     /// Compile every shader program headless and print all diagnostics (exit 1 on errors).
     Check {
         /// Workspace folders, shaders/ folders or shader files (default: the workspace).
@@ -274,6 +280,21 @@ fn run(cli: Cli) -> Result<(), Failure> {
             shot(&root, output, size, aov, print_state, &scene)
         }
         Some(Verb::Check { paths }) => check(&root, &paths),
+        Some(Verb::Transpile { script }) => {
+            let shown = script.display().to_string();
+            let source =
+                std::fs::read_to_string(&script).map_err(|e| usage(format!("{shown}: {e}")))?;
+            let loaded = relief::script::Script::load(&shown, &source)
+                .map_err(|e| Failure(e.to_string(), 1))?;
+            for s in &loaded.surfaces {
+                println!(
+                    "// surface {:?}: {} (from `{}`)",
+                    s.name, s.glsl, s.function
+                );
+            }
+            println!("{}", loaded.glsl);
+            Ok(())
+        }
         Some(Verb::Init { dir }) => {
             let (written, kept) = Workspace::init(&dir).map_err(usage)?;
             println!(

@@ -1,0 +1,307 @@
+//! Rhai scenes (in progress): a sandboxed engine, `surface(name, f)` registrations, the
+//! CPU evaluation of each surface, and its GLSL translation ([`translate`]).
+//!
+//! Scripts are data producers: this module never touches GL.
+
+pub mod translate;
+
+use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, OptimizationLevel, Position, Scope, AST};
+use std::sync::{Arc, Mutex};
+use translate::{TranslateError, Translator};
+
+/// Per-call operation budget: an infinite loop stops long before 100 ms.
+pub const MAX_OPERATIONS: u64 = 200_000;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}:{col}: error: {message}")]
+pub struct ScriptError {
+    pub file: String,
+    pub line: usize,
+    pub col: usize,
+    pub message: String,
+}
+
+/// One `surface(name, f)` of a script.
+#[derive(Debug, Clone)]
+pub struct Surface {
+    pub name: String,
+    /// The Rhai function behind it (a named function or a closure's generated name).
+    pub function: String,
+    pub glsl: String,
+}
+
+/// A loaded script: its surfaces, translated, and what the CPU needs to evaluate them.
+pub struct Script {
+    pub file: String,
+    engine: Engine,
+    ast: AST,
+    pub surfaces: Vec<Surface>,
+    /// The translated GLSL of every surface and helper it calls.
+    pub glsl: String,
+}
+
+/// The error inside nested function calls: its position is where the problem is.
+fn innermost(e: &EvalAltResult) -> &EvalAltResult {
+    match e {
+        EvalAltResult::ErrorInFunctionCall(_, _, inner, _) => innermost(inner),
+        other => other,
+    }
+}
+
+fn message(e: &EvalAltResult) -> String {
+    let e = innermost(e);
+    // Rhai appends " (line L, position C)"; the position is reported separately.
+    let text = e.to_string();
+    match text.rfind(" (line ") {
+        Some(i) => text[..i].to_string(),
+        None => text,
+    }
+}
+
+fn position_error(file: &str, pos: Position, message: String) -> ScriptError {
+    ScriptError {
+        file: file.to_string(),
+        line: pos.line().unwrap_or(0),
+        col: pos.position().unwrap_or(0),
+        message,
+    }
+}
+
+fn number(v: &Dynamic) -> Result<f64, Box<EvalAltResult>> {
+    v.as_float()
+        .or_else(|_| v.as_int().map(|i| i as f64))
+        .map_err(|t| format!("expected a number, got {t}").into())
+}
+
+/// A sandboxed engine: no modules, no eval, bounded operations, depth and sizes, and the
+/// math built-ins with GLSL's float semantics (so CPU and GPU agree).
+pub fn engine() -> Engine {
+    let mut e = Engine::new();
+    e.set_optimization_level(OptimizationLevel::None);
+    e.set_max_operations(MAX_OPERATIONS);
+    e.set_max_call_levels(32);
+    e.set_max_expr_depths(64, 32);
+    e.set_max_string_size(10_000);
+    e.set_max_array_size(10_000);
+    e.set_max_map_size(1_000);
+    e.disable_symbol("eval");
+    // Registered operators must win over the built-in integer ones.
+    e.set_fast_operators(false);
+    // Integer literals are floats in GLSL: make integer division and powers float too.
+    e.register_fn("/", |a: i64, b: i64| a as f64 / b as f64);
+    e.register_fn("**", |a: i64, b: i64| (a as f64).powf(b as f64));
+    macro_rules! unary {
+        ($($name:literal => $f:expr),* $(,)?) => {$(
+            e.register_fn($name, |a: Dynamic| -> Result<f64, Box<EvalAltResult>> {
+                let f: fn(f64) -> f64 = $f;
+                Ok(f(number(&a)?))
+            });
+        )*};
+    }
+    unary! {
+        "sin" => f64::sin, "cos" => f64::cos, "tan" => f64::tan, "asin" => f64::asin,
+        "acos" => f64::acos, "atan" => f64::atan, "sinh" => f64::sinh, "cosh" => f64::cosh,
+        "tanh" => f64::tanh, "exp" => f64::exp, "ln" => f64::ln, "log" => f64::log10,
+        "sqrt" => f64::sqrt, "abs" => f64::abs,
+        "sign" => |v| if v > 0.0 { 1.0 } else if v < 0.0 { -1.0 } else { 0.0 },
+        "floor" => f64::floor, "ceil" => f64::ceil, "fract" => |v| v - v.floor(),
+    }
+    macro_rules! binary {
+        ($($name:literal => $f:expr),* $(,)?) => {$(
+            e.register_fn($name, |a: Dynamic, b: Dynamic| -> Result<f64, Box<EvalAltResult>> {
+                let f: fn(f64, f64) -> f64 = $f;
+                Ok(f(number(&a)?, number(&b)?))
+            });
+        )*};
+    }
+    binary! {
+        "atan" => f64::atan2, "atan2" => f64::atan2, "min" => f64::min, "max" => f64::max,
+        "pow" => f64::powf, "step" => |edge, v| if v < edge { 0.0 } else { 1.0 },
+    }
+    macro_rules! ternary {
+        ($($name:literal => $f:expr),* $(,)?) => {$(
+            e.register_fn($name, |a: Dynamic, b: Dynamic, c: Dynamic| -> Result<f64, Box<EvalAltResult>> {
+                let f: fn(f64, f64, f64) -> f64 = $f;
+                Ok(f(number(&a)?, number(&b)?, number(&c)?))
+            });
+        )*};
+    }
+    ternary! {
+        "clamp" => |v, lo, hi| v.max(lo).min(hi),
+        "mix" => |a, b, t| a + (b - a) * t,
+        "smoothstep" => |e0, e1, v| { let t = ((v - e0) / (e1 - e0)).clamp(0.0, 1.0); t * t * (3.0 - 2.0 * t) },
+    }
+    // Volatile in name only (stable in 1.27): resolves the names every surface may read.
+    #[allow(deprecated)]
+    e.on_var(|name, _, _| {
+        Ok(match name {
+            "PI" => Some(Dynamic::from_float(std::f64::consts::PI)),
+            "E" => Some(Dynamic::from_float(std::f64::consts::E)),
+            "time" => Some(Dynamic::from_float(0.0)),
+            _ => None,
+        })
+    });
+    e
+}
+
+impl Script {
+    /// Compiles and runs a script, collecting its surfaces and translating them to GLSL.
+    pub fn load(file: &str, source: &str) -> Result<Script, ScriptError> {
+        let mut engine = engine();
+        let found: Arc<Mutex<Vec<(String, FnPtr, Position)>>> = Arc::default();
+        let sink = found.clone();
+        engine.register_fn(
+            "surface",
+            move |ctx: rhai::NativeCallContext, name: &str, f: FnPtr| {
+                if let Ok(mut list) = sink.lock() {
+                    list.push((name.to_string(), f, ctx.call_position()));
+                }
+            },
+        );
+        let ast = engine.compile(source).map_err(|e| {
+            position_error(
+                file,
+                e.position(),
+                e.to_string()
+                    .split(" (line ")
+                    .next()
+                    .unwrap_or_default()
+                    .to_string(),
+            )
+        })?;
+        engine
+            .run_ast(&ast)
+            .map_err(|e| position_error(file, innermost(&e).position(), message(&e)))?;
+        let found = found.lock().map(|l| l.clone()).unwrap_or_default();
+        let mut translator = Translator::new(&ast, Vec::<String>::new());
+        let mut surfaces = Vec::new();
+        for (name, f, pos) in found {
+            if f.is_curried() {
+                return Err(position_error(file, pos, format!("surface {name:?}: a closure that captures variables can't be translated to GLSL")));
+            }
+            let glsl = translator.function(f.fn_name(), 2, pos).map_err(
+                |TranslateError { line, col, message }| ScriptError {
+                    file: file.to_string(),
+                    line,
+                    col,
+                    message,
+                },
+            )?;
+            surfaces.push(Surface {
+                name,
+                function: f.fn_name().to_string(),
+                glsl,
+            });
+        }
+        Ok(Script {
+            file: file.to_string(),
+            glsl: format!("{}\n{}", translate::PRELUDE, translator.source()),
+            engine,
+            ast,
+            surfaces,
+        })
+    }
+
+    /// Evaluates surface `index` at (x, y) on the CPU, with the Rhai interpreter.
+    pub fn eval(&self, index: usize, x: f64, y: f64) -> Result<f64, ScriptError> {
+        let s = &self.surfaces[index];
+        let v: Dynamic = self
+            .engine
+            .call_fn(&mut Scope::new(), &self.ast, &s.function, (x, y))
+            .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)))?;
+        number(&v).map_err(|e| position_error(&self.file, Position::NONE, message(&e)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::functions;
+
+    const SURFACES: &str = include_str!("../../scripts/surfaces.rhai");
+
+    #[test]
+    fn the_course_functions_evaluate_as_the_reference_does() {
+        let s = Script::load("scripts/surfaces.rhai", SURFACES).unwrap_or_else(|e| panic!("{e}"));
+        let names: Vec<&str> = s.surfaces.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, &functions::NAMES[1..]);
+        for (i, _) in names.iter().enumerate() {
+            for &(x, y) in &[
+                (0.3, -0.7),
+                (1.5, 1.2),
+                (-1.9, 0.4),
+                (0.0, 0.0),
+                (2.0, -2.0),
+            ] {
+                let cpu = s.eval(i, x, y).unwrap();
+                let reference = functions::eval(i + 1, x as f32, y as f32) as f64;
+                assert!(
+                    (cpu - reference).abs() < 1e-5,
+                    "{} at ({x}, {y}): {cpu} vs {reference}",
+                    names[i]
+                );
+            }
+        }
+        assert!(
+            s.glsl.contains("float rf_saddle_2(float r_x, float r_y)"),
+            "{}",
+            s.glsl
+        );
+    }
+
+    fn error_of(src: &str) -> ScriptError {
+        match Script::load("t.rhai", src) {
+            Ok(_) => panic!("expected an error for:\n{src}"),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn untranslatable_code_is_an_error_at_its_position() {
+        let e = error_of("fn f(x, y) { let s = \"ab\"; s.len() }\nsurface(\"s\", f);");
+        assert_eq!((e.line, e.col), (1, 22), "{e}");
+        assert!(e.message.contains("strings can't be translated"), "{e}");
+        let e = error_of("fn f(x, y) {\n    let s = x;\n    s.len()\n}\nsurface(\"s\", f);");
+        assert_eq!(
+            e.to_string(),
+            "t.rhai:3:6: error: `s.len()` can't be translated to GLSL"
+        );
+        let e = error_of("fn f(x, y) {\n    f(y, x)\n}\nsurface(\"r\", f);");
+        assert_eq!(e.line, 2, "{e}");
+        assert!(e.message.contains("recursion"), "{e}");
+        let e = error_of("fn f(x, y) {\n  let a = [1, 2];\n  x\n}\nsurface(\"a\", f);");
+        assert_eq!((e.line, e.message.contains("arrays")), (2, true), "{e}");
+        let e = error_of("fn f(x, y) { x +* y }");
+        assert_eq!(e.line, 1, "a syntax error has a position: {e}");
+        // An endless loop stops with the line of the call that ran it (rhai 1.27 counts
+        // operations per call, not per statement inside it).
+        let e = error_of("fn f(x, y) { let i = 0; loop { i += 1; } }\nf(1.0, 2.0);");
+        assert!(e.message.contains("Too many operations"), "{e}");
+        assert_eq!(e.line, 2, "{e}");
+        let e = error_of("let i = 0;\nloop { i += 1; }");
+        assert_eq!((e.line, e.col), (2, 13), "{e}");
+    }
+
+    #[test]
+    fn closures_loops_and_branches_translate() {
+        let src = r#"
+            fn bump(v) { if v > 0.0 { v * v } else { 0.0 } }
+            surface("loop", |x, y| {
+                let s = 0.0;
+                for i in 0..4 { s += bump(x - i / 2) * 0.25; }
+                let t = if y < 0 { -y } else { y };
+                s + min(t, 1) + sign(x) * PI / 10
+            });
+        "#;
+        let s = Script::load("t.rhai", src).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.surfaces.len(), 1);
+        // i / 2 is a float division, as in GLSL.
+        let (x, y) = (1.3f64, -0.4f64);
+        let bump = |v: f64| if v > 0.0 { v * v } else { 0.0 };
+        let expected: f64 = (0..4).map(|i| bump(x - i as f64 / 2.0) * 0.25).sum::<f64>()
+            + 0.4
+            + std::f64::consts::PI / 10.0;
+        assert!((s.eval(0, x, y).unwrap() - expected).abs() < 1e-12);
+        assert!(s.glsl.contains("for (int"), "{}", s.glsl);
+    }
+}

@@ -1,0 +1,760 @@
+//! Rhai → GLSL: translates a script function of (x, y) into a GLSL function by walking the
+//! Rhai AST (the `internals` feature). Everything is float; comparisons and logic are bool.
+//!
+//! Supported: float arithmetic (integer literals and loop counters become floats), unary
+//! minus, comparisons, `&&` `||` `!`, if/else as statement and as expression, `let`,
+//! assignment and compound assignment, the math built-ins of [`BUILTINS`], `PI`, `E`, `time`,
+//! the script's params by name, calls to other script functions (no recursion), and `for`
+//! loops over constant integer ranges. Anything else is an error at its line:col, never a
+//! wrong shader.
+
+use rhai::{ASTNode, Expr, Position, Stmt, AST};
+use std::collections::{BTreeMap, HashSet};
+
+/// Rhai built-in → (GLSL spelling, arity). `log` is base 10 in Rhai, natural in GLSL.
+pub const BUILTINS: &[(&str, &str, usize)] = &[
+    ("sin", "sin", 1),
+    ("cos", "cos", 1),
+    ("tan", "tan", 1),
+    ("asin", "relief_asin", 1),
+    ("acos", "relief_acos", 1),
+    ("atan", "atan", 1),
+    ("atan", "atan", 2),
+    ("atan2", "atan", 2),
+    ("sinh", "sinh", 1),
+    ("cosh", "cosh", 1),
+    ("tanh", "tanh", 1),
+    ("exp", "exp", 1),
+    ("ln", "log", 1),
+    ("log", "relief_log10", 1),
+    ("sqrt", "sqrt", 1),
+    ("abs", "abs", 1),
+    ("sign", "sign", 1),
+    ("floor", "floor", 1),
+    ("ceil", "ceil", 1),
+    ("fract", "fract", 1),
+    ("min", "min", 2),
+    ("max", "max", 2),
+    ("clamp", "clamp", 3),
+    ("mix", "mix", 3),
+    ("step", "step", 2),
+    ("smoothstep", "smoothstep", 3),
+    ("pow", "pow", 2),
+];
+
+/// A translation error at a script position.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{line}:{col}: {message}")]
+pub struct TranslateError {
+    pub line: usize,
+    pub col: usize,
+    pub message: String,
+}
+
+fn err(pos: Position, message: impl Into<String>) -> TranslateError {
+    TranslateError {
+        line: pos.line().unwrap_or(0),
+        col: pos.position().unwrap_or(0),
+        message: message.into(),
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Ty {
+    Float,
+    Bool,
+}
+
+impl Ty {
+    fn glsl(self) -> &'static str {
+        match self {
+            Ty::Float => "float",
+            Ty::Bool => "bool",
+        }
+    }
+}
+
+/// The GLSL name of a script identifier (prefixed, so no GLSL keyword or built-in clashes).
+pub fn local_name(name: &str) -> String {
+    format!("r_{name}")
+}
+
+/// The GLSL uniform of a script param.
+pub fn param_uniform(name: &str) -> String {
+    format!("rp_{name}")
+}
+
+/// The GLSL function generated for script function `name` with `arity` arguments.
+/// Closures get generated names such as `anon$e224…`; GLSL identifiers take only
+/// letters, digits and underscores.
+pub fn function_name(name: &str, arity: usize) -> String {
+    let clean: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    format!("rf_{clean}_{arity}")
+}
+
+/// Literal spelling of a float that GLSL reads back exactly.
+pub fn float_literal(v: f64) -> String {
+    let v = v as f32;
+    if v.is_finite() && v == v.trunc() && v.abs() < 1e7 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// The statements of one script function's body (via a per-function AST walk; rhai 1.27
+/// does not export the body type itself).
+fn body_of(ast: &AST, name: &str, arity: usize) -> Vec<Stmt> {
+    let mut one = ast.clone_functions_only();
+    one.retain_functions(|_, _, n, a| n == name && a == arity);
+    let mut body = Vec::new();
+    one.walk(&mut |path: &[ASTNode]| {
+        if let [ASTNode::Stmt(stmt)] = path {
+            body.push((*stmt).clone());
+        }
+        true
+    });
+    body
+}
+
+fn params_of(ast: &AST, name: &str, arity: usize) -> Option<Vec<String>> {
+    ast.iter_functions()
+        .find(|f| f.name == name && f.params.len() == arity)
+        .map(|f| f.params.iter().map(|p| p.to_string()).collect())
+}
+
+/// Translates script functions into GLSL, following calls between them.
+pub struct Translator<'a> {
+    ast: &'a AST,
+    params: HashSet<String>,
+    /// Finished functions, by GLSL name, in dependency order of completion.
+    done: BTreeMap<String, (usize, String)>,
+    order: usize,
+    /// Functions being translated (for recursion detection).
+    stack: Vec<String>,
+}
+
+struct Body {
+    out: String,
+    indent: usize,
+    /// Variables in scope, with their types (a stack of scopes).
+    scopes: Vec<Vec<(String, Ty)>>,
+    temps: usize,
+}
+
+impl Body {
+    fn line(&mut self, text: &str) {
+        for _ in 0..self.indent {
+            self.out.push_str("    ");
+        }
+        self.out.push_str(text);
+        self.out.push('\n');
+    }
+
+    fn lookup(&self, name: &str) -> Option<Ty> {
+        self.scopes
+            .iter()
+            .rev()
+            .find_map(|s| s.iter().rev().find(|(n, _)| n == name).map(|(_, t)| *t))
+    }
+
+    fn declare(&mut self, name: &str, ty: Ty) {
+        if let Some(scope) = self.scopes.last_mut() {
+            scope.push((name.to_string(), ty));
+        }
+    }
+
+    fn temp(&mut self) -> String {
+        self.temps += 1;
+        format!("r_tmp{}", self.temps)
+    }
+}
+
+impl<'a> Translator<'a> {
+    pub fn new(ast: &'a AST, params: impl IntoIterator<Item = String>) -> Translator<'a> {
+        Translator {
+            ast,
+            params: params.into_iter().collect(),
+            done: BTreeMap::new(),
+            order: 0,
+            stack: Vec::new(),
+        }
+    }
+
+    /// Translates script function `name` (and what it calls); returns its GLSL name.
+    pub fn function(
+        &mut self,
+        name: &str,
+        arity: usize,
+        at: Position,
+    ) -> Result<String, TranslateError> {
+        let glsl = function_name(name, arity);
+        if self.done.contains_key(&glsl) {
+            return Ok(glsl);
+        }
+        if self.stack.contains(&glsl) {
+            return Err(err(
+                at,
+                format!("`{name}` calls itself (recursion can't be translated to GLSL)"),
+            ));
+        }
+        let params = params_of(self.ast, name, arity).ok_or_else(|| {
+            err(
+                at,
+                format!("no script function `{name}` with {arity} argument(s)"),
+            )
+        })?;
+        self.stack.push(glsl.clone());
+        let mut body = Body {
+            out: String::new(),
+            indent: 1,
+            scopes: vec![params.iter().map(|p| (p.clone(), Ty::Float)).collect()],
+            temps: 0,
+        };
+        let stmts = body_of(self.ast, name, arity);
+        self.block(&mut body, &stmts, true, at)?;
+        self.stack.pop();
+        let args: Vec<String> = params
+            .iter()
+            .map(|p| format!("float {}", local_name(p)))
+            .collect();
+        let text = format!("float {glsl}({}) {{\n{}}}\n", args.join(", "), body.out);
+        self.order += 1;
+        self.done.insert(glsl.clone(), (self.order, text));
+        Ok(glsl)
+    }
+
+    /// All translated functions, callees before callers.
+    pub fn source(&self) -> String {
+        let mut fns: Vec<&(usize, String)> = self.done.values().collect();
+        fns.sort_by_key(|(o, _)| *o);
+        fns.iter()
+            .map(|(_, t)| t.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    /// Translates a block; with `value`, its last statement is the function's result.
+    fn block(
+        &mut self,
+        b: &mut Body,
+        stmts: &[Stmt],
+        value: bool,
+        at: Position,
+    ) -> Result<(), TranslateError> {
+        let Some((last, init)) = stmts.split_last() else {
+            if value {
+                return Err(err(
+                    at,
+                    "the function returns nothing (its last expression must be a number)",
+                ));
+            }
+            return Ok(());
+        };
+        for s in init {
+            self.stmt(b, s)?;
+        }
+        if !value {
+            return self.stmt(b, last);
+        }
+        match last {
+            Stmt::Return(..) => self.stmt(b, last),
+            Stmt::Expr(e) => {
+                let v = self.float_expr(b, e)?;
+                b.line(&format!("return {v};"));
+                Ok(())
+            }
+            Stmt::FnCall(call, pos) => {
+                let e = Expr::FnCall(call.clone(), *pos);
+                let v = self.float_expr(b, &e)?;
+                b.line(&format!("return {v};"));
+                Ok(())
+            }
+            Stmt::If(..) => {
+                let t = b.temp();
+                b.line(&format!("float {t};"));
+                self.if_value(b, last, &t)?;
+                b.line(&format!("return {t};"));
+                Ok(())
+            }
+            other => {
+                self.stmt(b, other)?;
+                Err(err(
+                    other.position(),
+                    "the function must end with the value it returns",
+                ))
+            }
+        }
+    }
+
+    /// An `if` whose branches produce a value, stored into `target`.
+    fn if_value(&mut self, b: &mut Body, stmt: &Stmt, target: &str) -> Result<(), TranslateError> {
+        let Stmt::If(flow, pos) = stmt else {
+            return Err(err(stmt.position(), "expected an if"));
+        };
+        let c = self.bool_expr(b, &flow.expr)?;
+        b.line(&format!("if ({c}) {{"));
+        self.branch_value(b, flow.body.statements(), target, *pos)?;
+        b.line("} else {");
+        if flow.branch.statements().is_empty() {
+            return Err(err(*pos, "an `if` used as a value needs an `else`"));
+        }
+        self.branch_value(b, flow.branch.statements(), target, *pos)?;
+        b.line("}");
+        Ok(())
+    }
+
+    fn branch_value(
+        &mut self,
+        b: &mut Body,
+        stmts: &[Stmt],
+        target: &str,
+        at: Position,
+    ) -> Result<(), TranslateError> {
+        b.indent += 1;
+        b.scopes.push(Vec::new());
+        let Some((last, init)) = stmts.split_last() else {
+            return Err(err(at, "an empty branch has no value"));
+        };
+        for s in init {
+            self.stmt(b, s)?;
+        }
+        match last {
+            Stmt::Expr(e) => {
+                let v = self.float_expr(b, e)?;
+                b.line(&format!("{target} = {v};"));
+            }
+            Stmt::FnCall(call, pos) => {
+                let v = self.float_expr(b, &Expr::FnCall(call.clone(), *pos))?;
+                b.line(&format!("{target} = {v};"));
+            }
+            Stmt::If(..) => self.if_value(b, last, target)?,
+            Stmt::Return(..) => self.stmt(b, last)?,
+            other => return Err(err(other.position(), "this branch must end with a value")),
+        }
+        b.scopes.pop();
+        b.indent -= 1;
+        Ok(())
+    }
+
+    fn stmt(&mut self, b: &mut Body, s: &Stmt) -> Result<(), TranslateError> {
+        match s {
+            Stmt::Noop(_) => Ok(()),
+            Stmt::Var(x, _, pos) => {
+                let (ident, init, _) = &**x;
+                let name = ident.name.to_string();
+                let (v, ty) = self.expr(b, init)?;
+                if b.scopes
+                    .last()
+                    .is_some_and(|s| s.iter().any(|(n, _)| *n == name))
+                {
+                    return Err(err(
+                        *pos,
+                        format!(
+                            "`{name}` is declared twice in one block (GLSL can't shadow there)"
+                        ),
+                    ));
+                }
+                b.line(&format!("{} {} = {v};", ty.glsl(), local_name(&name)));
+                b.declare(&name, ty);
+                Ok(())
+            }
+            Stmt::Assignment(x) => {
+                let (op, bin) = &**x;
+                let Expr::Variable(v, _, pos) = &bin.lhs else {
+                    return Err(err(
+                        bin.lhs.position(),
+                        "only plain variables can be assigned to",
+                    ));
+                };
+                let name = v.1.to_string();
+                let Some(ty) = b.lookup(&name) else {
+                    return Err(err(
+                        *pos,
+                        format!("`{name}` is not a local variable (params and time are read-only)"),
+                    ));
+                };
+                let (rhs, rty) = self.expr(b, &bin.rhs)?;
+                let target = local_name(&name);
+                match op.get_op_assignment_info() {
+                    None => {
+                        if rty != ty {
+                            return Err(err(
+                                bin.rhs.position(),
+                                format!("`{name}` holds a {}, not a {}", ty.glsl(), rty.glsl()),
+                            ));
+                        }
+                        b.line(&format!("{target} = {rhs};"));
+                    }
+                    Some((_, _, _, _, _, op_syntax)) => {
+                        if ty != Ty::Float || rty != Ty::Float {
+                            return Err(err(
+                                op.position(),
+                                format!("`{op_syntax}=` works on numbers only"),
+                            ));
+                        }
+                        let e = match op_syntax {
+                            "+" | "-" | "*" | "/" => format!("{target} {op_syntax}= {rhs};"),
+                            "**" => format!("{target} = pow({target}, {rhs});"),
+                            "%" => format!("{target} = relief_mod({target}, {rhs});"),
+                            other => {
+                                return Err(err(
+                                    op.position(),
+                                    format!("`{other}=` can't be translated to GLSL"),
+                                ))
+                            }
+                        };
+                        b.line(&e);
+                    }
+                }
+                Ok(())
+            }
+            Stmt::If(flow, _) => {
+                let c = self.bool_expr(b, &flow.expr)?;
+                b.line(&format!("if ({c}) {{"));
+                self.nested(b, flow.body.statements())?;
+                if !flow.branch.statements().is_empty() {
+                    b.line("} else {");
+                    self.nested(b, flow.branch.statements())?;
+                }
+                b.line("}");
+                Ok(())
+            }
+            Stmt::For(x, pos) => {
+                let (var, counter, flow) = &**x;
+                if counter.is_some() {
+                    return Err(err(
+                        *pos,
+                        "`for (x, i) in ...` can't be translated to GLSL; use one loop variable",
+                    ));
+                }
+                let (lo, hi, inclusive) = const_range(&flow.expr)?;
+                let i = b.temp();
+                let cmp = if inclusive { "<=" } else { "<" };
+                b.line(&format!("for (int {i} = {lo}; {i} {cmp} {hi}; ++{i}) {{"));
+                b.indent += 1;
+                b.scopes.push(vec![(var.name.to_string(), Ty::Float)]);
+                b.line(&format!("float {} = float({i});", local_name(&var.name)));
+                for s in flow.body.statements() {
+                    self.stmt(b, s)?;
+                }
+                b.scopes.pop();
+                b.indent -= 1;
+                b.line("}");
+                Ok(())
+            }
+            Stmt::Block(block) => {
+                b.line("{");
+                self.nested(b, block.statements())?;
+                b.line("}");
+                Ok(())
+            }
+            Stmt::Return(Some(e), _, _) => {
+                let v = self.float_expr(b, e)?;
+                b.line(&format!("return {v};"));
+                Ok(())
+            }
+            Stmt::Return(None, _, pos) => Err(err(*pos, "`return` needs a value here")),
+            Stmt::Expr(e) => {
+                // A lone expression statement has no effect in GLSL; translate it to check it.
+                let _ = self.expr(b, e)?;
+                Ok(())
+            }
+            Stmt::FnCall(call, pos) => {
+                let _ = self.expr(b, &Expr::FnCall(call.clone(), *pos))?;
+                Ok(())
+            }
+            Stmt::While(_, pos) | Stmt::Do(_, _, pos) => Err(err(
+                *pos,
+                "`while`/`do`/`loop` can't be translated to GLSL; use `for i in 0..N`",
+            )),
+            Stmt::BreakLoop(_, _, pos) => {
+                Err(err(*pos, "`break`/`continue` can't be translated to GLSL"))
+            }
+            Stmt::Switch(_, pos) => Err(err(
+                *pos,
+                "`switch` can't be translated to GLSL; use if/else",
+            )),
+            Stmt::TryCatch(_, pos) => Err(err(*pos, "`try`/`catch` can't be translated to GLSL")),
+            other => Err(err(
+                other.position(),
+                "this statement can't be translated to GLSL",
+            )),
+        }
+    }
+
+    fn nested(&mut self, b: &mut Body, stmts: &[Stmt]) -> Result<(), TranslateError> {
+        b.indent += 1;
+        b.scopes.push(Vec::new());
+        for s in stmts {
+            self.stmt(b, s)?;
+        }
+        b.scopes.pop();
+        b.indent -= 1;
+        Ok(())
+    }
+
+    fn float_expr(&mut self, b: &mut Body, e: &Expr) -> Result<String, TranslateError> {
+        match self.expr(b, e)? {
+            (v, Ty::Float) => Ok(v),
+            (_, Ty::Bool) => Err(err(
+                e.position(),
+                "expected a number, found a true/false value",
+            )),
+        }
+    }
+
+    fn bool_expr(&mut self, b: &mut Body, e: &Expr) -> Result<String, TranslateError> {
+        match self.expr(b, e)? {
+            (v, Ty::Bool) => Ok(v),
+            (_, Ty::Float) => Err(err(
+                e.position(),
+                "expected a condition (a comparison), found a number",
+            )),
+        }
+    }
+
+    fn expr(&mut self, b: &mut Body, e: &Expr) -> Result<(String, Ty), TranslateError> {
+        match e {
+            Expr::FloatConstant(f, _) => Ok((float_literal(**f), Ty::Float)),
+            Expr::IntegerConstant(i, _) => Ok((float_literal(*i as f64), Ty::Float)),
+            Expr::BoolConstant(v, _) => Ok((v.to_string(), Ty::Bool)),
+            Expr::Variable(v, _, pos) => {
+                let name = v.1.as_str();
+                if let Some(ty) = b.lookup(name) {
+                    return Ok((local_name(name), ty));
+                }
+                if self.params.contains(name) {
+                    return Ok((param_uniform(name), Ty::Float));
+                }
+                match name {
+                    "PI" => Ok((float_literal(std::f64::consts::PI), Ty::Float)),
+                    "E" => Ok((float_literal(std::f64::consts::E), Ty::Float)),
+                    "time" => Ok(("uTime".to_string(), Ty::Float)),
+                    _ => Err(err(*pos, format!("unknown variable `{name}`"))),
+                }
+            }
+            Expr::And(list, _) | Expr::Or(list, _) => {
+                let op = if matches!(e, Expr::And(..)) {
+                    "&&"
+                } else {
+                    "||"
+                };
+                let parts = list
+                    .iter()
+                    .map(|x| self.bool_expr(b, x))
+                    .collect::<Result<Vec<_>, _>>()?;
+                Ok((format!("({})", parts.join(&format!(" {op} "))), Ty::Bool))
+            }
+            Expr::Stmt(block) => {
+                // An `if` used as a value (or a block with a final value): hoist into a temp.
+                match block.statements() {
+                    [s @ Stmt::If(..)] => {
+                        let t = b.temp();
+                        b.line(&format!("float {t};"));
+                        self.if_value(b, s, &t)?;
+                        Ok((t, Ty::Float))
+                    }
+                    _ => Err(err(
+                        e.position(),
+                        "this block can't be used as a value in GLSL",
+                    )),
+                }
+            }
+            Expr::FnCall(call, pos) => self.call(b, call, *pos),
+            Expr::MethodCall(call, pos) => Err(err(
+                *pos,
+                format!("`.{}()` can't be translated to GLSL", call.name),
+            )),
+            Expr::StringConstant(_, pos)
+            | Expr::InterpolatedString(_, pos)
+            | Expr::CharConstant(_, pos) => Err(err(*pos, "strings can't be translated to GLSL")),
+            Expr::Array(_, pos) => Err(err(*pos, "arrays can't be translated to GLSL")),
+            Expr::Map(_, pos) => Err(err(*pos, "object maps can't be translated to GLSL")),
+            Expr::Index(_, _, pos) => Err(err(*pos, "indexing can't be translated to GLSL")),
+            Expr::Dot(bin, _, pos) => match &bin.rhs {
+                Expr::MethodCall(call, _) => {
+                    let target = match &bin.lhs {
+                        Expr::Variable(v, _, _) => v.1.to_string(),
+                        _ => "…".to_string(),
+                    };
+                    Err(err(
+                        *pos,
+                        format!("`{target}.{}()` can't be translated to GLSL", call.name),
+                    ))
+                }
+                _ => Err(err(*pos, "properties can't be translated to GLSL")),
+            },
+            Expr::Property(_, pos) => Err(err(*pos, "properties can't be translated to GLSL")),
+            Expr::Unit(pos) => Err(err(*pos, "`()` has no value in GLSL")),
+            other => Err(err(
+                other.position(),
+                "this expression can't be translated to GLSL",
+            )),
+        }
+    }
+
+    fn call(
+        &mut self,
+        b: &mut Body,
+        call: &rhai::FnCallExpr,
+        pos: Position,
+    ) -> Result<(String, Ty), TranslateError> {
+        let name = call.name.as_str();
+        let n = call.args.len();
+        if call.op_token.is_some() || is_operator(name) {
+            return self.operator(b, name, &call.args, pos);
+        }
+        if let Some((_, glsl, _)) = BUILTINS.iter().find(|(r, _, a)| *r == name && *a == n) {
+            let args = call
+                .args
+                .iter()
+                .map(|a| self.float_expr(b, a))
+                .collect::<Result<Vec<_>, _>>()?;
+            return Ok((format!("{glsl}({})", args.join(", ")), Ty::Float));
+        }
+        if params_of(self.ast, name, n).is_some() {
+            let args = call
+                .args
+                .iter()
+                .map(|a| self.float_expr(b, a))
+                .collect::<Result<Vec<_>, _>>()?;
+            let f = self.function(name, n, pos)?;
+            return Ok((format!("{f}({})", args.join(", ")), Ty::Float));
+        }
+        if BUILTINS.iter().any(|(r, _, _)| *r == name) {
+            return Err(err(
+                pos,
+                format!("`{name}` doesn't take {n} argument(s) in GLSL"),
+            ));
+        }
+        Err(err(pos, format!("`{name}()` can't be translated to GLSL")))
+    }
+
+    fn operator(
+        &mut self,
+        b: &mut Body,
+        op: &str,
+        args: &[Expr],
+        pos: Position,
+    ) -> Result<(String, Ty), TranslateError> {
+        match (op, args) {
+            ("-", [a]) => Ok((format!("(-{})", self.float_expr(b, a)?), Ty::Float)),
+            ("+", [a]) => Ok((self.float_expr(b, a)?, Ty::Float)),
+            ("!", [a]) => Ok((format!("(!{})", self.bool_expr(b, a)?), Ty::Bool)),
+            ("+" | "-" | "*" | "/", [l, r]) => {
+                let (l, r) = (self.float_expr(b, l)?, self.float_expr(b, r)?);
+                Ok((format!("({l} {op} {r})"), Ty::Float))
+            }
+            ("**", [l, r]) => Ok((
+                format!(
+                    "pow({}, {})",
+                    self.float_expr(b, l)?,
+                    self.float_expr(b, r)?
+                ),
+                Ty::Float,
+            )),
+            ("%", [l, r]) => Ok((
+                format!(
+                    "relief_mod({}, {})",
+                    self.float_expr(b, l)?,
+                    self.float_expr(b, r)?
+                ),
+                Ty::Float,
+            )),
+            ("<" | "<=" | ">" | ">=", [l, r]) => {
+                let (l, r) = (self.float_expr(b, l)?, self.float_expr(b, r)?);
+                Ok((format!("({l} {op} {r})"), Ty::Bool))
+            }
+            ("==" | "!=", [l, r]) => {
+                let (lv, lt) = self.expr(b, l)?;
+                let (rv, rt) = self.expr(b, r)?;
+                if lt != rt {
+                    return Err(err(
+                        pos,
+                        format!("`{op}` compares a number with a true/false value"),
+                    ));
+                }
+                Ok((format!("({lv} {op} {rv})"), Ty::Bool))
+            }
+            ("&&" | "||", [l, r]) => {
+                let (l, r) = (self.bool_expr(b, l)?, self.bool_expr(b, r)?);
+                Ok((format!("({l} {op} {r})"), Ty::Bool))
+            }
+            _ => Err(err(
+                pos,
+                format!("the operator `{op}` can't be translated to GLSL"),
+            )),
+        }
+    }
+}
+
+fn is_operator(name: &str) -> bool {
+    matches!(
+        name,
+        "+" | "-"
+            | "*"
+            | "/"
+            | "%"
+            | "**"
+            | "<"
+            | "<="
+            | ">"
+            | ">="
+            | "=="
+            | "!="
+            | "!"
+            | "&&"
+            | "||"
+    )
+}
+
+/// `a..b` or `a..=b` with integer constants (a unary minus allowed).
+fn const_range(e: &Expr) -> Result<(i64, i64, bool), TranslateError> {
+    let not_const = || {
+        err(
+            e.position(),
+            "a `for` loop needs a constant integer range such as 0..8",
+        )
+    };
+    let Expr::FnCall(call, _) = e else {
+        return Err(not_const());
+    };
+    let inclusive = match call.name.as_str() {
+        ".." => false,
+        "..=" => true,
+        _ => return Err(not_const()),
+    };
+    let int = |x: &Expr| -> Option<i64> {
+        match x {
+            Expr::IntegerConstant(i, _) => Some(*i),
+            Expr::FnCall(c, _) if c.name == "-" && c.args.len() == 1 => match &c.args[0] {
+                Expr::IntegerConstant(i, _) => Some(-*i),
+                _ => None,
+            },
+            _ => None,
+        }
+    };
+    match (
+        call.args.first().and_then(int),
+        call.args.get(1).and_then(int),
+    ) {
+        (Some(lo), Some(hi)) if (hi - lo).abs() <= 4096 => Ok((lo, hi, inclusive)),
+        (Some(_), Some(_)) => Err(err(
+            e.position(),
+            "a `for` loop in GLSL may run at most 4096 times",
+        )),
+        _ => Err(not_const()),
+    }
+}
+
+/// GLSL helpers the generated code may call.
+/// llvmpipe's asin/acos are approximations good to ~2e-4; these go through atan, which it
+/// computes to float precision.
+pub const PRELUDE: &str = "float relief_log10(float v) { return log(v) * 0.4342944819032518; }\n\
+float relief_asin(float v) { return atan(v, sqrt(max(1.0 - v * v, 0.0))); }\n\
+float relief_acos(float v) { return atan(sqrt(max(1.0 - v * v, 0.0)), v); }\n\
+float relief_mod(float a, float b) { return a - b * trunc(a / b); }\n";

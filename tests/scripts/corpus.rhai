@@ -1,0 +1,50 @@
+// Differential corpus for the Rhai -> GLSL translator (tests/script.rs). Each surface uses
+// some of: let, assignment, compound assignment, if/else (statement and expression), for
+// loops, helper functions, comparisons and logic, and the math built-ins.
+
+fn sq(v) { v * v }
+fn bump(v) { if v > 0.0 { sq(v) } else { 0.0 } }
+fn ring(x, y, r) { exp(-sq(sqrt(x * x + y * y) - r) * 8.0) }
+
+surface("trig", |x, y| sin(x) * cos(y) + tan(x * 0.3) - asin(y / 4) + acos(x / 4) * 0.1);
+surface("atans", |x, y| atan(x) + atan(y, x + 3) * 0.5 + atan2(y, 2.5) * 0.25);
+surface("hyperbolic", |x, y| sinh(x * 0.5) * 0.2 + cosh(y * 0.4) * 0.3 - tanh(x * y));
+surface("exp-logs", |x, y| exp(-x * x) + ln(x * x + 1) * 0.3 - log(y * y + 1) * 0.5);
+surface("roots-abs", |x, y| sqrt(abs(x * y)) * sign(x - y) * 0.5);
+surface("rounding", |x, y| floor(x * 2) * 0.1 + ceil(y * 2) * 0.1 + fract(x * y) * 0.2);
+surface("min-max-clamp", |x, y| clamp(max(x, y) - min(x, y) * 0.5, -1, 1.5));
+surface("mix-step", |x, y| mix(x, y, 0.3) * step(0.0, x) + smoothstep(-1, 1, y) * 0.5);
+surface("powers", |x, y| pow(abs(x), 1.5) * 0.3 - pow(abs(y) + 0.5, 0.7) * 0.2 + x ** 2 * 0.05);
+surface("constants", |x, y| sin(PI * x / 2) * 0.5 + E * 0.1 - time);
+surface("let-assign", |x, y| {
+    let a = x * 0.5;
+    let b = y;
+    a += b * 0.25;
+    b *= 0.5;
+    b -= 0.1;
+    a /= 1.5;
+    a + b
+});
+surface("if-statement", |x, y| {
+    let z = 0.0;
+    if x > 0.5 && y < 0.0 { z = x - y; } else if x < -0.5 || !(y < 1.0) { z = -x * 0.5; } else { z = x * y; }
+    z * 0.5
+});
+surface("if-expression", |x, y| {
+    let z = if x * y > 0 { sq(x) * 0.25 } else { -sq(y) * 0.25 };
+    z + if y > x { 0.1 } else { -0.1 }
+});
+surface("loops", |x, y| {
+    let s = 0.0;
+    for i in 0..5 { s += sin(x * i + y) / (i + 1); }
+    for k in -2..=2 { s += bump(y - k * 0.5) * 0.1; }
+    s * 0.5
+});
+surface("helpers", |x, y| ring(x, y, 1.0) - ring(x, y, 1.6) * 0.5);
+surface("integer-division", |x, y| x * (1 / 2) + y * (3 / 4) + (7 / 2) * 0.1);
+surface("comparisons", |x, y| {
+    let z = 0.0;
+    if x == y { z = 1.0; }
+    if x != 0.0 && x >= -1 && x <= 1 { z += 0.5; }
+    z
+});
