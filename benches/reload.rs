@@ -31,12 +31,13 @@ fn main() {
     let dir = std::env::temp_dir().join(format!("relief-bench-reload-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     Workspace::init(&dir).expect("temp workspace");
-    let ws = Workspace::open(&dir).unwrap();
+    let mut ws = Workspace::open(&dir).unwrap();
+    ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (mut off, _) = Offscreen::new(&ws, &[]).unwrap_or_else(|e| panic!("no headless GL: {e}"));
     let mut live = Live::new(&ws, &off.renderer);
     let (tx, rx) = mpsc::channel();
     let _watcher = live
-        .watch(&ws, move |b| {
+        .watch(move |b| {
             let _ = tx.send((b, Instant::now()));
         })
         .expect("watcher");
@@ -82,7 +83,7 @@ fn main() {
         let (batch, delivered) = rx
             .recv_timeout(Duration::from_secs(5))
             .expect("the watcher saw the save");
-        let outcome = live.on_batch(&batch, &off.headless.gpu, &mut off.renderer, &ws);
+        let outcome = live.on_batch(&batch, &off.headless.gpu, &mut off.renderer, &mut ws);
         let compiled = Instant::now();
         assert!(
             matches!(

@@ -27,7 +27,8 @@ fn main() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(30);
     let root = env!("CARGO_MANIFEST_DIR");
-    let ws = Workspace::open(root).expect("workspace");
+    let mut ws = Workspace::open(root).expect("workspace");
+    ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (off, _) = Offscreen::new(&ws, &[]).unwrap_or_else(|e| panic!("no headless GL: {e}"));
     let gpu = off.gpu();
     let mut scene = Scene::default();

@@ -1,6 +1,6 @@
 // The displaced surface, shared by the evaluation and fragment stages so that the numeric
 // outputs (AOVs) evaluate exactly the surface that the tessellation draws.
-#include "functions.glsl"
+#include "surfaces.glsl"  // generated from scripts/*.rhai
 
 uniform int uFunction;   // which Fct
 uniform float uZScale;   // facteurZ

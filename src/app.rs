@@ -160,7 +160,7 @@ impl App {
         else {
             return;
         };
-        let outcome = live.force(&gl.gpu, renderer, &self.workspace);
+        let outcome = live.force(&gl.gpu, renderer, &mut self.workspace);
         self.after_reload(outcome);
     }
 
@@ -169,7 +169,7 @@ impl App {
         else {
             return;
         };
-        let outcome = live.on_batch(&batch, &gl.gpu, renderer, &self.workspace);
+        let outcome = live.on_batch(&batch, &gl.gpu, renderer, &mut self.workspace);
         if outcome != Outcome::default() {
             log::info!(
                 "reload {:.1} ms after the first file event",
@@ -207,7 +207,11 @@ impl App {
         if let Some(crate::render::Refresh::Rebuilt { compile_ms }) = outcome.shaders {
             eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
         }
-        let title = match status.shader_errors.first() {
+        let title = match status
+            .script_errors
+            .first()
+            .or(status.shader_errors.first())
+        {
             Some(first) => format!("{TITLE} — error: {first}"),
             None => TITLE.to_string(),
         };
@@ -299,7 +303,7 @@ impl ApplicationHandler<UserEvent> for App {
                 self.textures.clear();
                 let live = Live::new(&self.workspace, &r);
                 let proxy = self.proxy.clone();
-                match live.watch(&self.workspace, move |batch| {
+                match live.watch(move |batch| {
                     let _ = proxy.send_event(UserEvent::Files(batch));
                 }) {
                     Ok(w) => self.watcher = Some(w),

@@ -54,8 +54,20 @@ pub fn resolve(path: &Path) -> Result<(PathBuf, Option<PathBuf>), String> {
 }
 
 /// Checks every program of `workspace`; `file`, if given, must be one of their sources.
-pub fn check_workspace(gpu: &Gpu, workspace: &Workspace, file: Option<&Path>, report: &mut Report) {
+pub fn check_workspace(
+    gpu: &Gpu,
+    workspace: &mut Workspace,
+    file: Option<&Path>,
+    report: &mut Report,
+) {
     let mut used = Vec::new();
+    // Scripts first: their surfaces are part of the surface programs.
+    if let Err(e) = workspace.load_scripts() {
+        report.errors += 1;
+        report.lines.push(e.to_string());
+        return;
+    }
+    let workspace: &Workspace = workspace;
     let mut seen = std::collections::HashSet::new();
     for kind in Kind::ALL {
         report.programs += 1;

@@ -19,6 +19,8 @@ pub struct Status {
     pub shader_errors: Vec<String>,
     /// Texture problems from the last texture reload.
     pub texture_errors: Vec<String>,
+    /// The script error of the last script reload (the previous surfaces stay).
+    pub script_errors: Vec<String>,
     pub last_compile_ms: Option<f64>,
     /// Programs compiled since start (a rebuild of unchanged sources is not counted).
     pub compiles: u32,
@@ -26,8 +28,10 @@ pub struct Status {
 }
 
 /// What a batch or a forced reload changed.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Outcome {
+    /// The new surface names after a good script reload.
+    pub surfaces: Option<Vec<String>>,
     pub shaders: Option<Refresh>,
     pub shaders_failed: bool,
     pub textures_changed: bool,
@@ -36,6 +40,9 @@ pub struct Outcome {
 pub struct Live {
     shader_dir: Option<PathBuf>,
     texture_dir: Option<PathBuf>,
+    script_dir: Option<PathBuf>,
+    /// The SCRIPT argument, which reloads like scripts/.
+    script_file: Option<PathBuf>,
     /// Folders of included files outside shaders/ (includes may use sub-folders).
     include_dirs: Vec<PathBuf>,
     pub status: Status,
@@ -50,6 +57,8 @@ impl Live {
         let mut live = Live {
             shader_dir: workspace.shader_dir().map(|d| canonical(&d)),
             texture_dir: workspace.texture_dir().map(|d| canonical(&d)),
+            script_dir: workspace.script_dir().map(|d| canonical(&d)),
+            script_file: workspace.script().map(canonical),
             include_dirs: Vec::new(),
             status: Status {
                 last_compile_ms: Some(renderer.compile_ms),
@@ -73,8 +82,7 @@ impl Live {
     }
 
     /// The folders to watch: shaders/ and any include folders, textures/, scripts/.
-    pub fn watch_dirs(&self, workspace: &Workspace) -> Vec<PathBuf> {
-        let scripts = workspace.root().join("scripts");
+    pub fn watch_dirs(&self) -> Vec<PathBuf> {
         let mut dirs: Vec<PathBuf> = self
             .shader_dir
             .iter()
@@ -82,19 +90,29 @@ impl Live {
             .cloned()
             .collect();
         dirs.extend(self.texture_dir.iter().cloned());
-        if scripts.is_dir() {
-            dirs.push(canonical(&scripts));
+        dirs.extend(self.script_dir.iter().cloned());
+        if let Some(dir) = self.script_file.as_ref().and_then(|f| f.parent()) {
+            if !dirs.iter().any(|d| d == dir) {
+                dirs.push(dir.to_path_buf());
+            }
         }
         dirs
     }
 
+    fn is_script_path(&self, p: &Path) -> bool {
+        let in_dir = self.script_dir.is_some()
+            && p.parent().map(canonical) == self.script_dir
+            && p.extension().is_some_and(|e| e == "rhai");
+        in_dir
+            || self
+                .script_file
+                .as_ref()
+                .is_some_and(|f| canonical(p) == *f)
+    }
+
     /// Starts a watcher on [`Self::watch_dirs`] that hands each batch to `sink`.
-    pub fn watch(
-        &self,
-        workspace: &Workspace,
-        sink: impl Fn(Batch) + Send + 'static,
-    ) -> Result<Watcher, WatchError> {
-        Watcher::start(self.watch_dirs(workspace), watch::DEBOUNCE, sink)
+    pub fn watch(&self, sink: impl Fn(Batch) + Send + 'static) -> Result<Watcher, WatchError> {
+        Watcher::start(self.watch_dirs(), watch::DEBOUNCE, sink)
     }
 
     fn is_shader_path(&self, p: &Path) -> bool {
@@ -114,28 +132,52 @@ impl Live {
         batch: &Batch,
         gpu: &Gpu,
         renderer: &mut Renderer,
-        workspace: &Workspace,
+        workspace: &mut Workspace,
     ) -> Outcome {
+        let scripts = batch.paths.iter().any(|p| self.is_script_path(p));
         let shaders = batch.paths.iter().any(|p| self.is_shader_path(p));
         let textures = batch.paths.iter().any(|p| self.is_texture_path(p));
-        self.reload(gpu, renderer, workspace, shaders, textures, false)
+        self.reload(
+            gpu,
+            renderer,
+            workspace,
+            [scripts, shaders, textures],
+            false,
+        )
     }
 
     /// Key `v`: re-read and rebuild everything now, changed or not.
-    pub fn force(&mut self, gpu: &Gpu, renderer: &mut Renderer, workspace: &Workspace) -> Outcome {
-        self.reload(gpu, renderer, workspace, true, true, true)
+    pub fn force(
+        &mut self,
+        gpu: &Gpu,
+        renderer: &mut Renderer,
+        workspace: &mut Workspace,
+    ) -> Outcome {
+        self.reload(gpu, renderer, workspace, [true; 3], true)
     }
 
     fn reload(
         &mut self,
         gpu: &Gpu,
         renderer: &mut Renderer,
-        workspace: &Workspace,
-        shaders: bool,
-        textures: bool,
+        workspace: &mut Workspace,
+        [scripts, shaders, textures]: [bool; 3],
         force: bool,
     ) -> Outcome {
         let mut outcome = Outcome::default();
+        let mut shaders = shaders;
+        if scripts {
+            match workspace.load_scripts() {
+                Ok(set) => {
+                    self.status.script_errors.clear();
+                    outcome.surfaces = Some(set.names);
+                    // The surfaces are shader code: rebuild what changed.
+                    shaders = true;
+                }
+                Err(e) => self.status.script_errors = vec![e.to_string()],
+            }
+        }
+        let workspace: &Workspace = workspace;
         if shaders {
             match renderer.refresh_shaders(gpu, workspace, force) {
                 Ok(refresh) => {

@@ -19,7 +19,7 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     verb: Option<Verb>,
-    /// A Rhai scene script (not supported yet).
+    /// A Rhai script whose surfaces join the f cycle (after scripts/*.rhai).
     script: Option<PathBuf>,
     #[command(flatten)]
     common: Common,
@@ -58,7 +58,7 @@ enum Aov {
 enum Verb {
     /// Render one frame headless to a PNG (or, with --aov position|normal, a float32 EXR).
     Shot {
-        /// A Rhai scene script (not supported yet).
+        /// A Rhai script whose surfaces join the f cycle (after scripts/*.rhai).
         script: Option<PathBuf>,
         /// Where to write the image.
         #[arg(short = 'o', long = "output", value_name = "OUT")]
@@ -75,8 +75,7 @@ enum Verb {
         #[command(flatten)]
         scene: SceneArgs,
     },
-    /// Print the GLSL that relief generates from a script's surfaces (preview: the renderer
-    /// does not use script surfaces yet).
+    /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
         /// The Rhai script.
         script: PathBuf,
@@ -111,14 +110,14 @@ fn usage(message: impl ToString) -> Failure {
     Failure(message.to_string(), 2)
 }
 
-fn no_scripts_yet(script: &Option<PathBuf>) -> Result<(), Failure> {
-    match script {
-        Some(path) => Err(usage(format!(
-            "{}: Rhai scene scripts are not supported by this version of relief yet",
-            path.display()
-        ))),
-        None => Ok(()),
-    }
+/// Opens the workspace with the verb's SCRIPT and loads its scripts' surfaces.
+fn open_workspace(
+    root: &Path,
+    script: Option<PathBuf>,
+) -> Result<(Workspace, Vec<String>), Failure> {
+    let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
+    let set = workspace.load_scripts().map_err(usage)?;
+    Ok((workspace, set.names))
 }
 
 /// Decodes the workspace's textures; a bad file is reported and skipped, never fatal.
@@ -130,8 +129,14 @@ fn textures(workspace: &Workspace) -> Vec<TextureImage> {
     good
 }
 
-fn scene_from(args: &SceneArgs, size: (u32, u32), texture_count: usize) -> Result<Scene, Failure> {
+fn scene_from(
+    args: &SceneArgs,
+    size: (u32, u32),
+    texture_count: usize,
+    surfaces: &[String],
+) -> Result<Scene, Failure> {
     let mut scene = Scene::default();
+    scene.apply(Command::Surfaces(surfaces.to_vec()));
     scene.apply(Command::Resize {
         width: size.0,
         height: size.1,
@@ -170,6 +175,7 @@ fn check_extension(path: &Path, aov: Aov) -> Result<(), Failure> {
 
 fn shot(
     root: &Path,
+    script: Option<PathBuf>,
     output: Option<PathBuf>,
     size: (u32, u32),
     aov: Aov,
@@ -183,10 +189,10 @@ fn shot(
             started.elapsed().as_secs_f64() * 1e3
         )
     };
-    let workspace = Workspace::open(root).map_err(usage)?;
+    let (workspace, surfaces) = open_workspace(root, script)?;
     let images = textures(&workspace);
-    since("textures decoded");
-    let mut scene = scene_from(args, size, images.len())?;
+    since("scripts and textures loaded");
+    let mut scene = scene_from(args, size, images.len(), &surfaces)?;
     let print = |scene: &Scene| {
         for line in scene.state_lines() {
             println!("{line}");
@@ -207,7 +213,7 @@ fn shot(
     }
     if !refused.is_empty() {
         // Fewer textures made it to the GPU: re-apply the options against the real cycle.
-        scene = scene_from(args, size, offscreen.renderer.texture_count())?;
+        scene = scene_from(args, size, offscreen.renderer.texture_count(), &surfaces)?;
     }
     let mode = match aov {
         Aov::Color => Output::Color,
@@ -234,14 +240,14 @@ fn check(root: &Path, paths: &[PathBuf]) -> Result<(), Failure> {
             .collect::<Result<_, _>>()
             .map_err(usage)?
     };
-    let workspaces: Vec<(Workspace, Option<PathBuf>)> = targets
+    let mut workspaces: Vec<(Workspace, Option<PathBuf>)> = targets
         .into_iter()
         .map(|(r, f)| Workspace::open(&r).map(|w| (w, f)))
         .collect::<Result<_, _>>()
         .map_err(usage)?;
     let headless = relief::gpu::headless::Headless::new().map_err(usage)?;
     let mut report = relief::check::Report::default();
-    for (ws, file) in &workspaces {
+    for (ws, file) in &mut workspaces {
         relief::check::check_workspace(&headless.gpu, ws, file.as_deref(), &mut report);
     }
     for line in &report.lines {
@@ -262,10 +268,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
     let root = cli.common.root;
     match cli.verb {
         None => {
-            no_scripts_yet(&cli.script)?;
-            let workspace = Workspace::open(&root).map_err(usage)?;
+            let (workspace, surfaces) = open_workspace(&root, cli.script)?;
             let images = textures(&workspace);
-            let scene = scene_from(&cli.scene, (900, 600), images.len())?;
+            let scene = scene_from(&cli.scene, (900, 600), images.len(), &surfaces)?;
             relief::app::run(workspace, scene, images).map_err(usage)
         }
         Some(Verb::Shot {
@@ -275,10 +280,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             aov,
             print_state,
             scene,
-        }) => {
-            no_scripts_yet(&script)?;
-            shot(&root, output, size, aov, print_state, &scene)
-        }
+        }) => shot(&root, script, output, size, aov, print_state, &scene),
         Some(Verb::Check { paths }) => check(&root, &paths),
         Some(Verb::Transpile { script }) => {
             let shown = script.display().to_string();

@@ -4,7 +4,7 @@
 
 use crate::gpu::Gpu;
 use crate::live::Status;
-use crate::scene::{functions, Scene};
+use crate::scene::Scene;
 use egui::{Align2, Color32, RichText};
 use winit::event::WindowEvent;
 use winit::window::Window;
@@ -104,7 +104,10 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures) {
                         .map(|n| format!("{i} {}", n.rsplit('/').next().unwrap_or(n)))
                         .unwrap_or_else(|| i.to_string()),
                 };
-                let function = functions::NAMES.get(scene.function).copied().unwrap_or("?");
+                let function = scene
+                    .function_names
+                    .get(scene.function)
+                    .map_or("?", String::as_str);
                 let lines = [
                     format!("function    {} {function}", scene.function),
                     format!(
@@ -156,7 +159,10 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures) {
 }
 
 fn errors_window(ctx: &egui::Context, status: &Status) {
-    if status.shader_errors.is_empty() && status.texture_errors.is_empty() {
+    if status.shader_errors.is_empty()
+        && status.texture_errors.is_empty()
+        && status.script_errors.is_empty()
+    {
         return;
     }
     egui::Area::new(egui::Id::unique("relief-errors"))

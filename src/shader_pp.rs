@@ -133,6 +133,11 @@ fn include_into(
 }
 
 fn parse_include(rest: &str) -> Option<&str> {
+    // A trailing `// comment` is allowed.
+    let rest = match rest.find("//") {
+        Some(i) if rest[..i].matches('"').count() == 2 => &rest[..i],
+        _ => rest,
+    };
     let rest = rest.trim();
     let inner = rest.strip_prefix('"')?.strip_suffix('"')?;
     (!inner.is_empty() && !inner.contains('"')).then_some(inner)

@@ -4,6 +4,7 @@
 //! defaults embedded in the binary stand in, so an installed relief runs anywhere.
 //! `relief init DIR` writes those defaults out for editing.
 
+use crate::script::{ScriptError, ScriptSet};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureError, TextureImage};
 use std::path::{Path, PathBuf};
@@ -14,7 +15,6 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("surface.tesc", include_str!("../shaders/surface.tesc")),
     ("surface.tese", include_str!("../shaders/surface.tese")),
     ("surface.frag", include_str!("../shaders/surface.frag")),
-    ("functions.glsl", include_str!("../shaders/functions.glsl")),
     (
         "surface_common.glsl",
         include_str!("../shaders/surface_common.glsl"),
@@ -23,6 +23,12 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("deco.vert", include_str!("../shaders/deco.vert")),
     ("deco.frag", include_str!("../shaders/deco.frag")),
 ];
+
+/// The default scripts, embedded like the shaders.
+pub const SCRIPTS: &[(&str, &str)] = &[("surfaces.rhai", include_str!("../scripts/surfaces.rhai"))];
+
+/// The include that the scripts' surfaces become (see [`Workspace::load_scripts`]).
+pub const GENERATED_SURFACES: &str = "surfaces.glsl";
 
 #[derive(Debug, thiserror::Error)]
 pub enum WorkspaceError {
@@ -35,6 +41,10 @@ pub enum WorkspaceError {
 #[derive(Clone, Debug)]
 pub struct Workspace {
     root: PathBuf,
+    /// The SCRIPT argument, loaded after scripts/*.rhai.
+    script: Option<PathBuf>,
+    /// `surfaces.glsl` as generated from the scripts by the last successful load.
+    generated: Option<String>,
 }
 
 /// Shows a path the way a user typed it: `shaders/x` rather than `./shaders/x`.
@@ -49,7 +59,74 @@ impl Workspace {
         if !root.is_dir() {
             return Err(WorkspaceError::NotADirectory(display(&root)));
         }
-        Ok(Workspace { root })
+        Ok(Workspace {
+            root,
+            script: None,
+            generated: None,
+        })
+    }
+
+    /// Adds the SCRIPT argument of a verb to the workspace's own scripts.
+    pub fn with_script(mut self, script: Option<PathBuf>) -> Workspace {
+        self.script = script;
+        self
+    }
+
+    /// The SCRIPT argument, if any.
+    pub fn script(&self) -> Option<&Path> {
+        self.script.as_deref()
+    }
+
+    /// The workspace's scripts/ folder, if it has one (else the embedded defaults are used).
+    pub fn script_dir(&self) -> Option<PathBuf> {
+        let dir = self.root.join("scripts");
+        dir.is_dir().then_some(dir)
+    }
+
+    /// The scripts in load order: scripts/*.rhai sorted (or the embedded defaults), then
+    /// the SCRIPT argument.
+    pub fn script_sources(&self) -> Result<Vec<(String, String)>, ScriptError> {
+        let read_error = |file: String, e: std::io::Error| ScriptError {
+            file,
+            line: 0,
+            col: 0,
+            message: e.to_string(),
+        };
+        let mut out = Vec::new();
+        match self.script_dir() {
+            Some(dir) => {
+                let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+                    .map_err(|e| read_error(display(&dir), e))?
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x == "rhai"))
+                    .collect();
+                files.sort();
+                for f in files {
+                    let text =
+                        std::fs::read_to_string(&f).map_err(|e| read_error(display(&f), e))?;
+                    out.push((display(&f), text));
+                }
+            }
+            None => out.extend(
+                SCRIPTS
+                    .iter()
+                    .map(|(n, t)| (format!("<embedded>/scripts/{n}"), t.to_string())),
+            ),
+        }
+        if let Some(script) = &self.script {
+            let text =
+                std::fs::read_to_string(script).map_err(|e| read_error(display(script), e))?;
+            out.push((display(script), text));
+        }
+        Ok(out)
+    }
+
+    /// Loads every script and, on success, makes its surfaces the shaders' `surfaces.glsl`.
+    /// On failure the previous surfaces stay.
+    pub fn load_scripts(&mut self) -> Result<ScriptSet, ScriptError> {
+        let set = ScriptSet::load(&self.script_sources()?)?;
+        self.generated = Some(set.glsl.clone());
+        Ok(set)
     }
 
     pub fn root(&self) -> &Path {
@@ -95,8 +172,9 @@ impl Workspace {
             std::fs::create_dir_all(&d).map_err(|e| werr(&d, e))?;
         }
         let shaders = SHADERS.iter().map(|(n, t)| ("shaders", *n, t.as_bytes()));
+        let scripts = SCRIPTS.iter().map(|(n, t)| ("scripts", *n, t.as_bytes()));
         let images = textures::EMBEDDED.iter().map(|(n, b)| ("textures", *n, *b));
-        for (sub, name, bytes) in shaders.chain(images) {
+        for (sub, name, bytes) in shaders.chain(scripts).chain(images) {
             let path = dir.join(sub).join(name);
             if path.exists() {
                 kept.push(display(&path));
@@ -111,6 +189,16 @@ impl Workspace {
 
 impl Loader for Workspace {
     fn load(&self, name: &str) -> Result<(String, String), PpError> {
+        if name == GENERATED_SURFACES {
+            return self
+                .generated
+                .clone()
+                .map(|text| (text, "<generated from scripts>".to_string()))
+                .ok_or_else(|| PpError::Read {
+                    file: name.to_string(),
+                    reason: "the scripts were not loaded".to_string(),
+                });
+        }
         match self.shader_dir() {
             Some(dir) => {
                 let path = dir.join(name);
@@ -152,14 +240,20 @@ mod tests {
         let (text, shown) = ws.load("surface.tese").unwrap();
         assert!(shown.starts_with("<embedded>"));
         let (written, kept) = Workspace::init(&d).unwrap();
-        assert_eq!(written.len(), SHADERS.len() + textures::EMBEDDED.len());
+        assert_eq!(
+            written.len(),
+            SHADERS.len() + SCRIPTS.len() + textures::EMBEDDED.len()
+        );
         assert!(kept.is_empty());
         let (text2, shown2) = ws.load("surface.tese").unwrap();
         assert_eq!(text, text2);
         assert!(shown2.ends_with("shaders/surface.tese"), "{shown2}");
         std::fs::write(d.join("shaders/surface.frag"), "edited").unwrap();
         let (_, kept) = Workspace::init(&d).unwrap();
-        assert_eq!(kept.len(), SHADERS.len() + textures::EMBEDDED.len());
+        assert_eq!(
+            kept.len(),
+            SHADERS.len() + SCRIPTS.len() + textures::EMBEDDED.len()
+        );
         assert_eq!(
             std::fs::read_to_string(d.join("shaders/surface.frag")).unwrap(),
             "edited"

@@ -109,15 +109,15 @@ fn a_missing_or_broken_shader_names_the_file() {
         include_str!("../shaders/surface.tesc"),
     )
     .unwrap();
-    std::fs::remove_file(ws.join("shaders/functions.glsl")).unwrap();
+    std::fs::remove_file(ws.join("shaders/lighting.glsl")).unwrap();
     assert_bad_input(
         &args,
-        "shaders/surface_common.glsl:3: cannot include \"functions.glsl\"",
+        "shaders/surface.frag:4: cannot include \"lighting.glsl\"",
     );
     // A compile error is reported against the user's file and line, in compiler style.
     std::fs::write(
-        ws.join("shaders/functions.glsl"),
-        include_str!("../shaders/functions.glsl"),
+        ws.join("shaders/lighting.glsl"),
+        include_str!("../shaders/lighting.glsl"),
     )
     .unwrap();
     let frag = std::fs::read_to_string(ws.join("shaders/surface.frag")).unwrap();
@@ -342,4 +342,64 @@ fn check_lints_every_program_and_sets_the_exit_code() {
     assert_eq!(o.status.code(), Some(1));
     assert_bad_input(&["check", "/no/such/path"], "/no/such/path");
     let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn a_script_argument_adds_surfaces_selected_by_name() {
+    let dir = temp("script-arg");
+    let script = dir.join("bowl.rhai");
+    std::fs::write(
+        &script,
+        "fn bowl(x, y) { 0.25 * (x * x + y * y) }\nsurface(\"bowl\", bowl);\n",
+    )
+    .unwrap();
+    let exr = dir.join("p.exr");
+    let o = relief(&[
+        "shot",
+        script.to_str().unwrap(),
+        "--aov",
+        "position",
+        "-o",
+        exr.to_str().unwrap(),
+        "--set",
+        "function=bowl",
+        "--print-state",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .any(|l| l == "function=7"));
+    let img = image::open(&exr).unwrap().into_rgba32f();
+    let p = img.get_pixel(450, 450);
+    assert!(
+        (p[2] - 0.25 * (p[0] * p[0] + p[1] * p[1])).abs() < 1e-3,
+        "{p:?}"
+    );
+    // A script that can't be translated: one line with file:line:col, exit 2.
+    std::fs::write(
+        &script,
+        "surface(\"s\", |x, y| {\n    let a = [x];\n    x\n});\n",
+    )
+    .unwrap();
+    assert_bad_input(
+        &[
+            "shot",
+            script.to_str().unwrap(),
+            "-o",
+            exr.to_str().unwrap(),
+        ],
+        &format!(
+            "{}:2:13: error: arrays can't be translated to GLSL",
+            script.display()
+        ),
+    );
+    // transpile reports the same, as a failed check (exit 1).
+    let o = relief(&["transpile", script.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("arrays can't be translated"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

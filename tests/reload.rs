@@ -40,14 +40,15 @@ impl Harness {
         Workspace::init(&dir).unwrap();
         std::fs::write(dir.join("shaders/tint.glsl"), TINT).unwrap();
         std::fs::write(dir.join("shaders/surface.frag"), frag([10, 20, 30])).unwrap();
-        let ws = Workspace::open(&dir).unwrap();
+        let mut ws = Workspace::open(&dir).unwrap();
+        ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
         let (images, bad) = ws.load_textures();
         assert!(bad.is_empty());
         let (o, _) = Offscreen::new(&ws, &images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
         let live = Live::new(&ws, &o.renderer);
         let (tx, rx) = mpsc::channel();
         let watcher = live
-            .watch(&ws, move |b| {
+            .watch(move |b| {
                 let _ = tx.send(b);
             })
             .unwrap();
@@ -89,7 +90,7 @@ impl Harness {
                 Ok(batch) => {
                     let gpu = &self.o.headless.gpu;
                     self.live
-                        .on_batch(&batch, gpu, &mut self.o.renderer, &self.ws);
+                        .on_batch(&batch, gpu, &mut self.o.renderer, &mut self.ws);
                 }
                 Err(_) => break,
             }
@@ -320,4 +321,42 @@ fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
     );
     assert_eq!(h.pixel(), red, "the previous texture stays");
     assert_eq!(h.o.renderer.texture_count(), 9);
+}
+
+#[test]
+fn a_saved_script_rebuilds_the_surface_and_a_broken_one_keeps_it() {
+    let mut h = Harness::new("script");
+    let script = h.dir.join("scripts/surfaces.rhai");
+    let before = h.o.renderer.program_hash(Kind::Surface);
+    std::fs::write(
+        &script,
+        "surface(\"bowl\", |x, y| 0.25 * (x * x + y * y));\n",
+    )
+    .unwrap();
+    h.wait_until("the new surfaces", |h| {
+        h.o.renderer.program_hash(Kind::Surface) != before
+    });
+    assert!(h.live.status.script_errors.is_empty());
+    let on_disk = Sources::assemble(&h.ws, Kind::Surface).unwrap().hash;
+    assert_eq!(h.o.renderer.program_hash(Kind::Surface), on_disk);
+    let good = on_disk;
+    std::fs::write(
+        &script,
+        "surface(\"bad\", |x, y| {\n    let s = x;\n    s.len()\n});\n",
+    )
+    .unwrap();
+    h.wait_until("the script error", |h| {
+        !h.live.status.script_errors.is_empty()
+    });
+    let error = h.live.status.script_errors.join("\n");
+    let expected = format!(
+        "{}:3:6: error: `s.len()` can't be translated to GLSL",
+        relief::textures::shown(&script)
+    );
+    assert_eq!(error, expected);
+    assert_eq!(
+        h.o.renderer.program_hash(Kind::Surface),
+        good,
+        "the last good surfaces stay"
+    );
 }

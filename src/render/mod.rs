@@ -290,6 +290,7 @@ impl Renderer {
         p.set_f32("uTessOuter", scene.tess_outer as f32);
         p.set_i32("uFunction", scene.active_function() as i32);
         p.set_f32("uZScale", scene.z_scale);
+        p.set_f32("uTime", scene.time as f32);
         p.set_bool("uDisplace", scene.displace);
         p.set_bool("uShowNormals", scene.show_normals);
         p.set_i32("uDisplaceMap", 0);

@@ -110,6 +110,8 @@ pub enum Command {
     Advance(f64),
     /// How many textures are loaded (the t/c/e cycles are 0..=count).
     TextureCount(usize),
+    /// The scripts' surfaces (index 0 is flat), after a (re)load.
+    Surfaces(Vec<String>),
 }
 
 /// What a command asks of the program around the scene (things that are not scene state).
@@ -129,7 +131,8 @@ pub struct Scene {
     /// facteurZ.
     pub z_scale: f32,
     pub function: usize,
-    pub function_count: usize,
+    /// The surfaces of the `f` cycle: `[0]` is flat, the rest come from the scripts.
+    pub function_names: Vec<String>,
     /// 0 = none, else 1-based texture index.
     pub displace_texture: usize,
     pub color_texture: usize,
@@ -160,7 +163,7 @@ impl Default for Scene {
             tess_outer: TESS_DEFAULT,
             z_scale: 1.0,
             function: 1,
-            function_count: functions::COUNT,
+            function_names: functions::NAMES.iter().map(|n| n.to_string()).collect(),
             displace_texture: 0,
             color_texture: 0,
             texture_count: 0,
@@ -225,6 +228,15 @@ impl Scene {
             Command::LightToCursor { x, y } => self.light_to_cursor(x, y),
             Command::Resize { width, height } => self.viewport = (width.max(1), height.max(1)),
             Command::Advance(dt) => self.advance(dt),
+            Command::Surfaces(names) => {
+                if names.is_empty() {
+                    return Effect::None;
+                }
+                if self.function >= names.len() {
+                    self.function = 0;
+                }
+                self.function_names = names;
+            }
             Command::TextureCount(n) => {
                 self.texture_count = n;
                 if self.displace_texture > n {
@@ -275,7 +287,7 @@ impl Scene {
                 self.light_positional = true;
             }
             Key::Char('f') => {
-                self.function = (self.function + 1) % self.function_count.max(1);
+                self.function = (self.function + 1) % self.function_names.len().max(1);
                 self.displace_texture = 0;
             }
             Key::Char('t') => {

@@ -71,6 +71,8 @@ pub enum PropError {
 #[derive(Clone, Copy, Debug)]
 enum Kind {
     Int(i64, i64),
+    /// An index up to this, or a surface name.
+    Function(i64),
     Float(f64, f64),
     Bool,
     Stereo,
@@ -97,7 +99,7 @@ impl Scene {
         Some(match name {
             "tess_inner" | "tess_outer" => Kind::Int(TESS_MIN as i64, TESS_MAX as i64),
             "z_scale" => Kind::Float(-Z_SCALE_LIMIT as f64, Z_SCALE_LIMIT as f64),
-            "function" => Kind::Int(0, self.function_count.max(1) as i64 - 1),
+            "function" => Kind::Function(self.function_names.len().max(1) as i64 - 1),
             "displace_texture" | "color_texture" => Kind::Int(0, self.texture_count as i64),
             "light" => Kind::Int(0, 1),
             "displace" | "show_normals" | "wireframe" | "axes" | "light_positional"
@@ -123,6 +125,10 @@ impl Scene {
         };
         let value = match kind {
             Kind::Int(..) => Value::Int(text.parse().map_err(|_| type_error("an integer"))?),
+            Kind::Function(_) => text
+                .parse()
+                .map(Value::Int)
+                .unwrap_or_else(|_| Value::Str(text.to_string())),
             Kind::Float(..) => Value::Float(
                 text.parse::<f64>()
                     .ok()
@@ -152,6 +158,30 @@ impl Scene {
             max: max.to_string(),
         };
         match kind {
+            Kind::Function(max) => {
+                let index = match &value {
+                    Value::Str(s) => {
+                        self.function_names
+                            .iter()
+                            .position(|n| n == s)
+                            .ok_or_else(|| PropError::Type {
+                                name: name.to_string(),
+                                expected: format!(
+                                    "a surface index or name ({})",
+                                    self.function_names.join(", ")
+                                ),
+                                got: s.clone(),
+                            })? as i64
+                    }
+                    Value::Int(i) => *i,
+                    Value::Float(x) if x.fract() == 0.0 => *x as i64,
+                    _ => return Err(type_error("a surface index or name")),
+                };
+                if index < 0 || index > max {
+                    return Err(range_error(&0, &max));
+                }
+                self.assign_int(name, index);
+            }
             Kind::Int(min, max) => {
                 let v = match value {
                     Value::Int(i) => i,

@@ -285,6 +285,11 @@ fn set_rejects_bad_names_types_and_ranges() {
     assert!(s.set_str("z_scale", "NaN").is_err());
     assert!(s.set_str("stereo", "triple").is_err());
     assert!(s.set_str("function", "7").is_err());
+    assert!(s
+        .set_str("function", "nope")
+        .unwrap_err()
+        .to_string()
+        .contains("sombrero"));
     assert_eq!(s, Scene::default(), "a rejected set changes nothing");
     assert!(props::parse_assignment("z_scale").is_err());
     assert!(props::parse_assignment("=3").is_err());
@@ -320,4 +325,22 @@ fn time_set_runs_the_animation_only_when_unpaused() {
     let mut s = pressed("SPACE");
     s.set_str("time", "1").unwrap();
     assert!((s.camera.theta - (-90.0 + 24.0)).abs() < 1e-4);
+}
+
+#[test]
+fn surfaces_are_selected_by_index_or_name() {
+    let mut s = Scene::default();
+    s.set_str("function", "sombrero").unwrap();
+    assert_eq!(s.function, 6);
+    s.set("function", Value::Str("saddle".into())).unwrap();
+    assert_eq!(s.function, 1);
+    s.apply(Command::Surfaces(vec![
+        "flat".into(),
+        "a".into(),
+        "b".into(),
+    ]));
+    assert_eq!(s.function, 1, "still in range");
+    press(&mut s, "f f");
+    assert_eq!(s.function, 0, "the cycle follows the scripts");
+    s.set_str("function", "6").unwrap_err();
 }

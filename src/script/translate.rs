@@ -87,12 +87,12 @@ pub fn param_uniform(name: &str) -> String {
 /// The GLSL function generated for script function `name` with `arity` arguments.
 /// Closures get generated names such as `anon$e224…`; GLSL identifiers take only
 /// letters, digits and underscores.
-pub fn function_name(name: &str, arity: usize) -> String {
+pub fn function_name(prefix: &str, name: &str, arity: usize) -> String {
     let clean: String = name
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
         .collect();
-    format!("rf_{clean}_{arity}")
+    format!("rf{prefix}_{clean}_{arity}")
 }
 
 /// Literal spelling of a float that GLSL reads back exactly.
@@ -129,6 +129,8 @@ fn params_of(ast: &AST, name: &str, arity: usize) -> Option<Vec<String>> {
 /// Translates script functions into GLSL, following calls between them.
 pub struct Translator<'a> {
     ast: &'a AST,
+    /// Keeps the functions of different scripts apart in one shader.
+    prefix: String,
     params: HashSet<String>,
     /// Finished functions, by GLSL name, in dependency order of completion.
     done: BTreeMap<String, (usize, String)>,
@@ -174,9 +176,14 @@ impl Body {
 }
 
 impl<'a> Translator<'a> {
-    pub fn new(ast: &'a AST, params: impl IntoIterator<Item = String>) -> Translator<'a> {
+    pub fn new(
+        ast: &'a AST,
+        prefix: &str,
+        params: impl IntoIterator<Item = String>,
+    ) -> Translator<'a> {
         Translator {
             ast,
+            prefix: prefix.to_string(),
             params: params.into_iter().collect(),
             done: BTreeMap::new(),
             order: 0,
@@ -191,7 +198,7 @@ impl<'a> Translator<'a> {
         arity: usize,
         at: Position,
     ) -> Result<String, TranslateError> {
-        let glsl = function_name(name, arity);
+        let glsl = function_name(&self.prefix, name, arity);
         if self.done.contains_key(&glsl) {
             return Ok(glsl);
         }

@@ -11,7 +11,8 @@ use std::path::PathBuf;
 
 /// A headless context with the repo's shaders. Fails loudly (never skips) without GL.
 pub fn offscreen() -> Offscreen {
-    let ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).expect("the repo is a workspace");
+    let mut ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).expect("the repo is a workspace");
+    ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (images, bad) = ws.load_textures();
     assert!(bad.is_empty(), "the repo's textures decode: {bad:?}");
     let (o, refused) = Offscreen::new(&ws, &images).unwrap_or_else(|e| {
