@@ -354,6 +354,33 @@ mod tests {
     }
 
     #[test]
+    fn the_sandbox_refuses_and_bounds() {
+        let e = error_of("let a = [];\nfor i in 0..100000 { a.push(i); }");
+        assert_eq!(e.line, 2, "{e}");
+        assert!(e.message.contains("Size of array"), "{e}");
+        let e = error_of("let s = \"x\";\nfor i in 0..20 { s += s; }");
+        assert!(e.message.contains("Length of string"), "{e}");
+        let e = error_of("surface(\"s\", |x, y| x);\nthrow \"boom\";");
+        assert_eq!(
+            (e.line, e.message.as_str()),
+            (2, "Runtime error: boom"),
+            "{e}"
+        );
+        let e = error_of("let v = nothing_here(1);");
+        assert_eq!(e.line, 1, "{e}");
+        assert!(e.message.contains("nothing_here"), "{e}");
+        let e = error_of("let v = eval(\"1 + 1\");");
+        assert!(e.message.contains("eval"), "{e}");
+        let e = error_of("import \"os\" as os;");
+        assert_eq!(e.line, 1, "{e}");
+        let e = error_of("fn f(n) { f(n + 1) }\nf(0);");
+        assert!(
+            e.message.contains("Stack overflow") || e.message.contains("call"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn closures_loops_and_branches_translate() {
         let src = r#"
             fn bump(v) { if v > 0.0 { v * v } else { 0.0 } }

@@ -48,3 +48,50 @@ surface("comparisons", |x, y| {
     if x != 0.0 && x >= -1 && x <= 1 { z += 0.5; }
     z
 });
+
+// More combinations: nested helpers, loops with branches, logic, built-ins in compositions.
+fn smin(a, b, k) { let h = clamp(0.5 + 0.5 * (b - a) / k, 0, 1); mix(b, a, h) - k * h * (1 - h) }
+fn wave(v, f) { sin(v * f) / f }
+fn tri(v) { abs(fract(v) - 0.5) * 2 }
+
+surface("smooth-min", |x, y| smin(x * x * 0.3, y * y * 0.3 - 0.5, 0.4));
+surface("octaves", |x, y| {
+    let s = 0.0;
+    let f = 1.0;
+    for i in 0..6 { s += wave(x + y * 0.3, f) * 0.5; f *= 2.0; }
+    s
+});
+surface("triangle-waves", |x, y| tri(x) * tri(y) - 0.25);
+surface("checker", |x, y| if (floor(x) + floor(y)) % 2 == 0 { 0.3 } else { -0.3 });
+surface("rings", |x, y| sin(sqrt(x * x + y * y) * 6) * 0.2 * exp(-(x * x + y * y) * 0.3));
+surface("cone", |x, y| 1.5 - sqrt(x * x + y * y));
+surface("step-terraces", |x, y| floor((x * x + y * y) * 2) * 0.1);
+surface("polar", |x, y| {
+    let r = sqrt(x * x + y * y);
+    let a = atan(y, x);
+    0.3 * cos(5 * a) * smoothstep(0.2, 1.5, r)
+});
+surface("logic-mask", |x, y| if (x > 0 || y > 0) && !(x > 1 && y > 1) { 0.5 } else { -0.2 });
+surface("nested-if", |x, y| {
+    if x < -1 { -0.5 } else if x < 0 { if y > 0 { 0.2 } else { -0.2 } } else if x < 1 { x * y } else { 0.5 }
+});
+surface("accumulate", |x, y| {
+    let z = 0.0;
+    for i in 1..=4 {
+        if i % 2 == 0 { z -= sin(x * i) / i; } else { z += cos(y * i) / i; }
+    }
+    z * 0.4
+});
+surface("power-ops", |x, y| (abs(x) + 0.1) ** 0.5 - (abs(y) + 0.1) ** 1.5 * 0.2);
+surface("exp-decay", |x, y| exp(-abs(x)) * cos(y * 3) * 0.5);
+surface("sign-field", |x, y| sign(sin(x * 2) * cos(y * 2)) * 0.2);
+surface("time-wave", |x, y| sin(x * 2 + time) * 0.3 + y * 0.05);
+surface("max-of-three", |x, y| max(max(sin(x), cos(y)), x * y * 0.2) - 0.5);
+surface("deep-let", |x, y| {
+    let a = x + y;
+    let b = a * a;
+    let c = b - x;
+    let d = c / (1 + b);
+    let e = if d > 0 { d } else { -d };
+    e * 0.8
+});
