@@ -32,6 +32,8 @@ pub struct Status {
 pub struct Outcome {
     /// The new surface names after a good script reload.
     pub surfaces: Option<Vec<String>>,
+    /// The new params after a good script reload.
+    pub params: Option<Vec<crate::scene::ParamValue>>,
     pub shaders: Option<Refresh>,
     pub shaders_failed: bool,
     pub textures_changed: bool,
@@ -170,6 +172,7 @@ impl Live {
             match workspace.load_scripts() {
                 Ok(set) => {
                     self.status.script_errors.clear();
+                    outcome.params = Some(set.param_values());
                     outcome.surfaces = Some(set.names);
                     // The surfaces are shader code: rebuild what changed.
                     shaders = true;

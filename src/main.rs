@@ -4,6 +4,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use relief::capture::Offscreen;
 use relief::render::Output;
 use relief::scene::{Command, Scene};
+use relief::script::ScriptSet;
 use relief::textures::TextureImage;
 use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -111,13 +112,10 @@ fn usage(message: impl ToString) -> Failure {
 }
 
 /// Opens the workspace with the verb's SCRIPT and loads its scripts' surfaces.
-fn open_workspace(
-    root: &Path,
-    script: Option<PathBuf>,
-) -> Result<(Workspace, Vec<String>), Failure> {
+fn open_workspace(root: &Path, script: Option<PathBuf>) -> Result<(Workspace, ScriptSet), Failure> {
     let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
     let set = workspace.load_scripts().map_err(usage)?;
-    Ok((workspace, set.names))
+    Ok((workspace, set))
 }
 
 /// Decodes the workspace's textures; a bad file is reported and skipped, never fatal.
@@ -133,10 +131,11 @@ fn scene_from(
     args: &SceneArgs,
     size: (u32, u32),
     texture_count: usize,
-    surfaces: &[String],
+    scripts: &ScriptSet,
 ) -> Result<Scene, Failure> {
     let mut scene = Scene::default();
-    scene.apply(Command::Surfaces(surfaces.to_vec()));
+    scene.apply(Command::Surfaces(scripts.names.clone()));
+    scene.apply(Command::Params(scripts.param_values()));
     scene.apply(Command::Resize {
         width: size.0,
         height: size.1,

@@ -403,3 +403,50 @@ fn a_script_argument_adds_surfaces_selected_by_name() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn script_params_are_set_like_properties_and_reach_the_gpu() {
+    let dir = temp("params");
+    let script = dir.join("p.rhai");
+    std::fs::write(
+        &script,
+        "param(\"height\", 0.5, 0, 2);\nsurface(\"lift\", |x, y| height * x * x);\n",
+    )
+    .unwrap();
+    let exr = dir.join("p.exr");
+    let args = |h: &str| {
+        vec![
+            "shot".to_string(),
+            script.display().to_string(),
+            "--aov".into(),
+            "position".into(),
+            "-o".into(),
+            exr.display().to_string(),
+            "--set".into(),
+            "function=lift".into(),
+            "--set".into(),
+            format!("height={h}"),
+            "--print-state".into(),
+        ]
+    };
+    let run = |h: &str| {
+        let a = args(h);
+        relief(&a.iter().map(String::as_str).collect::<Vec<_>>())
+    };
+    let o = run("1.5");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .any(|l| l == "height=1.5"));
+    let img = image::open(&exr).unwrap().into_rgba32f();
+    let p = img.get_pixel(450, 450);
+    assert!((p[2] - 1.5 * p[0] * p[0]).abs() < 1e-3, "{p:?}");
+    let o = run("3");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("height: 3 is out of range [0, 2]"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

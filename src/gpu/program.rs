@@ -76,6 +76,8 @@ pub struct Program {
     gl: Arc<glow::Context>,
     raw: glow::Program,
     locations: RefCell<HashMap<&'static str, Option<glow::UniformLocation>>>,
+    /// Locations of uniforms named at run time (script params).
+    named: RefCell<HashMap<String, Option<glow::UniformLocation>>>,
 }
 
 fn error(file: &str, message: String) -> ProgramError {
@@ -153,6 +155,7 @@ impl Program {
                 gl,
                 raw: program,
                 locations: RefCell::new(HashMap::new()),
+                named: RefCell::new(HashMap::new()),
             })
         }
     }
@@ -185,6 +188,20 @@ impl Program {
 
     pub fn set_f32(&self, name: &'static str, v: f32) {
         let loc = self.location(name);
+        unsafe { self.gl.uniform_1_f32(loc.as_ref(), v) }
+    }
+
+    /// A float uniform whose name is only known at run time.
+    pub fn set_f32_named(&self, name: &str, v: f32) {
+        let mut named = self.named.borrow_mut();
+        let loc = match named.get(name) {
+            Some(loc) => *loc,
+            None => {
+                let loc = unsafe { self.gl.get_uniform_location(self.raw, name) };
+                named.insert(name.to_string(), loc);
+                loc
+            }
+        };
         unsafe { self.gl.uniform_1_f32(loc.as_ref(), v) }
     }
 

@@ -291,6 +291,12 @@ impl Renderer {
         p.set_i32("uFunction", scene.active_function() as i32);
         p.set_f32("uZScale", scene.z_scale);
         p.set_f32("uTime", scene.time as f32);
+        for param in &scene.params {
+            p.set_f32_named(
+                &crate::script::translate::param_uniform(&param.name),
+                param.value as f32,
+            );
+        }
         p.set_bool("uDisplace", scene.displace);
         p.set_bool("uShowNormals", scene.show_normals);
         p.set_i32("uDisplaceMap", 0);

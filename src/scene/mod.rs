@@ -89,6 +89,15 @@ impl Stereo {
     }
 }
 
+/// A script param's current value and range (`param(name, default, min, max)`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamValue {
+    pub name: String,
+    pub value: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
 /// Everything an input can ask of the scene.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
@@ -112,6 +121,8 @@ pub enum Command {
     TextureCount(usize),
     /// The scripts' surfaces (index 0 is flat), after a (re)load.
     Surfaces(Vec<String>),
+    /// The scripts' params after a (re)load; a param that stays keeps its value.
+    Params(Vec<ParamValue>),
 }
 
 /// What a command asks of the program around the scene (things that are not scene state).
@@ -133,6 +144,8 @@ pub struct Scene {
     pub function: usize,
     /// The surfaces of the `f` cycle: `[0]` is flat, the rest come from the scripts.
     pub function_names: Vec<String>,
+    /// The scripts' params, set with `--set NAME=V` and `set()` like properties.
+    pub params: Vec<ParamValue>,
     /// 0 = none, else 1-based texture index.
     pub displace_texture: usize,
     pub color_texture: usize,
@@ -164,6 +177,7 @@ impl Default for Scene {
             z_scale: 1.0,
             function: 1,
             function_names: functions::NAMES.iter().map(|n| n.to_string()).collect(),
+            params: Vec::new(),
             displace_texture: 0,
             color_texture: 0,
             texture_count: 0,
@@ -228,6 +242,18 @@ impl Scene {
             Command::LightToCursor { x, y } => self.light_to_cursor(x, y),
             Command::Resize { width, height } => self.viewport = (width.max(1), height.max(1)),
             Command::Advance(dt) => self.advance(dt),
+            Command::Params(params) => {
+                let old = std::mem::take(&mut self.params);
+                self.params = params
+                    .into_iter()
+                    .map(|mut p| {
+                        if let Some(o) = old.iter().find(|o| o.name == p.name) {
+                            p.value = o.value.clamp(p.min, p.max);
+                        }
+                        p
+                    })
+                    .collect();
+            }
             Command::Surfaces(names) => {
                 if names.is_empty() {
                     return Effect::None;

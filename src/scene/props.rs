@@ -109,7 +109,10 @@ impl Scene {
             "camera_phi" => Kind::Float(camera::PHI_MIN as f64, camera::PHI_MAX as f64),
             "camera_dist" => Kind::Float(0.1, 1000.0),
             "time" => Kind::Float(0.0, 1e9),
-            _ => return None,
+            _ => {
+                let p = self.params.iter().find(|p| p.name == name)?;
+                Kind::Float(p.min, p.max)
+            }
         })
     }
 
@@ -259,7 +262,11 @@ impl Scene {
                 }
                 self.time = v;
             }
-            _ => unreachable!("{name} is not a float property"),
+            _ => {
+                if let Some(p) = self.params.iter_mut().find(|p| p.name == name) {
+                    p.value = v;
+                }
+            }
         }
     }
 
@@ -298,7 +305,10 @@ impl Scene {
             "camera_dist" => Value::Float(self.camera.dist as f64),
             "paused" => Value::Bool(self.paused),
             "time" => Value::Float(self.time),
-            _ => return Err(PropError::Unknown(name.to_string())),
+            _ => match self.params.iter().find(|p| p.name == name) {
+                Some(p) => Value::Float(p.value),
+                None => return Err(PropError::Unknown(name.to_string())),
+            },
         })
     }
 
@@ -308,6 +318,9 @@ impl Scene {
             .iter()
             .filter_map(|n| self.get(n).ok().map(|v| format!("{n}={v}")))
             .collect();
+        for p in &self.params {
+            lines.push(format!("{}={}", p.name, p.value as f32));
+        }
         for (i, p) in self.lights.iter().enumerate() {
             lines.push(format!("light{i}_position={},{},{}", p.x, p.y, p.z));
         }

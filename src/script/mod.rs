@@ -6,7 +6,8 @@
 pub mod translate;
 
 use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, OptimizationLevel, Position, Scope, AST};
-use std::sync::{Arc, Mutex};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, RwLock};
 use translate::{TranslateError, Translator};
 
 /// Per-call operation budget: an infinite loop stops long before 100 ms.
@@ -21,6 +22,18 @@ pub struct ScriptError {
     pub message: String,
 }
 
+/// A `param(name, default, min, max)`: a uniform that surfaces read by name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub default: f64,
+    pub min: f64,
+    pub max: f64,
+}
+
+/// The values surfaces read by name on the CPU (params and `time`), shared with the engine.
+pub type Values = Arc<RwLock<HashMap<String, f64>>>;
+
 /// One `surface(name, f)` of a script.
 #[derive(Debug, Clone)]
 pub struct Surface {
@@ -34,6 +47,8 @@ pub struct Surface {
 pub struct Script {
     pub file: String,
     engine: Engine,
+    values: Values,
+    pub params: Vec<Param>,
     ast: AST,
     pub surfaces: Vec<Surface>,
     /// The translated GLSL of every surface and helper it calls.
@@ -75,7 +90,7 @@ fn number(v: &Dynamic) -> Result<f64, Box<EvalAltResult>> {
 
 /// A sandboxed engine: no modules, no eval, bounded operations, depth and sizes, and the
 /// math built-ins with GLSL's float semantics (so CPU and GPU agree).
-pub fn engine() -> Engine {
+pub fn engine(values: Values) -> Engine {
     let mut e = Engine::new();
     e.set_optimization_level(OptimizationLevel::None);
     e.set_max_operations(MAX_OPERATIONS);
@@ -133,12 +148,15 @@ pub fn engine() -> Engine {
     }
     // Volatile in name only (stable in 1.27): resolves the names every surface may read.
     #[allow(deprecated)]
-    e.on_var(|name, _, _| {
+    e.on_var(move |name, _, _| {
         Ok(match name {
             "PI" => Some(Dynamic::from_float(std::f64::consts::PI)),
             "E" => Some(Dynamic::from_float(std::f64::consts::E)),
-            "time" => Some(Dynamic::from_float(0.0)),
-            _ => None,
+            _ => values
+                .read()
+                .ok()
+                .and_then(|v| v.get(name).copied())
+                .map(Dynamic::from_float),
         })
     });
     e
@@ -147,11 +165,66 @@ pub fn engine() -> Engine {
 impl Script {
     /// Compiles and runs a script, collecting its surfaces and translating them to GLSL.
     pub fn load(file: &str, source: &str) -> Result<Script, ScriptError> {
-        Self::load_with_prefix(file, source, "")
+        Self::load_with_prefix(file, source, "", &[])
     }
 
-    fn load_with_prefix(file: &str, source: &str, prefix: &str) -> Result<Script, ScriptError> {
-        let mut engine = engine();
+    /// `known` are the params of the scripts loaded before this one.
+    fn load_with_prefix(
+        file: &str,
+        source: &str,
+        prefix: &str,
+        known: &[Param],
+    ) -> Result<Script, ScriptError> {
+        let values: Values = Arc::default();
+        if let Ok(mut v) = values.write() {
+            v.insert("time".into(), 0.0);
+            for p in known {
+                v.insert(p.name.clone(), p.default);
+            }
+        }
+        let mut engine = engine(values.clone());
+        let params: Arc<Mutex<Vec<Param>>> = Arc::default();
+        let (param_sink, param_values) = (params.clone(), values.clone());
+        engine.register_fn(
+            "param",
+            move |name: &str,
+                  default: Dynamic,
+                  min: Dynamic,
+                  max: Dynamic|
+                  -> Result<f64, Box<EvalAltResult>> {
+                let (default, min, max) = (number(&default)?, number(&min)?, number(&max)?);
+                let valid = name
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                    && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+                if !valid {
+                    return Err(
+                        format!("param {name:?}: a name of letters, digits and _ please").into(),
+                    );
+                }
+                if !(min <= default && default <= max) {
+                    return Err(format!(
+                        "param {name:?}: the default {default} is outside [{min}, {max}]"
+                    )
+                    .into());
+                }
+                if let Ok(mut list) = param_sink.lock() {
+                    if !list.iter().any(|p| p.name == name) {
+                        list.push(Param {
+                            name: name.to_string(),
+                            default,
+                            min,
+                            max,
+                        });
+                    }
+                }
+                if let Ok(mut v) = param_values.write() {
+                    v.insert(name.to_string(), default);
+                }
+                Ok(default)
+            },
+        );
         let found: Arc<Mutex<Vec<(String, FnPtr, Position)>>> = Arc::default();
         let sink = found.clone();
         engine.register_fn(
@@ -177,7 +250,9 @@ impl Script {
             .run_ast(&ast)
             .map_err(|e| position_error(file, innermost(&e).position(), message(&e)))?;
         let found = found.lock().map(|l| l.clone()).unwrap_or_default();
-        let mut translator = Translator::new(&ast, prefix, Vec::<String>::new());
+        let params = params.lock().map(|l| l.clone()).unwrap_or_default();
+        let names = known.iter().chain(&params).map(|p| p.name.clone());
+        let mut translator = Translator::new(&ast, prefix, names);
         let mut surfaces = Vec::new();
         for (name, f, pos) in found {
             if f.is_curried() {
@@ -201,9 +276,18 @@ impl Script {
             file: file.to_string(),
             glsl: format!("{}\n{}", translate::PRELUDE, translator.source()),
             engine,
+            values,
+            params,
             ast,
             surfaces,
         })
+    }
+
+    /// Sets a value that surfaces read by name (a param, or `time`).
+    pub fn set_value(&self, name: &str, value: f64) {
+        if let Ok(mut v) = self.values.write() {
+            v.insert(name.to_string(), value);
+        }
     }
 
     /// Evaluates surface `index` at (x, y) on the CPU, with the Rhai interpreter.
@@ -211,7 +295,14 @@ impl Script {
         let s = &self.surfaces[index];
         let v: Dynamic = self
             .engine
-            .call_fn(&mut Scope::new(), &self.ast, &s.function, (x, y))
+            // The top-level statements ran once at load; don't re-run them for every call.
+            .call_fn_with_options(
+                rhai::CallFnOptions::new().eval_ast(false),
+                &mut Scope::new(),
+                &self.ast,
+                &s.function,
+                (x, y),
+            )
             .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)))?;
         number(&v).map_err(|e| position_error(&self.file, Position::NONE, message(&e)))
     }
@@ -224,9 +315,24 @@ pub struct ScriptSet {
     /// `surfaces.glsl`: the translated functions and `float Fct(int index, vec2 p)`.
     pub glsl: String,
     pub scripts: Vec<Script>,
+    /// Every script's params, first declaration of a name wins.
+    pub params: Vec<Param>,
 }
 
 impl ScriptSet {
+    /// The params as the scene holds them, at their defaults.
+    pub fn param_values(&self) -> Vec<crate::scene::ParamValue> {
+        self.params
+            .iter()
+            .map(|p| crate::scene::ParamValue {
+                name: p.name.clone(),
+                value: p.default,
+                min: p.min,
+                max: p.max,
+            })
+            .collect()
+    }
+
     /// Loads `(file, source)` scripts in order; the first error stops it.
     pub fn load(files: &[(String, String)]) -> Result<ScriptSet, ScriptError> {
         let mut names = vec!["flat".to_string()];
@@ -236,8 +342,14 @@ impl ScriptSet {
         glsl.push_str(translate::PRELUDE);
         let mut cases = String::new();
         let mut scripts = Vec::new();
+        let mut params: Vec<Param> = Vec::new();
         for (i, (file, source)) in files.iter().enumerate() {
-            let script = Script::load_with_prefix(file, source, &i.to_string())?;
+            let script = Script::load_with_prefix(file, source, &i.to_string(), &params)?;
+            for p in &script.params {
+                if !params.iter().any(|q| q.name == p.name) {
+                    params.push(p.clone());
+                }
+            }
             glsl.push_str(&format!("\n// from {file}\n{}", translator_source(&script)));
             for s in &script.surfaces {
                 cases.push_str(&format!(
@@ -252,11 +364,28 @@ impl ScriptSet {
         glsl.push_str(&format!(
             "\nfloat Fct(int index, vec2 p) {{\n{cases}    return 0.0;\n}}\n"
         ));
+        let uniforms: String = params
+            .iter()
+            .map(|p| format!("uniform float {};\n", translate::param_uniform(&p.name)))
+            .collect();
+        let glsl = glsl.replacen(
+            "uniform float uTime;\n",
+            &format!("uniform float uTime;\n{uniforms}"),
+            1,
+        );
         Ok(ScriptSet {
             names,
             glsl,
             scripts,
+            params,
         })
+    }
+
+    /// Sets a param (or `time`) for the CPU evaluation of every script.
+    pub fn set_value(&self, name: &str, value: f64) {
+        for s in &self.scripts {
+            s.set_value(name, value);
+        }
     }
 
     /// Evaluates surface `index` (as `Fct(index, p)` numbers them) on the CPU.
@@ -378,6 +507,36 @@ mod tests {
             e.message.contains("Stack overflow") || e.message.contains("call"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn params_are_uniforms_on_the_gpu_and_values_on_the_cpu() {
+        let src = "param(\"height\", 0.5, 0, 2);\nsurface(\"p\", |x, y| height * x);";
+        let set =
+            ScriptSet::load(&[("p.rhai".into(), src.into())]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            set.params,
+            vec![Param {
+                name: "height".into(),
+                default: 0.5,
+                min: 0.0,
+                max: 2.0
+            }]
+        );
+        assert!(
+            set.glsl.contains("uniform float rp_height;"),
+            "{}",
+            set.glsl
+        );
+        assert!(set.glsl.contains("(rp_height * r_x)"), "{}", set.glsl);
+        assert_eq!(set.eval(1, 2.0, 0.0).unwrap(), 1.0);
+        set.set_value("height", 1.5);
+        assert_eq!(set.eval(1, 2.0, 0.0).unwrap(), 3.0);
+        let e = error_of("param(\"h\", 5, 0, 1);");
+        assert!(e.message.contains("outside [0, 1]"), "{e}");
+        assert_eq!(e.line, 1);
+        let e = error_of("param(\"two words\", 0, 0, 1);");
+        assert!(e.message.contains("letters, digits"), "{e}");
     }
 
     #[test]
