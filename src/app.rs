@@ -47,7 +47,7 @@ pub fn map_key(event: &KeyEvent) -> Option<Key> {
         }),
         // '=' shares its key with '+' on most layouts.
         WinitKey::Character(s) if s.as_str() == "=" => Some(Key::Plus),
-        WinitKey::Character(s) => Key::parse(s).ok(),
+        WinitKey::Character(s) => Key::parse(s).ok().or_else(|| Key::parse_bindable(s)),
         _ => None,
     }
 }
@@ -139,8 +139,41 @@ impl App {
         }
     }
 
+    /// A key press: a script binding when one exists, else the key table.
+    fn key(&mut self, event_loop: &ActiveEventLoop, key: Key) {
+        let scripts = self.workspace.scripts().cloned();
+        match scripts {
+            Some(set) if self.scene.bindings.contains(&key) => {
+                match set.press(key, &mut self.scene) {
+                    Ok(effects) => {
+                        for e in effects {
+                            self.effect(event_loop, e);
+                        }
+                        if let Some(live) = &mut self.live {
+                            live.status.script_errors.clear();
+                        }
+                    }
+                    Err(e) => {
+                        eprintln!("{e}");
+                        if let Some(live) = &mut self.live {
+                            live.status.script_errors = vec![e.to_string()];
+                        }
+                    }
+                }
+            }
+            _ => self.command(event_loop, Command::Key(key)),
+        }
+        self.redraw();
+    }
+
     fn command(&mut self, event_loop: &ActiveEventLoop, command: Command) {
-        match self.scene.apply(command) {
+        let effect = self.scene.apply(command);
+        self.effect(event_loop, effect);
+        self.redraw();
+    }
+
+    fn effect(&mut self, event_loop: &ActiveEventLoop, effect: Effect) {
+        match effect {
             Effect::None => {}
             Effect::Quit => event_loop.exit(),
             Effect::Reload => self.reload(),
@@ -151,7 +184,6 @@ impl App {
             }
             Effect::Screenshot => self.screenshot(),
         }
-        self.redraw();
     }
 
     /// Key `v`: re-read everything now.
@@ -356,7 +388,7 @@ impl ApplicationHandler<UserEvent> for App {
             WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
                 if let Some(key) = map_key(&event) {
                     if !event.repeat || key.repeats() {
-                        self.command(event_loop, Command::Key(key));
+                        self.key(event_loop, key);
                     }
                 }
             }

@@ -34,6 +34,8 @@ pub struct Outcome {
     pub surfaces: Option<Vec<String>>,
     /// The new params after a good script reload.
     pub params: Option<Vec<crate::scene::ParamValue>>,
+    /// The keys the scripts bind after a good script reload.
+    pub bindings: Option<Vec<crate::scene::Key>>,
     pub shaders: Option<Refresh>,
     pub shaders_failed: bool,
     pub textures_changed: bool,
@@ -173,7 +175,11 @@ impl Live {
                 Ok(set) => {
                     self.status.script_errors.clear();
                     outcome.params = Some(set.param_values());
-                    outcome.surfaces = Some(set.names);
+                    outcome.bindings = Some(set.bound_keys());
+                    for w in set.warnings() {
+                        eprintln!("{w}");
+                    }
+                    outcome.surfaces = Some(set.names.clone());
                     // The surfaces are shader code: rebuild what changed.
                     shaders = true;
                 }

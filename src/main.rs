@@ -112,9 +112,15 @@ fn usage(message: impl ToString) -> Failure {
 }
 
 /// Opens the workspace with the verb's SCRIPT and loads its scripts' surfaces.
-fn open_workspace(root: &Path, script: Option<PathBuf>) -> Result<(Workspace, ScriptSet), Failure> {
+fn open_workspace(
+    root: &Path,
+    script: Option<PathBuf>,
+) -> Result<(Workspace, std::sync::Arc<ScriptSet>), Failure> {
     let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
     let set = workspace.load_scripts().map_err(usage)?;
+    for w in set.warnings() {
+        eprintln!("{w}");
+    }
     Ok((workspace, set))
 }
 
@@ -136,13 +142,24 @@ fn scene_from(
     let mut scene = Scene::default();
     scene.apply(Command::Surfaces(scripts.names.clone()));
     scene.apply(Command::Params(scripts.param_values()));
+    scene.apply(Command::Bindings(scripts.bound_keys()));
     scene.apply(Command::Resize {
         width: size.0,
         height: size.1,
     });
     scene.apply(Command::TextureCount(texture_count));
     scene
-        .configure(&args.sets, &args.keys, args.time)
+        .configure_with(&args.sets, &args.keys, args.time, &mut |scene, key| {
+            scripts
+                .press(key, scene)
+                .map(|effects| {
+                    effects
+                        .last()
+                        .copied()
+                        .unwrap_or(relief::scene::Effect::None)
+                })
+                .map_err(|e| e.to_string())
+        })
         .map_err(usage)?;
     Ok(scene)
 }

@@ -8,6 +8,7 @@ use crate::script::{ScriptError, ScriptSet};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureError, TextureImage};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The default shader files, embedded at build time from the repo's own shaders/.
 pub const SHADERS: &[(&str, &str)] = &[
@@ -45,6 +46,8 @@ pub struct Workspace {
     script: Option<PathBuf>,
     /// `surfaces.glsl` as generated from the scripts by the last successful load.
     generated: Option<String>,
+    /// The scripts of the last successful load (their bindings run on key presses).
+    scripts: Option<Arc<ScriptSet>>,
 }
 
 /// Shows a path the way a user typed it: `shaders/x` rather than `./shaders/x`.
@@ -63,6 +66,7 @@ impl Workspace {
             root,
             script: None,
             generated: None,
+            scripts: None,
         })
     }
 
@@ -123,10 +127,16 @@ impl Workspace {
 
     /// Loads every script and, on success, makes its surfaces the shaders' `surfaces.glsl`.
     /// On failure the previous surfaces stay.
-    pub fn load_scripts(&mut self) -> Result<ScriptSet, ScriptError> {
-        let set = ScriptSet::load(&self.script_sources()?)?;
+    pub fn load_scripts(&mut self) -> Result<Arc<ScriptSet>, ScriptError> {
+        let set = Arc::new(ScriptSet::load(&self.script_sources()?)?);
         self.generated = Some(set.glsl.clone());
+        self.scripts = Some(set.clone());
         Ok(set)
+    }
+
+    /// The scripts of the last successful load.
+    pub fn scripts(&self) -> Option<&Arc<ScriptSet>> {
+        self.scripts.as_ref()
     }
 
     pub fn root(&self) -> &Path {

@@ -450,3 +450,51 @@ fn script_params_are_set_like_properties_and_reach_the_gpu() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn script_bindings_run_for_keys_in_shot() {
+    let dir = temp("bind");
+    let script = dir.join("k.rhai");
+    std::fs::write(
+        &script,
+        "bind(\"b\", || { press(\"f\"); press(\"f\"); set(\"wireframe\", true); });\n",
+    )
+    .unwrap();
+    let o = relief(&[
+        "shot",
+        script.to_str().unwrap(),
+        "--keys",
+        "b",
+        "--print-state",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        out.lines().any(|l| l == "function=3") && out.lines().any(|l| l == "wireframe=true"),
+        "{out}"
+    );
+    // Without the script, b is an unknown key.
+    assert_bad_input(
+        &["shot", "--keys", "b", "--print-state"],
+        "unknown key \"b\"",
+    );
+    // A binding that shadows the table is allowed, with a warning.
+    std::fs::write(&script, "bind(\"x\", || press(\"g\"));\n").unwrap();
+    let o = relief(&[
+        "shot",
+        script.to_str().unwrap(),
+        "--keys",
+        "x",
+        "--print-state",
+    ]);
+    assert!(o.status.success());
+    assert!(
+        stderr(&o).contains("warning: bind(\"x\") shadows the key table's `x`"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .any(|l| l == "wireframe=true"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

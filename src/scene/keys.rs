@@ -77,7 +77,39 @@ impl Key {
 
     /// Parses a whitespace-separated key sequence such as `"f f g PAGEUP"`.
     pub fn parse_sequence(text: &str) -> Result<Vec<Key>, UnknownKey> {
-        text.split_whitespace().map(Key::parse).collect()
+        Self::parse_sequence_with(text, &[])
+    }
+
+    /// Like [`Key::parse_sequence`], also accepting keys that scripts bind.
+    pub fn parse_sequence_with(text: &str, bound: &[Key]) -> Result<Vec<Key>, UnknownKey> {
+        text.split_whitespace()
+            .map(|name| {
+                Key::parse(name).or_else(|e| match Key::parse_bindable(name) {
+                    Some(k) if bound.contains(&k) => Ok(k),
+                    _ => Err(e),
+                })
+            })
+            .collect()
+    }
+
+    /// A key a script may bind: any key of the table, or any other letter or digit.
+    pub fn parse_bindable(name: &str) -> Option<Key> {
+        if let Ok(k) = Key::parse(name) {
+            return Some(k);
+        }
+        let mut chars = name.chars();
+        match (chars.next(), chars.next()) {
+            (Some(c), None) if c.is_ascii_alphanumeric() => Some(Key::Char(c.to_ascii_lowercase())),
+            _ => None,
+        }
+    }
+
+    /// Whether the key table (SPEC §2, plus F1/F12) already gives this key a meaning.
+    pub fn in_table(self) -> bool {
+        match self {
+            Key::Char(c) => CHAR_KEYS.contains(c),
+            _ => true,
+        }
     }
 
     fn unknown(name: &str) -> UnknownKey {

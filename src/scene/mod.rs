@@ -123,6 +123,8 @@ pub enum Command {
     Surfaces(Vec<String>),
     /// The scripts' params after a (re)load; a param that stays keeps its value.
     Params(Vec<ParamValue>),
+    /// The keys that the scripts bind, after a (re)load.
+    Bindings(Vec<Key>),
 }
 
 /// What a command asks of the program around the scene (things that are not scene state).
@@ -146,6 +148,8 @@ pub struct Scene {
     pub function_names: Vec<String>,
     /// The scripts' params, set with `--set NAME=V` and `set()` like properties.
     pub params: Vec<ParamValue>,
+    /// Keys that scripts bind (`bind(key, f)`); they run the script instead of the table.
+    pub bindings: Vec<Key>,
     /// 0 = none, else 1-based texture index.
     pub displace_texture: usize,
     pub color_texture: usize,
@@ -178,6 +182,7 @@ impl Default for Scene {
             function: 1,
             function_names: functions::NAMES.iter().map(|n| n.to_string()).collect(),
             params: Vec::new(),
+            bindings: Vec::new(),
             displace_texture: 0,
             color_texture: 0,
             texture_count: 0,
@@ -242,6 +247,7 @@ impl Scene {
             Command::LightToCursor { x, y } => self.light_to_cursor(x, y),
             Command::Resize { width, height } => self.viewport = (width.max(1), height.max(1)),
             Command::Advance(dt) => self.advance(dt),
+            Command::Bindings(keys) => self.bindings = keys,
             Command::Params(params) => {
                 let old = std::mem::take(&mut self.params);
                 self.params = params
@@ -435,6 +441,8 @@ pub enum SetupError {
     Keys(#[from] keys::UnknownKey),
     #[error("--time {0}: expected a number of seconds >= 0")]
     Time(f64),
+    #[error("--keys: {0}")]
+    Binding(String),
 }
 
 impl Scene {
@@ -447,7 +455,20 @@ impl Scene {
         keys: &str,
         time: Option<f64>,
     ) -> Result<Vec<Effect>, SetupError> {
-        let keys = Key::parse_sequence(keys)?;
+        self.configure_with(sets, keys, time, &mut |scene, key| {
+            Ok(scene.apply(Command::Key(key)))
+        })
+    }
+
+    /// [`Scene::configure`] with a custom key handler (scripts' bindings run there).
+    pub fn configure_with(
+        &mut self,
+        sets: &[String],
+        keys: &str,
+        time: Option<f64>,
+        press: &mut dyn FnMut(&mut Scene, Key) -> Result<Effect, String>,
+    ) -> Result<Vec<Effect>, SetupError> {
+        let keys = Key::parse_sequence_with(keys, &self.bindings)?;
         let mut next = self.clone();
         for text in sets {
             let set_error = |error| SetupError::Set {
@@ -457,10 +478,10 @@ impl Scene {
             let (name, value) = props::parse_assignment(text).map_err(set_error)?;
             next.set_str(name, value).map_err(set_error)?;
         }
-        let effects = keys
-            .into_iter()
-            .map(|k| next.apply(Command::Key(k)))
-            .collect();
+        let mut effects = Vec::new();
+        for k in keys {
+            effects.push(press(&mut next, k).map_err(SetupError::Binding)?);
+        }
         if let Some(t) = time {
             if !t.is_finite() || t < 0.0 {
                 return Err(SetupError::Time(t));

@@ -5,6 +5,8 @@
 
 pub mod translate;
 
+use crate::scene::props::Value;
+use crate::scene::{Effect, Key, Scene};
 use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, OptimizationLevel, Position, Scope, AST};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, RwLock};
@@ -43,12 +45,35 @@ pub struct Surface {
     pub glsl: String,
 }
 
+impl std::fmt::Debug for Script {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Script")
+            .field("file", &self.file)
+            .field("surfaces", &self.surfaces)
+            .finish()
+    }
+}
+
 /// A loaded script: its surfaces, translated, and what the CPU needs to evaluate them.
+/// The scene a key binding works on while it runs, and the effects it asked for.
+type Slot = Arc<Mutex<Option<(Scene, Vec<Effect>)>>>;
+
+/// One `bind(key, f)`.
+#[derive(Debug, Clone)]
+pub struct Binding {
+    pub key: Key,
+    f: FnPtr,
+}
+
 pub struct Script {
     pub file: String,
     engine: Engine,
     values: Values,
+    slot: Slot,
     pub params: Vec<Param>,
+    pub bindings: Vec<Binding>,
+    /// Non-fatal notes, e.g. a binding that shadows a key of the table.
+    pub warnings: Vec<String>,
     ast: AST,
     pub surfaces: Vec<Surface>,
     /// The translated GLSL of every surface and helper it calls.
@@ -86,6 +111,76 @@ fn number(v: &Dynamic) -> Result<f64, Box<EvalAltResult>> {
     v.as_float()
         .or_else(|_| v.as_int().map(|i| i as f64))
         .map_err(|t| format!("expected a number, got {t}").into())
+}
+
+/// press(key), set(name, v), get(name) and camera(theta, phi, dist) for key bindings: they
+/// work on the scene in `slot` while a binding runs.
+fn register_scene_api(engine: &mut Engine, slot: &Slot) {
+    fn with_scene<T>(
+        slot: &Slot,
+        f: impl FnOnce(&mut Scene, &mut Vec<Effect>) -> Result<T, String>,
+    ) -> Result<T, Box<EvalAltResult>> {
+        let mut guard = slot
+            .lock()
+            .map_err(|_| "the scene is unavailable".to_string())?;
+        match guard.as_mut() {
+            Some((scene, effects)) => f(scene, effects).map_err(Into::into),
+            None => Err("press/set/get/camera work inside a key binding only".into()),
+        }
+    }
+    let s = slot.clone();
+    engine.register_fn("press", move |key: &str| {
+        with_scene(&s, |scene, effects| {
+            let k = Key::parse(key).map_err(|e| e.to_string())?;
+            effects.push(scene.apply(crate::scene::Command::Key(k)));
+            Ok(())
+        })
+    });
+    let s = slot.clone();
+    engine.register_fn("set", move |name: &str, value: Dynamic| {
+        with_scene(&s, |scene, _| {
+            let v = if let Ok(b) = value.as_bool() {
+                Value::Bool(b)
+            } else if let Ok(i) = value.as_int() {
+                Value::Int(i)
+            } else if let Ok(f) = value.as_float() {
+                Value::Float(f)
+            } else {
+                Value::Str(value.to_string())
+            };
+            scene.set(name, v).map_err(|e| e.to_string())
+        })
+    });
+    let s = slot.clone();
+    engine.register_fn("get", move |name: &str| {
+        with_scene(&s, |scene, _| {
+            Ok(match scene.get(name).map_err(|e| e.to_string())? {
+                Value::Bool(b) => Dynamic::from_bool(b),
+                Value::Int(i) => Dynamic::from_int(i),
+                Value::Float(f) => Dynamic::from_float(f),
+                Value::Str(t) => Dynamic::from(t),
+            })
+        })
+    });
+    let s = slot.clone();
+    engine.register_fn(
+        "camera",
+        move |theta: Dynamic, phi: Dynamic, dist: Dynamic| {
+            with_scene(&s, |scene, _| {
+                for (name, v) in [
+                    ("camera_theta", theta.clone()),
+                    ("camera_phi", phi.clone()),
+                    ("camera_dist", dist.clone()),
+                ] {
+                    let v = number(&v).map_err(|e| e.to_string())?;
+                    scene
+                        .set(name, Value::Float(v))
+                        .map_err(|e| e.to_string())?;
+                }
+                Ok(())
+            })
+        },
+    );
 }
 
 /// A sandboxed engine: no modules, no eval, bounded operations, depth and sizes, and the
@@ -225,6 +320,18 @@ impl Script {
                 Ok(default)
             },
         );
+        let slot: Slot = Arc::default();
+        register_scene_api(&mut engine, &slot);
+        let binds: Arc<Mutex<Vec<(String, FnPtr, Position)>>> = Arc::default();
+        let bind_sink = binds.clone();
+        engine.register_fn(
+            "bind",
+            move |ctx: rhai::NativeCallContext, key: &str, f: FnPtr| {
+                if let Ok(mut list) = bind_sink.lock() {
+                    list.push((key.to_string(), f, ctx.call_position()));
+                }
+            },
+        );
         let found: Arc<Mutex<Vec<(String, FnPtr, Position)>>> = Arc::default();
         let sink = found.clone();
         engine.register_fn(
@@ -272,15 +379,57 @@ impl Script {
                 glsl,
             });
         }
+        let mut bindings = Vec::new();
+        let mut warnings = Vec::new();
+        for (name, f, pos) in binds.lock().map(|l| l.clone()).unwrap_or_default() {
+            let key = Key::parse_bindable(&name).ok_or_else(|| {
+                position_error(file, pos, format!("bind({name:?}): not a key (a letter, a digit or a key name such as PAGEUP)"))
+            })?;
+            if key.in_table() {
+                warnings.push(format!(
+                    "{file}:{}:{}: warning: bind({name:?}) shadows the key table's `{key}`",
+                    pos.line().unwrap_or(0),
+                    pos.position().unwrap_or(0)
+                ));
+            }
+            bindings.push(Binding { key, f });
+        }
         Ok(Script {
             file: file.to_string(),
             glsl: format!("{}\n{}", translate::PRELUDE, translator.source()),
             engine,
             values,
+            slot,
+            bindings,
+            warnings,
             params,
             ast,
             surfaces,
         })
+    }
+
+    /// Runs the binding of `key` on `scene`: all or nothing (an error leaves it unchanged).
+    pub fn run_binding(
+        &self,
+        key: Key,
+        scene: &mut Scene,
+    ) -> Option<Result<Vec<Effect>, ScriptError>> {
+        let binding = self.bindings.iter().rev().find(|b| b.key == key)?;
+        if let Ok(mut slot) = self.slot.lock() {
+            *slot = Some((scene.clone(), Vec::new()));
+        }
+        let result = binding
+            .f
+            .call::<Dynamic>(&self.engine, &self.ast, ())
+            .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)));
+        let finished = self.slot.lock().ok().and_then(|mut s| s.take());
+        Some(result.map(|_| match finished {
+            Some((next, effects)) => {
+                *scene = next;
+                effects
+            }
+            None => Vec::new(),
+        }))
     }
 
     /// Sets a value that surfaces read by name (a param, or `time`).
@@ -309,6 +458,7 @@ impl Script {
 }
 
 /// All the surfaces of a workspace's scripts, in order, as one GLSL include.
+#[derive(Debug)]
 pub struct ScriptSet {
     /// `names[0]` is the flat surface; `names[i]` is `Fct(i, p)`.
     pub names: Vec<String>,
@@ -386,6 +536,32 @@ impl ScriptSet {
         for s in &self.scripts {
             s.set_value(name, value);
         }
+    }
+
+    /// Every key some script binds.
+    pub fn bound_keys(&self) -> Vec<Key> {
+        self.scripts
+            .iter()
+            .flat_map(|s| s.bindings.iter().map(|b| b.key))
+            .collect()
+    }
+
+    /// Warnings of every script (bindings that shadow the key table).
+    pub fn warnings(&self) -> Vec<String> {
+        self.scripts
+            .iter()
+            .flat_map(|s| s.warnings.iter().cloned())
+            .collect()
+    }
+
+    /// A key press: the last script that binds `key` runs it, else the key table does.
+    pub fn press(&self, key: Key, scene: &mut Scene) -> Result<Vec<Effect>, ScriptError> {
+        for s in self.scripts.iter().rev() {
+            if let Some(result) = s.run_binding(key, scene) {
+                return result;
+            }
+        }
+        Ok(vec![scene.apply(crate::scene::Command::Key(key))])
     }
 
     /// Evaluates surface `index` (as `Fct(index, p)` numbers them) on the CPU.
@@ -537,6 +713,46 @@ mod tests {
         assert_eq!(e.line, 1);
         let e = error_of("param(\"two words\", 0, 0, 1);");
         assert!(e.message.contains("letters, digits"), "{e}");
+    }
+
+    #[test]
+    fn bindings_press_set_get_and_move_the_camera() {
+        let src = "bind(\"b\", || {\n    press(\"f\");\n    set(\"z_scale\", get(\"z_scale\") * 2);\n    camera(10, 45, 12);\n});\nbind(\"g\", || press(\"x\"));\nbind(\"m\", || set(\"tess_inner\", 99));\n";
+        let set =
+            ScriptSet::load(&[("k.rhai".into(), src.into())]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            set.bound_keys(),
+            vec![Key::Char('b'), Key::Char('g'), Key::Char('m')]
+        );
+        assert_eq!(
+            set.warnings(),
+            vec!["k.rhai:6:1: warning: bind(\"g\") shadows the key table's `g`".to_string()]
+        );
+        let mut scene = Scene::default();
+        set.press(Key::Char('b'), &mut scene).unwrap();
+        assert_eq!((scene.function, scene.z_scale), (2, 2.0));
+        assert_eq!(
+            (scene.camera.theta, scene.camera.phi, scene.camera.dist),
+            (10.0, 45.0, 12.0)
+        );
+        set.press(Key::Char('g'), &mut scene).unwrap();
+        assert!(
+            !scene.axes && !scene.wireframe,
+            "g runs the binding (axes off), not wireframe"
+        );
+        let before = scene.clone();
+        let e = set.press(Key::Char('m'), &mut scene).unwrap_err();
+        assert!(
+            e.to_string().starts_with("k.rhai:7:") && e.message.contains("out of range"),
+            "{e}"
+        );
+        assert_eq!(scene, before, "a failing binding changes nothing");
+        set.press(Key::Char('f'), &mut scene).unwrap();
+        assert_eq!(scene.function, 3, "unbound keys use the table");
+        let e = error_of("bind(\"??\", || 1);");
+        assert!(e.message.contains("not a key"), "{e}");
+        let e = error_of("press(\"f\");");
+        assert!(e.message.contains("inside a key binding"), "{e}");
     }
 
     #[test]
