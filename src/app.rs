@@ -295,8 +295,14 @@ impl App {
                 texture_names: &names,
                 workspace: &workspace,
             };
-            if overlay.paint(&gl.window, (width, height), &self.scene, &figures) {
+            let painted = overlay.paint(&gl.window, (width, height), &self.scene, &figures);
+            if painted.repaint || !painted.changes.is_empty() {
                 gl.window.request_redraw();
+            }
+            for (name, v) in painted.changes {
+                if let Err(e) = self.scene.set(&name, crate::scene::props::Value::Float(v)) {
+                    log::warn!("{e}");
+                }
             }
         }
         // The frame time the HUD shows: drawing, before the wait for the swap.
@@ -370,8 +376,43 @@ impl ApplicationHandler<UserEvent> for App {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        if let (Some(overlay), Some(gl)) = (&mut self.overlay, &self.gl) {
-            overlay.on_event(&gl.window, &event);
+        let consumed = match (&mut self.overlay, &self.gl) {
+            (Some(overlay), Some(gl)) => overlay.on_event(&gl.window, &event),
+            _ => false,
+        };
+        let mouse = matches!(
+            event,
+            WindowEvent::MouseInput { .. }
+                | WindowEvent::CursorMoved { .. }
+                | WindowEvent::MouseWheel { .. }
+        );
+        // A release always ends a drag, wherever it happens.
+        if let WindowEvent::MouseInput {
+            state: ElementState::Released,
+            button,
+            ..
+        } = event
+        {
+            match button {
+                MouseButton::Left => self.mouse.left = false,
+                MouseButton::Middle => self.mouse.middle = false,
+                MouseButton::Right => self.mouse.right = false,
+                _ => {}
+            }
+        }
+        if consumed && mouse {
+            // A slider is being used: the camera and lights stay put.
+            if let WindowEvent::CursorMoved { position, .. } = event {
+                self.mouse.position = Some((position.x, position.y));
+            }
+            self.redraw();
+            return;
+        }
+        if let (WindowEvent::CursorMoved { .. }, Some(o)) = (&event, &self.overlay) {
+            // egui decides what the pointer is over from the last frame: keep it current.
+            if o.hud {
+                self.redraw();
+            }
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),

@@ -9,6 +9,15 @@ use egui::{Align2, Color32, RichText};
 use winit::event::WindowEvent;
 use winit::window::Window;
 
+/// What a painted overlay asks of the app.
+#[derive(Default)]
+pub struct Painted {
+    /// egui wants another frame soon (a new panel is sized on its first pass).
+    pub repaint: bool,
+    /// Param sliders the user moved: (name, new value).
+    pub changes: Vec<(String, f64)>,
+}
+
 pub struct Overlay {
     ctx: egui::Context,
     state: egui_winit::State,
@@ -46,30 +55,33 @@ impl Overlay {
     }
 
     /// Feeds a window event to egui (the overlay is passive: it never takes keys away).
-    pub fn on_event(&mut self, window: &Window, event: &WindowEvent) {
-        let _ = self.state.on_window_event(window, event);
+    /// Feeds a window event to egui; true when egui used it (a slider being dragged), so
+    /// the scene should not also see it.
+    pub fn on_event(&mut self, window: &Window, event: &WindowEvent) -> bool {
+        self.state.on_window_event(window, event).consumed
     }
 
-    /// Draws the overlay over the current frame in the window's framebuffer. Returns true
-    /// when egui wants another frame soon (a new panel is sized on its first pass).
+    /// Draws the overlay over the current frame in the window's framebuffer.
     pub fn paint(
         &mut self,
         window: &Window,
         size: (u32, u32),
         scene: &Scene,
         figures: &Figures,
-    ) -> bool {
-        if !self.hud
-            && figures.status.shader_errors.is_empty()
-            && figures.status.texture_errors.is_empty()
-        {
-            return false;
+    ) -> Painted {
+        let st = figures.status;
+        let quiet = st.shader_errors.is_empty()
+            && st.texture_errors.is_empty()
+            && st.script_errors.is_empty();
+        if !self.hud && quiet {
+            return Painted::default();
         }
         let input = self.state.take_egui_input(window);
         let hud = self.hud;
+        let mut changes = Vec::new();
         let output = self.ctx.run_pass(input, |ctx| {
             if hud {
-                hud_window(ctx, scene, figures);
+                hud_window(ctx, scene, figures, &mut changes);
             }
             errors_window(ctx, figures.status);
         });
@@ -80,10 +92,11 @@ impl Overlay {
         let mut textures = output.textures_delta;
         self.painter
             .paint_and_update_textures([size.0, size.1], ppp, &primitives, &mut textures);
-        output
+        let repaint = output
             .viewport_output
             .get(&egui::ViewportId::ROOT)
-            .is_some_and(|v| v.repaint_delay.is_zero())
+            .is_some_and(|v| v.repaint_delay.is_zero());
+        Painted { repaint, changes }
     }
 
     pub fn destroy(&mut self) {
@@ -91,7 +104,7 @@ impl Overlay {
     }
 }
 
-fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures) {
+fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec<(String, f64)>) {
     egui::Area::new(egui::Id::unique("relief-hud"))
         .anchor(Align2::LEFT_TOP, [8.0, 8.0])
         .show(ctx, |ui| {
@@ -152,6 +165,15 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures) {
                 ];
                 for line in lines {
                     ui.label(RichText::new(line).monospace());
+                }
+                for p in &scene.params {
+                    let mut v = p.value;
+                    if ui
+                        .add(egui::Slider::new(&mut v, p.min..=p.max).text(&p.name))
+                        .changed()
+                    {
+                        changes.push((p.name.clone(), v));
+                    }
                 }
                 ui.label(RichText::new("F1 hides this").small());
             });
