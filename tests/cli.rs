@@ -337,6 +337,24 @@ fn check_lints_every_program_and_sets_the_exit_code() {
         "{}",
         stderr(&o)
     );
+    // Scripts are checked too, with their position.
+    std::fs::write(
+        ws.join("scripts/extra.rhai"),
+        "surface(\"e\", |x, y| {\n    let a = [x];\n    x\n});\n",
+    )
+    .unwrap();
+    let o = relief(&["check", root]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(o.status.code(), Some(1));
+    let script_line = format!(
+        "{}:2:13: error: arrays can't be translated to GLSL",
+        ws.join("scripts/extra.rhai").display()
+    );
+    assert!(
+        out.lines().any(|l| l == script_line),
+        "{script_line} in\n{out}"
+    );
+    std::fs::remove_file(ws.join("scripts/extra.rhai")).unwrap();
     // A file path checks its workspace; an unknown path is bad usage.
     let o = relief(&["check", deco.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
