@@ -8,12 +8,7 @@ fn main() {
     let mut stops = Vec::new();
     for _ in 0..9 {
         let t = Instant::now();
-        let e = Script::load(
-            "loop.rhai",
-            "let i = 0;
-loop { i += 1; }",
-        )
-        .expect_err("stopped");
+        let e = Script::load("loop.rhai", "let i = 0;\nloop { i += 1; }").expect_err("stopped");
         stops.push(t.elapsed().as_secs_f64() * 1e3);
         assert!(e.message.contains("Too many operations"));
     }
