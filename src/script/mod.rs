@@ -76,8 +76,11 @@ pub struct Script {
     pub warnings: Vec<String>,
     ast: AST,
     pub surfaces: Vec<Surface>,
-    /// The translated GLSL of every surface and helper it calls.
+    /// Self-contained GLSL: the prelude, this script's param uniforms, and every translated
+    /// function (what `relief transpile` prints).
     pub glsl: String,
+    /// Only the translated functions (what a [`ScriptSet`] joins into `surfaces.glsl`).
+    functions: String,
 }
 
 /// The error inside nested function calls: its position is where the problem is.
@@ -396,7 +399,16 @@ impl Script {
         }
         Ok(Script {
             file: file.to_string(),
-            glsl: format!("{}\n{}", translate::PRELUDE, translator.source()),
+            glsl: format!(
+                "{}{}\n{}",
+                translate::PRELUDE,
+                params
+                    .iter()
+                    .map(|p| format!("uniform float {};\n", translate::param_uniform(&p.name)))
+                    .collect::<String>(),
+                translator.source()
+            ),
+            functions: translator.source(),
             engine,
             values,
             slot,
@@ -500,7 +512,7 @@ impl ScriptSet {
                     params.push(p.clone());
                 }
             }
-            glsl.push_str(&format!("\n// from {file}\n{}", translator_source(&script)));
+            glsl.push_str(&format!("\n// from {file}\n{}", script.functions));
             for s in &script.surfaces {
                 cases.push_str(&format!(
                     "    if (index == {}) return {}(p.x, p.y);\n",
@@ -578,15 +590,6 @@ impl ScriptSet {
         }
         Ok(0.0)
     }
-}
-
-/// A script's translated functions without the shared prelude.
-fn translator_source(script: &Script) -> &str {
-    script
-        .glsl
-        .strip_prefix(translate::PRELUDE)
-        .unwrap_or(&script.glsl)
-        .trim_start()
 }
 
 #[cfg(test)]

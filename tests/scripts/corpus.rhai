@@ -95,3 +95,8 @@ surface("deep-let", |x, y| {
     let e = if d > 0 { d } else { -d };
     e * 0.8
 });
+
+// Params: uniforms on the GPU, values on the CPU (the test sets both to the defaults).
+param("amp", 0.7, 0, 2);
+param("freq", 2.5, 1, 8);
+surface("params", |x, y| amp * sin(freq * x) * cos(y));
