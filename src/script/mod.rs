@@ -397,18 +397,15 @@ impl Script {
             }
             bindings.push(Binding { key, f });
         }
+        let functions = translator.source();
         Ok(Script {
             file: file.to_string(),
             glsl: format!(
-                "{}{}\n{}",
+                "{}{}\n{functions}",
                 translate::PRELUDE,
-                params
-                    .iter()
-                    .map(|p| format!("uniform float {};\n", translate::param_uniform(&p.name)))
-                    .collect::<String>(),
-                translator.source()
+                uniform_declarations(&params)
             ),
-            functions: translator.source(),
+            functions,
             engine,
             values,
             slot,
@@ -469,6 +466,14 @@ impl Script {
     }
 }
 
+/// `uniform float rp_NAME;` for each param.
+fn uniform_declarations(params: &[Param]) -> String {
+    params
+        .iter()
+        .map(|p| format!("uniform float {};\n", translate::param_uniform(&p.name)))
+        .collect()
+}
+
 /// All the surfaces of a workspace's scripts, in order, as one GLSL include.
 #[derive(Debug)]
 pub struct ScriptSet {
@@ -526,10 +531,7 @@ impl ScriptSet {
         glsl.push_str(&format!(
             "\nfloat Fct(int index, vec2 p) {{\n{cases}    return 0.0;\n}}\n"
         ));
-        let uniforms: String = params
-            .iter()
-            .map(|p| format!("uniform float {};\n", translate::param_uniform(&p.name)))
-            .collect();
+        let uniforms = uniform_declarations(&params);
         let glsl = glsl.replacen(
             "uniform float uTime;\n",
             &format!("uniform float uTime;\n{uniforms}"),
