@@ -5,6 +5,7 @@
 //! ([`capture`]). GL lives in [`gpu`] only.
 
 pub mod app;
+pub mod caption;
 pub mod capture;
 pub mod check;
 pub mod gpu;
@@ -14,6 +15,7 @@ pub mod render;
 pub mod scene;
 pub mod script;
 pub mod shader_pp;
+pub mod testrun;
 pub mod texgen;
 pub mod textures;
 pub mod watch;

@@ -3,7 +3,7 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use relief::capture::Offscreen;
 use relief::render::Output;
-use relief::scene::{Command, Scene};
+use relief::scene::Scene;
 use relief::script::ScriptSet;
 use relief::textures::TextureImage;
 use relief::workspace::Workspace;
@@ -76,6 +76,38 @@ enum Verb {
         #[command(flatten)]
         scene: SceneArgs,
     },
+    /// Render a script's timeline headless, with a fixed timestep, to numbered PNGs in DIR or
+    /// to a video (OUT.mp4, OUT.webm: needs ffmpeg).
+    Record {
+        /// The Rhai script whose timeline plays.
+        script: PathBuf,
+        /// A folder for frame_00000.png, ... or a video file (.mp4, .webm, .mkv, .mov, .gif).
+        #[arg(short = 'o', long = "output", value_name = "DIR|OUT.mp4")]
+        output: PathBuf,
+        /// Frames per second.
+        #[arg(long, default_value = "30", value_parser = parse_fps)]
+        fps: f64,
+        /// Seconds to record (default: until the timeline ends).
+        #[arg(long, value_name = "SECONDS", value_parser = parse_duration)]
+        duration: Option<f64>,
+        /// Frame size in pixels (default: the script's size(), else 900x600).
+        #[arg(long, value_name = "WxH", value_parser = parse_size)]
+        size: Option<(u32, u32)>,
+        #[command(flatten)]
+        scene: SceneArgs,
+    },
+    /// Run test scripts headless: compare each screenshot(name) with
+    /// golden/<script>/<name>.png beside the script and check every assert (exit 1 on failure).
+    Test {
+        /// Test scripts, or folders of them (default: tests/scenes).
+        paths: Vec<PathBuf>,
+        /// Write the goldens (new or differing) instead of failing.
+        #[arg(long)]
+        bless: bool,
+        /// Also write the results as JUnit XML to FILE.
+        #[arg(long, value_name = "FILE")]
+        junit: Option<PathBuf>,
+    },
     /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
         /// The Rhai script.
@@ -102,6 +134,22 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
         return Err(bad());
     }
     Ok((w, h))
+}
+
+fn parse_fps(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(f) if f.is_finite() && f > 0.0 && f <= 1000.0 => Ok(f),
+        _ => Err(format!(
+            "expected frames per second in (0, 1000], got {text:?}"
+        )),
+    }
+}
+
+fn parse_duration(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(d) if (0.0..=86_400.0).contains(&d) => Ok(d),
+        _ => Err(format!("expected seconds in [0, 86400], got {text:?}")),
+    }
 }
 
 /// A failure: the message (one line per problem) and the exit code.
@@ -139,15 +187,7 @@ fn scene_from(
     texture_count: usize,
     scripts: &ScriptSet,
 ) -> Result<Scene, Failure> {
-    let mut scene = Scene::default();
-    scene.apply(Command::Surfaces(scripts.names.clone()));
-    scene.apply(Command::Params(scripts.param_values()));
-    scene.apply(Command::Bindings(scripts.bound_keys()));
-    scene.apply(Command::Resize {
-        width: size.0,
-        height: size.1,
-    });
-    scene.apply(Command::TextureCount(texture_count));
+    let mut scene = scripts.scene(size.0, size.1, texture_count);
     scene
         .configure_with(&args.sets, &args.keys, args.time, &mut |scene, key| {
             scripts
@@ -246,6 +286,142 @@ fn shot(
     Ok(())
 }
 
+struct RecordArgs {
+    script: PathBuf,
+    output: PathBuf,
+    fps: f64,
+    duration: Option<f64>,
+    size: Option<(u32, u32)>,
+    scene: SceneArgs,
+}
+
+fn record(root: &Path, args: RecordArgs) -> Result<(), Failure> {
+    use relief::capture::record::{self, Sink, Take, Writer};
+    let (workspace, scripts) = open_workspace(root, Some(args.script.clone()))?;
+    let images = textures(&workspace);
+    let player = relief::script::player::Player::new(&scripts);
+    let duration = match args.duration {
+        Some(d) => d,
+        None if player.has_timeline() && player.end() > 0.0 => player.end(),
+        None => {
+            return Err(usage(format!(
+                "{}: the script's timeline is empty (no at/wait/tween/camera_path/caption); give --duration SECONDS",
+                args.script.display()
+            )))
+        }
+    };
+    let size = args.size.or(scripts.size()).unwrap_or((900, 600));
+    let sink = Sink::for_output(&args.output);
+    let stills = match &sink {
+        Sink::Pngs(dir) => dir.clone(),
+        Sink::Video(path) => path.parent().map(Path::to_path_buf).unwrap_or_default(),
+    };
+    let scene = scene_from(&args.scene, size, images.len(), &scripts)?;
+    let (offscreen, refused) = Offscreen::new(&workspace, &images).map_err(usage)?;
+    for e in &refused {
+        eprintln!("relief: {e} (skipped)");
+    }
+    let frames = record::frame_count(duration, args.fps);
+    let writer = Writer::new(sink, size.0, size.1, args.fps).map_err(usage)?;
+    let bar = indicatif::ProgressBar::new(frames as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "relief record {bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let take = Take {
+        offscreen: &offscreen,
+        scripts: &scripts,
+        textures: &images,
+        fps: args.fps,
+        frames,
+        stills,
+    };
+    let mut reported = Vec::new();
+    let started = std::time::Instant::now();
+    let written = record::record_timeline(&take, scene, writer, &mut |_| bar.inc(1), &mut |cue| {
+        let line = format!("{cue:?}");
+        if !reported.contains(&line) {
+            match &cue {
+                relief::script::player::Cue::Failure(e) | relief::script::player::Cue::Error(e) => {
+                    bar.suspend(|| eprintln!("{e}"))
+                }
+                _ => {}
+            }
+            reported.push(line);
+        }
+    })
+    .map_err(usage)?;
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    eprintln!(
+        "relief: recorded {written} frames ({}x{}, {} fps, {:.2} s of timeline) to {} in {:.1} s ({:.1} frames/s)",
+        size.0,
+        size.1,
+        args.fps,
+        duration,
+        args.output.display(),
+        seconds,
+        written as f64 / seconds.max(1e-9)
+    );
+    Ok(())
+}
+
+fn test(
+    root: &Path,
+    paths: Vec<PathBuf>,
+    bless: bool,
+    junit: Option<PathBuf>,
+) -> Result<(), Failure> {
+    use relief::testrun;
+    let paths = if paths.is_empty() {
+        let default = root.join("tests").join("scenes");
+        if !default.is_dir() {
+            return Err(usage(format!(
+                "test: give test scripts or folders (there is no {})",
+                default.display()
+            )));
+        }
+        vec![default]
+    } else {
+        paths
+    };
+    let scripts = testrun::collect(&paths).map_err(usage)?;
+    let options = testrun::Options {
+        root: root.to_path_buf(),
+        bless,
+    };
+    let report = testrun::run(&scripts, &options, &mut |case| {
+        if case.failures.is_empty() {
+            let blessed = if case.blessed > 0 {
+                format!(", {} blessed", case.blessed)
+            } else {
+                String::new()
+            };
+            println!(
+                "ok   {} ({} screenshot(s){blessed}, {:.2} s)",
+                case.file, case.screenshots, case.seconds
+            );
+        } else {
+            println!("FAIL {}", case.file);
+            for f in &case.failures {
+                println!("     {f}");
+            }
+        }
+    })
+    .map_err(usage)?;
+    if let Some(path) = junit {
+        std::fs::write(&path, testrun::junit(&report))
+            .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;
+    }
+    println!("{}", report.summary());
+    if report.failed() > 0 {
+        return Err(Failure(String::new(), 1));
+    }
+    Ok(())
+}
+
 fn check(root: &Path, paths: &[PathBuf]) -> Result<(), Failure> {
     let targets: Vec<(PathBuf, Option<PathBuf>)> = if paths.is_empty() {
         vec![(root.to_path_buf(), None)]
@@ -298,6 +474,29 @@ fn run(cli: Cli) -> Result<(), Failure> {
             scene,
         }) => shot(&root, script, output, size, aov, print_state, &scene),
         Some(Verb::Check { paths }) => check(&root, &paths),
+        Some(Verb::Record {
+            script,
+            output,
+            fps,
+            duration,
+            size,
+            scene,
+        }) => record(
+            &root,
+            RecordArgs {
+                script,
+                output,
+                fps,
+                duration,
+                size,
+                scene,
+            },
+        ),
+        Some(Verb::Test {
+            paths,
+            bless,
+            junit,
+        }) => test(&root, paths, bless, junit),
         Some(Verb::Transpile { script }) => {
             let shown = script.display().to_string();
             let source =

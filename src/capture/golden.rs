@@ -7,7 +7,7 @@
 use image::{RgbImage, RgbaImage};
 use std::path::{Path, PathBuf};
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tolerance {
     /// Minimum image-compare RMS score (1.0 is identical).
     pub min_score: f64,
@@ -128,12 +128,13 @@ pub fn check(
         Ok(img) => img.into_rgba8(),
         Err(_) if bless => return write_golden(),
         Err(e) => {
-            let dir = failure_dir();
-            let actual_path = dir.join(format!("{name}.actual.png"));
-            let _ = std::fs::create_dir_all(&dir);
+            let actual_path = failure_dir().join(format!("{name}.actual.png"));
+            if let Some(parent) = actual_path.parent() {
+                let _ = std::fs::create_dir_all(parent);
+            }
             let _ = actual.save(&actual_path);
             return Err(format!(
-                "{}: cannot read golden ({e}); the actual image is {}; bless it with RELIEF_BLESS=1",
+                "{}: cannot read golden ({e}); the actual image is {}; write it with --bless (RELIEF_BLESS=1 in cargo test)",
                 golden.display(),
                 actual_path.display()
             ));
@@ -149,9 +150,11 @@ pub fn check(
         return write_golden();
     }
     let dir = failure_dir();
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let actual_path = dir.join(format!("{name}.actual.png"));
     let diff_path = dir.join(format!("{name}.diff.png"));
+    if let Some(parent) = actual_path.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+    }
     let _ = actual.save(&actual_path);
     let summary = match outcome {
         Ok((c, diff)) => {

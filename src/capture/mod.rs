@@ -2,7 +2,10 @@
 //! compare images with goldens (image-compare), writing actual and diff images on failure.
 
 pub mod golden;
+pub mod host;
+pub mod record;
 
+use crate::caption::CaptionPainter;
 use crate::gpu::headless::Headless;
 use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
 use crate::render::{Output, RenderError, Renderer};
@@ -50,6 +53,34 @@ pub fn render_frame(
     scene: &Scene,
     output: Output,
 ) -> Result<Frame, GpuError> {
+    render_frame_with(gpu, renderer, scene, output, |_, _| {})
+}
+
+/// The colour frame with a timeline's captions burned in (what `record` and `test` see).
+pub fn render_captioned(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    scene: &Scene,
+    captions: &mut CaptionPainter,
+    lines: &[&str],
+) -> Result<RgbaImage, GpuError> {
+    let frame = render_frame_with(gpu, renderer, scene, Output::Color, |w, h| {
+        captions.paint(w, h, lines)
+    })?;
+    match frame {
+        Frame::Color(img) => Ok(img),
+        Frame::Float(_) => unreachable!("colour output gives an 8-bit frame"),
+    }
+}
+
+/// [`render_frame`], with `over(width, height)` drawing into the target before readback.
+pub fn render_frame_with(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    scene: &Scene,
+    output: Output,
+    over: impl FnOnce(u32, u32),
+) -> Result<Frame, GpuError> {
     let (w, h) = scene.viewport;
     let format = match output {
         Output::Color => PixelFormat::Rgba8,
@@ -57,6 +88,7 @@ pub fn render_frame(
     };
     let fb = Framebuffer::new(gpu, w, h, format)?;
     renderer.draw(gpu, scene, &Target::Offscreen(&fb), output);
+    over(w, h);
     Ok(match format {
         PixelFormat::Rgba8 => Frame::Color(fb.read_rgba8()),
         PixelFormat::Rgba32F => Frame::Float(fb.read_rgba32f()),

@@ -151,7 +151,7 @@ impl Framebuffer {
     }
 }
 
-fn flip_rows(data: &mut [u8], row: usize) {
+pub fn flip_rows(data: &mut [u8], row: usize) {
     let rows = data.len() / row.max(1);
     for i in 0..rows / 2 {
         let (top, bottom) = data.split_at_mut((rows - 1 - i) * row);

@@ -3,13 +3,17 @@
 //!
 //! Scripts are data producers: this module never touches GL.
 
+pub mod api;
+pub mod player;
+pub mod timeline;
 pub mod translate;
 
-use crate::scene::props::Value;
 use crate::scene::{Effect, Key, Scene};
+use api::{Host, Link, Reply, Request, Session, Slot};
 use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, OptimizationLevel, Position, Scope, AST};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, RwLock};
+use timeline::{Action, Timeline};
 use translate::{TranslateError, Translator};
 
 /// Per-call operation budget: an infinite loop stops long before 100 ms.
@@ -54,10 +58,6 @@ impl std::fmt::Debug for Script {
     }
 }
 
-/// A loaded script: its surfaces, translated, and what the CPU needs to evaluate them.
-/// The scene a key binding works on while it runs, and the effects it asked for.
-type Slot = Arc<Mutex<Option<(Scene, Vec<Effect>)>>>;
-
 /// One `bind(key, f)`.
 #[derive(Debug, Clone)]
 pub struct Binding {
@@ -65,6 +65,8 @@ pub struct Binding {
     f: FnPtr,
 }
 
+/// A loaded script: its surfaces, translated, and what the CPU needs to evaluate them; its
+/// params, bindings and timeline.
 pub struct Script {
     pub file: String,
     engine: Engine,
@@ -76,6 +78,7 @@ pub struct Script {
     pub warnings: Vec<String>,
     ast: AST,
     pub surfaces: Vec<Surface>,
+    pub timeline: Timeline,
     /// Self-contained GLSL: the prelude, this script's param uniforms, and every translated
     /// function (what `relief transpile` prints).
     pub glsl: String,
@@ -101,7 +104,7 @@ fn message(e: &EvalAltResult) -> String {
     }
 }
 
-fn position_error(file: &str, pos: Position, message: String) -> ScriptError {
+pub(crate) fn position_error(file: &str, pos: Position, message: String) -> ScriptError {
     ScriptError {
         file: file.to_string(),
         line: pos.line().unwrap_or(0),
@@ -110,80 +113,10 @@ fn position_error(file: &str, pos: Position, message: String) -> ScriptError {
     }
 }
 
-fn number(v: &Dynamic) -> Result<f64, Box<EvalAltResult>> {
+pub(crate) fn number(v: &Dynamic) -> Result<f64, Box<EvalAltResult>> {
     v.as_float()
         .or_else(|_| v.as_int().map(|i| i as f64))
         .map_err(|t| format!("expected a number, got {t}").into())
-}
-
-/// press(key), set(name, v), get(name) and camera(theta, phi, dist) for key bindings: they
-/// work on the scene in `slot` while a binding runs.
-fn register_scene_api(engine: &mut Engine, slot: &Slot) {
-    fn with_scene<T>(
-        slot: &Slot,
-        f: impl FnOnce(&mut Scene, &mut Vec<Effect>) -> Result<T, String>,
-    ) -> Result<T, Box<EvalAltResult>> {
-        let mut guard = slot
-            .lock()
-            .map_err(|_| "the scene is unavailable".to_string())?;
-        match guard.as_mut() {
-            Some((scene, effects)) => f(scene, effects).map_err(Into::into),
-            None => Err("press/set/get/camera work inside a key binding only".into()),
-        }
-    }
-    let s = slot.clone();
-    engine.register_fn("press", move |key: &str| {
-        with_scene(&s, |scene, effects| {
-            let k = Key::parse(key).map_err(|e| e.to_string())?;
-            effects.push(scene.apply(crate::scene::Command::Key(k)));
-            Ok(())
-        })
-    });
-    let s = slot.clone();
-    engine.register_fn("set", move |name: &str, value: Dynamic| {
-        with_scene(&s, |scene, _| {
-            let v = if let Ok(b) = value.as_bool() {
-                Value::Bool(b)
-            } else if let Ok(i) = value.as_int() {
-                Value::Int(i)
-            } else if let Ok(f) = value.as_float() {
-                Value::Float(f)
-            } else {
-                Value::Str(value.to_string())
-            };
-            scene.set(name, v).map_err(|e| e.to_string())
-        })
-    });
-    let s = slot.clone();
-    engine.register_fn("get", move |name: &str| {
-        with_scene(&s, |scene, _| {
-            Ok(match scene.get(name).map_err(|e| e.to_string())? {
-                Value::Bool(b) => Dynamic::from_bool(b),
-                Value::Int(i) => Dynamic::from_int(i),
-                Value::Float(f) => Dynamic::from_float(f),
-                Value::Str(t) => Dynamic::from(t),
-            })
-        })
-    });
-    let s = slot.clone();
-    engine.register_fn(
-        "camera",
-        move |theta: Dynamic, phi: Dynamic, dist: Dynamic| {
-            with_scene(&s, |scene, _| {
-                for (name, v) in [
-                    ("camera_theta", theta.clone()),
-                    ("camera_phi", phi.clone()),
-                    ("camera_dist", dist.clone()),
-                ] {
-                    let v = number(&v).map_err(|e| e.to_string())?;
-                    scene
-                        .set(name, Value::Float(v))
-                        .map_err(|e| e.to_string())?;
-                }
-                Ok(())
-            })
-        },
-    );
 }
 
 /// A sandboxed engine: no modules, no eval, bounded operations, depth and sizes, and the
@@ -324,7 +257,8 @@ impl Script {
             },
         );
         let slot: Slot = Arc::default();
-        register_scene_api(&mut engine, &slot);
+        let recorder: api::Recorder = Arc::default();
+        api::register(&mut engine, &slot, &recorder);
         let binds: Arc<Mutex<Vec<(String, FnPtr, Position)>>> = Arc::default();
         let bind_sink = binds.clone();
         engine.register_fn(
@@ -398,7 +332,9 @@ impl Script {
             bindings.push(Binding { key, f });
         }
         let functions = translator.source();
+        let timeline = recorder.lock().map(|t| t.clone()).unwrap_or_default();
         Ok(Script {
+            timeline,
             file: file.to_string(),
             glsl: format!(
                 "{}{}\n{functions}",
@@ -424,21 +360,88 @@ impl Script {
         scene: &mut Scene,
     ) -> Option<Result<Vec<Effect>, ScriptError>> {
         let binding = self.bindings.iter().rev().find(|b| b.key == key)?;
-        if let Ok(mut slot) = self.slot.lock() {
-            *slot = Some((scene.clone(), Vec::new()));
-        }
-        let result = binding
-            .f
-            .call::<Dynamic>(&self.engine, &self.ast, ())
-            .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)));
-        let finished = self.slot.lock().ok().and_then(|mut s| s.take());
-        Some(result.map(|_| match finished {
-            Some((next, effects)) => {
-                *scene = next;
-                effects
+        Some(self.call(&binding.f, scene, None).map(|done| done.effects))
+    }
+
+    /// Calls a closure of this script on `scene`, all or nothing. With a `host`, the closure
+    /// runs on a helper thread while this (the GL) thread answers its `probe`/`height` calls.
+    pub fn call(
+        &self,
+        f: &FnPtr,
+        scene: &mut Scene,
+        host: Option<&mut dyn Host>,
+    ) -> Result<Called, ScriptError> {
+        let run = || {
+            f.call::<Dynamic>(&self.engine, &self.ast, ())
+                .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)))
+        };
+        let mut session = Session {
+            scene: scene.clone(),
+            effects: Vec::new(),
+            actions: Vec::new(),
+            link: None,
+        };
+        let result = match host {
+            None => {
+                self.open(session);
+                run()
             }
-            None => Vec::new(),
-        }))
+            Some(host) => {
+                let (requests, served) = std::sync::mpsc::channel();
+                let (answer, replies) = std::sync::mpsc::channel();
+                session.link = Some(Link {
+                    requests: requests.clone(),
+                    replies,
+                });
+                self.open(session);
+                std::thread::scope(|threads| {
+                    let worker = threads.spawn(move || {
+                        let result = run();
+                        let _ = requests.send(Request::Done);
+                        result
+                    });
+                    while let Ok(request) = served.recv() {
+                        let reply = match request {
+                            Request::Probe(scene, px, py) => {
+                                Reply::Probe(host.probe(&scene, px, py))
+                            }
+                            Request::Height(scene, x, y) => {
+                                Reply::Height(host.height(&scene, x, y))
+                            }
+                            Request::Done => break,
+                        };
+                        if answer.send(reply).is_err() {
+                            break;
+                        }
+                    }
+                    worker.join().unwrap_or_else(|_| {
+                        Err(position_error(
+                            &self.file,
+                            Position::NONE,
+                            "the script thread failed".into(),
+                        ))
+                    })
+                })
+            }
+        };
+        let finished = self.slot.lock().ok().and_then(|mut s| s.take());
+        let _ = result?;
+        Ok(match finished {
+            Some(session) => {
+                *scene = session.scene;
+                Called {
+                    effects: session.effects,
+                    actions: session.actions,
+                }
+            }
+            None => Called::default(),
+        })
+    }
+
+    fn open(&self, session: Session) {
+        if let Ok(mut slot) = self.slot.lock() {
+            *slot = Some(session);
+        }
     }
 
     /// Sets a value that surfaces read by name (a param, or `time`).
@@ -466,6 +469,14 @@ impl Script {
     }
 }
 
+/// What a closure did besides changing the scene.
+#[derive(Debug, Default)]
+pub struct Called {
+    pub effects: Vec<Effect>,
+    /// Timeline actions it asked for: (seconds from now, action, position).
+    pub actions: Vec<(f64, Action, Position)>,
+}
+
 /// `uniform float rp_NAME;` for each param.
 fn uniform_declarations(params: &[Param]) -> String {
     params
@@ -487,6 +498,24 @@ pub struct ScriptSet {
 }
 
 impl ScriptSet {
+    /// The default scene of `width`×`height` with these scripts' surfaces, params and
+    /// bindings, knowing `texture_count` textures.
+    pub fn scene(&self, width: u32, height: u32, texture_count: usize) -> Scene {
+        use crate::scene::Command;
+        let mut scene = Scene::default();
+        scene.apply(Command::Surfaces(self.names.clone()));
+        scene.apply(Command::Params(self.param_values()));
+        scene.apply(Command::Bindings(self.bound_keys()));
+        scene.apply(Command::Resize { width, height });
+        scene.apply(Command::TextureCount(texture_count));
+        scene
+    }
+
+    /// The frame size the scripts ask for with `size(w, h)` (the last one wins).
+    pub fn size(&self) -> Option<(u32, u32)> {
+        self.scripts.iter().rev().find_map(|s| s.timeline.size)
+    }
+
     /// The params as the scene holds them, at their defaults.
     pub fn param_values(&self) -> Vec<crate::scene::ParamValue> {
         self.params
@@ -756,8 +785,8 @@ mod tests {
         assert_eq!(scene.function, 3, "unbound keys use the table");
         let e = error_of("bind(\"??\", || 1);");
         assert!(e.message.contains("not a key"), "{e}");
-        let e = error_of("press(\"f\");");
-        assert!(e.message.contains("inside a key binding"), "{e}");
+        let e = error_of("get(\"z_scale\");");
+        assert!(e.message.contains("inside at() and bind()"), "{e}");
     }
 
     #[test]

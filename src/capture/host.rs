@@ -1,0 +1,111 @@
+//! The renderer's answers to a script's `probe(px, py)` and `height(x, y)`: world position,
+//! normal and colour read back from the numeric outputs, and the CPU evaluation of the same
+//! surface, so scene tests can hold the GPU to the CPU.
+
+use super::render_frame;
+use super::Frame;
+use crate::gpu::Gpu;
+use crate::render::{Output, Renderer};
+use crate::scene::Scene;
+use crate::script::api::{Host, Probe};
+use crate::script::ScriptSet;
+use crate::textures::TextureImage;
+use image::{Rgba32FImage, RgbaImage};
+
+pub struct RenderHost<'a> {
+    pub gpu: &'a Gpu,
+    pub renderer: &'a Renderer,
+    pub scripts: &'a ScriptSet,
+    /// The decoded textures, in the renderer's order (for texture displacement).
+    pub textures: &'a [TextureImage],
+    /// The frames of the last probed scene: probing many pixels renders once.
+    cache: Option<(Scene, Rgba32FImage, Rgba32FImage, RgbaImage)>,
+}
+
+impl<'a> RenderHost<'a> {
+    pub fn new(
+        gpu: &'a Gpu,
+        renderer: &'a Renderer,
+        scripts: &'a ScriptSet,
+        textures: &'a [TextureImage],
+    ) -> RenderHost<'a> {
+        RenderHost {
+            gpu,
+            renderer,
+            scripts,
+            textures,
+            cache: None,
+        }
+    }
+
+    fn frames(
+        &mut self,
+        scene: &Scene,
+    ) -> Result<&(Scene, Rgba32FImage, Rgba32FImage, RgbaImage), String> {
+        if self.cache.as_ref().is_none_or(|(s, ..)| s != scene) {
+            let render = |output| {
+                render_frame(self.gpu, self.renderer, scene, output).map_err(|e| e.to_string())
+            };
+            let (Frame::Float(position), Frame::Float(normal), Frame::Color(color)) = (
+                render(Output::Position)?,
+                render(Output::Normal)?,
+                render(Output::Color)?,
+            ) else {
+                return Err("probe: unexpected frame formats".into());
+            };
+            self.cache = Some((scene.clone(), position, normal, color));
+        }
+        self.cache.as_ref().ok_or_else(|| "probe: no frame".into())
+    }
+}
+
+impl Host for RenderHost<'_> {
+    fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String> {
+        let (w, h) = scene.viewport;
+        if !(px >= 0.0 && py >= 0.0 && px < w as f64 && py < h as f64) {
+            return Err(format!("probe({px}, {py}): outside the {w}x{h} frame"));
+        }
+        let (x, y) = (px as u32, py as u32);
+        let (_, position, normal, color) = self.frames(scene)?;
+        let (p, n, c) = (
+            position.get_pixel(x, y),
+            normal.get_pixel(x, y),
+            color.get_pixel(x, y),
+        );
+        Ok(Probe {
+            hit: p[3] > 0.0,
+            position: [p[0], p[1], p[2]],
+            normal: [n[0], n[1], n[2]],
+            color: [
+                c[0] as f32 / 255.0,
+                c[1] as f32 / 255.0,
+                c[2] as f32 / 255.0,
+            ],
+        })
+    }
+
+    fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, String> {
+        if !scene.displace {
+            return Ok(0.0);
+        }
+        // The CPU reads params and time from the scene, as the GPU's uniforms do.
+        for p in &scene.params {
+            self.scripts.set_value(&p.name, p.value);
+        }
+        self.scripts.set_value("time", scene.time);
+        if scene.displace_texture != 0 {
+            let t = self
+                .textures
+                .get(scene.displace_texture - 1)
+                .ok_or_else(|| {
+                    format!("height(): texture {} is not loaded", scene.displace_texture)
+                })?;
+            return Ok(t.displacement(scene.z_scale, x as f32, y as f32) as f64);
+        }
+        let z = self
+            .scripts
+            .eval(scene.active_function(), x, y)
+            .map_err(|e| e.to_string())?;
+        Ok(scene.z_scale as f64 * z)
+    }
+}
