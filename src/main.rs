@@ -88,7 +88,7 @@ enum Verb {
         #[arg(long, default_value = "30", value_parser = parse_fps)]
         fps: f64,
         /// Seconds to record (default: until the timeline ends).
-        #[arg(long, value_name = "SECONDS", value_parser = parse_duration)]
+        #[arg(long, value_name = "SECONDS", value_parser = parse_duration, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Frame size in pixels (default: the script's size(), else 900x600).
         #[arg(long, value_name = "WxH", value_parser = parse_size)]

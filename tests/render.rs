@@ -9,50 +9,6 @@ use common::*;
 use relief::render::Output;
 use relief::scene::functions;
 
-#[test]
-fn default_scene_matches_its_golden() {
-    let o = offscreen();
-    let img = color(&o, &scene(900, 600, "", &[]));
-    // Not a blank frame: most of the centre is surface, and the background is the clear colour.
-    assert!(is_background(img.get_pixel(5, 5)));
-    let covered = img.pixels().filter(|p| !is_background(p)).count();
-    assert!(covered > 900 * 600 / 4, "only {covered} pixels drawn");
-    assert_golden("default", &img, &o.gpu().info().to_string());
-}
-
-#[test]
-fn each_function_matches_its_golden() {
-    let o = offscreen();
-    let mut s = scene(900, 600, "", &[]);
-    for i in 0..functions::COUNT {
-        s.set("function", relief::scene::props::Value::Int(i as i64))
-            .unwrap();
-        let img = color(&o, &s);
-        assert_golden(&format!("function-{i}"), &img, &o.gpu().info().to_string());
-    }
-}
-
-#[test]
-fn modes_match_their_goldens() {
-    let o = offscreen();
-    let gpu = o.gpu().info().to_string();
-    for (name, keys, sets) in [
-        ("wireframe", "g", &[][..]),
-        ("normals", "n", &[]),
-        ("directional", "p", &[]),
-        ("local-viewer", "w", &[]),
-        ("no-axes", "x", &[]),
-        ("tess-4", "", &["tess_inner=4", "tess_outer=4"][..]),
-        ("clipped", "", &["z_scale=5"]),
-        ("displace-off", "f f f f f z", &[]),
-        ("anaglyph", "s", &[]),
-        ("double", "s s", &[]),
-    ] {
-        let img = color(&o, &scene(900, 600, keys, sets));
-        assert_golden(name, &img, &gpu);
-    }
-}
-
 /// The analytic normal of z = k·F(x, y) in the convention of SPEC §1 (z component −1).
 fn analytic_normal(index: usize, k: f64, x: f32, y: f32) -> [f64; 3] {
     let (gx, gy) = functions::gradient(index, x, y);

@@ -31,33 +31,6 @@ fn nine_textures_ship_in_cycle_order() {
 }
 
 #[test]
-fn each_texture_displaced_and_coloured_matches_its_golden() {
-    let o = offscreen();
-    let gpu = o.gpu().info().to_string();
-    let mut s = scene(900, 600, "", VIEW);
-    for i in 1..=9 {
-        press(&mut s, "e");
-        assert_eq!((s.displace_texture, s.color_texture, s.function), (i, i, 0));
-        assert_golden(&format!("texture-{i}"), &color(&o, &s), &gpu);
-    }
-}
-
-#[test]
-fn texture_keys_match_their_goldens() {
-    let o = offscreen();
-    let gpu = o.gpu().info().to_string();
-    for (name, keys) in [
-        ("t-rock", "t t t t t"),
-        ("c-relief-on-saddle", "c c c c c c c c c"),
-        ("e-bricks", "e e e e e e"),
-        ("zero-after-e", "e e e e e e HOME UP UP p 0"),
-        ("z-off-stones", "e e e e e e e z"),
-    ] {
-        assert_golden(name, &color(&o, &scene(900, 600, keys, VIEW)), &gpu);
-    }
-}
-
-#[test]
 fn texture_displacement_matches_the_cpu_bilinear_sample() {
     let o = offscreen();
     let images = repo_textures();

@@ -107,6 +107,21 @@ fn schedule(slot: &Slot, rec: &Recorder, action: Action, offset: f64, pos: Posit
     Ok(())
 }
 
+/// Mouse commands: applied now inside a closure, scheduled at the cursor at the top level.
+fn mouse(slot: &Slot, rec: &Recorder, commands: Vec<Command>, pos: Position) -> Res<()> {
+    let done = with_session(slot, |session| {
+        for c in commands.clone() {
+            let effect = session.scene.apply(c);
+            session.effects.push(effect);
+        }
+        Ok(())
+    })?;
+    if done.is_none() {
+        schedule(slot, rec, Action::Commands(commands), 0.0, pos)?;
+    }
+    Ok(())
+}
+
 fn seconds(what: &str, v: &Dynamic) -> Res<f64> {
     let s = number(v)?;
     if !s.is_finite() || s < 0.0 {
@@ -298,6 +313,37 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         },
     );
     let (s, r) = (slot.clone(), rec.clone());
+    engine.register_fn(
+        "drag",
+        move |ctx: NativeCallContext, button: &str, dx: Dynamic, dy: Dynamic| -> Res<()> {
+            let (dx, dy) = (number(&dx)? as f32, number(&dy)? as f32);
+            let commands = match button {
+                "left" => vec![Command::Orbit { dx, dy }],
+                "middle" => vec![Command::LightDepth { dy }],
+                other => {
+                    return Err(format!("drag({other:?}, ..): the buttons that drag are \"left\" (orbit) and \"middle\" (light depth)").into())
+                }
+            };
+            mouse(&s, &r, commands, ctx.call_position())
+        },
+    );
+    let (s, r) = (slot.clone(), rec.clone());
+    engine.register_fn(
+        "click",
+        move |ctx: NativeCallContext, button: &str, px: Dynamic, py: Dynamic| -> Res<()> {
+            let (x, y) = (number(&px)? as f32, number(&py)? as f32);
+            let commands = match button {
+                // As the window does: the press picks the nearest light, right moves it there.
+                "right" => vec![Command::PickLight { x, y }, Command::LightToCursor { x, y }],
+                "middle" => vec![Command::PickLight { x, y }],
+                other => {
+                    return Err(format!("click({other:?}, ..): the buttons that click are \"right\" (move the light under the cursor) and \"middle\" (pick a light)").into())
+                }
+            };
+            mouse(&s, &r, commands, ctx.call_position())
+        },
+    );
+    let (s, r) = (slot.clone(), rec.clone());
     engine.register_fn("at", move |ctx: NativeCallContext, t: Dynamic, f: FnPtr| -> Res<()> {
         let t = seconds("at", &t)?;
         if f.is_curried() {
@@ -402,7 +448,12 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         })
     });
     let r = rec.clone();
-    engine.register_fn("size", move |w: i64, h: i64| -> Res<()> {
+    engine.register_fn("size", move |w: Dynamic, h: Dynamic| -> Res<()> {
+        let (w, h) = (number(&w)?, number(&h)?);
+        if w.fract() != 0.0 || h.fract() != 0.0 {
+            return Err(format!("size({w}, {h}): whole pixels please").into());
+        }
+        let (w, h) = (w as i64, h as i64);
         if !(1..=16384).contains(&w) || !(1..=16384).contains(&h) {
             return Err(format!("size({w}, {h}): each side is 1..=16384 pixels").into());
         }

@@ -98,8 +98,13 @@ fn message(e: &EvalAltResult) -> String {
     let e = innermost(e);
     // Rhai appends " (line L, position C)"; the position is reported separately.
     let text = e.to_string();
-    match text.rfind(" (line ") {
+    let text = match text.rfind(" (line ") {
         Some(i) => text[..i].to_string(),
+        None => text,
+    };
+    // Errors from relief's own functions and `throw` need no "Runtime error" label.
+    match text.strip_prefix("Runtime error: ") {
+        Some(rest) => rest.to_string(),
         None => text,
     }
 }
@@ -700,11 +705,7 @@ mod tests {
         let e = error_of("let s = \"x\";\nfor i in 0..20 { s += s; }");
         assert!(e.message.contains("Length of string"), "{e}");
         let e = error_of("surface(\"s\", |x, y| x);\nthrow \"boom\";");
-        assert_eq!(
-            (e.line, e.message.as_str()),
-            (2, "Runtime error: boom"),
-            "{e}"
-        );
+        assert_eq!((e.line, e.message.as_str()), (2, "boom"), "{e}");
         let e = error_of("let v = nothing_here(1);");
         assert_eq!(e.line, 1, "{e}");
         assert!(e.message.contains("nothing_here"), "{e}");

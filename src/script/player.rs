@@ -185,6 +185,14 @@ impl Player {
                 ),
                 Err(e) => cues.push(Cue::Error(e)),
             },
+            Action::Commands(commands) => {
+                for c in commands {
+                    let effect = scene.apply(c);
+                    if effect != Effect::None {
+                        cues.push(Cue::Effect(effect));
+                    }
+                }
+            }
             Action::Set(name, value) => {
                 if let Err(e) = scene.set(&name, value) {
                     cues.push(error(format!("set: {e}")));

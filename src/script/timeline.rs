@@ -138,6 +138,8 @@ fn catmull_rom(a: f64, b: f64, c: f64, d: f64, u: f64) -> f64 {
 #[derive(Clone, Debug)]
 pub enum Action {
     Key(Key),
+    /// Mouse input, as the window turns it into commands (`drag`, `click`).
+    Commands(Vec<crate::scene::Command>),
     Set(String, Value),
     Camera(f64, f64, f64),
     /// `at(t, f)`: runs the script's closure on the scene.
