@@ -16,7 +16,7 @@ caption("the tessellated patches (g)", 1.5);
 wait(1.5);
 press("g");
 press("f");
-caption("saddle: z = Fct(x, y)", 1.5);
+caption("the next function (f), facteurZ tweened to 2", 1.5);
 tween("z_scale", 2.0, 1.5, "ease_in_out");
 wait(1.5);
 press("e");

@@ -1,6 +1,8 @@
 //! The window: a winit `ApplicationHandler` that turns events into [`Command`]s, applies them
 //! to the [`Scene`] and draws with the shared [`Renderer`]. It holds no behaviour of its own.
 
+use crate::capture::host::RenderHost;
+use crate::capture::record::{Recorder, Sink, Writer};
 use crate::capture::{self, Frame};
 use crate::gpu::window::WindowGl;
 use crate::gpu::Target;
@@ -8,9 +10,13 @@ use crate::live::{Live, Outcome};
 use crate::overlay::{Figures, Overlay};
 use crate::render::{Output, Renderer};
 use crate::scene::{Command, Effect, Key, Scene};
+use crate::script::player::{Cue, Player};
+use crate::script::ScriptSet;
 use crate::textures::TextureImage;
 use crate::watch::{Batch, Watcher};
 use crate::workspace::Workspace;
+use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
 use winit::dpi::LogicalSize;
@@ -42,6 +48,7 @@ pub fn map_key(event: &KeyEvent) -> Option<Key> {
             NamedKey::Space => Key::Space,
             NamedKey::Escape => Key::Escape,
             NamedKey::F1 => Key::F1,
+            NamedKey::F9 => Key::F9,
             NamedKey::F12 => Key::F12,
             _ => return None,
         }),
@@ -86,6 +93,14 @@ struct App {
     frame_ms: f64,
     /// The errors last printed to stderr, so each is printed once.
     reported: Vec<String>,
+    /// The scripts' timeline, playing live (SPACE pauses it while it runs).
+    player: Option<Player>,
+    /// The script set the player was made from (a reload makes a new one).
+    played: Option<Arc<ScriptSet>>,
+    playing: bool,
+    /// F9: the window's frames going to a folder, through the recording pipeline.
+    recording: Option<(Recorder, PathBuf)>,
+    recordings: u32,
 }
 
 /// Opens the window and runs until it is closed. Returns an error line on failure.
@@ -118,6 +133,11 @@ pub fn run(workspace: Workspace, scene: Scene, textures: Vec<TextureImage>) -> R
         textures,
         frame_ms: 0.0,
         reported: Vec::new(),
+        player: None,
+        played: None,
+        playing: true,
+        recording: None,
+        recordings: 0,
     };
     event_loop
         .run_app(&mut app)
@@ -141,6 +161,21 @@ impl App {
 
     /// A key press: a script binding when one exists, else the key table.
     fn key(&mut self, event_loop: &ActiveEventLoop, key: Key) {
+        if key == Key::Space && self.player.as_ref().is_some_and(|p| !p.finished()) {
+            // While a timeline plays, SPACE pauses and resumes it (and the scene clock).
+            self.playing = !self.playing;
+            if let Some(p) = &self.player {
+                eprintln!(
+                    "relief: timeline {} at {:.2} s of {:.2} s",
+                    if self.playing { "resumed" } else { "paused" },
+                    p.now(),
+                    p.end()
+                );
+            }
+            self.last_frame = Instant::now();
+            self.redraw();
+            return;
+        }
         let scripts = self.workspace.scripts().cloned();
         match scripts {
             Some(set) if self.scene.bindings.contains(&key) => {
@@ -183,6 +218,75 @@ impl App {
                 }
             }
             Effect::Screenshot => self.screenshot(),
+            Effect::Record => self.toggle_recording(),
+        }
+    }
+
+    /// F9: starts recording the window's frames to `relief-rec-NNN/`, or stops and says where.
+    fn toggle_recording(&mut self) {
+        if let Some((recorder, dir)) = self.recording.take() {
+            match recorder.finish() {
+                Ok(n) => eprintln!("relief: recorded {n} frames to {}", dir.display()),
+                Err(e) => eprintln!("relief: recording failed: {e}"),
+            }
+            return;
+        }
+        let Some(gl) = &self.gl else {
+            return;
+        };
+        let (w, h) = self.scene.viewport;
+        self.recordings += 1;
+        let dir = self
+            .workspace
+            .root()
+            .join(format!("relief-rec-{:03}", self.recordings));
+        let started = Writer::new(Sink::Pngs(dir.clone()), w, h, 60.0)
+            .and_then(|writer| Recorder::new(&gl.gpu, w, h, writer));
+        match started {
+            Ok(r) => {
+                eprintln!("relief: recording to {} (F9 stops)", dir.display());
+                self.recording = Some((r, dir));
+                self.redraw();
+            }
+            Err(e) => eprintln!("relief: cannot record: {e}"),
+        }
+    }
+
+    /// A new player when the scripts (re)loaded; it carries on from the old one's time.
+    fn sync_player(&mut self) {
+        let set = self.workspace.scripts().cloned();
+        let same = match (&set, &self.played) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        if same {
+            return;
+        }
+        let was = self.player.as_ref().map(Player::now);
+        self.player = set
+            .as_ref()
+            .map(|s| Player::new(s))
+            .filter(Player::has_timeline);
+        if let (Some(p), Some(t)) = (&mut self.player, was) {
+            p.skip_to(t);
+        }
+        self.played = set;
+    }
+
+    /// What the timeline asked for during a frame.
+    fn on_cues(&mut self, event_loop: &ActiveEventLoop, cues: Vec<Cue>) {
+        for cue in cues {
+            match cue {
+                Cue::Screenshot { name, .. } => self.screenshot_named(&format!("{name}.png")),
+                Cue::Effect(e) => self.effect(event_loop, e),
+                Cue::Failure(e) | Cue::Error(e) => {
+                    eprintln!("{e}");
+                    if let Some(live) = &mut self.live {
+                        live.status.script_errors = vec![e.to_string()];
+                    }
+                }
+            }
         }
     }
 
@@ -253,14 +357,15 @@ impl App {
 
     /// F12: the current frame through the same off-screen path as `relief shot`.
     fn screenshot(&mut self) {
+        self.shots += 1;
+        self.screenshot_named(&format!("relief-{:03}.png", self.shots));
+    }
+
+    fn screenshot_named(&mut self, file: &str) {
         let (Some(gl), Some(renderer)) = (&self.gl, &self.renderer) else {
             return;
         };
-        self.shots += 1;
-        let path = self
-            .workspace
-            .root()
-            .join(format!("relief-{:03}.png", self.shots));
+        let path = self.workspace.root().join(file);
         let result = capture::render_frame(&gl.gpu, renderer, &self.scene, Output::Color)
             .map_err(|e| e.to_string())
             .and_then(|frame: Frame| frame.save(&path).map_err(|e| e.to_string()));
@@ -270,15 +375,46 @@ impl App {
         }
     }
 
-    fn draw(&mut self) {
+    fn draw(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
         let dt = now.duration_since(self.last_frame).as_secs_f64();
         self.last_frame = now;
         // Long stalls (a dragged window, a debugger) should not make the animation jump.
-        self.scene.apply(Command::Advance(dt.min(0.1)));
+        let dt = dt.min(0.1);
+        self.sync_player();
         let (Some(gl), Some(renderer)) = (&self.gl, &self.renderer) else {
             return;
         };
+        let mut cues = Vec::new();
+        match (&mut self.player, self.workspace.scripts()) {
+            (Some(player), Some(set)) if !player.finished() => {
+                if self.playing {
+                    // The timeline drives the scene clock, as in `relief record`.
+                    let mut host = RenderHost::new(&gl.gpu, renderer, set, &self.textures);
+                    let t = player.now() + dt;
+                    cues = player.advance_to(set, &mut self.scene, t, Some(&mut host));
+                }
+            }
+            _ => {
+                self.scene.apply(Command::Advance(dt));
+            }
+        }
+        let captions: Vec<String> = self
+            .player
+            .as_ref()
+            .map(|p| p.captions().into_iter().map(String::from).collect())
+            .unwrap_or_default();
+        let captions: Vec<&str> = captions.iter().map(String::as_str).collect();
+        let mut stop_recording = false;
+        if let Some((recorder, _)) = &mut self.recording {
+            if self.scene.viewport != recorder.size() {
+                eprintln!("relief: the window changed size: recording stopped");
+                stop_recording = true;
+            } else if let Err(e) = recorder.frame(&gl.gpu, renderer, &self.scene, &captions) {
+                eprintln!("relief: recording failed: {e}");
+                stop_recording = true;
+            }
+        }
         let (width, height) = gl.size();
         renderer.draw(
             &gl.gpu,
@@ -295,7 +431,13 @@ impl App {
                 texture_names: &names,
                 workspace: &workspace,
             };
-            let painted = overlay.paint(&gl.window, (width, height), &self.scene, &figures);
+            let painted = overlay.paint(
+                &gl.window,
+                (width, height),
+                &self.scene,
+                &figures,
+                &captions,
+            );
             if painted.repaint || !painted.changes.is_empty() {
                 gl.window.request_redraw();
             }
@@ -310,9 +452,14 @@ impl App {
         if let Err(e) = gl.present() {
             log::warn!("{e}");
         }
-        if !self.scene.paused {
+        let timeline = self.playing && self.player.as_ref().is_some_and(|p| !p.finished());
+        if !self.scene.paused || timeline || self.recording.is_some() {
             gl.window.request_redraw();
         }
+        if stop_recording {
+            self.toggle_recording();
+        }
+        self.on_cues(event_loop, cues);
     }
 }
 
@@ -338,7 +485,6 @@ impl ApplicationHandler<UserEvent> for App {
                     eprintln!("relief: {e} (skipped)");
                 }
                 self.scene.apply(Command::TextureCount(r.texture_count()));
-                self.textures.clear();
                 let live = Live::new(&self.workspace, &r);
                 let proxy = self.proxy.clone();
                 match live.watch(move |batch| {
@@ -477,7 +623,7 @@ impl ApplicationHandler<UserEvent> for App {
                     self.command(event_loop, Command::Wheel(notches));
                 }
             }
-            WindowEvent::RedrawRequested => self.draw(),
+            WindowEvent::RedrawRequested => self.draw(event_loop),
             _ => {}
         }
     }
@@ -485,6 +631,9 @@ impl ApplicationHandler<UserEvent> for App {
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
         // GL objects go while the context is still current.
         self.watcher = None;
+        if self.recording.is_some() {
+            self.toggle_recording();
+        }
         if let Some(mut o) = self.overlay.take() {
             o.destroy();
         }

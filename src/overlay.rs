@@ -1,6 +1,7 @@
 //! The window's overlay (egui): the shader-error panel, shown whenever the live build has
-//! errors, and the F1 HUD with the scene state and reload figures. Window only: shots and
-//! recordings never contain it.
+//! errors, the F1 HUD with the scene state and reload figures, and the timeline's captions.
+//! Shots and recordings never contain the panels; captions are drawn by [`crate::caption`],
+//! which recordings use too.
 
 use crate::gpu::Gpu;
 use crate::live::Status;
@@ -68,18 +69,22 @@ impl Overlay {
         size: (u32, u32),
         scene: &Scene,
         figures: &Figures,
+        captions: &[&str],
     ) -> Painted {
         let st = figures.status;
         let quiet = st.shader_errors.is_empty()
             && st.texture_errors.is_empty()
             && st.script_errors.is_empty();
-        if !self.hud && quiet {
+        if !self.hud && quiet && captions.is_empty() {
             return Painted::default();
         }
         let input = self.state.take_egui_input(window);
         let hud = self.hud;
         let mut changes = Vec::new();
         let output = self.ctx.run_pass(input, |ctx| {
+            // The same captions as recordings get, in window points.
+            let points = egui::vec2(size.0 as f32, size.1 as f32) / ctx.pixels_per_point();
+            crate::caption::draw(ctx, points, captions);
             if hud {
                 hud_window(ctx, scene, figures, &mut changes);
             }

@@ -237,6 +237,10 @@ impl Recorder {
         }
     }
 
+    pub fn size(&self) -> (u32, u32) {
+        self.fb.size()
+    }
+
     /// Drains the ring and the writer; returns how many frames were written.
     pub fn finish(mut self) -> Result<usize, String> {
         while let Some(done) = self.ring.take() {

@@ -23,6 +23,8 @@ pub enum Key {
     Escape,
     /// Toggles the help/state overlay (added key; no collision with SPEC §2).
     F1,
+    /// Starts or stops recording the window's frames (added key).
+    F9,
     /// Saves a screenshot of the window (added key).
     F12,
 }
@@ -41,6 +43,7 @@ const NAMED: &[(&str, Key)] = &[
     ("SPACE", Key::Space),
     ("ESCAPE", Key::Escape),
     ("F1", Key::F1),
+    ("F9", Key::F9),
     ("F12", Key::F12),
 ];
 
@@ -104,7 +107,7 @@ impl Key {
         }
     }
 
-    /// Whether the key table (SPEC §2, plus F1/F12) already gives this key a meaning.
+    /// Whether the key table (SPEC §2, plus F1/F9/F12) already gives this key a meaning.
     pub fn in_table(self) -> bool {
         match self {
             Key::Char(c) => CHAR_KEYS.contains(c),

@@ -135,6 +135,8 @@ pub enum Effect {
     Reload,
     ToggleHud,
     Screenshot,
+    /// Start or stop recording the window's frames.
+    Record,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -287,6 +289,7 @@ impl Scene {
             Key::Char('q') | Key::Escape => return Effect::Quit,
             Key::Char('v') => return Effect::Reload,
             Key::F1 => return Effect::ToggleHud,
+            Key::F9 => return Effect::Record,
             Key::F12 => return Effect::Screenshot,
             Key::Char('x') => self.axes = !self.axes,
             Key::Char('i') => self.tess_inner = step_level(self.tess_inner, 1),

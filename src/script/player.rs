@@ -117,6 +117,15 @@ impl Player {
         cues
     }
 
+    /// Jumps to `t` without firing what comes before it (a reloaded script picks up where the
+    /// old one was, instead of replaying its presses).
+    pub fn skip_to(&mut self, t: f64) {
+        while self.pending.get(self.next).is_some_and(|p| p.event.t <= t) {
+            self.next += 1;
+        }
+        self.now = self.now.max(t);
+    }
+
     /// When the next pending event is due, if any is left.
     pub fn next_time(&self) -> Option<f64> {
         self.pending.get(self.next).map(|p| p.event.t)
