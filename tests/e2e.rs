@@ -1,0 +1,974 @@
+//! End to end: the real `relief` window under Xvfb, driven by real X events (xdotool) and
+//! checked on screenshots of it (ImageMagick's `import`).
+//!
+//! Each test starts its own Xvfb on a free display (:90 and up), a temp workspace made by
+//! `relief init`, and `relief --root WS`. After every event it polls screenshots until the
+//! frame has changed and then holds still, and asserts on the pixels: against a `relief shot`
+//! of the same state (the window must show the very frame the headless path renders) and on
+//! what the step means (wireframe lets the background through, bricks are red, anaglyph
+//! separates the eyes by channel, the light goes where the cursor is, ...).
+//!
+//! Needs Xvfb, xdotool and ImageMagick (`apt-get install xvfb xdotool imagemagick`); without
+//! them the tests fail with that line, they never skip. Every frame a test looked at is left
+//! in `target/tmp/e2e/<test>/` (as PNG) to look at.
+
+use image::RgbImage;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdout, Command, ExitStatus, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+const W: u32 = 900;
+const H: u32 = 600;
+/// The clear colour (0.2, 0.2, 0.2) in 8 bits.
+const BG: [u8; 3] = [51, 51, 51];
+/// How long a step may take to show (the first anaglyph frame JIT-compiles new variants).
+const STEP_TIMEOUT: Duration = Duration::from_secs(15);
+
+// ---------------------------------------------------------------------------------------------
+// Tools and processes
+
+/// Fails (never skips) when the X tools are missing, naming the packages.
+fn require_tools() {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let missing: Vec<&str> = ["Xvfb", "xdotool", "import"]
+        .into_iter()
+        .filter(|tool| !std::env::split_paths(&path).any(|dir| dir.join(tool).is_file()))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "the e2e tests drive the real window and need {} on PATH (import is ImageMagick's); install them with \
+         `apt-get install xvfb xdotool imagemagick` (.ci/run does)",
+        missing.join(", ")
+    );
+}
+
+/// Sends SIGTERM (so the process can clean up), then SIGKILL if it is still there after 2 s.
+fn stop(child: &mut Child) {
+    if let Ok(Some(_)) = child.try_wait() {
+        return;
+    }
+    let _ = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .stderr(Stdio::null())
+        .status();
+    if wait_timeout(child, Duration::from_secs(2)).is_none() {
+        let _ = child.kill();
+        let _ = child.wait();
+    }
+}
+
+fn wait_timeout(child: &mut Child, timeout: Duration) -> Option<ExitStatus> {
+    let start = Instant::now();
+    loop {
+        if let Ok(Some(status)) = child.try_wait() {
+            return Some(status);
+        }
+        if start.elapsed() > timeout {
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// An Xvfb server, killed on drop (also when the test panics).
+struct Xvfb {
+    child: Child,
+    _stdout: ChildStdout,
+    display: String,
+}
+
+impl Xvfb {
+    /// Starts Xvfb on the first display from :90 that is free. `-displayfd` makes it print
+    /// the number once it accepts connections, or it exits when the display is taken (also by
+    /// a concurrent test), and then the next one is tried.
+    fn start() -> Xvfb {
+        for n in 90..190 {
+            if Path::new(&format!("/tmp/.X{n}-lock")).exists()
+                || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
+            {
+                continue;
+            }
+            let mut child = Command::new("Xvfb")
+                .arg(format!(":{n}"))
+                .args(["-displayfd", "1", "-nolisten", "tcp", "-noreset"])
+                // 96 dpi: winit's scale factor is 1, so the window is 900x600 pixels.
+                .args(["-screen", "0", "1280x800x24", "-dpi", "96"])
+                .stdin(Stdio::null())
+                .stdout(Stdio::piped())
+                .stderr(Stdio::null())
+                .spawn()
+                .expect("start Xvfb");
+            let mut stdout = child.stdout.take().unwrap();
+            let (tx, rx) = mpsc::channel();
+            let reader = std::thread::spawn(move || {
+                let mut line = String::new();
+                let mut byte = [0u8; 1];
+                while let Ok(1) = stdout.read(&mut byte) {
+                    if byte[0] == b'\n' {
+                        break;
+                    }
+                    line.push(byte[0] as char);
+                }
+                let _ = tx.send(line);
+                stdout
+            });
+            match rx.recv_timeout(Duration::from_secs(10)) {
+                Ok(line) if line.trim() == n.to_string() => {
+                    let stdout = reader.join().unwrap();
+                    return Xvfb {
+                        child,
+                        _stdout: stdout,
+                        display: format!(":{n}"),
+                    };
+                }
+                _ => {
+                    stop(&mut child);
+                }
+            }
+        }
+        panic!("no free X display in :90..:189 for Xvfb");
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        stop(&mut self.child);
+    }
+}
+
+fn relief_bin() -> &'static str {
+    env!("CARGO_BIN_EXE_relief")
+}
+
+/// A fresh workspace written by `relief init`, removed on drop unless the test failed.
+struct TempWorkspace(PathBuf);
+
+impl TempWorkspace {
+    fn init(name: &str) -> TempWorkspace {
+        let dir = std::env::temp_dir().join(format!("relief-e2e-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let o = Command::new(relief_bin())
+            .arg("init")
+            .arg(&dir)
+            .output()
+            .expect("run relief init");
+        assert!(
+            o.status.success(),
+            "relief init: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        TempWorkspace(dir)
+    }
+}
+
+impl Drop for TempWorkspace {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+/// The window, driven through xdotool and captured with import.
+struct Window {
+    child: Child,
+    display: String,
+    id: String,
+    ws: PathBuf,
+    stderr_path: PathBuf,
+    frames_dir: PathBuf,
+    step: u32,
+}
+
+impl Window {
+    fn open(x: &Xvfb, ws: &Path, test: &str) -> Window {
+        let frames_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join("e2e")
+            .join(test);
+        let _ = std::fs::remove_dir_all(&frames_dir);
+        std::fs::create_dir_all(&frames_dir).unwrap();
+        let stderr_path = ws.join("relief-stderr.txt");
+        let child = Command::new(relief_bin())
+            .arg("--root")
+            .arg(ws)
+            .current_dir(ws)
+            .env("DISPLAY", &x.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(std::fs::File::create(&stderr_path).unwrap())
+            .spawn()
+            .expect("start relief");
+        let mut w = Window {
+            child,
+            display: x.display.clone(),
+            id: String::new(),
+            ws: ws.to_path_buf(),
+            stderr_path,
+            frames_dir,
+            step: 0,
+        };
+        // `--sync` waits for the window to be mapped; a window manager-less Xvfb never
+        // activates it, so focus is given explicitly before keys.
+        let out = w.xdo_output(&["search", "--sync", "--limit", "1", "--name", "^relief"]);
+        w.id = out.lines().next().unwrap_or_default().trim().to_string();
+        assert!(!w.id.is_empty(), "no window named relief*{}", w.stderr());
+        w
+    }
+
+    fn stderr(&self) -> String {
+        let text = std::fs::read_to_string(&self.stderr_path).unwrap_or_default();
+        if text.is_empty() {
+            String::new()
+        } else {
+            format!("\nrelief's stderr:\n{text}")
+        }
+    }
+
+    fn xdo_output(&mut self, args: &[&str]) -> String {
+        let mut cmd = Command::new("xdotool");
+        cmd.args(args).env("DISPLAY", &self.display);
+        let start = Instant::now();
+        let mut child = cmd
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run xdotool");
+        // `search --sync` waits forever: bound it, and notice a relief that died meanwhile
+        // (only there: after the quit key relief may well exit before xdotool does).
+        loop {
+            if let Ok(Some(_)) = child.try_wait() {
+                break;
+            }
+            if args[0] == "search" {
+                if let Ok(Some(status)) = self.child.try_wait() {
+                    let _ = child.kill();
+                    panic!(
+                        "relief exited ({status}) before its window showed{}",
+                        self.stderr()
+                    );
+                }
+            }
+            if start.elapsed() > Duration::from_secs(20) {
+                let _ = child.kill();
+                panic!("xdotool {args:?} timed out{}", self.stderr());
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let o = child.wait_with_output().unwrap();
+        assert!(
+            o.status.success(),
+            "xdotool {args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    }
+
+    fn xdo(&mut self, args: &[&str]) {
+        self.xdo_output(args);
+    }
+
+    /// Presses keys (xdotool key names) in the focused window.
+    fn keys(&mut self, keys: &[&str]) {
+        let id = self.id.clone();
+        self.xdo(&["windowfocus", "--sync", &id]);
+        let mut args = vec!["key", "--delay", "20"];
+        args.extend_from_slice(keys);
+        self.xdo(&args);
+    }
+
+    /// Moves the pointer to window coordinates.
+    fn pointer(&mut self, x: i32, y: i32) {
+        let id = self.id.clone();
+        let (x, y) = (x.to_string(), y.to_string());
+        self.xdo(&["mousemove", "--sync", "--window", &id, &x, &y]);
+    }
+
+    fn title(&mut self) -> String {
+        let id = self.id.clone();
+        self.xdo_output(&["getwindowname", &id]).trim().to_string()
+    }
+
+    /// One screenshot of the window (PPM through a pipe: several times faster than PNG).
+    fn capture(&mut self) -> RgbImage {
+        let o = Command::new("import")
+            .args(["-window", &self.id, "-depth", "8", "ppm:-"])
+            .env("DISPLAY", &self.display)
+            .output()
+            .expect("run import");
+        assert!(
+            o.status.success(),
+            "import -window {}: {}{}",
+            self.id,
+            String::from_utf8_lossy(&o.stderr),
+            self.stderr()
+        );
+        parse_ppm(&o.stdout).unwrap_or_else(|e| panic!("import's output: {e}"))
+    }
+
+    /// Waits until the frame differs from `prev` (none: until the window shows anything) and
+    /// then holds still over three captures; saves it as `NN-name.png` and returns it.
+    fn settle(&mut self, prev: Option<&RgbImage>, name: &str) -> RgbImage {
+        let start = Instant::now();
+        let mut frame = self.capture();
+        loop {
+            let changed = match prev {
+                Some(p) => differing(&frame, p, 0) > 0,
+                None => frame.pixels().any(|p| p.0 != frame.get_pixel(0, 0).0),
+            };
+            if changed {
+                break;
+            }
+            if start.elapsed() > STEP_TIMEOUT {
+                let path = self.save(&frame, &format!("{name}.stuck"));
+                panic!(
+                    "{name}: the window did not change within {STEP_TIMEOUT:?} (frame: {}){}",
+                    path.display(),
+                    self.stderr()
+                );
+            }
+            std::thread::sleep(Duration::from_millis(30));
+            frame = self.capture();
+        }
+        let mut same = 0;
+        while same < 2 {
+            std::thread::sleep(Duration::from_millis(40));
+            let next = self.capture();
+            if next == frame {
+                same += 1;
+            } else {
+                same = 0;
+                frame = next;
+            }
+            assert!(
+                start.elapsed() < STEP_TIMEOUT * 2,
+                "{name}: the window never held still{}",
+                self.stderr()
+            );
+        }
+        eprintln!("e2e: {name}: settled in {:.2?}", start.elapsed());
+        self.save(&frame, name);
+        frame
+    }
+
+    fn save(&mut self, img: &RgbImage, name: &str) -> PathBuf {
+        self.step += 1;
+        let slug: String = name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '.' {
+                    c
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        let path = self.frames_dir.join(format!("{:02}-{slug}.png", self.step));
+        img.save(&path).unwrap();
+        path
+    }
+
+    /// Asserts that `frame` equals `expected` within the tolerance, naming both images.
+    fn assert_same(&mut self, frame: &RgbImage, expected: &RgbImage, what: &str) {
+        let bad = differing(frame, expected, SAME_LEVELS);
+        eprintln!("e2e: {what}: {bad} px differ");
+        if bad > SAME_PIXELS {
+            let a = self.save(frame, &format!("{what}.actual"));
+            let e = self.save(expected, &format!("{what}.expected"));
+            panic!(
+                "{what}: {bad} pixels differ by more than {SAME_LEVELS} levels (allowed {SAME_PIXELS}); see {} and {}{}",
+                a.display(),
+                e.display(),
+                self.stderr()
+            );
+        }
+    }
+
+    /// A `relief shot` of the same workspace, 900x600, with these arguments.
+    fn shot(&self, name: &str, args: &[&str]) -> Shot {
+        let out = self.ws.join(format!("shot-{name}.png"));
+        let child = Command::new(relief_bin())
+            .arg("shot")
+            .arg("--root")
+            .arg(&self.ws)
+            .arg("-o")
+            .arg(&out)
+            .args(args)
+            .env_remove("DISPLAY")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run relief shot");
+        Shot { child, out }
+    }
+
+    /// Quits with `key` and returns the exit status (panics if it does not exit in 10 s).
+    fn quit(mut self, key: &str) -> ExitStatus {
+        self.keys(&[key]);
+        let start = Instant::now();
+        match wait_timeout(&mut self.child, Duration::from_secs(10)) {
+            Some(status) => {
+                eprintln!("e2e: {key}: exited ({status}) after {:?}", start.elapsed());
+                status
+            }
+            None => panic!("{key}: relief still runs 10 s later{}", self.stderr()),
+        }
+    }
+}
+
+impl Drop for Window {
+    fn drop(&mut self) {
+        stop(&mut self.child);
+    }
+}
+
+/// A reference frame being rendered headless, in parallel with the window's steps.
+struct Shot {
+    child: Child,
+    out: PathBuf,
+}
+
+impl Shot {
+    fn image(self) -> RgbImage {
+        let o = self.child.wait_with_output().unwrap();
+        assert!(
+            o.status.success(),
+            "relief shot -o {}: {}",
+            self.out.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        image::open(&self.out).unwrap().into_rgb8()
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pixels
+
+/// Frames "equal within tolerance": at most `SAME_PIXELS` pixels (0.2% of the frame) have a
+/// channel off by more than `SAME_LEVELS` (3%); a 10% dimming fails. The window and
+/// `relief shot` differ in ~30 edge pixels, by a level or two.
+const SAME_LEVELS: u8 = 8;
+const SAME_PIXELS: usize = 1080;
+/// A step "visibly changes" pixels: a channel changes by more than this (10%).
+const CHANGE_LEVELS: u8 = 24;
+/// A step "visibly changes" the frame: at least this many pixels (1%) change.
+const CHANGED_PIXELS: usize = 5400;
+
+fn parse_ppm(data: &[u8]) -> Result<RgbImage, String> {
+    // P6 <w> <h> <max>, whitespace separated (comments allowed), one byte of whitespace,
+    // then the raw RGB bytes.
+    let mut fields = Vec::new();
+    let mut i = 0;
+    while fields.len() < 4 {
+        while i < data.len() && (data[i].is_ascii_whitespace() || data[i] == b'#') {
+            if data[i] == b'#' {
+                while i < data.len() && data[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            i += 1;
+        }
+        let start = i;
+        while i < data.len() && !data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        if start == i {
+            return Err("truncated PPM header".into());
+        }
+        fields.push(String::from_utf8_lossy(&data[start..i]).into_owned());
+    }
+    i += 1;
+    if fields[0] != "P6" || fields[3] != "255" {
+        return Err(format!("not an 8-bit P6 PPM: {fields:?}"));
+    }
+    let w: u32 = fields[1].parse().map_err(|_| "bad width")?;
+    let h: u32 = fields[2].parse().map_err(|_| "bad height")?;
+    let raw = data
+        .get(i..i + (w * h * 3) as usize)
+        .ok_or("truncated PPM data")?;
+    RgbImage::from_raw(w, h, raw.to_vec()).ok_or_else(|| "bad PPM size".into())
+}
+
+/// Pixels where some channel differs by more than `threshold`.
+fn differing(a: &RgbImage, b: &RgbImage, threshold: u8) -> usize {
+    assert_eq!(a.dimensions(), b.dimensions(), "frame sizes differ");
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > threshold))
+        .count()
+}
+
+fn is_bg(p: &[u8; 3]) -> bool {
+    p.iter().zip(BG).all(|(a, b)| a.abs_diff(b) <= 2)
+}
+
+/// Grey, neither background nor saturated: the lit white material.
+fn is_grey_surface(p: &[u8; 3]) -> bool {
+    let (lo, hi) = (*p.iter().min().unwrap(), *p.iter().max().unwrap());
+    hi - lo <= 6 && !is_bg(p) && hi < 250
+}
+
+/// The light spheres' (1, 1, 0.5), lit: red and green alike, blue clearly lower.
+fn is_yellow(p: &[u8; 3]) -> bool {
+    let [r, g, b] = *p;
+    r > 110 && g > 110 && r.abs_diff(g) < 40 && (b as u16) + 40 < r.min(g) as u16
+}
+
+fn count(img: &RgbImage, rect: Rect, f: impl Fn(&[u8; 3]) -> bool) -> usize {
+    rect.pixels()
+        .filter(|&(x, y)| f(&img.get_pixel(x, y).0))
+        .count()
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Rect {
+    x0: u32,
+    y0: u32,
+    x1: u32,
+    y1: u32,
+}
+
+impl Rect {
+    const FULL: Rect = Rect {
+        x0: 0,
+        y0: 0,
+        x1: W,
+        y1: H,
+    };
+    fn new(x0: u32, y0: u32, x1: u32, y1: u32) -> Rect {
+        Rect { x0, y0, x1, y1 }
+    }
+    fn pixels(self) -> impl Iterator<Item = (u32, u32)> {
+        (self.y0..self.y1).flat_map(move |y| (self.x0..self.x1).map(move |x| (x, y)))
+    }
+    fn area(self) -> usize {
+        ((self.x1 - self.x0) * (self.y1 - self.y0)) as usize
+    }
+}
+
+/// The bounding box of the pixels where `f` holds, if any.
+fn bbox(rect: Rect, f: impl Fn(u32, u32) -> bool) -> Option<Rect> {
+    let mut b: Option<Rect> = None;
+    for (x, y) in rect.pixels().filter(|&(x, y)| f(x, y)) {
+        let r = b.get_or_insert(Rect::new(x, y, x + 1, y + 1));
+        r.x0 = r.x0.min(x);
+        r.y0 = r.y0.min(y);
+        r.x1 = r.x1.max(x + 1);
+        r.y1 = r.y1.max(y + 1);
+    }
+    b
+}
+
+/// Connected blobs (4-neighbour) of yellow pixels of at least 40 px: (area, centroid x, y),
+/// left to right.
+fn yellow_blobs(img: &RgbImage) -> Vec<(usize, f64, f64)> {
+    let (w, h) = img.dimensions();
+    let mut seen = vec![false; (w * h) as usize];
+    let mut blobs = Vec::new();
+    for (x, y) in Rect::FULL.pixels() {
+        let i = (y * w + x) as usize;
+        if seen[i] || !is_yellow(&img.get_pixel(x, y).0) {
+            continue;
+        }
+        seen[i] = true;
+        let mut stack = vec![(x, y)];
+        let (mut n, mut sx, mut sy) = (0usize, 0f64, 0f64);
+        while let Some((x, y)) = stack.pop() {
+            n += 1;
+            sx += x as f64;
+            sy += y as f64;
+            let neighbours = [
+                (x.wrapping_sub(1), y),
+                (x + 1, y),
+                (x, y.wrapping_sub(1)),
+                (x, y + 1),
+            ];
+            for (nx, ny) in neighbours {
+                if nx < w && ny < h {
+                    let j = (ny * w + nx) as usize;
+                    if !seen[j] && is_yellow(&img.get_pixel(nx, ny).0) {
+                        seen[j] = true;
+                        stack.push((nx, ny));
+                    }
+                }
+            }
+        }
+        if n >= 40 {
+            blobs.push((n, sx / n as f64, sy / n as f64));
+        }
+    }
+    blobs.sort_by(|a, b| a.1.total_cmp(&b.1));
+    blobs
+}
+
+/// Mean x of the pixels whose channel `c` is off the background's.
+fn channel_centroid_x(img: &RgbImage, c: usize) -> f64 {
+    let (mut n, mut sx) = (0f64, 0f64);
+    for (x, _, p) in img.enumerate_pixels() {
+        if p[c].abs_diff(BG[c]) > 8 {
+            n += 1.0;
+            sx += x as f64;
+        }
+    }
+    sx / n.max(1.0)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tests
+
+/// The default scene, keys f t c g s, an orbit drag, a right-click light move, and q.
+#[test]
+fn the_window_draws_the_scene_and_follows_keys_and_mouse() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("keys");
+    let mut win = Window::open(&x, &ws.0, "keys");
+    // Reference frames, rendered headless while the window starts.
+    let shots = [
+        ("default", vec![]),
+        ("g", vec!["--keys", "g"]),
+        ("anaglyph", vec!["--keys", "s"]),
+        ("double", vec!["--keys", "s s"]),
+        ("f", vec!["--keys", "f"]),
+        ("f-t", vec!["--keys", "f t"]),
+        ("f-t-c", vec!["--keys", "f t c"]),
+        ("bricks", vec!["--keys", "f t c c c c c c"]),
+        ("orbit", vec!["--set", "camera_theta=-120"]),
+    ]
+    .map(|(name, args)| (name, win.shot(name, &args)));
+    let mut reference = std::collections::HashMap::new();
+    for (name, shot) in shots {
+        reference.insert(name, shot.image());
+    }
+
+    // --- the default scene
+    let default = win.settle(None, "default");
+    assert_eq!(default.dimensions(), (W, H), "the window is 900x600");
+    for (x, y) in [(0, 0), (W - 1, 0), (0, H - 1), (W - 1, H - 1), (450, 40)] {
+        assert!(
+            is_bg(&default.get_pixel(x, y).0),
+            "background (0.2, 0.2, 0.2) at ({x}, {y}): {:?}",
+            default.get_pixel(x, y)
+        );
+    }
+    let surface = count(&default, Rect::FULL, is_grey_surface);
+    assert!(
+        surface > 100_000,
+        "the lit surface covers much of the frame: {surface} grey pixels"
+    );
+    let lums: Vec<u8> = default
+        .pixels()
+        .filter(|p| is_grey_surface(&p.0))
+        .map(|p| p[0])
+        .collect();
+    let (dark, bright) = (lums.iter().min().unwrap(), lums.iter().max().unwrap());
+    assert!(
+        *dark < 100 && *bright > 220,
+        "the surface is shaded, {dark}..{bright}"
+    );
+    // The white box: its top edge crosses the middle column near y = 90.
+    assert!(
+        (80..105).any(|y| default.get_pixel(450, y).0.iter().all(|&c| c > 200)),
+        "the white box's top edge at x = 450"
+    );
+    let blue = count(&default, Rect::FULL, |p| {
+        p[2] > 180 && p[0] < 80 && p[1] < 80
+    });
+    assert!(blue > 80, "the blue z axis: {blue} px");
+    let lights = yellow_blobs(&default);
+    eprintln!("e2e: default: {surface} grey px, shades {dark}..{bright}, blue {blue} px, lights {lights:?}");
+    assert_eq!(lights.len(), 2, "two light spheres: {lights:?}");
+    let (l, r) = (lights[0], lights[1]);
+    assert!(
+        (l.1 + r.1 - W as f64).abs() < 3.0 && (l.2 - r.2).abs() < 2.0 && r.1 - l.1 > 100.0,
+        "the lights sit symmetrically above the surface: {lights:?}"
+    );
+    win.assert_same(&default, &reference["default"], "default = relief shot");
+    assert!(
+        (channel_centroid_x(&default, 0) - channel_centroid_x(&default, 1)).abs() < 0.5,
+        "mono: red and green channels show the same picture"
+    );
+
+    // --- g: wireframe, the background shows between the lines
+    win.keys(&["g"]);
+    let wire = win.settle(Some(&default), "g-wireframe");
+    // Where the default frame shows the lower surface, the wireframe mostly shows background.
+    let lower: Vec<(u32, u32)> = Rect::new(200, 330, 700, H)
+        .pixels()
+        .filter(|&(x, y)| is_grey_surface(&default.get_pixel(x, y).0))
+        .collect();
+    let wire_bg = lower
+        .iter()
+        .filter(|&&(x, y)| is_bg(&wire.get_pixel(x, y).0))
+        .count();
+    eprintln!(
+        "e2e: g: {wire_bg} of {} lower surface px are background",
+        lower.len()
+    );
+    assert!(
+        lower.len() > 50_000 && wire_bg > lower.len() * 3 / 10,
+        "g: of the {} lower surface pixels, {wire_bg} show the background in wireframe",
+        lower.len()
+    );
+    win.assert_same(&wire, &reference["g"], "g = relief shot --keys g");
+    win.keys(&["g"]);
+    let back = win.settle(Some(&wire), "g-filled-again");
+    win.assert_same(&back, &default, "g twice = the default frame");
+
+    // --- s: anaglyph, the eyes in separate channels
+    win.keys(&["s"]);
+    let anaglyph = win.settle(Some(&back), "s-anaglyph");
+    let red_only = count(&anaglyph, Rect::FULL, |p| {
+        p[0] as i32 - p[1].max(p[2]) as i32 > 60
+    });
+    let cyan_only = count(&anaglyph, Rect::FULL, |p| {
+        p[1].min(p[2]) as i32 - p[0] as i32 > 60
+    });
+    assert!(
+        red_only > 1000 && cyan_only > 1000,
+        "anaglyph: red-only {red_only} px, cyan-only {cyan_only} px"
+    );
+    let shift = channel_centroid_x(&anaglyph, 0) - channel_centroid_x(&anaglyph, 1);
+    eprintln!("e2e: anaglyph: red-only {red_only}, cyan-only {cyan_only}, shift {shift:.1} px");
+    assert!(
+        shift > 3.0,
+        "anaglyph: the left eye (red) is shifted right of the right eye (green) by {shift:.1} px"
+    );
+    win.assert_same(&anaglyph, &reference["anaglyph"], "anaglyph = relief shot");
+
+    // --- s: double, two squeezed halves
+    win.keys(&["s"]);
+    let double = win.settle(Some(&anaglyph), "s-double");
+    let content = |img: &RgbImage, r: Rect| bbox(r, |x, y| !is_bg(&img.get_pixel(x, y).0));
+    let mono_box = content(&default, Rect::FULL).unwrap();
+    for (half, rect) in [
+        ("left", Rect::new(0, 0, W / 2, H)),
+        ("right", Rect::new(W / 2, 0, W, H)),
+    ] {
+        let grey = count(&double, rect, is_grey_surface);
+        assert!(
+            grey > 40_000,
+            "double: the {half} half shows a surface ({grey} grey px)"
+        );
+        let b = content(&double, rect).unwrap();
+        eprintln!("e2e: double {half}: {grey} grey px, content {b:?}, mono {mono_box:?}");
+        let (w, mono_w) = ((b.x1 - b.x0) as f64, (mono_box.x1 - mono_box.x0) as f64);
+        assert!(
+            (w / mono_w - 0.5).abs() < 0.08,
+            "double: the {half} half is squeezed to half width: {b:?} vs mono {mono_box:?}"
+        );
+        let centre = (b.x0 + b.x1) as f64 / 2.0 - rect.x0 as f64;
+        assert!(
+            (centre - W as f64 / 4.0).abs() < 25.0,
+            "double: the {half} eye is centred in its half: {b:?}"
+        );
+        assert!(
+            (b.y0 as i32 - mono_box.y0 as i32).abs() < 15
+                && (b.y1 as i32 - mono_box.y1 as i32).abs() < 15,
+            "double: the {half} eye keeps the full height: {b:?} vs mono {mono_box:?}"
+        );
+    }
+    win.assert_same(&double, &reference["double"], "double = relief shot");
+
+    // --- s: mono again
+    win.keys(&["s"]);
+    let mono = win.settle(Some(&double), "s-mono");
+    win.assert_same(&mono, &default, "s three times = the default frame");
+
+    // --- f: the next function
+    win.keys(&["f"]);
+    let f = win.settle(Some(&mono), "f-function-2");
+    let changed = differing(&f, &default, CHANGE_LEVELS);
+    assert!(changed > CHANGED_PIXELS, "f: {changed} px changed");
+    win.assert_same(&f, &reference["f"], "f = relief shot --keys f");
+
+    // --- t: texture displacement (the small dome, at most 0.1 high): the surface goes flat,
+    // leaving the lower box empty
+    win.keys(&["t"]);
+    let t = win.settle(Some(&f), "t-texture-1");
+    let changed = differing(&t, &f, CHANGE_LEVELS);
+    assert!(changed > CHANGED_PIXELS, "t: {changed} px changed");
+    let below = Rect::new(300, 370, 600, 420);
+    let empty = count(&t, below, is_bg);
+    eprintln!("e2e: t: {empty} of {} background below", below.area());
+    assert!(
+        empty > below.area() * 9 / 10,
+        "t: the flat surface leaves the lower box empty ({empty} of {} background)",
+        below.area()
+    );
+    win.assert_same(&t, &reference["f-t"], "f t = relief shot --keys 'f t'");
+
+    // --- c: colour textures; the first (a grey dome) changes the shading, the sixth (bricks)
+    // the hue
+    let band = Rect::new(260, 285, 640, 335);
+    let hue = |img: &RgbImage| {
+        let (n, mut rb) = (band.area() as f64, 0f64);
+        for (x, y) in band.pixels() {
+            let p = img.get_pixel(x, y);
+            rb += p[0] as f64 - p[2] as f64;
+        }
+        rb / n
+    };
+    assert!(
+        hue(&t).abs() < 5.0,
+        "t: the plain material is grey, R-B {:.1}",
+        hue(&t)
+    );
+    win.keys(&["c"]);
+    let c1 = win.settle(Some(&t), "c-colour-1");
+    let changed = differing(&c1, &t, CHANGE_LEVELS);
+    eprintln!("e2e: c: {changed} px changed; R-B t {:.1}", hue(&t));
+    assert!(changed > 2000, "c: {changed} px changed");
+    win.assert_same(
+        &c1,
+        &reference["f-t-c"],
+        "f t c = relief shot --keys 'f t c'",
+    );
+    win.keys(&["c", "c", "c", "c", "c"]);
+    let bricks = win.settle(Some(&c1), "c-colour-6-bricks");
+    eprintln!("e2e: bricks: R-B {:.1}", hue(&bricks));
+    assert!(
+        hue(&bricks) > 40.0,
+        "c: the bricks texture makes the surface red, R-B {:.1}",
+        hue(&bricks)
+    );
+    win.assert_same(&bricks, &reference["bricks"], "bricks = relief shot");
+
+    // --- 0 then f: back to function 1 without textures = the default frame
+    win.keys(&["0", "f"]);
+    let reset = win.settle(Some(&bricks), "0-f");
+    win.assert_same(&reset, &default, "0 f = the default frame");
+
+    // --- left drag: 90 px to the right turns the camera by theta -= 30 degrees
+    win.pointer(450, 300);
+    win.xdo(&["mousedown", "1"]);
+    win.pointer(540, 300);
+    win.xdo(&["mouseup", "1"]);
+    let orbit = win.settle(Some(&reset), "drag-orbit");
+    let changed = differing(&orbit, &default, CHANGE_LEVELS);
+    assert!(changed > CHANGED_PIXELS, "drag: {changed} px changed");
+    let moved = yellow_blobs(&orbit);
+    eprintln!("e2e: drag: {changed} px changed, lights {lights:?} -> {moved:?}");
+    assert!(
+        moved.len() == 2 && moved[0].1 > lights[0].1 + 20.0 && moved[1].1 > lights[1].1 + 20.0,
+        "drag: the scene turned, both lights moved right: {lights:?} -> {moved:?}"
+    );
+    win.assert_same(
+        &orbit,
+        &reference["orbit"],
+        "drag = relief shot --set camera_theta=-120",
+    );
+    // and back
+    win.xdo(&["mousedown", "1"]);
+    win.pointer(450, 300);
+    win.xdo(&["mouseup", "1"]);
+    let unorbit = win.settle(Some(&orbit), "drag-back");
+    win.assert_same(&unorbit, &default, "drag back = the default frame");
+
+    // --- right button: the nearest light (the left one) jumps under the cursor
+    let (tx, ty) = (420, 110);
+    win.pointer(tx, ty);
+    win.xdo(&["click", "3"]);
+    let light = win.settle(Some(&unorbit), "right-click-light");
+    let after = yellow_blobs(&light);
+    eprintln!("e2e: right click at ({tx}, {ty}): lights {lights:?} -> {after:?}");
+    assert_eq!(after.len(), 2, "still two lights: {after:?}");
+    let picked = after
+        .iter()
+        .find(|b| (b.1 - tx as f64).abs() < 4.0 && (b.2 - ty as f64).abs() < 4.0);
+    assert!(
+        picked.is_some(),
+        "right click: a light is centred under the cursor ({tx}, {ty}): {lights:?} -> {after:?}"
+    );
+    assert!(
+        after
+            .iter()
+            .any(|b| (b.1 - lights[1].1).abs() < 1.0 && (b.2 - lights[1].2).abs() < 1.0),
+        "right click: the other (right) light stays: {lights:?} -> {after:?}"
+    );
+    let away = Rect::new(0, 200, W, H);
+    let changed = differing(&light, &default, CHANGE_LEVELS);
+    let changed_below = away
+        .pixels()
+        .filter(|&(x, y)| {
+            (0..3).any(|c| {
+                light.get_pixel(x, y)[c].abs_diff(default.get_pixel(x, y)[c]) > CHANGE_LEVELS
+            })
+        })
+        .count();
+    assert!(
+        changed > 300 && changed_below > 300,
+        "right click: the light moved and so did its lighting ({changed} px changed, {changed_below} below y=200)"
+    );
+
+    // --- q quits with 0
+    let status = win.quit("q");
+    assert_eq!(status.code(), Some(0), "q: relief exits with 0");
+}
+
+/// A shader saved with an error shows the error panel over the last good frame; the fixed
+/// save restores the frame. Escape quits.
+#[test]
+fn a_broken_shader_shows_the_error_panel_over_the_last_good_frame() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("overlay");
+    let mut win = Window::open(&x, &ws.0, "overlay");
+    let good = win.settle(None, "good");
+    assert_eq!(good.dimensions(), (W, H));
+    assert_eq!(win.title(), "relief");
+
+    let frag = ws.0.join("shaders/surface.frag");
+    let source = std::fs::read_to_string(&frag).unwrap();
+    std::fs::write(&frag, format!("{source}\nthis is not GLSL\n")).unwrap();
+    let broken = win.settle(Some(&good), "broken-shader");
+    // The panel is the box around every pixel that changed: anchored bottom left and small,
+    // so the rest of the last good frame is untouched.
+    let panel = bbox(Rect::FULL, |x, y| {
+        (0..3).any(|c| broken.get_pixel(x, y)[c].abs_diff(good.get_pixel(x, y)[c]) > CHANGE_LEVELS)
+    })
+    .expect("the frame changed");
+    assert!(
+        panel.x0 < 20 && panel.y1 > H - 20 && panel.x1 - panel.x0 > 200 && panel.y1 - panel.y0 > 20,
+        "the error panel sits at the bottom left: {panel:?}"
+    );
+    assert!(
+        panel.area() < Rect::FULL.area() / 3,
+        "the error panel leaves most of the frame: {panel:?}"
+    );
+    let above_panel = Rect::new(0, 0, W, panel.y0);
+    let surface = count(&broken, above_panel, is_grey_surface);
+    assert!(
+        surface > 50_000,
+        "the surface is still rendered: {surface} px"
+    );
+    let dark = count(&broken, panel, |p| p.iter().all(|&c| c < 40));
+    assert!(
+        dark > panel.area() / 2,
+        "the panel is dark: {dark} of {} px",
+        panel.area()
+    );
+    let red_text = count(&broken, panel, |p| {
+        p[0] > 120 && p[0] as i32 - p[1] as i32 > 40 && p[0] as i32 - p[2] as i32 > 40
+    });
+    assert!(red_text > 100, "the panel shows red text: {red_text} px");
+    eprintln!(
+        "e2e: panel {panel:?}: {dark} dark px, {red_text} red px, {surface} surface px above"
+    );
+    let title = win.title();
+    eprintln!("e2e: title {title:?}");
+    assert!(
+        title.starts_with("relief") && title.contains("surface.frag:") && title.contains("error"),
+        "the title names the error: {title:?}"
+    );
+
+    std::fs::write(&frag, &source).unwrap();
+    let fixed = win.settle(Some(&broken), "fixed-shader");
+    win.assert_same(&fixed, &good, "the fixed save restores the frame");
+    assert_eq!(win.title(), "relief", "the title is clean again");
+
+    let status = win.quit("Escape");
+    assert_eq!(status.code(), Some(0), "Escape: relief exits with 0");
+}
