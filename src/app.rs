@@ -324,10 +324,21 @@ impl App {
             self.scene
                 .apply(Command::TextureCount(renderer.texture_count()));
         }
+        // A good script reload: the f cycle, the params and the bound keys follow it.
+        if let Some(names) = outcome.surfaces {
+            self.scene.apply(Command::Surfaces(names));
+        }
+        if let Some(params) = outcome.params {
+            self.scene.apply(Command::Params(params));
+        }
+        if let Some(keys) = outcome.bindings {
+            self.scene.apply(Command::Bindings(keys));
+        }
         let status = &live.status;
         let errors: Vec<String> = status
-            .shader_errors
+            .script_errors
             .iter()
+            .chain(&status.shader_errors)
             .chain(&status.texture_errors)
             .cloned()
             .collect();

@@ -38,6 +38,8 @@ pub struct Outcome {
     pub bindings: Option<Vec<crate::scene::Key>>,
     pub shaders: Option<Refresh>,
     pub shaders_failed: bool,
+    /// A script failed to load (its error is in [`Status::script_errors`]).
+    pub scripts_failed: bool,
     pub textures_changed: bool,
 }
 
@@ -183,7 +185,10 @@ impl Live {
                     // The surfaces are shader code: rebuild what changed.
                     shaders = true;
                 }
-                Err(e) => self.status.script_errors = vec![e.to_string()],
+                Err(e) => {
+                    self.status.script_errors = vec![e.to_string()];
+                    outcome.scripts_failed = true;
+                }
             }
         }
         let workspace: &Workspace = workspace;

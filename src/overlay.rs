@@ -204,7 +204,17 @@ fn errors_window(ctx: &egui::Context, status: &Status) {
                                 .strong(),
                         );
                     }
-                    for line in status.shader_errors.iter().chain(&status.texture_errors) {
+                    if !status.script_errors.is_empty() {
+                        ui.label(
+                            RichText::new("script error: the last good scripts stay").strong(),
+                        );
+                    }
+                    for line in status
+                        .script_errors
+                        .iter()
+                        .chain(&status.shader_errors)
+                        .chain(&status.texture_errors)
+                    {
                         ui.label(
                             RichText::new(line)
                                 .monospace()

@@ -162,10 +162,23 @@ impl Workspace {
 
     /// A short description for logs and the overlay.
     pub fn describe(&self) -> String {
-        match self.shader_dir() {
-            Some(dir) => display(&dir),
-            None => "embedded shaders".to_string(),
+        let root = display(&self.root);
+        let mut parts: Vec<String> = [
+            ("shaders", self.shader_dir().is_some()),
+            ("scripts", self.root.join("scripts").is_dir()),
+            ("textures", self.texture_dir().is_some()),
+        ]
+        .iter()
+        .filter(|(_, here)| *here)
+        .map(|(name, _)| format!("{name}/"))
+        .collect();
+        if let Some(s) = &self.script {
+            parts.push(display(s));
         }
+        if parts.is_empty() {
+            return "embedded defaults".to_string();
+        }
+        format!("{root}: {}", parts.join(" "))
     }
 
     /// Writes the embedded defaults into `dir` (created if needed). Existing files are kept
