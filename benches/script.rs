@@ -10,7 +10,7 @@ fn main() {
         let t = Instant::now();
         let e = Script::load("loop.rhai", "let i = 0;\nloop { i += 1; }").expect_err("stopped");
         stops.push(t.elapsed().as_secs_f64() * 1e3);
-        assert!(e.message.contains("Too many operations"));
+        assert!(e.message.contains("an endless loop?"));
     }
     stops.sort_by(f64::total_cmp);
     println!(

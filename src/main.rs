@@ -16,7 +16,6 @@ use std::process::ExitCode;
     version,
     about = "A live playground for tessellated, displaced surfaces"
 )]
-#[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     verb: Option<Verb>,
@@ -460,6 +459,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
     let root = cli.common.root;
     match cli.verb {
         None => {
+            if let Some(s) = &cli.script {
+                // `relief shoot`: a mistyped verb, not a script.
+                if !s.exists() && s.extension().is_none() && s.components().count() == 1 {
+                    return Err(usage(format!(
+                        "{}: not a verb (shot, record, test, check, transpile, init) nor a script file",
+                        s.display()
+                    )));
+                }
+            }
             let (workspace, surfaces) = open_workspace(&root, cli.script)?;
             let images = textures(&workspace);
             let scene = scene_from(&cli.scene, (900, 600), images.len(), &surfaces)?;

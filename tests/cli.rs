@@ -507,7 +507,7 @@ fn script_bindings_run_for_keys_in_shot() {
     ]);
     assert!(o.status.success());
     assert!(
-        stderr(&o).contains("warning: bind(\"x\") shadows the key table's `x`"),
+        stderr(&o).contains("warning: bind(\"x\") shadows the key table's \"x\""),
         "{}",
         stderr(&o)
     );

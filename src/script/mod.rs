@@ -20,12 +20,21 @@ use translate::{TranslateError, Translator};
 pub const MAX_OPERATIONS: u64 = 200_000;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}:{line}:{col}: error: {message}")]
+#[error("{}: error: {message}", place(file, *line, *col))]
 pub struct ScriptError {
     pub file: String,
     pub line: usize,
     pub col: usize,
     pub message: String,
+}
+
+/// `file:line:col`, or just `file` for errors that have no position (a file not found).
+fn place(file: &str, line: usize, col: usize) -> String {
+    if line == 0 {
+        file.to_string()
+    } else {
+        format!("{file}:{line}:{col}")
+    }
 }
 
 /// A `param(name, default, min, max)`: a uniform that surfaces read by name.
@@ -96,6 +105,11 @@ fn innermost(e: &EvalAltResult) -> &EvalAltResult {
 
 fn message(e: &EvalAltResult) -> String {
     let e = innermost(e);
+    if let EvalAltResult::ErrorTooManyOperations(_) = e {
+        return format!(
+            "too many operations (more than {MAX_OPERATIONS} in one call): an endless loop?"
+        );
+    }
     // Rhai appends " (line L, position C)"; the position is reported separately.
     let text = e.to_string();
     let text = match text.rfind(" (line ") {
@@ -329,9 +343,10 @@ impl Script {
             })?;
             if key.in_table() {
                 warnings.push(format!(
-                    "{file}:{}:{}: warning: bind({name:?}) shadows the key table's `{key}`",
+                    "{file}:{}:{}: warning: bind({name:?}) shadows the key table's {:?} (the binding wins)",
                     pos.line().unwrap_or(0),
-                    pos.position().unwrap_or(0)
+                    pos.position().unwrap_or(0),
+                    key.to_string()
                 ));
             }
             bindings.push(Binding { key, f });
@@ -691,7 +706,7 @@ mod tests {
         // An endless loop stops with the line of the call that ran it (rhai 1.27 counts
         // operations per call, not per statement inside it).
         let e = error_of("fn f(x, y) { let i = 0; loop { i += 1; } }\nf(1.0, 2.0);");
-        assert!(e.message.contains("Too many operations"), "{e}");
+        assert!(e.message.contains("an endless loop?"), "{e}");
         assert_eq!(e.line, 2, "{e}");
         let e = error_of("let i = 0;\nloop { i += 1; }");
         assert_eq!((e.line, e.col), (2, 13), "{e}");
@@ -761,7 +776,10 @@ mod tests {
         );
         assert_eq!(
             set.warnings(),
-            vec!["k.rhai:6:1: warning: bind(\"g\") shadows the key table's `g`".to_string()]
+            vec![
+                "k.rhai:6:1: warning: bind(\"g\") shadows the key table's \"g\" (the binding wins)"
+                    .to_string()
+            ]
         );
         let mut scene = Scene::default();
         set.press(Key::Char('b'), &mut scene).unwrap();
