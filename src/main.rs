@@ -77,24 +77,7 @@ enum Verb {
     },
     /// Render a script's timeline headless, with a fixed timestep, to numbered PNGs in DIR or
     /// to a video (OUT.mp4, OUT.webm: needs ffmpeg).
-    Record {
-        /// The Rhai script whose timeline plays.
-        script: PathBuf,
-        /// A folder for frame_00000.png, ... or a video file (.mp4, .webm, .mkv, .mov, .gif).
-        #[arg(short = 'o', long = "output", value_name = "DIR|OUT.mp4")]
-        output: PathBuf,
-        /// Frames per second.
-        #[arg(long, default_value = "30", value_parser = parse_fps)]
-        fps: f64,
-        /// Seconds to record (default: until the timeline ends).
-        #[arg(long, value_name = "SECONDS", value_parser = parse_duration, allow_negative_numbers = true)]
-        duration: Option<f64>,
-        /// Frame size in pixels (default: the script's size(), else 900x600).
-        #[arg(long, value_name = "WxH", value_parser = parse_size)]
-        size: Option<(u32, u32)>,
-        #[command(flatten)]
-        scene: SceneArgs,
-    },
+    Record(RecordArgs),
     /// Run test scripts headless: compare each screenshot(name) with
     /// golden/<script>/<name>.png beside the script and check every assert (exit 1 on failure).
     Test {
@@ -285,12 +268,23 @@ fn shot(
     Ok(())
 }
 
+#[derive(Args)]
 struct RecordArgs {
+    /// The Rhai script whose timeline plays.
     script: PathBuf,
+    /// A folder for frame_00000.png, ... or a video file (.mp4, .webm, .mkv, .mov, .gif).
+    #[arg(short = 'o', long = "output", value_name = "DIR|OUT.mp4")]
     output: PathBuf,
+    /// Frames per second.
+    #[arg(long, default_value = "30", value_parser = parse_fps)]
     fps: f64,
+    /// Seconds to record (default: until the timeline ends).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_duration, allow_negative_numbers = true)]
     duration: Option<f64>,
+    /// Frame size in pixels (default: the script's size(), else 900x600).
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
+    #[command(flatten)]
     scene: SceneArgs,
 }
 
@@ -482,24 +476,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             scene,
         }) => shot(&root, script, output, size, aov, print_state, &scene),
         Some(Verb::Check { paths }) => check(&root, &paths),
-        Some(Verb::Record {
-            script,
-            output,
-            fps,
-            duration,
-            size,
-            scene,
-        }) => record(
-            &root,
-            RecordArgs {
-                script,
-                output,
-                fps,
-                duration,
-                size,
-                scene,
-            },
-        ),
+        Some(Verb::Record(args)) => record(&root, args),
         Some(Verb::Test {
             paths,
             bless,
