@@ -7,11 +7,45 @@ use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 /// Programs alive right now (leak checks).
 pub static LIVE_PROGRAMS: AtomicUsize = AtomicUsize::new(0);
+/// Shader objects alive right now (leak checks). Every shader is deleted before the call
+/// that created it returns, on success and failure alike, so this is 0 between builds.
+pub static LIVE_SHADERS: AtomicUsize = AtomicUsize::new(0);
+/// The highest program or shader name the driver has given relief (bounds [`driver_counts`]).
+static HIGHEST_NAME: AtomicU32 = AtomicU32::new(0);
+
+fn shader_created(sh: glow::Shader) {
+    LIVE_SHADERS.fetch_add(1, Ordering::Relaxed);
+    HIGHEST_NAME.fetch_max(sh.0.get(), Ordering::Relaxed);
+}
+
+/// # Safety
+/// `sh` is a shader of the current context, detached from every program.
+unsafe fn delete_shader(gl: &glow::Context, sh: glow::Shader) {
+    LIVE_SHADERS.fetch_sub(1, Ordering::Relaxed);
+    gl.delete_shader(sh);
+}
+
+/// How many program and shader objects the driver itself says exist among the names it has
+/// ever given relief (`glIsProgram`/`glIsShader` over 1..=highest). A check of the
+/// [`LIVE_PROGRAMS`] and [`LIVE_SHADERS`] counters that does not trust them; for leak tests.
+#[doc(hidden)]
+pub fn driver_counts(gpu: &Gpu) -> (usize, usize) {
+    let highest = HIGHEST_NAME.load(Ordering::Relaxed);
+    let (mut programs, mut shaders) = (0, 0);
+    for name in (1..=highest).filter_map(std::num::NonZeroU32::new) {
+        // SAFETY: pure queries; any name is a valid argument.
+        unsafe {
+            programs += gpu.gl.is_program(glow::NativeProgram(name)) as usize;
+            shaders += gpu.gl.is_shader(glow::NativeShader(name)) as usize;
+        }
+    }
+    (programs, shaders)
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -50,10 +84,11 @@ fn column_style(gl: &glow::Context) -> Columns {
             let Ok(sh) = gl.create_shader(glow::FRAGMENT_SHADER) else {
                 return Columns::Exact;
             };
+            shader_created(sh);
             gl.shader_source(sh, PROBE);
             gl.compile_shader(sh);
             let log = gl.get_shader_info_log(sh);
-            gl.delete_shader(sh);
+            delete_shader(gl, sh);
             log
         };
         // The identifier starts at column 7; a driver that collapses blanks says 2.
@@ -100,11 +135,15 @@ impl Program {
         // here is deleted on every path out.
         unsafe {
             let program = gl.create_program().map_err(|e| error(first, e))?;
+            HIGHEST_NAME.fetch_max(program.0.get(), Ordering::Relaxed);
             let mut shaders = Vec::new();
             let mut diagnostics = Vec::new();
             for s in stages {
                 let shader = match gl.create_shader(s.stage.gl()) {
-                    Ok(sh) => sh,
+                    Ok(sh) => {
+                        shader_created(sh);
+                        sh
+                    }
                     Err(e) => {
                         diagnostics.push(error(s.file, e).diagnostics.remove(0));
                         continue;
@@ -144,7 +183,7 @@ impl Program {
             }
             for sh in shaders {
                 gl.detach_shader(program, sh);
-                gl.delete_shader(sh);
+                delete_shader(&gl, sh);
             }
             if !diagnostics.is_empty() {
                 gl.delete_program(program);

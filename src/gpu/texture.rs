@@ -3,11 +3,26 @@
 use super::Gpu;
 use crate::textures::TextureImage;
 use glow::HasContext;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 /// Textures alive right now (leak checks).
 pub static LIVE_TEXTURES: AtomicUsize = AtomicUsize::new(0);
+/// The highest texture name the driver has given relief (bounds [`driver_count`]).
+static HIGHEST_NAME: AtomicU32 = AtomicU32::new(0);
+
+/// How many texture objects the driver itself says exist among the names it has ever given
+/// relief (`glIsTexture` over 1..=highest): a check of [`LIVE_TEXTURES`] that does not trust
+/// it; for leak tests.
+#[doc(hidden)]
+pub fn driver_count(gpu: &Gpu) -> usize {
+    let highest = HIGHEST_NAME.load(Ordering::Relaxed);
+    (1..=highest)
+        .filter_map(std::num::NonZeroU32::new)
+        // SAFETY: a pure query; any name is a valid argument.
+        .filter(|&name| unsafe { gpu.gl.is_texture(glow::NativeTexture(name)) })
+        .count()
+}
 
 pub struct Texture {
     gl: Arc<glow::Context>,
@@ -31,6 +46,7 @@ impl Texture {
                 ));
             }
             let raw = gl.create_texture()?;
+            HIGHEST_NAME.fetch_max(raw.0.get(), Ordering::Relaxed);
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 2);
             // Every mipmap level, made on the CPU (see TextureImage::half).
