@@ -42,6 +42,11 @@ pub const BUILTINS: &[(&str, &str, usize)] = &[
     ("pow", "pow", 2),
 ];
 
+/// How deep calls between script functions may nest, as the engine allows them on the CPU
+/// (`set_max_call_levels` in [`crate::script::engine`]). The translator recurses once per
+/// level, so a longer chain of helpers must be an error, not a stack overflow.
+pub const MAX_CALL_DEPTH: usize = 32;
+
 /// A translation error at a script position.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{line}:{col}: {message}")]
@@ -206,6 +211,12 @@ impl<'a> Translator<'a> {
             return Err(err(
                 at,
                 format!("`{name}` calls itself (recursion can't be translated to GLSL)"),
+            ));
+        }
+        if self.stack.len() >= MAX_CALL_DEPTH {
+            return Err(err(
+                at,
+                format!("calls to `{name}` nest deeper than {MAX_CALL_DEPTH} functions"),
             ));
         }
         let params = params_of(self.ast, name, arity).ok_or_else(|| {
@@ -765,3 +776,37 @@ pub const PRELUDE: &str = "float relief_log10(float v) { return log(v) * 0.43429
 float relief_asin(float v) { return atan(v, sqrt(max(1.0 - v * v, 0.0))); }\n\
 float relief_acos(float v) { return atan(sqrt(max(1.0 - v * v, 0.0)), v); }\n\
 float relief_mod(float a, float b) { return a - b * trunc(a / b); }\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain of `n` helpers, each calling the next.
+    fn chain(n: usize) -> String {
+        let mut src: String = (0..n)
+            .map(|i| format!("fn f{i}(x, y) {{ f{}(y, x) + 1.0 }}\n", i + 1))
+            .collect();
+        src.push_str(&format!("fn f{n}(x, y) {{ x * y }}\n"));
+        src
+    }
+
+    #[test]
+    fn a_long_chain_of_calls_is_an_error_not_a_stack_overflow() {
+        // Found by tests/fuzz.rs: the translator recursed once per call, so 200 helpers
+        // overflowed a test thread's stack (an abort, not an error), and longer chains any.
+        let ast = crate::script::engine(Default::default())
+            .compile(chain(200))
+            .unwrap();
+        let e = Translator::new(&ast, "", [])
+            .function("f0", 2, Position::new(7, 1))
+            .unwrap_err();
+        assert!(e.message.contains("nest deeper than 32"), "{e}");
+        // The deepest chain the engine runs still translates.
+        let ast = crate::script::engine(Default::default())
+            .compile(chain(MAX_CALL_DEPTH - 1))
+            .unwrap();
+        let mut t = Translator::new(&ast, "", []);
+        assert_eq!(t.function("f0", 2, Position::NONE).unwrap(), "rf_f0_2");
+        assert!(t.source().contains("float rf_f31_2(float r_x, float r_y)"));
+    }
+}
