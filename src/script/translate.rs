@@ -750,7 +750,7 @@ fn const_range(e: &Expr) -> Result<(i64, i64, bool), TranslateError> {
         match x {
             Expr::IntegerConstant(i, _) => Some(*i),
             Expr::FnCall(c, _) if c.name == "-" && c.args.len() == 1 => match &c.args[0] {
-                Expr::IntegerConstant(i, _) => Some(-*i),
+                Expr::IntegerConstant(i, _) => i.checked_neg(),
                 _ => None,
             },
             _ => None,
@@ -760,7 +760,10 @@ fn const_range(e: &Expr) -> Result<(i64, i64, bool), TranslateError> {
         call.args.first().and_then(int),
         call.args.get(1).and_then(int),
     ) {
-        (Some(lo), Some(hi)) if (hi - lo).abs() <= 4096 => Ok((lo, hi, inclusive)),
+        // Checked: the span of two extreme bounds does not fit an i64.
+        (Some(lo), Some(hi)) if hi.checked_sub(lo).is_some_and(|d| d.unsigned_abs() <= 4096) => {
+            Ok((lo, hi, inclusive))
+        }
         (Some(_), Some(_)) => Err(err(
             e.position(),
             "a `for` loop in GLSL may run at most 4096 times",
@@ -788,6 +791,33 @@ mod tests {
             .collect();
         src.push_str(&format!("fn f{n}(x, y) {{ x * y }}\n"));
         src
+    }
+
+    fn loop_error(range: &str) -> TranslateError {
+        let src = format!(
+            "fn f(x, y) {{\n    let s = 0.0;\n    for i in {range} {{ s += x; }}\n    s\n}}"
+        );
+        let ast = crate::script::engine(Default::default())
+            .compile(src)
+            .unwrap();
+        Translator::new(&ast, "", [])
+            .function("f", 2, Position::NONE)
+            .unwrap_err()
+    }
+
+    #[test]
+    fn extreme_loop_bounds_are_an_error_not_an_overflow() {
+        // Found by tests/fuzz.rs: `hi - lo` overflowed (a panic in debug builds; in release
+        // it wrapped, and this loop passed the 4096 check).
+        for range in [
+            "-9223372036854775807..1",
+            "-9223372036854775807..9223372036854775807",
+            "-1..9223372036854775807",
+        ] {
+            let e = loop_error(range);
+            assert_eq!(e.line, 3, "{range}: {e}");
+            assert!(e.message.contains("at most 4096 times"), "{range}: {e}");
+        }
     }
 
     #[test]
