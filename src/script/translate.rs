@@ -9,7 +9,7 @@
 //! wrong shader.
 
 use rhai::{ASTNode, Expr, Position, Stmt, AST};
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 /// Rhai built-in → (GLSL spelling, arity). `log` is base 10 in Rhai, natural in GLSL.
 pub const BUILTINS: &[(&str, &str, usize)] = &[
@@ -46,6 +46,11 @@ pub const BUILTINS: &[(&str, &str, usize)] = &[
 /// (`set_max_call_levels` in [`crate::script::engine`]). The translator recurses once per
 /// level, so a longer chain of helpers must be an error, not a stack overflow.
 pub const MAX_CALL_DEPTH: usize = 32;
+
+/// How many times nested `for` loops may run in all, loops in called helpers included. GLSL
+/// compilers unroll short loops: 18 nested `for i in 0..2` took llvmpipe minutes to compile
+/// (each level doubles it; 12 levels, 4096 runs, take 0.3 s), freezing relief on the save.
+pub const MAX_LOOP_RUNS: u64 = 4096;
 
 /// A translation error at a script position.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -142,6 +147,8 @@ pub struct Translator<'a> {
     order: usize,
     /// Functions being translated (for recursion detection).
     stack: Vec<String>,
+    /// How many times the loops of each finished function run, nested ones multiplied.
+    loop_runs: HashMap<String, u64>,
 }
 
 struct Body {
@@ -150,6 +157,9 @@ struct Body {
     /// Variables in scope, with their types (a stack of scopes).
     scopes: Vec<Vec<(String, Ty)>>,
     temps: usize,
+    /// Runs of the loops around the current statement (1 outside any), and the most so far.
+    loop_scale: u64,
+    loop_runs: u64,
 }
 
 impl Body {
@@ -193,6 +203,7 @@ impl<'a> Translator<'a> {
             done: BTreeMap::new(),
             order: 0,
             stack: Vec::new(),
+            loop_runs: HashMap::new(),
         }
     }
 
@@ -231,6 +242,8 @@ impl<'a> Translator<'a> {
             indent: 1,
             scopes: vec![params.iter().map(|p| (p.clone(), Ty::Float)).collect()],
             temps: 0,
+            loop_scale: 1,
+            loop_runs: 1,
         };
         let stmts = body_of(self.ast, name, arity);
         self.block(&mut body, &stmts, true, at)?;
@@ -242,6 +255,7 @@ impl<'a> Translator<'a> {
         let text = format!("float {glsl}({}) {{\n{}}}\n", args.join(", "), body.out);
         self.order += 1;
         self.done.insert(glsl.clone(), (self.order, text));
+        self.loop_runs.insert(glsl.clone(), body.loop_runs);
         Ok(glsl)
     }
 
@@ -450,6 +464,10 @@ impl<'a> Translator<'a> {
                     ));
                 }
                 let (lo, hi, inclusive) = const_range(&flow.expr)?;
+                let trips = (hi - lo + inclusive as i64).max(1) as u64;
+                let outer = b.loop_scale;
+                b.loop_scale = nested_runs(outer, trips, *pos)?;
+                b.loop_runs = b.loop_runs.max(b.loop_scale);
                 let i = b.temp();
                 let cmp = if inclusive { "<=" } else { "<" };
                 b.line(&format!("for (int {i} = {lo}; {i} {cmp} {hi}; ++{i}) {{"));
@@ -459,6 +477,7 @@ impl<'a> Translator<'a> {
                 for s in flow.body.statements() {
                     self.stmt(b, s)?;
                 }
+                b.loop_scale = outer;
                 b.scopes.pop();
                 b.indent -= 1;
                 b.line("}");
@@ -641,6 +660,8 @@ impl<'a> Translator<'a> {
                 .map(|a| self.float_expr(b, a))
                 .collect::<Result<Vec<_>, _>>()?;
             let f = self.function(name, n, pos)?;
+            let runs = self.loop_runs.get(&f).copied().unwrap_or(1);
+            b.loop_runs = b.loop_runs.max(nested_runs(b.loop_scale, runs, pos)?);
             return Ok((format!("{f}({})", args.join(", ")), Ty::Float));
         }
         if BUILTINS.iter().any(|(r, _, _)| *r == name) {
@@ -707,6 +728,17 @@ impl<'a> Translator<'a> {
                 format!("the operator `{op}` can't be translated to GLSL"),
             )),
         }
+    }
+}
+
+/// `runs` runs of loops inside loops that run `scale` times, within [`MAX_LOOP_RUNS`].
+fn nested_runs(scale: u64, runs: u64, at: Position) -> Result<u64, TranslateError> {
+    match scale.checked_mul(runs) {
+        Some(total) if total <= MAX_LOOP_RUNS => Ok(total),
+        _ => Err(err(
+            at,
+            format!("nested `for` loops in GLSL may run at most {MAX_LOOP_RUNS} times in all"),
+        )),
     }
 }
 
@@ -818,6 +850,41 @@ mod tests {
             assert_eq!(e.line, 3, "{range}: {e}");
             assert!(e.message.contains("at most 4096 times"), "{range}: {e}");
         }
+    }
+
+    #[test]
+    fn nested_loops_are_bounded_in_all_helpers_included() {
+        // Found by tests/fuzz.rs: 18 nested `for i in 0..2` (in a closure) translated, each
+        // loop being short, and then the driver, unrolling them, took minutes to compile.
+        let nest = |depth: usize| {
+            format!(
+                "let s = 0.0; {} s += x; {} s",
+                "for i in 0..4 { ".repeat(depth),
+                "}".repeat(depth)
+            )
+        };
+        let translate = |src: &str| {
+            let ast = crate::script::engine(Default::default())
+                .compile(src)
+                .unwrap();
+            Translator::new(&ast, "", []).function("f", 2, Position::NONE)
+        };
+        // 4^6 = 4096 runs in all is the most.
+        assert!(translate(&format!("fn f(x, y) {{ {} }}", nest(6))).is_ok());
+        let e = translate(&format!("fn f(x, y) {{\n{}\n}}", nest(7))).unwrap_err();
+        assert!(e.message.contains("at most 4096 times in all"), "{e}");
+        assert_eq!(e.line, 2, "{e}");
+        // Through a helper: its loops run as many times as the loops around the call.
+        let src = format!(
+            "fn g(x, y) {{ {} }}\nfn f(x, y) {{\n    let s = 0.0;\n    for i in 0..8 {{ s += g(x, y); }}\n    s\n}}",
+            nest(5)
+        );
+        let e = translate(&src).unwrap_err();
+        assert!(e.message.contains("at most 4096 times in all"), "{e}");
+        assert_eq!(e.line, 4, "{e}");
+        // One loop of 4096 that calls a helper without loops is fine.
+        let src = "fn g(x, y) { x * y }\nfn f(x, y) { let s = 0.0; for i in 0..4096 { s += g(x, i); } s }";
+        assert!(translate(src).is_ok());
     }
 
     #[test]
