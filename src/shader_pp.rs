@@ -41,6 +41,10 @@ pub trait Loader {
 }
 
 const MAX_DEPTH: usize = 16;
+/// No real shader comes near this. Without a bound, a file included a few times by a file
+/// included a few times, and so on (a chain of "diamonds"), assembles exponentially many
+/// lines: twelve levels of three includes each took seconds, sixteen would take hours.
+pub const MAX_LINES: usize = 100_000;
 
 /// Assembles `entry` with its includes; `defines` go right after the `#version` line.
 pub fn assemble(
@@ -92,6 +96,15 @@ fn include_into(
                     at,
                     name: name.to_string(),
                     reason: format!("includes nest deeper than {MAX_DEPTH}"),
+                });
+            }
+            if out.origins.len() >= MAX_LINES {
+                return Err(PpError::Include {
+                    at,
+                    name: name.to_string(),
+                    reason: format!(
+                        "the assembled shader passes {MAX_LINES} lines (a file included over and over?)"
+                    ),
                 });
             }
             let (child, child_display) = loader.load(name).map_err(|e| PpError::Include {
@@ -394,6 +407,40 @@ mod tests {
         assert_eq!(real_column("\tfragColor = vec4(nope);", 19), 19);
         assert_eq!(real_column("x", 1), 1);
         assert_eq!(real_column("", 4), 4, "past the end: left as is");
+    }
+
+    #[test]
+    fn a_diamond_chain_of_includes_stops_at_the_line_limit() {
+        // Found by tests/fuzz.rs: each file includes the next three times, sixteen deep:
+        // 3^15 copies of the last file. It used to assemble (for hours); now it stops.
+        let names: Vec<String> = (0..16).map(|i| format!("l{i}.glsl")).collect();
+        let texts: Vec<String> = (0..16)
+            .map(|i| match names.get(i + 1) {
+                Some(next) => format!(
+                    "// level {i}\n{}",
+                    format!("#include \"{next}\"\n").repeat(3)
+                ),
+                None => "float last;\n".to_string(),
+            })
+            .collect();
+        let fs = Files(
+            names
+                .iter()
+                .zip(&texts)
+                .map(|(n, t)| (&*n.clone().leak(), &*t.clone().leak()))
+                .collect(),
+        );
+        let started = std::time::Instant::now();
+        let e = assemble(&fs, "l0.glsl", &[]).unwrap_err();
+        assert!(started.elapsed() < std::time::Duration::from_secs(2));
+        let text = e.to_string();
+        assert!(
+            text.starts_with("shaders/l") && text.contains("passes 100000 lines"),
+            "{text}"
+        );
+        // The same files nested less deep still assemble, all of them.
+        let a = assemble(&fs, "l9.glsl", &[]).unwrap();
+        assert_eq!(a.source.matches("float last;").count(), 3usize.pow(6));
     }
 
     #[test]
