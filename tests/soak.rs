@@ -9,7 +9,9 @@
 //! - no GL object leaks: relief's counters of programs, shaders and textures, and the driver's
 //!   own answer (`glIsProgram`/`glIsShader`/`glIsTexture` over every name relief was given),
 //!   are the same at the end as after the first build (and the counters after every cycle);
-//! - resident memory at the end is within 10% of what it was after a warm-up of 100 cycles.
+//! - resident memory at the end is within 10% of what it was after a warm-up of 100 cycles,
+//!   and the Rust heap (counted by this test's allocator: relief, Rhai, notify, not the
+//!   driver) within 64 KiB of it.
 //!
 //! `cargo test --test soak -- --nocapture` prints the timings, memory and object counts.
 //! `RELIEF_SOAK_CYCLES=N` runs another number of cycles (for a quick look; CI runs 1,000).
@@ -29,6 +31,35 @@ use std::time::{Duration, Instant};
 
 type Rgb = [u8; 3];
 
+/// Counts the bytes live on the Rust heap (relief, Rhai, notify; not the driver's C heap), so
+/// the report can tell a growth of VmRSS in relief from one in Mesa.
+struct Counting;
+
+static RUST_HEAP: std::sync::atomic::AtomicIsize = std::sync::atomic::AtomicIsize::new(0);
+
+// SAFETY: forwards every call to the system allocator unchanged; only counts sizes.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        RUST_HEAP.fetch_add(layout.size() as isize, Ordering::Relaxed);
+        std::alloc::System.alloc(layout)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        RUST_HEAP.fetch_sub(layout.size() as isize, Ordering::Relaxed);
+        std::alloc::System.dealloc(ptr, layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
+        RUST_HEAP.fetch_add(size as isize - layout.size() as isize, Ordering::Relaxed);
+        std::alloc::System.realloc(ptr, layout, size)
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+fn rust_heap_kib() -> isize {
+    RUST_HEAP.load(Ordering::Relaxed) / 1024
+}
+
 const CYCLES: usize = 1000;
 /// The cycle after which resident memory is taken as the warm reference.
 const WARM_UP: usize = 100;
@@ -36,6 +67,9 @@ const WARM_UP: usize = 100;
 const SIZE: u32 = 64;
 /// The surface pixel checked (the default camera looks at the saddle there).
 const PIXEL: (u32, u32) = (32, 48);
+/// How much the Rust heap may grow between the warm-up and the end (it holds the scene, the
+/// scripts and the watcher's state, which do not grow with the number of reloads).
+const HEAP_GROWTH_KIB: isize = 64;
 /// How long one save may take to be delivered and handled before the test fails.
 const TIMEOUT: Duration = Duration::from_secs(10);
 
@@ -163,7 +197,7 @@ struct Harness {
 }
 
 impl Harness {
-    fn new() -> Harness {
+    fn new(cycles: usize) -> Harness {
         let dir = std::env::temp_dir().join(format!("relief-soak-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         Workspace::init(&dir).unwrap();
@@ -194,9 +228,10 @@ impl Harness {
             live,
             rx,
             scene,
-            debounce: Vec::new(),
-            handle: Vec::new(),
-            frames: Default::default(),
+            // Room for every cycle up front: the Rust heap then holds only what relief holds.
+            debounce: Vec::with_capacity(2 * cycles),
+            handle: Vec::with_capacity(2 * cycles),
+            frames: std::cell::RefCell::new(Vec::with_capacity(2 * cycles)),
             _watcher: watcher,
         };
         assert_eq!(h.pixel(), [10, 20, 30], "the starting shader is live");
@@ -285,7 +320,7 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(CYCLES);
     let started = Instant::now();
-    let mut h = Harness::new();
+    let mut h = Harness::new(cycles);
     let frag_path = h.dir.join("shaders/surface.frag");
     let script_path = h.dir.join("scripts/zsoak.rhai");
     let texture_path = h.dir.join("textures/01-dome-small.png");
@@ -310,7 +345,7 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
 
     let mut last_good = [10, 20, 30];
     let mut live_hash = h.o.renderer.program_hash(Kind::Surface);
-    let mut latencies: Vec<Duration> = Vec::new();
+    let mut latencies: Vec<Duration> = Vec::with_capacity(cycles);
     let mut extra_batches = 0;
     let (mut good, mut broken, mut scripts, mut textures) = (0, 0, 0, 0);
     let mut warm_rss = None;
@@ -447,14 +482,15 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
             "cycle {cycle}: relief's GL object counters"
         );
         if cycle + 1 == warm_up {
-            warm_rss = Some(rss_kib());
+            warm_rss = Some((rss_kib(), rust_heap_kib()));
         }
         if (cycle + 1) % 100 == 0 {
             eprintln!(
-                "soak: {} cycles, {:.1} s, VmRSS {} KiB, {now:?}",
+                "soak: {} cycles, {:.1} s, VmRSS {} KiB (Rust heap {} KiB), {now:?}",
                 cycle + 1,
                 started.elapsed().as_secs_f64(),
-                rss_kib()
+                rss_kib(),
+                rust_heap_kib()
             );
             assert_eq!(now, start, "cycle {cycle}: GL objects (relief and driver)");
         }
@@ -470,8 +506,8 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
         "{status:?}"
     );
     let end = h.objects();
-    let end_rss = rss_kib();
-    let warm_rss = warm_rss.expect("a warm-up");
+    let (end_rss, end_heap) = (rss_kib(), rust_heap_kib());
+    let (warm_rss, warm_heap) = warm_rss.expect("a warm-up");
     latencies.sort();
     eprintln!(
         "soak: {cycles} cycles ({good} good and {broken} broken shader saves, {scripts} script \
@@ -498,7 +534,8 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
         );
     }
     eprintln!(
-        "soak: VmRSS after {warm_up} cycles {warm_rss} KiB, at the end {end_rss} KiB ({:+.1}%)",
+        "soak: VmRSS after {warm_up} cycles {warm_rss} KiB, at the end {end_rss} KiB ({:+.1}%); \
+         of which the Rust heap {warm_heap} KiB, then {end_heap} KiB",
         (end_rss as f64 / warm_rss as f64 - 1.0) * 100.0
     );
     eprintln!("soak: objects at the start {start:?}");
@@ -510,5 +547,9 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
     assert!(
         end_rss as f64 <= 1.1 * warm_rss as f64,
         "resident memory grew from {warm_rss} KiB to {end_rss} KiB"
+    );
+    assert!(
+        end_heap - warm_heap <= HEAP_GROWTH_KIB,
+        "the Rust heap grew from {warm_heap} KiB to {end_heap} KiB"
     );
 }
