@@ -9,7 +9,7 @@
 //! wrong shader.
 
 use rhai::{ASTNode, Expr, Position, Stmt, AST};
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 /// Rhai built-in → (GLSL spelling, arity). `log` is base 10 in Rhai, natural in GLSL.
 pub const BUILTINS: &[(&str, &str, usize)] = &[
@@ -41,6 +41,16 @@ pub const BUILTINS: &[(&str, &str, usize)] = &[
     ("smoothstep", "smoothstep", 3),
     ("pow", "pow", 2),
 ];
+
+/// How deep calls between script functions may nest, as the engine allows them on the CPU
+/// (`set_max_call_levels` in [`crate::script::engine`]). The translator recurses once per
+/// level, so a longer chain of helpers must be an error, not a stack overflow.
+pub const MAX_CALL_DEPTH: usize = 32;
+
+/// How many times nested `for` loops may run in all, loops in called helpers included. GLSL
+/// compilers unroll short loops: 18 nested `for i in 0..2` took llvmpipe minutes to compile
+/// (each level doubles it; 12 levels, 4096 runs, take 0.3 s), freezing relief on the save.
+pub const MAX_LOOP_RUNS: u64 = 4096;
 
 /// A translation error at a script position.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -137,6 +147,8 @@ pub struct Translator<'a> {
     order: usize,
     /// Functions being translated (for recursion detection).
     stack: Vec<String>,
+    /// How many times the loops of each finished function run, nested ones multiplied.
+    loop_runs: HashMap<String, u64>,
 }
 
 struct Body {
@@ -145,6 +157,9 @@ struct Body {
     /// Variables in scope, with their types (a stack of scopes).
     scopes: Vec<Vec<(String, Ty)>>,
     temps: usize,
+    /// Runs of the loops around the current statement (1 outside any), and the most so far.
+    loop_scale: u64,
+    loop_runs: u64,
 }
 
 impl Body {
@@ -188,6 +203,7 @@ impl<'a> Translator<'a> {
             done: BTreeMap::new(),
             order: 0,
             stack: Vec::new(),
+            loop_runs: HashMap::new(),
         }
     }
 
@@ -208,6 +224,12 @@ impl<'a> Translator<'a> {
                 format!("`{name}` calls itself (recursion can't be translated to GLSL)"),
             ));
         }
+        if self.stack.len() >= MAX_CALL_DEPTH {
+            return Err(err(
+                at,
+                format!("calls to `{name}` nest deeper than {MAX_CALL_DEPTH} functions"),
+            ));
+        }
         let params = params_of(self.ast, name, arity).ok_or_else(|| {
             err(
                 at,
@@ -220,6 +242,8 @@ impl<'a> Translator<'a> {
             indent: 1,
             scopes: vec![params.iter().map(|p| (p.clone(), Ty::Float)).collect()],
             temps: 0,
+            loop_scale: 1,
+            loop_runs: 1,
         };
         let stmts = body_of(self.ast, name, arity);
         self.block(&mut body, &stmts, true, at)?;
@@ -231,6 +255,7 @@ impl<'a> Translator<'a> {
         let text = format!("float {glsl}({}) {{\n{}}}\n", args.join(", "), body.out);
         self.order += 1;
         self.done.insert(glsl.clone(), (self.order, text));
+        self.loop_runs.insert(glsl.clone(), body.loop_runs);
         Ok(glsl)
     }
 
@@ -439,6 +464,10 @@ impl<'a> Translator<'a> {
                     ));
                 }
                 let (lo, hi, inclusive) = const_range(&flow.expr)?;
+                let trips = (hi - lo + inclusive as i64).max(1) as u64;
+                let outer = b.loop_scale;
+                b.loop_scale = nested_runs(outer, trips, *pos)?;
+                b.loop_runs = b.loop_runs.max(b.loop_scale);
                 let i = b.temp();
                 let cmp = if inclusive { "<=" } else { "<" };
                 b.line(&format!("for (int {i} = {lo}; {i} {cmp} {hi}; ++{i}) {{"));
@@ -448,6 +477,7 @@ impl<'a> Translator<'a> {
                 for s in flow.body.statements() {
                     self.stmt(b, s)?;
                 }
+                b.loop_scale = outer;
                 b.scopes.pop();
                 b.indent -= 1;
                 b.line("}");
@@ -630,6 +660,8 @@ impl<'a> Translator<'a> {
                 .map(|a| self.float_expr(b, a))
                 .collect::<Result<Vec<_>, _>>()?;
             let f = self.function(name, n, pos)?;
+            let runs = self.loop_runs.get(&f).copied().unwrap_or(1);
+            b.loop_runs = b.loop_runs.max(nested_runs(b.loop_scale, runs, pos)?);
             return Ok((format!("{f}({})", args.join(", ")), Ty::Float));
         }
         if BUILTINS.iter().any(|(r, _, _)| *r == name) {
@@ -699,6 +731,17 @@ impl<'a> Translator<'a> {
     }
 }
 
+/// `runs` runs of loops inside loops that run `scale` times, within [`MAX_LOOP_RUNS`].
+fn nested_runs(scale: u64, runs: u64, at: Position) -> Result<u64, TranslateError> {
+    match scale.checked_mul(runs) {
+        Some(total) if total <= MAX_LOOP_RUNS => Ok(total),
+        _ => Err(err(
+            at,
+            format!("nested `for` loops in GLSL may run at most {MAX_LOOP_RUNS} times in all"),
+        )),
+    }
+}
+
 fn is_operator(name: &str) -> bool {
     matches!(
         name,
@@ -739,7 +782,7 @@ fn const_range(e: &Expr) -> Result<(i64, i64, bool), TranslateError> {
         match x {
             Expr::IntegerConstant(i, _) => Some(*i),
             Expr::FnCall(c, _) if c.name == "-" && c.args.len() == 1 => match &c.args[0] {
-                Expr::IntegerConstant(i, _) => Some(-*i),
+                Expr::IntegerConstant(i, _) => i.checked_neg(),
                 _ => None,
             },
             _ => None,
@@ -749,7 +792,10 @@ fn const_range(e: &Expr) -> Result<(i64, i64, bool), TranslateError> {
         call.args.first().and_then(int),
         call.args.get(1).and_then(int),
     ) {
-        (Some(lo), Some(hi)) if (hi - lo).abs() <= 4096 => Ok((lo, hi, inclusive)),
+        // Checked: the span of two extreme bounds does not fit an i64.
+        (Some(lo), Some(hi)) if hi.checked_sub(lo).is_some_and(|d| d.unsigned_abs() <= 4096) => {
+            Ok((lo, hi, inclusive))
+        }
         (Some(_), Some(_)) => Err(err(
             e.position(),
             "a `for` loop in GLSL may run at most 4096 times",
@@ -765,3 +811,99 @@ pub const PRELUDE: &str = "float relief_log10(float v) { return log(v) * 0.43429
 float relief_asin(float v) { return atan(v, sqrt(max(1.0 - v * v, 0.0))); }\n\
 float relief_acos(float v) { return atan(sqrt(max(1.0 - v * v, 0.0)), v); }\n\
 float relief_mod(float a, float b) { return a - b * trunc(a / b); }\n";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chain of `n` helpers, each calling the next.
+    fn chain(n: usize) -> String {
+        let mut src: String = (0..n)
+            .map(|i| format!("fn f{i}(x, y) {{ f{}(y, x) + 1.0 }}\n", i + 1))
+            .collect();
+        src.push_str(&format!("fn f{n}(x, y) {{ x * y }}\n"));
+        src
+    }
+
+    fn loop_error(range: &str) -> TranslateError {
+        let src = format!(
+            "fn f(x, y) {{\n    let s = 0.0;\n    for i in {range} {{ s += x; }}\n    s\n}}"
+        );
+        let ast = crate::script::engine(Default::default())
+            .compile(src)
+            .unwrap();
+        Translator::new(&ast, "", [])
+            .function("f", 2, Position::NONE)
+            .unwrap_err()
+    }
+
+    #[test]
+    fn extreme_loop_bounds_are_an_error_not_an_overflow() {
+        // Found by tests/fuzz.rs: `hi - lo` overflowed (a panic in debug builds; in release
+        // it wrapped, and this loop passed the 4096 check).
+        for range in [
+            "-9223372036854775807..1",
+            "-9223372036854775807..9223372036854775807",
+            "-1..9223372036854775807",
+        ] {
+            let e = loop_error(range);
+            assert_eq!(e.line, 3, "{range}: {e}");
+            assert!(e.message.contains("at most 4096 times"), "{range}: {e}");
+        }
+    }
+
+    #[test]
+    fn nested_loops_are_bounded_in_all_helpers_included() {
+        // Found by tests/fuzz.rs: 18 nested `for i in 0..2` (in a closure) translated, each
+        // loop being short, and then the driver, unrolling them, took minutes to compile.
+        let nest = |depth: usize| {
+            format!(
+                "let s = 0.0; {} s += x; {} s",
+                "for i in 0..4 { ".repeat(depth),
+                "}".repeat(depth)
+            )
+        };
+        let translate = |src: &str| {
+            let ast = crate::script::engine(Default::default())
+                .compile(src)
+                .unwrap();
+            Translator::new(&ast, "", []).function("f", 2, Position::NONE)
+        };
+        // 4^6 = 4096 runs in all is the most.
+        assert!(translate(&format!("fn f(x, y) {{ {} }}", nest(6))).is_ok());
+        let e = translate(&format!("fn f(x, y) {{\n{}\n}}", nest(7))).unwrap_err();
+        assert!(e.message.contains("at most 4096 times in all"), "{e}");
+        assert_eq!(e.line, 2, "{e}");
+        // Through a helper: its loops run as many times as the loops around the call.
+        let src = format!(
+            "fn g(x, y) {{ {} }}\nfn f(x, y) {{\n    let s = 0.0;\n    for i in 0..8 {{ s += g(x, y); }}\n    s\n}}",
+            nest(5)
+        );
+        let e = translate(&src).unwrap_err();
+        assert!(e.message.contains("at most 4096 times in all"), "{e}");
+        assert_eq!(e.line, 4, "{e}");
+        // One loop of 4096 that calls a helper without loops is fine.
+        let src = "fn g(x, y) { x * y }\nfn f(x, y) { let s = 0.0; for i in 0..4096 { s += g(x, i); } s }";
+        assert!(translate(src).is_ok());
+    }
+
+    #[test]
+    fn a_long_chain_of_calls_is_an_error_not_a_stack_overflow() {
+        // Found by tests/fuzz.rs: the translator recursed once per call, so 200 helpers
+        // overflowed a test thread's stack (an abort, not an error), and longer chains any.
+        let ast = crate::script::engine(Default::default())
+            .compile(chain(200))
+            .unwrap();
+        let e = Translator::new(&ast, "", [])
+            .function("f0", 2, Position::new(7, 1))
+            .unwrap_err();
+        assert!(e.message.contains("nest deeper than 32"), "{e}");
+        // The deepest chain the engine runs still translates.
+        let ast = crate::script::engine(Default::default())
+            .compile(chain(MAX_CALL_DEPTH - 1))
+            .unwrap();
+        let mut t = Translator::new(&ast, "", []);
+        assert_eq!(t.function("f0", 2, Position::NONE).unwrap(), "rf_f0_2");
+        assert!(t.source().contains("float rf_f31_2(float r_x, float r_y)"));
+    }
+}
