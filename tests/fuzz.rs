@@ -721,21 +721,19 @@ fn any_script() -> impl Strategy<Value = String> {
 
 /// Errors whose position is unknown (line 0), counted for the report.
 static NO_POSITION: AtomicUsize = AtomicUsize::new(0);
-/// A known issue, reported and left to fix in src/script/mod.rs: a thrown string with a line
-/// break makes a two-line error (`throw "a\nb"`). Counted, not failed.
-static MULTI_LINE_THROWS: AtomicUsize = AtomicUsize::new(0);
 
 /// An error is one line, `file:line:col: error: message`, naming one of the loaded files.
 fn check_error(files: &[&str], e: &ScriptError) -> Result<(), TestCaseError> {
     let text = e.to_string();
     let one_line = !text.contains('\n') && !text.contains('\r');
-    if !one_line && e.message.starts_with("Runtime error: ") {
-        MULTI_LINE_THROWS.fetch_add(1, Ordering::Relaxed);
-    } else {
-        prop_assert!(one_line, "the error is not one line: {text:?}");
-    }
+    prop_assert!(one_line, "the error is not one line: {text:?}");
     prop_assert!(files.contains(&e.file.as_str()), "unknown file in {text:?}");
-    let prefix = format!("{}:{}:{}: error: ", e.file, e.line, e.col);
+    // Errors without a position (line 0) name just the file.
+    let prefix = if e.line == 0 {
+        format!("{}: error: ", e.file)
+    } else {
+        format!("{}:{}:{}: error: ", e.file, e.line, e.col)
+    };
     prop_assert!(text.starts_with(&prefix), "{text:?}");
     prop_assert!(!e.message.trim().is_empty(), "an empty message: {text:?}");
     if e.line == 0 {
@@ -786,11 +784,9 @@ fn scripts_never_panic_or_hang_and_errors_are_one_located_line() {
             Ok(())
         });
         eprintln!(
-            "fuzz: script: {} loaded, {} errors without a position, {} multi-line thrown errors \
-             (a known issue)",
+            "fuzz: script: {} loaded, {} errors without a position",
             loaded.load(Ordering::Relaxed),
             NO_POSITION.load(Ordering::Relaxed),
-            MULTI_LINE_THROWS.load(Ordering::Relaxed)
         );
     });
 }
@@ -896,10 +892,9 @@ fn compiles(h: &Headless, script: &Script, index: usize) -> Result<(), String> {
     .map_err(|e| e.to_string())
 }
 
-/// Translations that do not compile for a known reason, reported and left to fix: a float
-/// literal beyond f32 is spelled `inf` (undeclared in GLSL), and a loop bound beyond 32 bits
-/// is an out-of-range GLSL int literal. (Bounds between 2^31 and 2^32 compile, but wrap.)
-const KNOWN: &[&str] = &["`inf' undeclared", "`nan' undeclared", "out of range"];
+/// Translations that do not compile for a known reason (none left: literals beyond f32 and
+/// loop bounds beyond 32 bits are translation errors now).
+const KNOWN: &[&str] = &[];
 
 #[test]
 fn every_script_that_loads_compiles_on_the_gpu() {

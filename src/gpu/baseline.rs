@@ -28,22 +28,49 @@ fn compile(gl: &glow::Context, loader: &dyn Loader, kind: Kind) -> Result<glow::
     // SAFETY: object creation on the current context; failures return before use.
     unsafe {
         let program = gl.create_program()?;
+        let mut shaders = Vec::new();
+        let mut result = Ok(());
         for (stage, file) in kind.stages() {
-            let source =
-                shader_pp::assemble(loader, file, &kind.defines()).map_err(|e| e.to_string())?;
-            let shader = gl.create_shader(stage_enum(*stage))?;
+            let source = match shader_pp::assemble(loader, file, &kind.defines()) {
+                Ok(s) => s,
+                Err(e) => {
+                    result = Err(e.to_string());
+                    break;
+                }
+            };
+            let shader = match gl.create_shader(stage_enum(*stage)) {
+                Ok(s) => s,
+                Err(e) => {
+                    result = Err(e);
+                    break;
+                }
+            };
+            shaders.push(shader);
             gl.shader_source(shader, &source.source);
             gl.compile_shader(shader);
             if !gl.get_shader_compile_status(shader) {
-                return Err(gl.get_shader_info_log(shader));
+                result = Err(gl.get_shader_info_log(shader));
+                break;
             }
             gl.attach_shader(program, shader);
         }
-        gl.link_program(program);
-        if !gl.get_program_link_status(program) {
-            return Err(gl.get_program_info_log(program));
+        if result.is_ok() {
+            gl.link_program(program);
+            if !gl.get_program_link_status(program) {
+                result = Err(gl.get_program_info_log(program));
+            }
         }
-        Ok(program)
+        // The program keeps what it linked; the shader objects go either way.
+        for s in shaders {
+            gl.delete_shader(s);
+        }
+        match result {
+            Ok(()) => Ok(program),
+            Err(e) => {
+                gl.delete_program(program);
+                Err(e)
+            }
+        }
     }
 }
 

@@ -116,11 +116,13 @@ fn message(e: &EvalAltResult) -> String {
         Some(i) => text[..i].to_string(),
         None => text,
     };
-    // Errors from relief's own functions and `throw` need no "Runtime error" label.
-    match text.strip_prefix("Runtime error: ") {
-        Some(rest) => rest.to_string(),
-        None => text,
-    }
+    // Errors from relief's own functions and `throw` need no "Runtime error" label, and an
+    // error is one line, even when a thrown string has line breaks.
+    let text = text.strip_prefix("Runtime error: ").unwrap_or(&text);
+    text.split(['\n', '\r'])
+        .filter(|l| !l.trim().is_empty())
+        .collect::<Vec<_>>()
+        .join(" / ")
 }
 
 pub(crate) fn position_error(file: &str, pos: Position, message: String) -> ScriptError {
@@ -473,7 +475,16 @@ impl Script {
 
     /// Evaluates surface `index` at (x, y) on the CPU, with the Rhai interpreter.
     pub fn eval(&self, index: usize, x: f64, y: f64) -> Result<f64, ScriptError> {
-        let s = &self.surfaces[index];
+        let Some(s) = self.surfaces.get(index) else {
+            return Err(position_error(
+                &self.file,
+                Position::NONE,
+                format!(
+                    "no surface {index} (the script has {})",
+                    self.surfaces.len()
+                ),
+            ));
+        };
         let v: Dynamic = self
             .engine
             // The top-level statements ran once at load; don't re-run them for every call.

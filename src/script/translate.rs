@@ -556,7 +556,15 @@ impl<'a> Translator<'a> {
 
     fn expr(&mut self, b: &mut Body, e: &Expr) -> Result<(String, Ty), TranslateError> {
         match e {
-            Expr::FloatConstant(f, _) => Ok((float_literal(**f), Ty::Float)),
+            Expr::FloatConstant(f, pos) => {
+                if !(**f as f32).is_finite() {
+                    return Err(err(
+                        *pos,
+                        format!("{} is beyond what a GLSL float holds (about 3.4e38)", **f),
+                    ));
+                }
+                Ok((float_literal(**f), Ty::Float))
+            }
             Expr::IntegerConstant(i, _) => Ok((float_literal(*i as f64), Ty::Float)),
             Expr::BoolConstant(v, _) => Ok((v.to_string(), Ty::Bool)),
             Expr::Variable(v, _, pos) => {
@@ -792,6 +800,12 @@ fn const_range(e: &Expr) -> Result<(i64, i64, bool), TranslateError> {
         call.args.first().and_then(int),
         call.args.get(1).and_then(int),
     ) {
+        (Some(lo), Some(hi)) if i32::try_from(lo).is_err() || i32::try_from(hi).is_err() => {
+            Err(err(
+                e.position(),
+                format!("the loop bounds {lo}..{hi} must fit a 32-bit GLSL int"),
+            ))
+        }
         // Checked: the span of two extreme bounds does not fit an i64.
         (Some(lo), Some(hi)) if hi.checked_sub(lo).is_some_and(|d| d.unsigned_abs() <= 4096) => {
             Ok((lo, hi, inclusive))
@@ -848,8 +862,17 @@ mod tests {
         ] {
             let e = loop_error(range);
             assert_eq!(e.line, 3, "{range}: {e}");
-            assert!(e.message.contains("at most 4096 times"), "{range}: {e}");
+            assert!(
+                e.message.contains("at most 4096 times") || e.message.contains("32-bit"),
+                "{range}: {e}"
+            );
         }
+        // Found by tests/fuzz.rs too: GLSL ints are 32-bit, and f32 stops near 3.4e38.
+        let e = loop_error("5000000000..5000000004");
+        assert!(e.message.contains("must fit a 32-bit GLSL int"), "{e}");
+        let e =
+            crate::script::Script::load("t.rhai", "surface(\"s\", |x, y| x * 1e308);").unwrap_err();
+        assert!(e.message.contains("beyond what a GLSL float holds"), "{e}");
     }
 
     #[test]
