@@ -155,7 +155,7 @@ fn run_one(
     let (w, h) = set.size().unwrap_or(DEFAULT_SIZE);
     let mut scene = set.scene(w, h, o.renderer.texture_count());
     let mut player = Player::new(&set);
-    if !player.has_timeline() {
+    if !player.has_checks() {
         return Err(format!(
             "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
             script.display()

@@ -82,7 +82,18 @@ impl Player {
 
     /// Whether the scripts scheduled anything.
     pub fn has_timeline(&self) -> bool {
-        !self.pending.is_empty() || !self.paths.is_empty()
+        !self.pending.is_empty() || !self.paths.is_empty() || self.end > 0.0
+    }
+
+    /// Whether anything can check the frames: a screenshot, an assert, or a closure (which
+    /// may assert).
+    pub fn has_checks(&self) -> bool {
+        self.pending.iter().any(|p| {
+            matches!(
+                p.event.action,
+                Action::Screenshot { .. } | Action::Fail(_) | Action::Call(_)
+            )
+        })
     }
 
     /// True once every event has fired and the end is reached.
