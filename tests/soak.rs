@@ -135,7 +135,7 @@ fn broken_script(k: usize) -> (String, usize, usize, &'static str) {
             format!("// soak save {k}\nsurface(\"soak\", |x, y| x);\nthrow \"soak {k}\";\n"),
             3,
             1,
-            "Runtime error: soak",
+            "error: soak",
         ),
     }
 }
