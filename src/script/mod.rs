@@ -418,9 +418,16 @@ impl Script {
                 self.open(session);
                 std::thread::scope(|threads| {
                     let worker = threads.spawn(move || {
-                        let result = run();
-                        let _ = requests.send(Request::Done);
-                        result
+                        // Done is sent however the closure ends, so this thread never waits
+                        // on a worker that is gone.
+                        struct Finish(std::sync::mpsc::Sender<Request>);
+                        impl Drop for Finish {
+                            fn drop(&mut self) {
+                                let _ = self.0.send(Request::Done);
+                            }
+                        }
+                        let _finish = Finish(requests);
+                        run()
                     });
                     while let Ok(request) = served.recv() {
                         let reply = match request {
