@@ -603,6 +603,45 @@ fn yellow_blobs(img: &RgbImage) -> Vec<(usize, f64, f64)> {
     blobs
 }
 
+/// Asserts that `broken` is `good` with the error panel over it: every changed pixel is in a
+/// small dark box at the bottom left, with red text, and the surface still shows above it.
+fn assert_error_panel(good: &RgbImage, broken: &RgbImage) -> Rect {
+    // The panel is the box around every pixel that changed: anchored bottom left and small,
+    // so the rest of the last good frame is untouched.
+    let panel = bbox(Rect::FULL, |x, y| {
+        (0..3).any(|c| broken.get_pixel(x, y)[c].abs_diff(good.get_pixel(x, y)[c]) > CHANGE_LEVELS)
+    })
+    .expect("the frame changed");
+    assert!(
+        panel.x0 < 20 && panel.y1 > H - 20 && panel.x1 - panel.x0 > 200 && panel.y1 - panel.y0 > 20,
+        "the error panel sits at the bottom left: {panel:?}"
+    );
+    assert!(
+        panel.area() < Rect::FULL.area() / 3,
+        "the error panel leaves most of the frame: {panel:?}"
+    );
+    let above_panel = Rect::new(0, 0, W, panel.y0);
+    let surface = count(broken, above_panel, is_grey_surface);
+    assert!(
+        surface > 50_000,
+        "the surface is still rendered: {surface} px"
+    );
+    let dark = count(broken, panel, |p| p.iter().all(|&c| c < 40));
+    assert!(
+        dark > panel.area() / 2,
+        "the panel is dark: {dark} of {} px",
+        panel.area()
+    );
+    let red_text = count(broken, panel, |p| {
+        p[0] > 120 && p[0] as i32 - p[1] as i32 > 40 && p[0] as i32 - p[2] as i32 > 40
+    });
+    assert!(red_text > 100, "the panel shows red text: {red_text} px");
+    eprintln!(
+        "e2e: panel {panel:?}: {dark} dark px, {red_text} red px, {surface} surface px above"
+    );
+    panel
+}
+
 /// Mean x of the pixels whose channel `c` is off the background's.
 fn channel_centroid_x(img: &RgbImage, c: usize) -> f64 {
     let (mut n, mut sx) = (0f64, 0f64);
@@ -924,39 +963,7 @@ fn a_broken_shader_shows_the_error_panel_over_the_last_good_frame() {
     let source = std::fs::read_to_string(&frag).unwrap();
     std::fs::write(&frag, format!("{source}\nthis is not GLSL\n")).unwrap();
     let broken = win.settle(Some(&good), "broken-shader");
-    // The panel is the box around every pixel that changed: anchored bottom left and small,
-    // so the rest of the last good frame is untouched.
-    let panel = bbox(Rect::FULL, |x, y| {
-        (0..3).any(|c| broken.get_pixel(x, y)[c].abs_diff(good.get_pixel(x, y)[c]) > CHANGE_LEVELS)
-    })
-    .expect("the frame changed");
-    assert!(
-        panel.x0 < 20 && panel.y1 > H - 20 && panel.x1 - panel.x0 > 200 && panel.y1 - panel.y0 > 20,
-        "the error panel sits at the bottom left: {panel:?}"
-    );
-    assert!(
-        panel.area() < Rect::FULL.area() / 3,
-        "the error panel leaves most of the frame: {panel:?}"
-    );
-    let above_panel = Rect::new(0, 0, W, panel.y0);
-    let surface = count(&broken, above_panel, is_grey_surface);
-    assert!(
-        surface > 50_000,
-        "the surface is still rendered: {surface} px"
-    );
-    let dark = count(&broken, panel, |p| p.iter().all(|&c| c < 40));
-    assert!(
-        dark > panel.area() / 2,
-        "the panel is dark: {dark} of {} px",
-        panel.area()
-    );
-    let red_text = count(&broken, panel, |p| {
-        p[0] > 120 && p[0] as i32 - p[1] as i32 > 40 && p[0] as i32 - p[2] as i32 > 40
-    });
-    assert!(red_text > 100, "the panel shows red text: {red_text} px");
-    eprintln!(
-        "e2e: panel {panel:?}: {dark} dark px, {red_text} red px, {surface} surface px above"
-    );
+    assert_error_panel(&good, &broken);
     let title = win.title();
     eprintln!("e2e: title {title:?}");
     assert!(
