@@ -215,6 +215,11 @@ impl Window {
         let out = w.xdo_output(&["search", "--sync", "--limit", "1", "--name", "^relief"]);
         w.id = out.lines().next().unwrap_or_default().trim().to_string();
         assert!(!w.id.is_empty(), "no window named relief*{}", w.stderr());
+        // Focus now, well before the first key: winit sends a synthetic press for every key
+        // that is down when the window gains focus, and relief acts on those too, so a key
+        // sent right after the focus change could act twice (SPACE pausing and resuming).
+        let id = w.id.clone();
+        w.xdo(&["windowfocus", "--sync", &id]);
         w
     }
 
@@ -232,7 +237,9 @@ impl Window {
         let start = Instant::now();
         loop {
             let text = std::fs::read_to_string(&self.stderr_path).unwrap_or_default();
-            if let Some(line) = text.lines().find(|l| matches(l)) {
+            // Whole lines only: relief's unbuffered stderr writes a line in pieces.
+            let whole = text.rfind('\n').map_or("", |end| &text[..end]);
+            if let Some(line) = whole.lines().find(|l| matches(l)) {
                 eprintln!("e2e: stderr {what}: {line:?} after {:.2?}", start.elapsed());
                 return line.to_string();
             }
