@@ -184,6 +184,11 @@ struct Window {
 
 impl Window {
     fn open(x: &Xvfb, ws: &Path, test: &str) -> Window {
+        Window::open_with(x, ws, test, &[])
+    }
+
+    /// `relief --root WS ARGS...`, started in WS (so a relative SCRIPT is the workspace's).
+    fn open_with(x: &Xvfb, ws: &Path, test: &str, args: &[&str]) -> Window {
         let frames_dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
             .join("e2e")
             .join(test);
@@ -193,6 +198,7 @@ impl Window {
         let child = Command::new(relief_bin())
             .arg("--root")
             .arg(ws)
+            .args(args)
             .current_dir(ws)
             .env("DISPLAY", &x.display)
             .env_remove("WAYLAND_DISPLAY")
@@ -215,6 +221,11 @@ impl Window {
         let out = w.xdo_output(&["search", "--sync", "--limit", "1", "--name", "^relief"]);
         w.id = out.lines().next().unwrap_or_default().trim().to_string();
         assert!(!w.id.is_empty(), "no window named relief*{}", w.stderr());
+        // Focus now, well before the first key: winit sends a synthetic press for every key
+        // that is down when the window gains focus, and relief acts on those too, so a key
+        // sent right after the focus change could act twice (SPACE pausing and resuming).
+        let id = w.id.clone();
+        w.xdo(&["windowfocus", "--sync", &id]);
         w
     }
 
@@ -224,6 +235,27 @@ impl Window {
             String::new()
         } else {
             format!("\nrelief's stderr:\n{text}")
+        }
+    }
+
+    /// Waits until relief's stderr has a line where `matches` holds, and returns that line.
+    fn wait_stderr(&self, what: &str, matches: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let text = std::fs::read_to_string(&self.stderr_path).unwrap_or_default();
+            // Whole lines only: relief's unbuffered stderr writes a line in pieces.
+            let whole = text.rfind('\n').map_or("", |end| &text[..end]);
+            if let Some(line) = whole.lines().find(|l| matches(l)) {
+                eprintln!("e2e: stderr {what}: {line:?} after {:.2?}", start.elapsed());
+                return line.to_string();
+            }
+            if start.elapsed() > STEP_TIMEOUT {
+                panic!(
+                    "relief's stderr has no line {what} within {STEP_TIMEOUT:?}{}",
+                    self.stderr()
+                );
+            }
+            std::thread::sleep(Duration::from_millis(20));
         }
     }
 
@@ -349,6 +381,36 @@ impl Window {
             );
         }
         eprintln!("e2e: {name}: settled in {:.2?}", start.elapsed());
+        self.save(&frame, name);
+        frame
+    }
+
+    /// Polls screenshots until `ready` holds for one (for a window that never holds still);
+    /// saves it as `NN-name.png` and returns it.
+    fn wait_for(&mut self, name: &str, ready: impl Fn(&RgbImage) -> bool) -> RgbImage {
+        let start = Instant::now();
+        loop {
+            let frame = self.capture();
+            if ready(&frame) {
+                eprintln!("e2e: {name}: shown after {:.2?}", start.elapsed());
+                self.save(&frame, name);
+                return frame;
+            }
+            if start.elapsed() > STEP_TIMEOUT {
+                let path = self.save(&frame, &format!("{name}.stuck"));
+                panic!(
+                    "{name}: not shown within {STEP_TIMEOUT:?} (frame: {}){}",
+                    path.display(),
+                    self.stderr()
+                );
+            }
+            std::thread::sleep(Duration::from_millis(30));
+        }
+    }
+
+    /// One screenshot, saved as `NN-name.png`.
+    fn snap(&mut self, name: &str) -> RgbImage {
+        let frame = self.capture();
         self.save(&frame, name);
         frame
     }
@@ -601,6 +663,99 @@ fn yellow_blobs(img: &RgbImage) -> Vec<(usize, f64, f64)> {
     }
     blobs.sort_by(|a, b| a.1.total_cmp(&b.1));
     blobs
+}
+
+/// A caption: a near-black box (the translucent black fill over background or surface) in
+/// the bottom centre, holding bright text. Returns the box and its bright pixels; none when
+/// no row there is mostly box. Rows and columns are found by majority, so a few dark
+/// surface pixels do not stretch the box.
+fn caption_box(img: &RgbImage) -> Option<(Rect, usize)> {
+    let region = Rect::new(150, 450, W - 150, H);
+    let dark = |x: u32, y: u32| {
+        let p = img.get_pixel(x, y).0;
+        p.iter().all(|&c| c < 35) && p.iter().max().unwrap() - p.iter().min().unwrap() <= 6
+    };
+    let rows: Vec<u32> = (region.y0..region.y1)
+        .filter(|&y| (region.x0..region.x1).filter(|&x| dark(x, y)).count() > 120)
+        .collect();
+    let (y0, y1) = (*rows.first()?, *rows.last()? + 1);
+    let cols: Vec<u32> = (region.x0..region.x1)
+        .filter(|&x| (y0..y1).filter(|&y| dark(x, y)).count() * 3 > (y1 - y0) as usize)
+        .collect();
+    let b = Rect::new(*cols.first()?, y0, *cols.last()? + 1, y1);
+    let bright = count(img, b, |p| p.iter().all(|&c| c > 200));
+    Some((b, bright))
+}
+
+/// Centred, caption-sized and at the bottom.
+fn is_caption_sized(b: Rect) -> bool {
+    let (w, h) = (b.x1 - b.x0, b.y1 - b.y0);
+    let centre = (b.x0 + b.x1) as f64 / 2.0;
+    (centre - W as f64 / 2.0).abs() < 20.0
+        && (150..500).contains(&w)
+        && (20..70).contains(&h)
+        && b.y1 > H - 40
+}
+
+/// A caption shows (not, say, a window still black before its first frame).
+fn caption_shown(img: &RgbImage) -> bool {
+    caption_box(img).is_some_and(|(b, bright)| is_caption_sized(b) && bright > 100)
+}
+
+/// Asserts that `img` shows a caption box with text, centred at the bottom; returns it.
+fn assert_caption(img: &RgbImage, what: &str) -> Rect {
+    let Some((b, bright)) = caption_box(img) else {
+        panic!("{what}: no caption box in the bottom centre");
+    };
+    eprintln!("e2e: {what}: caption box {b:?}, {bright} bright px");
+    assert!(
+        is_caption_sized(b),
+        "{what}: the caption box is centred at the bottom and caption-sized: {b:?}"
+    );
+    assert!(
+        bright > 100,
+        "{what}: the caption box holds bright text: {bright} px in {b:?}"
+    );
+    b
+}
+
+/// Asserts that `broken` is `good` with the error panel over it: every changed pixel is in a
+/// small dark box at the bottom left, with red text, and the surface still shows above it.
+fn assert_error_panel(good: &RgbImage, broken: &RgbImage) -> Rect {
+    // The panel is the box around every pixel that changed: anchored bottom left and small,
+    // so the rest of the last good frame is untouched.
+    let panel = bbox(Rect::FULL, |x, y| {
+        (0..3).any(|c| broken.get_pixel(x, y)[c].abs_diff(good.get_pixel(x, y)[c]) > CHANGE_LEVELS)
+    })
+    .expect("the frame changed");
+    assert!(
+        panel.x0 < 20 && panel.y1 > H - 20 && panel.x1 - panel.x0 > 200 && panel.y1 - panel.y0 > 20,
+        "the error panel sits at the bottom left: {panel:?}"
+    );
+    assert!(
+        panel.area() < Rect::FULL.area() / 3,
+        "the error panel leaves most of the frame: {panel:?}"
+    );
+    let above_panel = Rect::new(0, 0, W, panel.y0);
+    let surface = count(broken, above_panel, is_grey_surface);
+    assert!(
+        surface > 50_000,
+        "the surface is still rendered: {surface} px"
+    );
+    let dark = count(broken, panel, |p| p.iter().all(|&c| c < 40));
+    assert!(
+        dark > panel.area() / 2,
+        "the panel is dark: {dark} of {} px",
+        panel.area()
+    );
+    let red_text = count(broken, panel, |p| {
+        p[0] > 120 && p[0] as i32 - p[1] as i32 > 40 && p[0] as i32 - p[2] as i32 > 40
+    });
+    assert!(red_text > 100, "the panel shows red text: {red_text} px");
+    eprintln!(
+        "e2e: panel {panel:?}: {dark} dark px, {red_text} red px, {surface} surface px above"
+    );
+    panel
 }
 
 /// Mean x of the pixels whose channel `c` is off the background's.
@@ -924,39 +1079,7 @@ fn a_broken_shader_shows_the_error_panel_over_the_last_good_frame() {
     let source = std::fs::read_to_string(&frag).unwrap();
     std::fs::write(&frag, format!("{source}\nthis is not GLSL\n")).unwrap();
     let broken = win.settle(Some(&good), "broken-shader");
-    // The panel is the box around every pixel that changed: anchored bottom left and small,
-    // so the rest of the last good frame is untouched.
-    let panel = bbox(Rect::FULL, |x, y| {
-        (0..3).any(|c| broken.get_pixel(x, y)[c].abs_diff(good.get_pixel(x, y)[c]) > CHANGE_LEVELS)
-    })
-    .expect("the frame changed");
-    assert!(
-        panel.x0 < 20 && panel.y1 > H - 20 && panel.x1 - panel.x0 > 200 && panel.y1 - panel.y0 > 20,
-        "the error panel sits at the bottom left: {panel:?}"
-    );
-    assert!(
-        panel.area() < Rect::FULL.area() / 3,
-        "the error panel leaves most of the frame: {panel:?}"
-    );
-    let above_panel = Rect::new(0, 0, W, panel.y0);
-    let surface = count(&broken, above_panel, is_grey_surface);
-    assert!(
-        surface > 50_000,
-        "the surface is still rendered: {surface} px"
-    );
-    let dark = count(&broken, panel, |p| p.iter().all(|&c| c < 40));
-    assert!(
-        dark > panel.area() / 2,
-        "the panel is dark: {dark} of {} px",
-        panel.area()
-    );
-    let red_text = count(&broken, panel, |p| {
-        p[0] > 120 && p[0] as i32 - p[1] as i32 > 40 && p[0] as i32 - p[2] as i32 > 40
-    });
-    assert!(red_text > 100, "the panel shows red text: {red_text} px");
-    eprintln!(
-        "e2e: panel {panel:?}: {dark} dark px, {red_text} red px, {surface} surface px above"
-    );
+    assert_error_panel(&good, &broken);
     let title = win.title();
     eprintln!("e2e: title {title:?}");
     assert!(
@@ -971,4 +1094,224 @@ fn a_broken_shader_shows_the_error_panel_over_the_last_good_frame() {
 
     let status = win.quit("Escape");
     assert_eq!(status.code(), Some(0), "Escape: relief exits with 0");
+}
+
+/// A script saved with an error shows the error panel over the last good frame, on stderr and
+/// in the title; the fixed save plus a new script restores the frame and puts the new surface
+/// into the f cycle.
+#[test]
+fn a_broken_script_shows_the_error_panel_and_a_new_script_joins_the_f_cycle() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("script");
+    let mut win = Window::open(&x, &ws.0, "script");
+    let good = win.settle(None, "good");
+    assert_eq!(good.dimensions(), (W, H));
+    assert_eq!(win.title(), "relief");
+
+    // --- an untranslatable surface: the scripts stay as they were
+    let surfaces = ws.0.join("scripts/surfaces.rhai");
+    let source = std::fs::read_to_string(&surfaces).unwrap();
+    std::fs::write(
+        &surfaces,
+        format!("{source}\nsurface(\"bad\", |x, y| x.len());\n"),
+    )
+    .unwrap();
+    let broken = win.settle(Some(&good), "broken-script");
+    assert_error_panel(&good, &broken);
+    let is_error = |l: &str| l.contains("surfaces.rhai:") && l.contains("can't be translated");
+    let line = win.wait_stderr("naming the script error", is_error);
+    assert!(
+        line.contains("error") && line.contains("x.len()"),
+        "stderr: the error names the expression: {line:?}"
+    );
+    let title = win.title();
+    eprintln!("e2e: title {title:?}");
+    assert!(
+        title.starts_with("relief")
+            && title.contains("surfaces.rhai:")
+            && title.contains("can't be translated"),
+        "the title names the script error: {title:?}"
+    );
+
+    // --- a new script first (the set still fails on surfaces.rhai), then the fix: the next
+    // good load has the six course functions and then "extra". Not flat: function 0 is flat,
+    // and 1 + 6 presses of f would wrap to it in a cycle without "extra".
+    std::fs::write(
+        ws.0.join("scripts/zz_extra.rhai"),
+        "surface(\"extra\", |x, y| 0.5 * x);\n",
+    )
+    .unwrap();
+    std::fs::write(&surfaces, &source).unwrap();
+    let fixed = win.settle(Some(&broken), "fixed-script");
+    // Reference frames of the new workspace, rendered while the window is checked.
+    let extra_shot = win.shot("extra", &["--set", "function=extra"]);
+    let flat_shot = win.shot("flat", &["--set", "function=0"]);
+    win.assert_same(&fixed, &good, "the fixed save restores the frame");
+    win.wait_stderr("saying all is good", |l| l.contains("all good again"));
+    assert_eq!(win.title(), "relief", "the title is clean again");
+    let stderr = std::fs::read_to_string(&win.stderr_path).unwrap();
+    assert_eq!(
+        stderr.lines().filter(|l| is_error(l)).count(),
+        1,
+        "stderr: the script error is printed once{}",
+        win.stderr()
+    );
+
+    // --- f six times from function 1: the 7th surface, "extra"
+    let (extra, flat) = (extra_shot.image(), flat_shot.image());
+    let distinct = differing(&extra, &flat, CHANGE_LEVELS);
+    assert!(
+        distinct > CHANGED_PIXELS,
+        "relief shot: extra is not the flat surface 0 ({distinct} px differ)"
+    );
+    win.keys(&["f", "f", "f", "f", "f", "f"]);
+    let f6 = win.settle(Some(&fixed), "f6-extra");
+    win.assert_same(&f6, &extra, "f x6 = relief shot --set function=extra");
+    // and one more wraps to the flat surface 0: the cycle has eight entries now
+    win.keys(&["f"]);
+    let f7 = win.settle(Some(&f6), "f7-flat");
+    win.assert_same(&f7, &flat, "f x7 = relief shot --set function=0");
+
+    let status = win.quit("q");
+    assert_eq!(status.code(), Some(0), "q: relief exits with 0");
+}
+
+/// A timeline: a caption for 30 s and a camera path over the same 30 s.
+const TIMELINE: &str = r#"caption("hello from the timeline", 30);
+camera_path([#{t: 0, theta: -90, phi: 80, dist: 10}, #{t: 30, theta: 90, phi: 60, dist: 10}]);
+wait(30);
+"#;
+
+/// The time in a `timeline paused at 2.11 s of 30.00 s` line.
+fn timeline_time(line: &str) -> f64 {
+    line.split_once(" at ")
+        .and_then(|(_, rest)| rest.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no time in {line:?}"))
+}
+
+/// A script with a timeline plays in the window: its caption shows and the camera moves;
+/// SPACE pauses and resumes it; F9 records the frames, caption included, to relief-rec-001/.
+#[test]
+fn a_timeline_script_plays_pauses_and_records_in_the_window() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("timeline");
+    std::fs::write(ws.0.join("T.rhai"), TIMELINE).unwrap();
+    let mut win = Window::open_with(&x, &ws.0, "timeline", &["T.rhai"]);
+    let default_shot = win.shot("default", &[]);
+
+    // --- the caption, over a frame that keeps changing (so no settling: it never holds still)
+    let first = win.wait_for("caption", caption_shown);
+    assert_eq!(first.dimensions(), (W, H), "the window is 900x600");
+    assert_caption(&first, "the window");
+    let default = default_shot.image();
+    win.save(&default, "default-shot");
+    assert!(
+        caption_box(&default).is_none(),
+        "the default frame (relief shot) has no caption box: {:?}",
+        caption_box(&default)
+    );
+    std::thread::sleep(Duration::from_secs(1));
+    let later = win.snap("playing-1s-later");
+    let moved = differing(&later, &first, CHANGE_LEVELS);
+    eprintln!("e2e: playing: {moved} px changed in 1 s");
+    assert!(
+        moved > CHANGED_PIXELS,
+        "the camera path moves the frame: {moved} px changed in 1 s"
+    );
+    assert_caption(&later, "1 s later");
+
+    // --- SPACE pauses the timeline: the frame holds still
+    win.keys(&["space"]);
+    let paused_line = win.wait_stderr("pausing", |l| l.contains("timeline paused at"));
+    std::thread::sleep(Duration::from_millis(300));
+    let paused = win.snap("paused");
+    std::thread::sleep(Duration::from_secs(1));
+    let still = win.snap("paused-1s-later");
+    let drift = differing(&still, &paused, 0);
+    assert_eq!(
+        drift, 0,
+        "paused: the frame holds still for 1 s ({drift} px changed)"
+    );
+    assert_caption(&still, "paused");
+
+    // --- SPACE again: it plays on from where it paused
+    win.keys(&["space"]);
+    let resumed_line = win.wait_stderr("resuming", |l| l.contains("timeline resumed"));
+    let (t_paused, t_resumed) = (timeline_time(&paused_line), timeline_time(&resumed_line));
+    assert!(
+        t_paused > 0.0 && t_resumed == t_paused,
+        "the timeline resumes where it paused: {paused_line:?}, {resumed_line:?}"
+    );
+    std::thread::sleep(Duration::from_secs(1));
+    let playing = win.snap("resumed-1s-later");
+    let moved = differing(&playing, &still, CHANGE_LEVELS);
+    eprintln!("e2e: resumed: {moved} px changed");
+    assert!(
+        moved > CHANGED_PIXELS,
+        "resumed: the camera moves again: {moved} px changed in 1 s"
+    );
+
+    // --- F9 records the window's frames to relief-rec-001/, F9 again stops
+    let dir = ws.0.join("relief-rec-001");
+    win.keys(&["F9"]);
+    let line = win.wait_stderr("starting to record", |l| l.contains("recording to"));
+    assert!(
+        line.contains("relief-rec-001"),
+        "F9: relief records to relief-rec-001: {line:?}"
+    );
+    let start = Instant::now();
+    while !dir.join("frame_00001.png").is_file() {
+        assert!(
+            start.elapsed() < STEP_TIMEOUT,
+            "F9: no {} within {STEP_TIMEOUT:?}{}",
+            dir.join("frame_00001.png").display(),
+            win.stderr()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_secs(1));
+    win.keys(&["F9"]);
+    let line = win.wait_stderr("stopping the recording", |l| {
+        l.contains("recorded ") && l.contains(" frames to")
+    });
+    let n: usize = line
+        .split_whitespace()
+        .skip_while(|w| *w != "recorded")
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("F9: no frame count in {line:?}"));
+    assert!(n >= 2, "F9: at least two frames recorded: {line:?}");
+    let mut files: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let expected: Vec<String> = (0..n).map(|i| format!("frame_{i:05}.png")).collect();
+    assert_eq!(
+        files,
+        expected,
+        "F9: {} holds the {n} frames the line counts",
+        dir.display()
+    );
+    let mut recorded = Vec::new();
+    for name in [&expected[0], &expected[n - 1]] {
+        let img = image::open(dir.join(name)).unwrap();
+        assert_eq!((img.width(), img.height()), (W, H), "F9: {name} is 900x600");
+        let img = img.into_rgb8();
+        win.save(&img, &format!("recorded-{}", name.trim_end_matches(".png")));
+        assert_caption(&img, &format!("recorded {name}"));
+        recorded.push(img);
+    }
+    let moved = differing(&recorded[0], &recorded[1], CHANGE_LEVELS);
+    eprintln!("e2e: recorded {n} frames; first to last: {moved} px changed");
+    assert!(
+        moved > CHANGED_PIXELS,
+        "F9: the recording follows the moving camera: {moved} px changed from first to last frame"
+    );
+
+    let status = win.quit("q");
+    assert_eq!(status.code(), Some(0), "q: relief exits with 0");
 }
