@@ -583,7 +583,12 @@ impl ApplicationHandler<UserEvent> for App {
                 };
                 self.command(event_loop, command);
             }
-            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed => {
+            // Presses that winit makes up on focus-in (keys already held) are not the user's.
+            WindowEvent::KeyboardInput {
+                event,
+                is_synthetic: false,
+                ..
+            } if event.state == ElementState::Pressed => {
                 if let Some(key) = map_key(&event) {
                     if !event.repeat || key.repeats() {
                         self.key(event_loop, key);
