@@ -230,6 +230,14 @@ fn shot(
     let (workspace, surfaces) = open_workspace(root, script)?;
     let images = textures(&workspace);
     since("scripts and textures loaded");
+    // A script's timeline plays to --time (timeline seconds) instead of the clock jumping.
+    let player = relief::script::player::Player::new(&surfaces);
+    let timeline = player.has_timeline();
+    let time = args.time;
+    let args = &SceneArgs {
+        time: if timeline { None } else { args.time },
+        ..args.clone()
+    };
     let mut scene = scene_from(args, size, images.len(), &surfaces)?;
     let print = |scene: &Scene| {
         for line in scene.state_lines() {
@@ -238,6 +246,17 @@ fn shot(
     };
     let Some(output) = output else {
         if print_state {
+            if timeline {
+                // No renderer: probe() in the timeline reports that it needs one.
+                let mut player = player;
+                for cue in player.advance_to(&surfaces, &mut scene, time.unwrap_or(0.0), None) {
+                    if let relief::script::player::Cue::Failure(e)
+                    | relief::script::player::Cue::Error(e) = cue
+                    {
+                        eprintln!("{e}");
+                    }
+                }
+            }
             print(&scene);
             return Ok(());
         }
@@ -258,6 +277,16 @@ fn shot(
         Aov::Position => Output::Position,
         Aov::Normal => Output::Normal,
     };
+    if timeline {
+        play_to(
+            &offscreen,
+            &surfaces,
+            &images,
+            &mut scene,
+            player,
+            time.unwrap_or(0.0),
+        );
+    }
     let frame = offscreen.render(&scene, mode).map_err(usage)?;
     since("frame read back");
     frame.save(&output).map_err(usage)?;
@@ -413,6 +442,30 @@ fn test(
         return Err(Failure(String::new(), 1));
     }
     Ok(())
+}
+
+/// Plays a script's timeline on `scene` up to `t` seconds, as the window and `record` do;
+/// its errors are reported on stderr (each event that fails changes nothing).
+fn play_to(
+    offscreen: &Offscreen,
+    scripts: &ScriptSet,
+    images: &[TextureImage],
+    scene: &mut Scene,
+    mut player: relief::script::player::Player,
+    t: f64,
+) {
+    use relief::script::player::Cue;
+    let mut host = relief::capture::host::RenderHost::new(
+        offscreen.gpu(),
+        &offscreen.renderer,
+        scripts,
+        images,
+    );
+    for cue in player.advance_to(scripts, scene, t, Some(&mut host)) {
+        if let Cue::Failure(e) | Cue::Error(e) = cue {
+            eprintln!("{e}");
+        }
+    }
 }
 
 fn check(root: &Path, paths: &[PathBuf]) -> Result<(), Failure> {

@@ -293,3 +293,47 @@ fn relief_test_blesses_passes_then_fails_with_images_lines_and_junit() {
         .1
         .contains("nowhere: no such test script or folder"));
 }
+
+#[test]
+fn shot_plays_a_scripts_timeline_to_time() {
+    let dir = temp("shot-timeline");
+    std::fs::write(
+        dir.join("st.rhai"),
+        "size(200, 150);\nset(\"function\", 3);\nwait(1);\npress(\"g\");\n",
+    )
+    .unwrap();
+    let state = |t: &str| {
+        let o = relief_in(
+            &dir,
+            &["shot", "st.rhai", "--print-state", "--time", t],
+            &[],
+        );
+        assert!(o.status.success(), "{}", text(&o).1);
+        let out = text(&o).0;
+        (out.contains("function=3"), out.contains("wireframe=true"))
+    };
+    assert_eq!(
+        state("0"),
+        (true, false),
+        "the top level's first set happens at 0"
+    );
+    assert_eq!(state("0.99"), (true, false));
+    assert_eq!(
+        state("1"),
+        (true, true),
+        "the press after wait(1) happens at 1 s"
+    );
+    let shot = |args: &[&str], out: &str| {
+        let mut all = vec!["shot", "-o", out, "--size", "200x150"];
+        all.extend_from_slice(args);
+        let o = relief_in(&dir, &all, &[]);
+        assert!(o.status.success(), "{}", text(&o).1);
+        std::fs::read(dir.join(out)).unwrap()
+    };
+    let a = shot(&["st.rhai", "--time", "2"], "a.png");
+    let b = shot(&["--set", "function=3", "--keys", "g"], "b.png");
+    assert!(
+        a == b,
+        "the timeline's frame at 2 s is the frame of the same state"
+    );
+}
