@@ -2,12 +2,10 @@
 #![allow(dead_code)]
 
 use image::{Rgba32FImage, RgbaImage};
-use relief::capture::golden::{self, Tolerance};
 use relief::capture::Offscreen;
 use relief::render::Output;
 use relief::scene::{Command, Key, Scene};
 use relief::workspace::Workspace;
-use std::path::PathBuf;
 
 /// A headless context with the repo's shaders. Fails loudly (never skips) without GL.
 pub fn offscreen() -> Offscreen {
@@ -51,21 +49,6 @@ pub fn color(o: &Offscreen, s: &Scene) -> RgbaImage {
 
 pub fn floats(o: &Offscreen, s: &Scene, output: Output) -> Rgba32FImage {
     o.floats(s, output).expect("render")
-}
-
-/// Compares with tests/golden/NAME.png; `RELIEF_BLESS=1` writes the goldens instead.
-pub fn assert_golden(name: &str, img: &RgbaImage, gpu: &str) {
-    assert_golden_with(name, img, gpu, &Tolerance::default())
-}
-
-pub fn assert_golden_with(name: &str, img: &RgbaImage, gpu: &str, tol: &Tolerance) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/golden")
-        .join(format!("{name}.png"));
-    let bless = std::env::var("RELIEF_BLESS").is_ok_and(|v| v == "1");
-    if let Err(e) = golden::check(img, &path, name, tol, bless) {
-        panic!("{e}\n(rendered with {gpu}; goldens were made with Mesa llvmpipe)");
-    }
 }
 
 /// The background colour, as the renderer clears it.
