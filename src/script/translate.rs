@@ -52,6 +52,14 @@ pub const MAX_CALL_DEPTH: usize = 32;
 /// (each level doubles it; 12 levels, 4096 runs, take 0.3 s), freezing relief on the save.
 pub const MAX_LOOP_RUNS: u64 = 4096;
 
+/// How much GLSL a surface may become once every call is inlined (bytes of function bodies,
+/// each call counting its callee's whole inlined size). Drivers inline every call: helpers
+/// that each call the next twice double the code per level, and 13 levels took llvmpipe
+/// 13 s to compile (14 levels over 100 s), freezing relief on the save. Real surfaces stay
+/// far below (the whole 41-surface test corpus is 11 KB of GLSL); 8 doubling levels, just
+/// under the limit, compile in about 0.7 s.
+pub const MAX_INLINED_BYTES: u64 = 32 * 1024;
+
 /// A translation error at a script position.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{line}:{col}: {message}")]
@@ -149,6 +157,8 @@ pub struct Translator<'a> {
     stack: Vec<String>,
     /// How many times the loops of each finished function run, nested ones multiplied.
     loop_runs: HashMap<String, u64>,
+    /// The size of each finished function with every call inlined.
+    inlined: HashMap<String, u64>,
 }
 
 struct Body {
@@ -160,6 +170,8 @@ struct Body {
     /// Runs of the loops around the current statement (1 outside any), and the most so far.
     loop_scale: u64,
     loop_runs: u64,
+    /// The inlined size of the functions this body calls, one count per call site.
+    callees: u64,
 }
 
 impl Body {
@@ -204,6 +216,7 @@ impl<'a> Translator<'a> {
             order: 0,
             stack: Vec::new(),
             loop_runs: HashMap::new(),
+            inlined: HashMap::new(),
         }
     }
 
@@ -244,6 +257,7 @@ impl<'a> Translator<'a> {
             temps: 0,
             loop_scale: 1,
             loop_runs: 1,
+            callees: 0,
         };
         let stmts = body_of(self.ast, name, arity);
         self.block(&mut body, &stmts, true, at)?;
@@ -256,6 +270,19 @@ impl<'a> Translator<'a> {
         self.order += 1;
         self.done.insert(glsl.clone(), (self.order, text));
         self.loop_runs.insert(glsl.clone(), body.loop_runs);
+        let inlined = (body.out.len() as u64).saturating_add(body.callees);
+        if inlined > MAX_INLINED_BYTES {
+            return Err(err(
+                at,
+                format!(
+                    "`{name}` becomes {} KB of GLSL once its calls are inlined (at most {} KB): \
+                     call helpers fewer times, or store a result in a `let` and reuse it",
+                    inlined / 1024,
+                    MAX_INLINED_BYTES / 1024
+                ),
+            ));
+        }
+        self.inlined.insert(glsl.clone(), inlined);
         Ok(glsl)
     }
 
@@ -670,6 +697,18 @@ impl<'a> Translator<'a> {
             let f = self.function(name, n, pos)?;
             let runs = self.loop_runs.get(&f).copied().unwrap_or(1);
             b.loop_runs = b.loop_runs.max(nested_runs(b.loop_scale, runs, pos)?);
+            let size = self.inlined.get(&f).copied().unwrap_or(0);
+            b.callees = b.callees.saturating_add(size);
+            if b.callees > MAX_INLINED_BYTES {
+                return Err(err(
+                    pos,
+                    format!(
+                        "this call makes more than {} KB of GLSL once calls are inlined: \
+                         call helpers fewer times, or store a result in a `let` and reuse it",
+                        MAX_INLINED_BYTES / 1024
+                    ),
+                ));
+            }
             return Ok((format!("{f}({})", args.join(", ")), Ty::Float));
         }
         if BUILTINS.iter().any(|(r, _, _)| *r == name) {
@@ -873,6 +912,36 @@ mod tests {
         let e =
             crate::script::Script::load("t.rhai", "surface(\"s\", |x, y| x * 1e308);").unwrap_err();
         assert!(e.message.contains("beyond what a GLSL float holds"), "{e}");
+    }
+
+    #[test]
+    fn exponential_inlining_is_an_error_and_real_surfaces_are_far_below() {
+        // Each helper calls the next twice: 2^n copies once a driver inlines them.
+        let chain = |levels: usize| {
+            let mut src = String::from("fn f0(x, y) { sin(x) * cos(y) + x * y }\n");
+            for i in 1..=levels {
+                src.push_str(&format!(
+                    "fn f{i}(x, y) {{ f{p}(y, x) + f{p}(x, y) }}\n",
+                    p = i - 1
+                ));
+            }
+            src.push_str(&format!("surface(\"s\", f{levels});\n"));
+            src
+        };
+        assert!(crate::script::Script::load("t.rhai", &chain(6)).is_ok());
+        let e = crate::script::Script::load("t.rhai", &chain(14)).unwrap_err();
+        assert!(e.message.contains("KB of GLSL"), "{e}");
+        assert!(e.line >= 1, "{e}");
+        for (file, src) in [
+            ("surfaces.rhai", include_str!("../../scripts/surfaces.rhai")),
+            (
+                "corpus.rhai",
+                include_str!("../../tests/scripts/corpus.rhai"),
+            ),
+        ] {
+            let s = crate::script::Script::load(file, src).unwrap_or_else(|e| panic!("{e}"));
+            assert!(!s.surfaces.is_empty());
+        }
     }
 
     #[test]
