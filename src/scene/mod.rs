@@ -389,12 +389,29 @@ impl Scene {
         camera::projection(self.viewport.0, self.viewport.1, eye)
     }
 
-    fn mono_view_proj(&self) -> Mat4 {
-        self.projection(Eye::Mono) * self.view()
+    /// The eye that shows window pixel column `x`, its view-projection, and `x` in that
+    /// eye's full-size frame: double stereo squeezes each eye into half the width, and a
+    /// single-eye mode draws that eye's frustum (anaglyph picks with the mono one).
+    pub fn eye_at(&self, x: f32) -> (Eye, Mat4, f32) {
+        let w = self.viewport.0 as f32;
+        let (eye, x) = match self.stereo {
+            Stereo::Double => {
+                let half = (self.viewport.0 / 2) as f32;
+                if x < half {
+                    (Eye::Left, x * w / half.max(1.0))
+                } else {
+                    (Eye::Right, (x - half) * w / (w - half).max(1.0))
+                }
+            }
+            Stereo::Left => (Eye::Left, x),
+            Stereo::Right => (Eye::Right, x),
+            Stereo::Mono | Stereo::Anaglyph => (Eye::Mono, x),
+        };
+        (eye, self.projection(eye) * self.view(), x)
     }
 
     fn pick_light(&mut self, x: f32, y: f32) {
-        let vp = self.mono_view_proj();
+        let (_, vp, x) = self.eye_at(x);
         let (w, h) = self.viewport;
         let distance = |p: Vec3| {
             camera::project(vp, w, h, p)
@@ -409,7 +426,7 @@ impl Scene {
     }
 
     fn light_to_cursor(&mut self, x: f32, y: f32) {
-        let vp = self.mono_view_proj();
+        let (_, vp, x) = self.eye_at(x);
         let (w, h) = self.viewport;
         if let Some((_, _, depth)) = camera::project(vp, w, h, self.lights[self.light]) {
             let p = camera::unproject(vp, w, h, x, y, depth);

@@ -345,3 +345,46 @@ fn surfaces_are_selected_by_index_or_name() {
     assert_eq!(s.function, 0, "the cycle follows the scripts");
     s.set_str("function", "6").unwrap_err();
 }
+
+#[test]
+fn double_stereo_picks_and_moves_lights_in_the_half_under_the_cursor() {
+    use super::camera::{self, Eye};
+    let mut s = Scene::default();
+    s.apply(Command::Key(Key::Char('s')));
+    s.apply(Command::Key(Key::Char('s')));
+    assert_eq!(s.stereo, Stereo::Double);
+    let (w, h) = s.viewport;
+    let half = (w / 2) as f32;
+    // Where light 1 shows in the right half: the right eye's pixel, squeezed.
+    let vp = s.projection(Eye::Right) * s.view();
+    let (ex, ey, _) = camera::project(vp, w, h, s.lights[1]).unwrap();
+    let (wx, wy) = (half + ex * (w as f32 - half) / w as f32, ey);
+    s.apply(Command::PickLight { x: wx, y: wy });
+    assert_eq!(s.light, 1, "the light under the cursor in the right half");
+    // And light 0 in the left half.
+    let vp = s.projection(Eye::Left) * s.view();
+    let (lx, ly, _) = camera::project(vp, w, h, s.lights[0]).unwrap();
+    s.apply(Command::PickLight {
+        x: lx * half / w as f32,
+        y: ly,
+    });
+    assert_eq!(s.light, 0);
+    // Moving it under a cursor in the left half puts it there in the left eye's picture.
+    let (cx, cy) = (200.0, 150.0);
+    s.apply(Command::LightToCursor { x: cx, y: cy });
+    let (px, py, _) = camera::project(vp, w, h, s.lights[0]).unwrap();
+    assert!(
+        (px * half / w as f32 - cx).abs() < 0.5 && (py - cy).abs() < 0.5,
+        "({px}, {py})"
+    );
+    // In mono the same pixel means the mono frustum.
+    let mut m = Scene::default();
+    let (e, _, x) = m.eye_at(700.0);
+    assert_eq!((e, x), (Eye::Mono, 700.0));
+    m.apply(Command::Key(Key::Char('s')));
+    assert_eq!(
+        m.eye_at(700.0).0,
+        Eye::Mono,
+        "anaglyph picks with the mono frustum"
+    );
+}
