@@ -57,16 +57,16 @@ fn main() {
             scripts: &set,
             textures: &images,
             fps: FPS,
-            frames,
+            frames: Some(frames),
             stills: out.clone(),
         };
         let writer = Writer::new(Sink::Pngs(out.clone()), SIZE.0, SIZE.1, FPS).unwrap();
         let t = Instant::now();
-        let n = record::record_timeline(&take, scene0.clone(), writer, &mut |_| {}, &mut |c| {
+        let n = record::record_timeline(&take, scene0.clone(), writer, &mut |_, _| {}, &mut |c| {
             panic!("{c:?}")
         })
         .unwrap();
-        assert_eq!(n, frames);
+        assert_eq!(n.frames, frames);
         frames as f64 / t.elapsed().as_secs_f64()
     };
     // Warm up (shader JIT, first allocations).

@@ -235,11 +235,17 @@ impl App {
             return;
         };
         let (w, h) = self.scene.viewport;
-        self.recordings += 1;
-        let dir = self
-            .workspace
-            .root()
-            .join(format!("relief-rec-{:03}", self.recordings));
+        // The next folder that does not exist yet: earlier sessions' recordings stay whole.
+        let dir = loop {
+            self.recordings += 1;
+            let dir = self
+                .workspace
+                .root()
+                .join(format!("relief-rec-{:03}", self.recordings));
+            if !dir.exists() {
+                break dir;
+            }
+        };
         let started = Writer::new(Sink::Pngs(dir.clone()), w, h, 60.0)
             .and_then(|writer| Recorder::new(&gl.gpu, w, h, writer));
         match started {
@@ -368,22 +374,27 @@ impl App {
 
     /// F12: the current frame through the same off-screen path as `relief shot`.
     fn screenshot(&mut self) {
-        self.shots += 1;
-        self.screenshot_named(&format!("relief-{:03}.png", self.shots));
+        // The next name not taken yet, so an earlier session's shots are not overwritten.
+        let name = loop {
+            self.shots += 1;
+            let name = format!("relief-{:03}.png", self.shots);
+            if !self.workspace.root().join(&name).exists() {
+                break name;
+            }
+        };
+        self.screenshot_named(&name);
     }
 
     fn screenshot_named(&mut self, file: &str) {
         let (Some(gl), Some(renderer)) = (&self.gl, &self.renderer) else {
             return;
         };
-        let path = self.workspace.root().join(file);
-        let result = capture::render_frame(&gl.gpu, renderer, &self.scene, Output::Color)
-            .map_err(|e| e.to_string())
-            .and_then(|frame: Frame| frame.save(&path).map_err(|e| e.to_string()));
-        match result {
-            Ok(()) => eprintln!("relief: saved {}", path.display()),
-            Err(e) => eprintln!("relief: screenshot failed: {e}"),
-        }
+        save_frame(
+            &gl.gpu,
+            renderer,
+            &self.scene,
+            &self.workspace.root().join(file),
+        );
     }
 
     fn draw(&mut self, event_loop: &ActiveEventLoop) {
@@ -403,7 +414,15 @@ impl App {
                     // The timeline drives the scene clock, as in `relief record`.
                     let mut host = RenderHost::new(&gl.gpu, renderer, set, &self.textures);
                     let t = player.now() + dt;
-                    cues = player.advance_to(set, &mut self.scene, t, Some(&mut host));
+                    let root = self.workspace.root().to_path_buf();
+                    let on_cue = &mut |now: &Scene, _: &[&str], cue: Cue| match cue {
+                        // Taken as its event fires, before later events of this frame.
+                        Cue::Screenshot { name, .. } => {
+                            save_frame(&gl.gpu, renderer, now, &root.join(format!("{name}.png")))
+                        }
+                        other => cues.push(other),
+                    };
+                    player.advance_each(set, &mut self.scene, t, Some(&mut host), on_cue);
                 }
             }
             _ => {
@@ -471,6 +490,17 @@ impl App {
             self.toggle_recording();
         }
         self.on_cues(event_loop, cues);
+    }
+}
+
+/// Saves `scene` as a PNG through the off-screen path of `relief shot`, and says where.
+fn save_frame(gpu: &crate::gpu::Gpu, renderer: &Renderer, scene: &Scene, path: &std::path::Path) {
+    let result = capture::render_frame(gpu, renderer, scene, Output::Color)
+        .map_err(|e| e.to_string())
+        .and_then(|frame: Frame| frame.save(path).map_err(|e| e.to_string()));
+    match result {
+        Ok(()) => eprintln!("relief: saved {}", path.display()),
+        Err(e) => eprintln!("relief: screenshot failed: {e}"),
     }
 }
 

@@ -277,7 +277,7 @@ fn shot(
         Aov::Position => Output::Position,
         Aov::Normal => Output::Normal,
     };
-    if timeline {
+    let captions = if timeline {
         play_to(
             &offscreen,
             &surfaces,
@@ -285,9 +285,26 @@ fn shot(
             &mut scene,
             player,
             time.unwrap_or(0.0),
-        );
-    }
-    let frame = offscreen.render(&scene, mode).map_err(usage)?;
+        )
+    } else {
+        Vec::new()
+    };
+    let frame = if mode == Output::Color && !captions.is_empty() {
+        // The timeline's captions, as `record` burns them in.
+        let mut painter = relief::caption::CaptionPainter::new(offscreen.gpu()).map_err(usage)?;
+        let lines: Vec<&str> = captions.iter().map(String::as_str).collect();
+        relief::capture::render_captioned(
+            offscreen.gpu(),
+            &offscreen.renderer,
+            &scene,
+            &mut painter,
+            &lines,
+        )
+        .map(relief::capture::Frame::Color)
+        .map_err(usage)?
+    } else {
+        offscreen.render(&scene, mode).map_err(usage)?
+    };
     since("frame read back");
     frame.save(&output).map_err(usage)?;
     since("image written");
@@ -322,20 +339,23 @@ fn record(root: &Path, args: RecordArgs) -> Result<(), Failure> {
     let (workspace, scripts) = open_workspace(root, Some(args.script.clone()))?;
     let images = textures(&workspace);
     let player = relief::script::player::Player::new(&scripts);
-    let duration = match args.duration {
-        Some(d) => d,
-        None if player.has_timeline() && player.end() > 0.0 => player.end(),
-        None => {
-            return Err(usage(format!(
-                "{}: the script's timeline is empty (no at/wait/tween/camera_path/caption); give --duration SECONDS",
-                args.script.display()
-            )))
-        }
-    };
+    if args.duration.is_none() && !(player.has_timeline() && player.end() > 0.0) {
+        return Err(usage(format!(
+            "{}: the script's timeline is empty (no at/wait/tween/camera_path/caption); give --duration SECONDS",
+            args.script.display()
+        )));
+    }
     let size = args.size.or(scripts.size()).unwrap_or((900, 600));
     let sink = Sink::for_output(&args.output);
     let stills = match &sink {
-        Sink::Pngs(dir) => dir.clone(),
+        Sink::Pngs(dir) => {
+            // Frames of an earlier, longer recording would pass for this one's.
+            let old = record::clear_frames(dir).map_err(usage)?;
+            if old > 0 {
+                eprintln!("relief: replacing {old} frames in {}", dir.display());
+            }
+            dir.clone()
+        }
         Sink::Video(path) => path.parent().map(Path::to_path_buf).unwrap_or_default(),
     };
     let scene = scene_from(&args.scene, size, images.len(), &scripts)?;
@@ -343,9 +363,11 @@ fn record(root: &Path, args: RecordArgs) -> Result<(), Failure> {
     for e in &refused {
         eprintln!("relief: {e} (skipped)");
     }
-    let frames = record::frame_count(duration, args.fps);
+    let frames = args.duration.map(|d| record::frame_count(d, args.fps));
     let writer = Writer::new(sink, size.0, size.1, args.fps).map_err(usage)?;
-    let bar = indicatif::ProgressBar::new(frames as u64);
+    let bar = indicatif::ProgressBar::new(
+        frames.unwrap_or_else(|| record::frame_count(player.end(), args.fps)) as u64,
+    );
     bar.set_style(
         indicatif::ProgressStyle::with_template(
             "relief record {bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
@@ -362,31 +384,50 @@ fn record(root: &Path, args: RecordArgs) -> Result<(), Failure> {
     };
     let mut reported = Vec::new();
     let started = std::time::Instant::now();
-    let written = record::record_timeline(&take, scene, writer, &mut |_| bar.inc(1), &mut |cue| {
-        let line = format!("{cue:?}");
-        if !reported.contains(&line) {
-            match &cue {
-                relief::script::player::Cue::Failure(e) | relief::script::player::Cue::Error(e) => {
-                    bar.suspend(|| eprintln!("{e}"))
+    let recorded = record::record_timeline(
+        &take,
+        scene,
+        writer,
+        &mut |done, expected| {
+            bar.set_length(expected as u64);
+            bar.set_position(done as u64);
+        },
+        &mut |cue| {
+            if let relief::script::player::Cue::Failure(e) | relief::script::player::Cue::Error(e) =
+                &cue
+            {
+                let line = e.to_string();
+                if !reported.contains(&line) {
+                    bar.suspend(|| eprintln!("{line}"));
+                    reported.push(line);
                 }
-                _ => {}
             }
-            reported.push(line);
-        }
-    })
+        },
+    )
     .map_err(usage)?;
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     eprintln!(
-        "relief: recorded {written} frames ({}x{}, {} fps, {:.2} s of timeline) to {} in {:.1} s ({:.1} frames/s)",
+        "relief: recorded {} frames ({}x{}, {} fps, {:.2} s of timeline) to {} in {:.1} s ({:.1} frames/s)",
+        recorded.frames,
         size.0,
         size.1,
         args.fps,
-        duration,
+        recorded.seconds,
         args.output.display(),
         seconds,
-        written as f64 / seconds.max(1e-9)
+        recorded.frames as f64 / seconds.max(1e-9)
     );
+    if recorded.errors > 0 {
+        // The frames are written; a CI job still learns that the timeline did not hold.
+        return Err(Failure(
+            format!(
+                "record: {} timeline error(s) or failed assert(s), reported above",
+                recorded.errors
+            ),
+            1,
+        ));
+    }
     Ok(())
 }
 
@@ -445,7 +486,8 @@ fn test(
 }
 
 /// Plays a script's timeline on `scene` up to `t` seconds, as the window and `record` do;
-/// its errors are reported on stderr (each event that fails changes nothing).
+/// its errors are reported on stderr (each event that fails changes nothing). Returns the
+/// captions on screen then.
 fn play_to(
     offscreen: &Offscreen,
     scripts: &ScriptSet,
@@ -453,7 +495,7 @@ fn play_to(
     scene: &mut Scene,
     mut player: relief::script::player::Player,
     t: f64,
-) {
+) -> Vec<String> {
     use relief::script::player::Cue;
     let mut host = relief::capture::host::RenderHost::new(
         offscreen.gpu(),
@@ -466,6 +508,7 @@ fn play_to(
             eprintln!("{e}");
         }
     }
+    player.captions().into_iter().map(String::from).collect()
 }
 
 fn check(root: &Path, paths: &[PathBuf]) -> Result<(), Failure> {

@@ -170,6 +170,7 @@ fn run_one(
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
     let end = player.end();
+    let mut taken: Vec<String> = Vec::new();
     loop {
         let cues = match player.step(&set, &mut scene, Some(&mut host)) {
             Some(cues) => cues,
@@ -187,6 +188,14 @@ fn run_one(
                 Cue::Screenshot {
                     name, tolerance, ..
                 } => {
+                    if taken.contains(&name) {
+                        case.failures.push(format!(
+                            "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
+                            script.display()
+                        ));
+                        continue;
+                    }
+                    taken.push(name.clone());
                     case.screenshots += 1;
                     let img = render_captioned(gpu, renderer, &scene, captions, &player.captions())
                         .map_err(|e| e.to_string())?;

@@ -337,3 +337,55 @@ fn shot_plays_a_scripts_timeline_to_time() {
         "the timeline's frame at 2 s is the frame of the same state"
     );
 }
+
+#[test]
+fn record_plays_what_closures_schedule_keeps_event_order_and_fails_on_asserts() {
+    let dir = temp("record-closures");
+    std::fs::write(
+        dir.join("tw.rhai"),
+        "size(80, 60);\nscreenshot(\"a\");\npress(\"g\");\nat(1, || { tween(\"z_scale\", 3, 2); at(2, || press(\"x\")); });\n",
+    )
+    .unwrap();
+    // An earlier, longer recording's frames must not pass for this one's.
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    std::fs::write(dir.join("out/frame_00099.png"), b"old").unwrap();
+    let o = relief_in(&dir, &["record", "tw.rhai", "-o", "out", "--fps", "2"], &[]);
+    let (_, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("replacing 1 frames"), "{err}");
+    // The closure at 1 s tweens until 3 s and presses x at 3 s: 0..=3 s at 2 fps.
+    assert!(err.contains("recorded 7 frames"), "{err}");
+    assert!(!dir.join("out/frame_00099.png").exists());
+    // The still is taken before the press that follows it, as `relief test` takes it.
+    let shot = relief_in(&dir, &["shot", "-o", "plain.png", "--size", "80x60"], &[]);
+    assert!(shot.status.success());
+    assert!(
+        std::fs::read(dir.join("out/a.png")).unwrap()
+            == std::fs::read(dir.join("plain.png")).unwrap(),
+        "the still shows the scene before press(\"g\")"
+    );
+    // Asserts that fail while recording: the frames are written, the exit code says so.
+    std::fs::write(
+        dir.join("bad.rhai"),
+        "size(40, 30);\nat(0, || assert(false, \"boom\"));\nwait(0.1);\n",
+    )
+    .unwrap();
+    let o = relief_in(&dir, &["record", "bad.rhai", "-o", "bad"], &[]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("bad.rhai:2:10: error: boom") && err.contains("1 timeline error(s)"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_dir(dir.join("bad")).unwrap().count(), 4);
+    // relief test refuses a screenshot name taken twice (here from a closure).
+    std::fs::write(
+        dir.join("dup.rhai"),
+        "fn shoot() { screenshot(\"s\"); }\nat(0, shoot);\nwait(0.5);\npress(\"g\");\nat(0, shoot);\n",
+    )
+    .unwrap();
+    let o = relief_in(&dir, &["test", "dup.rhai", "--bless"], &[]);
+    let (out, _) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(out.contains("screenshot(\"s\") is taken twice"), "{out}");
+}

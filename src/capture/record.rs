@@ -39,6 +39,27 @@ impl Sink {
     }
 }
 
+/// Removes the `frame_NNNNN.png` files an earlier recording left in `dir` (nothing else);
+/// returns how many there were.
+pub fn clear_frames(dir: &Path) -> Result<usize, String> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Ok(0);
+    };
+    let mut n = 0;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        let digits = name
+            .strip_prefix("frame_")
+            .and_then(|r| r.strip_suffix(".png"));
+        if digits.is_some_and(|d| d.len() == 5 && d.chars().all(|c| c.is_ascii_digit())) {
+            std::fs::remove_file(e.path())
+                .map_err(|err| format!("{}: {err}", e.path().display()))?;
+            n += 1;
+        }
+    }
+    Ok(n)
+}
+
 /// The PNG file of frame `i` in a recording folder.
 pub fn frame_path(dir: &Path, i: usize) -> PathBuf {
     dir.join(format!("frame_{i:05}.png"))
@@ -84,6 +105,15 @@ impl Writer {
             Sink::Video(path) => {
                 let mut child = ffmpeg(&path, width, height, fps)?;
                 let mut stdin = child.stdin.take().ok_or("ffmpeg: no stdin")?;
+                // Drained on its own thread: a chatty ffmpeg must not block on a full pipe
+                // while relief blocks writing frames to it.
+                let said = child.stderr.take().map(|mut err| {
+                    std::thread::spawn(move || {
+                        let mut text = String::new();
+                        let _ = std::io::Read::read_to_string(&mut err, &mut text);
+                        text
+                    })
+                });
                 std::thread::spawn(move || -> Result<usize, String> {
                     let mut count = 0;
                     let mut failed = None;
@@ -96,7 +126,8 @@ impl Writer {
                         count += 1;
                     }
                     drop(stdin);
-                    finish_ffmpeg(child, &path, failed)?;
+                    let said = said.and_then(|h| h.join().ok()).unwrap_or_default();
+                    finish_ffmpeg(child, &path, failed, &said)?;
                     Ok(count)
                 })
             }
@@ -179,19 +210,21 @@ fn ffmpeg(path: &Path, width: u32, height: u32, fps: f64) -> Result<Child, Strin
     })
 }
 
-fn finish_ffmpeg(child: Child, path: &Path, failed: Option<String>) -> Result<(), String> {
-    let out = child
-        .wait_with_output()
-        .map_err(|e| format!("ffmpeg: {e}"))?;
-    if out.status.success() && failed.is_none() {
+fn finish_ffmpeg(
+    mut child: Child,
+    path: &Path,
+    failed: Option<String>,
+    said: &str,
+) -> Result<(), String> {
+    let status = child.wait().map_err(|e| format!("ffmpeg: {e}"))?;
+    if status.success() && failed.is_none() {
         return Ok(());
     }
-    let said = String::from_utf8_lossy(&out.stderr);
     let first = said.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
     Err(format!(
         "{}: ffmpeg failed ({}){}{}",
         path.display(),
-        out.status,
+        status,
         if first.is_empty() { "" } else { ": " },
         first
     ))
@@ -256,25 +289,41 @@ pub struct Take<'a> {
     pub scripts: &'a crate::script::ScriptSet,
     pub textures: &'a [crate::textures::TextureImage],
     pub fps: f64,
-    pub frames: usize,
+    /// How many frames; None: until the timeline ends (closures may extend it as it plays),
+    /// at most [`MAX_UNTIL_END`] seconds of it.
+    pub frames: Option<usize>,
     /// Where `screenshot(name)` stills go (`<dir>/<name>.png`).
     pub stills: PathBuf,
 }
+
+/// The longest a timeline may play when `record` runs it to its end.
+pub const MAX_UNTIL_END: f64 = 3600.0;
 
 /// The number of frames for `duration` seconds at `fps`: both ends included.
 pub fn frame_count(duration: f64, fps: f64) -> usize {
     (duration * fps + 1e-6).floor() as usize + 1
 }
 
+/// How a recording went.
+#[derive(Debug, Default)]
+pub struct Recorded {
+    pub frames: usize,
+    /// Seconds of timeline recorded.
+    pub seconds: f64,
+    /// Events that failed and asserts that did not hold (each was also reported).
+    pub errors: usize,
+}
+
 /// Plays the timeline with a fixed timestep (frame i at i/fps) and records every frame.
-/// `progress` sees each frame's index; `report` each cue that is not a screenshot.
+/// `progress` sees (frames done, frames expected); `report` each failure or error. Each
+/// `screenshot(name)` is taken as its event fires, before later events of the same frame.
 pub fn record_timeline(
     take: &Take,
     mut scene: Scene,
     writer: Writer,
-    progress: &mut dyn FnMut(usize),
+    progress: &mut dyn FnMut(usize, usize),
     report: &mut dyn FnMut(crate::script::player::Cue),
-) -> Result<usize, String> {
+) -> Result<Recorded, String> {
     use crate::script::player::{Cue, Player};
     let gpu = take.offscreen.gpu();
     let renderer = &take.offscreen.renderer;
@@ -283,34 +332,79 @@ pub fn record_timeline(
     let mut player = Player::new(take.scripts);
     let mut host = super::host::RenderHost::new(gpu, renderer, take.scripts, take.textures);
     let mut stills: Option<CaptionPainter> = None;
-    for i in 0..take.frames {
+    let mut failed: Option<String> = None;
+    let mut errors = 0;
+    let mut i = 0;
+    loop {
+        let expected = take
+            .frames
+            .unwrap_or_else(|| frame_count(player.end(), take.fps));
+        let done = match take.frames {
+            Some(n) => i >= n,
+            None => i >= expected && player.finished(),
+        };
+        if done {
+            break;
+        }
         let t = i as f64 / take.fps;
+        if take.frames.is_none() && t > MAX_UNTIL_END {
+            return Err(format!(
+                "the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?); give --duration SECONDS"
+            ));
+        }
         let mut quit = false;
-        for cue in player.advance_to(take.scripts, &mut scene, t, Some(&mut host)) {
-            match cue {
+        player.advance_each(
+            take.scripts,
+            &mut scene,
+            t,
+            Some(&mut host),
+            &mut |now, captions, cue| match cue {
                 Cue::Screenshot { name, .. } => {
                     let painter = match &mut stills {
                         Some(p) => p,
-                        None => stills.insert(CaptionPainter::new(gpu)?),
+                        None => match CaptionPainter::new(gpu) {
+                            Ok(p) => stills.insert(p),
+                            Err(e) => {
+                                failed = Some(e);
+                                return;
+                            }
+                        },
                     };
-                    let img =
-                        super::render_captioned(gpu, renderer, &scene, painter, &player.captions())
-                            .map_err(|e| e.to_string())?;
-                    std::fs::create_dir_all(&take.stills)
-                        .map_err(|e| format!("{}: {e}", take.stills.display()))?;
-                    let path = take.stills.join(format!("{name}.png"));
-                    img.save(&path)
-                        .map_err(|e| format!("{}: {e}", path.display()))?;
+                    let saved = super::render_captioned(gpu, renderer, now, painter, captions)
+                        .map_err(|e| e.to_string())
+                        .and_then(|img| {
+                            std::fs::create_dir_all(&take.stills)
+                                .map_err(|e| format!("{}: {e}", take.stills.display()))?;
+                            let path = take.stills.join(format!("{name}.png"));
+                            img.save(&path)
+                                .map_err(|e| format!("{}: {e}", path.display()))
+                        });
+                    if let Err(e) = saved {
+                        failed = Some(e);
+                    }
                 }
                 Cue::Effect(crate::scene::Effect::Quit) => quit = true,
-                other => report(other),
-            }
+                Cue::Failure(_) | Cue::Error(_) => {
+                    errors += 1;
+                    report(cue);
+                }
+                Cue::Effect(_) => {}
+            },
+        );
+        if let Some(e) = failed {
+            return Err(e);
         }
         if quit {
             break;
         }
         recorder.frame(gpu, renderer, &scene, &player.captions())?;
-        progress(i);
+        i += 1;
+        progress(i, expected.max(i));
     }
-    recorder.finish()
+    let frames = recorder.finish()?;
+    Ok(Recorded {
+        frames,
+        seconds: frames.saturating_sub(1) as f64 / take.fps,
+        errors,
+    })
 }

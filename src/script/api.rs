@@ -536,6 +536,12 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         let (s, r) = (slot.clone(), rec.clone());
         move |pos: Position, cond: bool, message: String| -> Res<()> {
             if cond {
+                if with_session(&s, |_| Ok(()))?.is_none() {
+                    with_timeline(&r, |tl| {
+                        tl.passed += 1;
+                        Ok(())
+                    })?;
+                }
                 return Ok(());
             }
             schedule(&s, &r, Action::Fail(message), 0.0, pos)

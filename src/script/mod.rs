@@ -637,9 +637,19 @@ impl ScriptSet {
 
     /// A key press: the last script that binds `key` runs it, else the key table does.
     pub fn press(&self, key: Key, scene: &mut Scene) -> Result<Vec<Effect>, ScriptError> {
+        self.press_with(key, scene, None)
+    }
+
+    /// [`ScriptSet::press`] with a renderer for the binding's `probe`/`height`.
+    pub fn press_with(
+        &self,
+        key: Key,
+        scene: &mut Scene,
+        host: Option<&mut dyn Host>,
+    ) -> Result<Vec<Effect>, ScriptError> {
         for s in self.scripts.iter().rev() {
-            if let Some(result) = s.run_binding(key, scene) {
-                return result;
+            if let Some(binding) = s.bindings.iter().rev().find(|b| b.key == key) {
+                return s.call(&binding.f, scene, host).map(|done| done.effects);
             }
         }
         Ok(vec![scene.apply(crate::scene::Command::Key(key))])

@@ -8,6 +8,7 @@ use super::api::Host;
 use super::timeline::{Action, ActiveCaption, ActiveTween, CameraPath, Event};
 use super::{position_error, ScriptError, ScriptSet};
 use crate::capture::golden::Tolerance;
+use crate::scene::camera::{PHI_MAX, PHI_MIN};
 use crate::scene::props::Value;
 use crate::scene::{Command, Effect, Scene};
 use rhai::Position;
@@ -34,6 +35,16 @@ struct Pending {
     event: Event,
 }
 
+/// Events that may fire at one instant: a closure that schedules itself with `at(0, f)`
+/// (or an offset too small to move the clock) stops here instead of spinning forever.
+pub const MAX_EVENTS_PER_INSTANT: usize = 10_000;
+
+/// Timeline times on a nanosecond grid: `wait(0.1); wait(0.2)` lands on 0.3 exactly, as a
+/// frame at 3/10 s does.
+pub fn on_grid(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
+}
+
 pub struct Player {
     pending: Vec<Pending>,
     next: usize,
@@ -42,6 +53,10 @@ pub struct Player {
     tweens: Vec<ActiveTween>,
     captions: Vec<ActiveCaption>,
     paths: Vec<CameraPath>,
+    /// The instant events last fired at, and how many fired then.
+    instant: (f64, usize),
+    /// Top-level asserts that held at load.
+    passed: usize,
 }
 
 impl Player {
@@ -53,7 +68,10 @@ impl Player {
         for (script, s) in set.scripts.iter().enumerate() {
             pending.extend(s.timeline.events.iter().map(|e| Pending {
                 script,
-                event: e.clone(),
+                event: Event {
+                    t: on_grid(e.t),
+                    ..e.clone()
+                },
             }));
             paths.extend(s.timeline.paths.iter().cloned());
             end = end.max(s.timeline.end());
@@ -67,6 +85,8 @@ impl Player {
             tweens: Vec::new(),
             captions: Vec::new(),
             paths,
+            instant: (f64::NAN, 0),
+            passed: set.scripts.iter().map(|s| s.timeline.passed).sum(),
         }
     }
 
@@ -77,7 +97,7 @@ impl Player {
 
     /// When the scheduled timeline ends (0 for a script without one).
     pub fn end(&self) -> f64 {
-        self.end
+        on_grid(self.end)
     }
 
     /// Whether the scripts scheduled anything.
@@ -88,17 +108,18 @@ impl Player {
     /// Whether anything can check the frames: a screenshot, an assert, or a closure (which
     /// may assert).
     pub fn has_checks(&self) -> bool {
-        self.pending.iter().any(|p| {
-            matches!(
-                p.event.action,
-                Action::Screenshot { .. } | Action::Fail(_) | Action::Call(_)
-            )
-        })
+        self.passed > 0
+            || self.pending.iter().any(|p| {
+                matches!(
+                    p.event.action,
+                    Action::Screenshot { .. } | Action::Fail(_) | Action::Call(_)
+                )
+            })
     }
 
     /// True once every event has fired and the end is reached.
     pub fn finished(&self) -> bool {
-        self.next >= self.pending.len() && self.now >= self.end
+        self.next >= self.pending.len() && self.now >= on_grid(self.end)
     }
 
     /// The captions on screen now, oldest first.
@@ -110,27 +131,46 @@ impl Player {
             .collect()
     }
 
-    /// Plays on to time `t`, firing every event at or before it.
+    /// Plays on to time `t`, firing every event at or before it; returns what they asked for.
     pub fn advance_to(
         &mut self,
         set: &ScriptSet,
         scene: &mut Scene,
         t: f64,
-        mut host: Option<&mut dyn Host>,
+        host: Option<&mut dyn Host>,
     ) -> Vec<Cue> {
         let mut cues = Vec::new();
+        self.advance_each(set, scene, t, host, &mut |_, _, cue| cues.push(cue));
+        cues
+    }
+
+    /// [`Player::advance_to`], handing each cue to `on_cue` as its event fires, with the scene
+    /// and captions of that moment (so a screenshot shows what it should, not what later
+    /// events of the same frame made of it).
+    pub fn advance_each(
+        &mut self,
+        set: &ScriptSet,
+        scene: &mut Scene,
+        t: f64,
+        mut host: Option<&mut dyn Host>,
+        on_cue: &mut dyn FnMut(&Scene, &[&str], Cue),
+    ) {
+        let t = on_grid(t);
         while self.pending.get(self.next).is_some_and(|p| p.event.t <= t) {
-            if let Some(more) = self.step(set, scene, reborrow(&mut host)) {
-                cues.extend(more);
+            if let Some(cues) = self.step(set, scene, reborrow(&mut host)) {
+                let captions = self.captions();
+                for cue in cues {
+                    on_cue(scene, &captions, cue);
+                }
             }
         }
         self.move_to(set, scene, t);
-        cues
     }
 
     /// Jumps to `t` without firing what comes before it (a reloaded script picks up where the
     /// old one was, instead of replaying its presses).
     pub fn skip_to(&mut self, t: f64) {
+        let t = on_grid(t);
         while self.pending.get(self.next).is_some_and(|p| p.event.t <= t) {
             self.next += 1;
         }
@@ -155,6 +195,32 @@ impl Player {
         self.next += 1;
         self.move_to(set, scene, event.t.max(self.now));
         let mut cues = Vec::new();
+        if self.instant.0 == self.now {
+            self.instant.1 += 1;
+        } else {
+            self.instant = (self.now, 1);
+        }
+        if self.instant.1 > MAX_EVENTS_PER_INSTANT {
+            // Drop the rest of this instant: something keeps scheduling itself at it.
+            while self
+                .pending
+                .get(self.next)
+                .is_some_and(|p| p.event.t <= self.now)
+            {
+                self.next += 1;
+            }
+            let file = set.scripts.get(script).map_or("", |s| s.file.as_str());
+            cues.push(Cue::Error(position_error(
+                file,
+                event.pos,
+                format!(
+                    "more than {MAX_EVENTS_PER_INSTANT} events at {:.3} s: does a closure schedule \
+                     itself with at(0, ..)? the rest of this instant is skipped",
+                    self.now
+                ),
+            )));
+            return Some(cues);
+        }
         self.fire(set, scene, script, event.action, event.pos, &mut cues, host);
         Some(cues)
     }
@@ -167,12 +233,13 @@ impl Player {
         }
         apply_tweens(&mut self.tweens, self.now, scene);
         for path in &self.paths {
-            // A step may jump over a path's end: land exactly on its last key.
-            if path.start() <= self.now && before <= path.end() {
+            // A step may jump over a path's end: land exactly on its last key, once (a
+            // camera() at the end then stays). The spline may overshoot: clamp to the ranges.
+            if path.start() <= self.now && before < path.end() {
                 if let Some((theta, phi, dist)) = path.at(self.now.min(path.end())) {
                     scene.camera.theta = theta as f32;
-                    scene.camera.phi = phi as f32;
-                    scene.camera.dist = dist as f32;
+                    scene.camera.phi = (phi as f32).clamp(PHI_MIN, PHI_MAX);
+                    scene.camera.dist = (dist as f32).clamp(0.1, 1000.0);
                 }
             }
         }
@@ -196,7 +263,7 @@ impl Player {
         };
         let error = |message: String| Cue::Error(position_error(&s.file, pos, message));
         match action {
-            Action::Key(key) => match set.press(key, scene) {
+            Action::Key(key) => match set.press_with(key, scene, host) {
                 Ok(effects) => cues.extend(
                     effects
                         .into_iter()
@@ -241,15 +308,11 @@ impl Player {
                             .map(Cue::Effect),
                     );
                     for (offset, action, pos) in done.actions {
-                        if offset > 0.0 {
-                            self.insert(
-                                script,
-                                Event {
-                                    t: self.now + offset,
-                                    action,
-                                    pos,
-                                },
-                            );
+                        if offset > 0.0 || matches!(action, Action::Call(_)) {
+                            // Closures run as events of their own (at this instant for
+                            // at(0, f)), never nested inside this one.
+                            let t = on_grid(self.now + offset);
+                            self.insert(script, Event { t, action, pos });
                         } else {
                             self.fire(set, scene, script, action, pos, cues, None);
                         }
@@ -290,11 +353,14 @@ impl Player {
                 ))),
                 Err(e) => cues.push(error(format!("tween: {e}"))),
             },
-            Action::Caption { text, duration } => self.captions.push(ActiveCaption {
-                text,
-                start: self.now,
-                duration,
-            }),
+            Action::Caption { text, duration } => {
+                self.end = self.end.max(self.now + duration);
+                self.captions.push(ActiveCaption {
+                    text,
+                    start: self.now,
+                    duration,
+                })
+            }
             Action::Screenshot { name, tolerance } => cues.push(Cue::Screenshot {
                 file: s.file.clone(),
                 name,
@@ -471,5 +537,74 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_closure_that_schedules_itself_at_once_stops_with_an_error() {
+        for src in [
+            "fn again() { at(0, Fn(\"again\")); }\nat(0, Fn(\"again\"));\nwait(1);\npress(\"g\");\n",
+            "fn again() { at(1e-20, Fn(\"again\")); }\nat(0.5, Fn(\"again\"));\nwait(1);\npress(\"g\");\n",
+        ] {
+            let set = set_of(src);
+            let (scene, cues, p) = play(&set, &[2.0]);
+            let errors: Vec<String> = cues
+                .iter()
+                .filter_map(|c| match c {
+                    Cue::Error(e) => Some(e.to_string()),
+                    _ => None,
+                })
+                .collect();
+            assert_eq!(errors.len(), 1, "{src}: {errors:?}");
+            assert!(errors[0].contains("more than 10000 events"), "{}", errors[0]);
+            assert!(scene.wireframe, "the timeline plays on after the runaway instant");
+            assert!(p.finished());
+        }
+    }
+
+    #[test]
+    fn times_sit_on_a_grid_and_a_camera_at_a_paths_end_stays() {
+        let set = set_of("wait(0.1);\nwait(0.2);\npress(\"g\");\n");
+        let (scene, _, _) = play(&set, &[0.3]);
+        assert!(scene.wireframe, "0.1 + 0.2 is 0.3 on the timeline");
+        let set = set_of("camera_path([#{t: 0, theta: -90, phi: 80, dist: 10}, #{t: 1, theta: 0, phi: 60, dist: 9}]);\nwait(1);\ncamera(45, 30, 5);\nwait(1);\n");
+        let (scene, _, _) = play(&set, &[0.5, 1.0, 1.5, 2.0]);
+        assert_eq!(
+            (scene.camera.theta, scene.camera.phi, scene.camera.dist),
+            (45.0, 30.0, 5.0)
+        );
+        // Keys out of range, or a spline that overshoots, stay inside the camera's ranges.
+        let set = set_of("camera_path([#{t: 0, theta: 0, phi: 5, dist: 1}, #{t: 1, theta: 0, phi: 5, dist: 1}, #{t: 1.05, theta: 0, phi: 175, dist: 1}, #{t: 5, theta: 0, phi: 175, dist: 1}]);\n");
+        for t in [0.9, 2.0] {
+            let (scene, _, _) = play(&set, &[t]);
+            assert!(
+                (0.01..=179.99).contains(&scene.camera.phi),
+                "{t}: {}",
+                scene.camera.phi
+            );
+        }
+    }
+
+    #[test]
+    fn closure_work_extends_the_end_and_nested_closures_get_the_host() {
+        let set = set_of("at(1, || { caption(\"bye\", 3); at(0, || press(\"g\")); });\n");
+        let mut scene = Scene::default();
+        let mut p = Player::new(&set);
+        assert_eq!(p.end(), 1.0);
+        p.advance_to(&set, &mut scene, 1.0, None);
+        assert_eq!(
+            p.end(),
+            4.0,
+            "the caption started in the closure ends at 4 s"
+        );
+        assert!(
+            scene.wireframe,
+            "at(0, f) inside a closure ran at the same instant"
+        );
+        assert!(!p.finished());
+        let checks = set_of("assert(1 + 1 == 2, \"math\");\n");
+        assert!(
+            Player::new(&checks).has_checks(),
+            "a top-level assert that held is a check"
+        );
     }
 }

@@ -182,6 +182,8 @@ pub struct Timeline {
     pub tolerance: Tolerance,
     /// `size(w, h)`: the frame size for `relief test` and `relief record`.
     pub size: Option<(u32, u32)>,
+    /// Top-level asserts that held when the script loaded (they count as checks).
+    pub passed: usize,
 }
 
 impl Timeline {
