@@ -375,16 +375,6 @@ impl Script {
         })
     }
 
-    /// Runs the binding of `key` on `scene`: all or nothing (an error leaves it unchanged).
-    pub fn run_binding(
-        &self,
-        key: Key,
-        scene: &mut Scene,
-    ) -> Option<Result<Vec<Effect>, ScriptError>> {
-        let binding = self.bindings.iter().rev().find(|b| b.key == key)?;
-        Some(self.call(&binding.f, scene, None).map(|done| done.effects))
-    }
-
     /// Calls a closure of this script on `scene`, all or nothing. With a `host`, the closure
     /// runs on a helper thread while this (the GL) thread answers its `probe`/`height` calls.
     pub fn call(
@@ -635,7 +625,8 @@ impl ScriptSet {
             .collect()
     }
 
-    /// A key press: the last script that binds `key` runs it, else the key table does.
+    /// A key press: the last script that binds `key` runs it (all or nothing: an error
+    /// leaves the scene unchanged), else the key table does.
     pub fn press(&self, key: Key, scene: &mut Scene) -> Result<Vec<Effect>, ScriptError> {
         self.press_with(key, scene, None)
     }

@@ -177,11 +177,6 @@ impl Player {
         self.now = self.now.max(t);
     }
 
-    /// When the next pending event is due, if any is left.
-    pub fn next_time(&self) -> Option<f64> {
-        self.pending.get(self.next).map(|p| p.event.t)
-    }
-
     /// Plays on to the next pending event and fires it alone (None when none is left), so a
     /// caller can take a screenshot between two events that share a time.
     pub fn step(
