@@ -418,9 +418,13 @@ impl App {
                     let on_cue = &mut |now: &Scene, _: &[&str], cue: Cue| match cue {
                         // Taken as its event fires, before later events of this frame.
                         Cue::Screenshot { name, .. } => {
-                            save_frame(&gl.gpu, renderer, now, &root.join(format!("{name}.png")))
+                            save_frame(&gl.gpu, renderer, now, &root.join(format!("{name}.png")));
+                            true
                         }
-                        other => cues.push(other),
+                        other => {
+                            cues.push(other);
+                            true
+                        }
                     };
                     player.advance_each(set, &mut self.scene, t, Some(&mut host), on_cue);
                 }

@@ -6,6 +6,7 @@
 use crate::caption::CaptionPainter;
 use crate::capture::golden;
 use crate::capture::host::RenderHost;
+use crate::capture::record::MAX_UNTIL_END;
 use crate::capture::{render_captioned, Offscreen};
 use crate::scene::Effect;
 use crate::script::player::{Cue, Player};
@@ -169,56 +170,58 @@ fn run_one(
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
-    let end = player.end();
     let mut taken: Vec<String> = Vec::new();
-    loop {
-        let cues = match player.step(&set, &mut scene, Some(&mut host)) {
-            Some(cues) => cues,
-            None => {
-                let last = player.advance_to(&set, &mut scene, end, Some(&mut host));
-                if last.is_empty() {
-                    break;
-                }
-                last
-            }
-        };
-        let mut quit = false;
-        for cue in cues {
+    let mut failed: Option<String> = None;
+    // Until the timeline ends, as it plays: closures may schedule past the first end.
+    while !player.finished() {
+        if player.now() > MAX_UNTIL_END {
+            return Err(format!(
+                "{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)",
+                script.display()
+            ));
+        }
+        let end = player.end();
+        let going = player.advance_each(&set, &mut scene, end, Some(&mut host), &mut |now, lines, cue| {
             match cue {
-                Cue::Screenshot {
-                    name, tolerance, ..
-                } => {
+                Cue::Screenshot { name, tolerance, .. } => {
                     if taken.contains(&name) {
                         case.failures.push(format!(
                             "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
                             script.display()
                         ));
-                        continue;
+                        return true;
                     }
                     taken.push(name.clone());
                     case.screenshots += 1;
-                    let img = render_captioned(gpu, renderer, &scene, captions, &player.captions())
-                        .map_err(|e| e.to_string())?;
+                    let img = match render_captioned(gpu, renderer, now, captions, lines) {
+                        Ok(img) => img,
+                        Err(e) => {
+                            failed = Some(e.to_string());
+                            return false;
+                        }
+                    };
                     let golden = goldens.join(format!("{name}.png"));
                     let existed = golden.exists();
-                    match golden::check(
-                        &img,
-                        &golden,
-                        &format!("{stem}/{name}"),
-                        &tolerance,
-                        opts.bless,
-                    ) {
+                    match golden::check(&img, &golden, &format!("{stem}/{name}"), &tolerance, opts.bless) {
                         Ok(_) if opts.bless && !existed => case.blessed += 1,
                         Ok(_) => {}
                         Err(e) => case.failures.push(format!("{e} [{}]", gpu.info())),
                     }
+                    true
                 }
-                Cue::Failure(e) | Cue::Error(e) => case.failures.push(e.to_string()),
-                Cue::Effect(Effect::Quit) => quit = true,
-                Cue::Effect(_) => {}
+                Cue::Failure(e) | Cue::Error(e) => {
+                    case.failures.push(e.to_string());
+                    true
+                }
+                // q stops the timeline: nothing after it runs.
+                Cue::Effect(Effect::Quit) => false,
+                Cue::Effect(_) => true,
             }
+        });
+        if let Some(e) = failed {
+            return Err(e);
         }
-        if quit {
+        if !going {
             break;
         }
     }

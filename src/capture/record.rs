@@ -274,6 +274,11 @@ impl Recorder {
         self.fb.size()
     }
 
+    /// The painter that burns captions into the frames (stills use it too).
+    pub fn captions(&mut self) -> &mut CaptionPainter {
+        &mut self.captions
+    }
+
     /// Drains the ring and the writer; returns how many frames were written.
     pub fn finish(mut self) -> Result<usize, String> {
         while let Some(done) = self.ring.take() {
@@ -331,7 +336,6 @@ pub fn record_timeline(
     let mut recorder = Recorder::new(gpu, w, h, writer)?;
     let mut player = Player::new(take.scripts);
     let mut host = super::host::RenderHost::new(gpu, renderer, take.scripts, take.textures);
-    let mut stills: Option<CaptionPainter> = None;
     let mut failed: Option<String> = None;
     let mut errors = 0;
     let mut i = 0;
@@ -352,49 +356,44 @@ pub fn record_timeline(
                 "the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?); give --duration SECONDS"
             ));
         }
-        let mut quit = false;
-        player.advance_each(
+        let going = player.advance_each(
             take.scripts,
             &mut scene,
             t,
             Some(&mut host),
             &mut |now, captions, cue| match cue {
                 Cue::Screenshot { name, .. } => {
-                    let painter = match &mut stills {
-                        Some(p) => p,
-                        None => match CaptionPainter::new(gpu) {
-                            Ok(p) => stills.insert(p),
-                            Err(e) => {
-                                failed = Some(e);
-                                return;
-                            }
-                        },
-                    };
-                    let saved = super::render_captioned(gpu, renderer, now, painter, captions)
-                        .map_err(|e| e.to_string())
-                        .and_then(|img| {
-                            std::fs::create_dir_all(&take.stills)
-                                .map_err(|e| format!("{}: {e}", take.stills.display()))?;
-                            let path = take.stills.join(format!("{name}.png"));
-                            img.save(&path)
-                                .map_err(|e| format!("{}: {e}", path.display()))
-                        });
+                    // The recorder's caption painter serves the stills too.
+                    let saved =
+                        super::render_captioned(gpu, renderer, now, recorder.captions(), captions)
+                            .map_err(|e| e.to_string())
+                            .and_then(|img| {
+                                std::fs::create_dir_all(&take.stills)
+                                    .map_err(|e| format!("{}: {e}", take.stills.display()))?;
+                                let path = take.stills.join(format!("{name}.png"));
+                                img.save(&path)
+                                    .map_err(|e| format!("{}: {e}", path.display()))
+                            });
                     if let Err(e) = saved {
                         failed = Some(e);
+                        return false;
                     }
+                    true
                 }
-                Cue::Effect(crate::scene::Effect::Quit) => quit = true,
+                // q stops the recording: nothing after it runs.
+                Cue::Effect(crate::scene::Effect::Quit) => false,
                 Cue::Failure(_) | Cue::Error(_) => {
                     errors += 1;
                     report(cue);
+                    true
                 }
-                Cue::Effect(_) => {}
+                Cue::Effect(_) => true,
             },
         );
         if let Some(e) = failed {
             return Err(e);
         }
-        if quit {
+        if !going {
             break;
         }
         recorder.frame(gpu, renderer, &scene, &player.captions())?;

@@ -140,31 +140,40 @@ impl Player {
         host: Option<&mut dyn Host>,
     ) -> Vec<Cue> {
         let mut cues = Vec::new();
-        self.advance_each(set, scene, t, host, &mut |_, _, cue| cues.push(cue));
+        self.advance_each(set, scene, t, host, &mut |_, _, cue| {
+            cues.push(cue);
+            true
+        });
         cues
     }
 
     /// [`Player::advance_to`], handing each cue to `on_cue` as its event fires, with the scene
     /// and captions of that moment (so a screenshot shows what it should, not what later
-    /// events of the same frame made of it).
+    /// events of the same frame made of it). `on_cue` returns false to stop playing there
+    /// (a quit); then nothing after that event fires and this returns false.
     pub fn advance_each(
         &mut self,
         set: &ScriptSet,
         scene: &mut Scene,
         t: f64,
         mut host: Option<&mut dyn Host>,
-        on_cue: &mut dyn FnMut(&Scene, &[&str], Cue),
-    ) {
+        on_cue: &mut dyn FnMut(&Scene, &[&str], Cue) -> bool,
+    ) -> bool {
         let t = on_grid(t);
         while self.pending.get(self.next).is_some_and(|p| p.event.t <= t) {
             if let Some(cues) = self.step(set, scene, reborrow(&mut host)) {
                 let captions = self.captions();
+                let mut going = true;
                 for cue in cues {
-                    on_cue(scene, &captions, cue);
+                    going &= on_cue(scene, &captions, cue);
+                }
+                if !going {
+                    return false;
                 }
             }
         }
         self.move_to(set, scene, t);
+        true
     }
 
     /// Jumps to `t` without firing what comes before it (a reloaded script picks up where the
@@ -177,9 +186,8 @@ impl Player {
         self.now = self.now.max(t);
     }
 
-    /// Plays on to the next pending event and fires it alone (None when none is left), so a
-    /// caller can take a screenshot between two events that share a time.
-    pub fn step(
+    /// Plays on to the next pending event and fires it alone (None when none is left).
+    fn step(
         &mut self,
         set: &ScriptSet,
         scene: &mut Scene,
