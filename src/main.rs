@@ -248,14 +248,7 @@ fn shot(
         if print_state {
             if timeline {
                 // No renderer: probe() in the timeline reports that it needs one.
-                let mut player = player;
-                for cue in player.advance_to(&surfaces, &mut scene, time.unwrap_or(0.0), None) {
-                    if let relief::script::player::Cue::Failure(e)
-                    | relief::script::player::Cue::Error(e) = cue
-                    {
-                        eprintln!("{e}");
-                    }
-                }
+                play_to(None, &surfaces, &mut scene, player, time.unwrap_or(0.0));
             }
             print(&scene);
             return Ok(());
@@ -279,9 +272,8 @@ fn shot(
     };
     let captions = if timeline {
         play_to(
-            &offscreen,
+            Some((&offscreen, &images)),
             &surfaces,
-            &images,
             &mut scene,
             player,
             time.unwrap_or(0.0),
@@ -489,21 +481,19 @@ fn test(
 /// its errors are reported on stderr (each event that fails changes nothing). Returns the
 /// captions on screen then.
 fn play_to(
-    offscreen: &Offscreen,
+    renderer: Option<(&Offscreen, &[TextureImage])>,
     scripts: &ScriptSet,
-    images: &[TextureImage],
     scene: &mut Scene,
     mut player: relief::script::player::Player,
     t: f64,
 ) -> Vec<String> {
+    use relief::capture::host::RenderHost;
+    use relief::script::api::Host;
     use relief::script::player::Cue;
-    let mut host = relief::capture::host::RenderHost::new(
-        offscreen.gpu(),
-        &offscreen.renderer,
-        scripts,
-        images,
-    );
-    for cue in player.advance_to(scripts, scene, t, Some(&mut host)) {
+    let mut host =
+        renderer.map(|(o, images)| RenderHost::new(o.gpu(), &o.renderer, scripts, images));
+    let host = host.as_mut().map(|h| h as &mut dyn Host);
+    for cue in player.advance_to(scripts, scene, t, host) {
         if let Cue::Failure(e) | Cue::Error(e) = cue {
             eprintln!("{e}");
         }
