@@ -1,10 +1,12 @@
 //! Live reload, headless: real files in a temp workspace, the real notify watcher, the real
 //! renderer. Each test asserts on the rendered frame (and the live program's source hash).
 
+mod common;
+
 use relief::capture::Offscreen;
 use relief::live::Live;
 use relief::render::{Kind, Sources};
-use relief::scene::{Command, Scene};
+use relief::scene::Scene;
 use relief::watch::{Batch, Watcher};
 use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -40,24 +42,14 @@ impl Harness {
         Workspace::init(&dir).unwrap();
         std::fs::write(dir.join("shaders/tint.glsl"), TINT).unwrap();
         std::fs::write(dir.join("shaders/surface.frag"), frag([10, 20, 30])).unwrap();
-        let mut ws = Workspace::open(&dir).unwrap();
-        ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
-        let (images, bad) = ws.load_textures();
-        assert!(bad.is_empty());
-        let (o, _) = Offscreen::new(&ws, &images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
-        let live = Live::new(&ws, &o.renderer);
-        let (tx, rx) = mpsc::channel();
-        let watcher = live
-            .watch(move |b| {
-                let _ = tx.send(b);
-            })
-            .unwrap();
-        let mut scene = Scene::default();
-        scene.apply(Command::Resize {
-            width: 400,
-            height: 400,
-        });
-        scene.apply(Command::TextureCount(o.renderer.texture_count()));
+        let common::live::Rig {
+            ws,
+            o,
+            live,
+            rx,
+            scene,
+            watcher,
+        } = common::live::start(&dir, 400);
         let h = Harness {
             dir,
             ws,

@@ -16,11 +16,13 @@
 //! `cargo test --test soak -- --nocapture` prints the timings, memory and object counts.
 //! `RELIEF_SOAK_CYCLES=N` runs another number of cycles (for a quick look; CI runs 1,000).
 
+mod common;
+
 use relief::capture::Offscreen;
 use relief::gpu::{program, texture};
 use relief::live::{Live, Outcome};
 use relief::render::{Kind, Refresh, Sources};
-use relief::scene::{Command, Scene};
+use relief::scene::Scene;
 use relief::textures::shown;
 use relief::watch::{Batch, Watcher};
 use relief::workspace::Workspace;
@@ -203,24 +205,14 @@ impl Harness {
         Workspace::init(&dir).unwrap();
         std::fs::write(dir.join("shaders/soak_tint.glsl"), TINT).unwrap();
         std::fs::write(dir.join("shaders/surface.frag"), frag([10, 20, 30])).unwrap();
-        let mut ws = Workspace::open(&dir).unwrap();
-        ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
-        let (images, bad) = ws.load_textures();
-        assert!(bad.is_empty());
-        let (o, _) = Offscreen::new(&ws, &images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
-        let live = Live::new(&ws, &o.renderer);
-        let (tx, rx) = mpsc::channel();
-        let watcher = live
-            .watch(move |b| {
-                let _ = tx.send(b);
-            })
-            .unwrap();
-        let mut scene = Scene::default();
-        scene.apply(Command::Resize {
-            width: SIZE,
-            height: SIZE,
-        });
-        scene.apply(Command::TextureCount(o.renderer.texture_count()));
+        let common::live::Rig {
+            ws,
+            o,
+            live,
+            rx,
+            scene,
+            watcher,
+        } = common::live::start(&dir, SIZE);
         let h = Harness {
             dir,
             ws,

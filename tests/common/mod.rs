@@ -1,6 +1,8 @@
 //! Shared helpers for the headless render tests.
 #![allow(dead_code)]
 
+pub mod live;
+
 use image::{Rgba32FImage, RgbaImage};
 use relief::capture::Offscreen;
 use relief::render::Output;
