@@ -419,16 +419,21 @@ fn stmt() -> impl Strategy<Value = String> {
     ]
 }
 
+/// A param, a helper and a surface with `body`, as a closure or a named function.
+fn surface_script(body: &str, closure: bool) -> String {
+    let surface = if closure {
+        format!("surface(\"s\", |x, y| {{\n{body}}});\n")
+    } else {
+        format!("fn surf(x, y) {{\n{body}}}\nsurface(\"s\", surf);\n")
+    };
+    format!("param(\"h\", 0.5, 0, 2);\nfn g(a, b) {{ a * b + 1.0 }}\n{surface}")
+}
+
 /// A whole script: a param, a helper, a surface made of statements and a final expression.
 fn grammar_script() -> impl Strategy<Value = String> {
     (prop::collection::vec(stmt(), 0..5), expr(), any::<bool>()).prop_map(|(stmts, e, closure)| {
         let body = format!("    let s = 0.0;\n    {}\n    {e}\n", stmts.join("\n    "));
-        let surface = if closure {
-            format!("surface(\"s\", |x, y| {{\n{body}}});\n")
-        } else {
-            format!("fn surf(x, y) {{\n{body}}}\nsurface(\"s\", surf);\n")
-        };
-        format!("param(\"h\", 0.5, 0, 2);\nfn g(a, b) {{ a * b + 1.0 }}\n{surface}")
+        surface_script(&body, closure)
     })
 }
 
@@ -520,12 +525,7 @@ fn typed_script() -> impl Strategy<Value = String> {
                 })
                 .collect();
             let body = format!("    let s = 0.0;\n{body}    s + {e}\n");
-            let surface = if closure {
-                format!("surface(\"s\", |x, y| {{\n{body}}});\n")
-            } else {
-                format!("fn surf(x, y) {{\n{body}}}\nsurface(\"s\", surf);\n")
-            };
-            format!("param(\"h\", 0.5, 0, 2);\nfn g(a, b) {{ a * b + 1.0 }}\n{surface}")
+            surface_script(&body, closure)
         })
 }
 
