@@ -25,15 +25,19 @@ pub enum Sink {
     Video(PathBuf),
 }
 
+/// A path's extension in lower case ("" when it has none).
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default()
+}
+
 impl Sink {
     /// `.mp4`, `.webm`, `.mkv`, `.mov` and `.gif` are videos; anything else is a folder.
     pub fn for_output(path: &Path) -> Sink {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        match ext.as_deref() {
-            Some("mp4" | "webm" | "mkv" | "mov" | "gif") => Sink::Video(path.to_path_buf()),
+        match extension(path).as_str() {
+            "mp4" | "webm" | "mkv" | "mov" | "gif" => Sink::Video(path.to_path_buf()),
             _ => Sink::Pngs(path.to_path_buf()),
         }
     }
@@ -169,14 +173,9 @@ impl Writer {
 
 fn ffmpeg(path: &Path, width: u32, height: u32, fps: f64) -> Result<Child, String> {
     let shown = path.display();
-    let codec: &[&str] = match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("webm") => &["-c:v", "libvpx-vp9", "-b:v", "0", "-crf", "32"],
-        Some("gif") => &[],
+    let codec: &[&str] = match extension(path).as_str() {
+        "webm" => &["-c:v", "libvpx-vp9", "-b:v", "0", "-crf", "32"],
+        "gif" => &[],
         _ => &["-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18"],
     };
     let size = format!("{width}x{height}");
