@@ -80,6 +80,11 @@ fn with_session<T>(
     }
 }
 
+/// Whether a closure is running (else the script's top level is).
+fn in_closure(slot: &Slot) -> Res<bool> {
+    Ok(with_session(slot, |_| Ok(()))?.is_some())
+}
+
 fn with_timeline<T>(rec: &Recorder, f: impl FnOnce(&mut Timeline) -> Result<T, String>) -> Res<T> {
     let mut guard = rec
         .lock()
@@ -354,7 +359,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
     let (s, r) = (slot.clone(), rec.clone());
     engine.register_fn("wait", move |seconds_: Dynamic| -> Res<()> {
         let dt = seconds("wait", &seconds_)?;
-        if with_session(&s, |_| Ok(()))?.is_some() {
+        if in_closure(&s)? {
             return Err(
                 "wait() works at the top level of a script; inside a closure use at(seconds, f)"
                     .into(),
@@ -465,7 +470,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
     let camera_path = {
         let (s, r) = (slot.clone(), rec.clone());
         move |keys: rhai::Array, options: Option<Map>| -> Res<()> {
-            if with_session(&s, |_| Ok(()))?.is_some() {
+            if in_closure(&s)? {
                 return Err("camera_path() works at the top level of a script".into());
             }
             let mut frames = Vec::new();
@@ -536,7 +541,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         let (s, r) = (slot.clone(), rec.clone());
         move |pos: Position, cond: bool, message: String| -> Res<()> {
             if cond {
-                if with_session(&s, |_| Ok(()))?.is_none() {
+                if !in_closure(&s)? {
                     with_timeline(&r, |tl| {
                         tl.passed += 1;
                         Ok(())
