@@ -150,7 +150,7 @@ pub fn run(workspace: Workspace, scene: Scene, textures: Vec<TextureImage>) -> R
 
 impl App {
     fn window(&self) -> Option<&Window> {
-        self.gl.as_ref().map(|g| &g.window)
+        self.gl.as_ref().map(|g| g.window())
     }
 
     fn redraw(&self) {
@@ -368,8 +368,8 @@ impl App {
             Some(first) => format!("{TITLE} — error: {first}"),
             None => TITLE.to_string(),
         };
-        gl.window.set_title(&title);
-        gl.window.request_redraw();
+        gl.window().set_title(&title);
+        gl.window().request_redraw();
     }
 
     /// F12: the current frame through the same off-screen path as `relief shot`.
@@ -466,14 +466,14 @@ impl App {
                 workspace: &workspace,
             };
             let painted = overlay.paint(
-                &gl.window,
+                gl.window(),
                 (width, height),
                 &self.scene,
                 &figures,
                 &captions,
             );
             if painted.repaint || !painted.changes.is_empty() {
-                gl.window.request_redraw();
+                gl.window().request_redraw();
             }
             for (name, v) in painted.changes {
                 if let Err(e) = self.scene.set(&name, crate::scene::props::Value::Float(v)) {
@@ -488,7 +488,7 @@ impl App {
         }
         let timeline = self.playing && self.player.as_ref().is_some_and(|p| !p.finished());
         if !self.scene.paused || timeline || self.recording.is_some() {
-            gl.window.request_redraw();
+            gl.window().request_redraw();
         }
         if stop_recording {
             self.toggle_recording();
@@ -549,7 +549,7 @@ impl ApplicationHandler<UserEvent> for App {
                 return;
             }
         }
-        match Overlay::new(&gl.gpu, &gl.window) {
+        match Overlay::new(&gl.gpu, gl.window()) {
             Ok(o) => self.overlay = Some(o),
             Err(e) => eprintln!("relief: {e} (running without the overlay)"),
         }
@@ -568,7 +568,7 @@ impl ApplicationHandler<UserEvent> for App {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let consumed = match (&mut self.overlay, &self.gl) {
-            (Some(overlay), Some(gl)) => overlay.on_event(&gl.window, &event),
+            (Some(overlay), Some(gl)) => overlay.on_event(gl.window(), &event),
             _ => false,
         };
         let mouse = matches!(

@@ -282,18 +282,28 @@ fn an_old_opengl_is_named_with_its_version() {
 
 #[test]
 fn no_gl_driver_at_all_is_one_clear_line() {
-    // With no EGL vendor library, there is no context to be had: the message says what to do.
+    // With no EGL vendor library and no display, neither the EGL device nor the hidden
+    // window can give a context: one line names both reasons.
     let dir = temp("no-gl");
     let out = dir.join("x.png");
-    let o = relief_env(
-        &["shot", "-o", out.to_str().unwrap()],
-        "__EGL_VENDOR_LIBRARY_FILENAMES",
-        "/nonexistent.json",
-    );
+    let o = Command::new(env!("CARGO_BIN_EXE_relief"))
+        .args(["shot", "-o", out.to_str().unwrap()])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent.json")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("RELIEF_HEADLESS")
+        .output()
+        .expect("run relief");
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("EGL"), "{err}");
+    assert!(
+        err.starts_with("relief: no OpenGL context: EGL device: cannot list EGL devices")
+            && err.contains("; hidden window: DISPLAY is not set"),
+        "{err}"
+    );
+    assert!(!out.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

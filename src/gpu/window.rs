@@ -1,5 +1,8 @@
 //! A window with an OpenGL 4.1+ core context, through glutin-winit (GLX or EGL on X11, WGL,
 //! CGL). Only creation, resize and present live here; drawing goes through [`Gpu`].
+//!
+//! [`WindowContext::create`] also serves the headless fallback (`super::headless`): the same
+//! context on a window that is never shown, for machines without an EGL device.
 
 use super::{Gpu, GpuError};
 use glutin::config::{ConfigTemplateBuilder, GlConfig};
@@ -12,48 +15,65 @@ use glutin::surface::{Surface, SwapInterval, WindowSurface};
 use glutin_winit::{DisplayBuilder, GlWindow};
 use raw_window_handle::HasWindowHandle;
 use std::num::NonZeroU32;
-use winit::event_loop::ActiveEventLoop;
+use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowAttributes};
 
-pub struct WindowGl {
-    // Field order is drop order: GL objects, then the surface and context, then the window.
-    pub gpu: Gpu,
+/// The event loop a window is made on: the running one (the app) or one that never runs
+/// (the headless fallback).
+#[derive(Clone, Copy)]
+pub enum Loop<'a> {
+    Active(&'a ActiveEventLoop),
+    Idle(&'a EventLoop<()>),
+}
+
+/// Prefer a config without multisampling: the lab's images are aliased, and the window
+/// should match headless shots.
+fn pick(configs: Box<dyn Iterator<Item = glutin::config::Config> + '_>) -> glutin::config::Config {
+    configs
+        .reduce(|a, b| {
+            if b.num_samples() < a.num_samples() {
+                b
+            } else {
+                a
+            }
+        })
+        .expect("the display offers no OpenGL config")
+}
+
+/// A window, its surface and the context current on it.
+pub struct WindowContext {
+    // Field order is drop order: the surface and context, then the window.
     surface: Surface<WindowSurface>,
     context: PossiblyCurrentContext,
     pub window: Window,
+    /// The window-system API that made the context, e.g. "GLX 1.4" or "WGL".
+    pub api: String,
+}
+
+pub struct WindowGl {
+    // Field order is drop order: GL objects, then the surface, context and window.
+    pub gpu: Gpu,
+    parts: WindowContext,
 }
 
 fn err(what: &str, e: impl std::fmt::Display) -> GpuError {
     GpuError::Context(format!("{what}: {e}"))
 }
 
-impl WindowGl {
-    pub fn new(
-        event_loop: &ActiveEventLoop,
+impl WindowContext {
+    /// Opens a window with `attributes` and makes a 4.1 core context current on it. Returns
+    /// the loaded GL functions beside the window (the caller wraps them in a [`Gpu`]).
+    pub fn create(
+        event_loop: Loop,
         attributes: WindowAttributes,
-    ) -> Result<WindowGl, GpuError> {
+    ) -> Result<(glow::Context, WindowContext), GpuError> {
         let template = ConfigTemplateBuilder::new().with_depth_size(24);
-        let (window, config) = DisplayBuilder::new()
-            .with_window_attributes(Some(attributes))
-            .build(event_loop, template, |configs| {
-                // Prefer a config without multisampling: the lab's images are aliased, and
-                // the window should match headless shots.
-                configs
-                    .reduce(|a, b| {
-                        if b.num_samples() < a.num_samples() {
-                            b
-                        } else {
-                            a
-                        }
-                    })
-                    .expect("the display offers no OpenGL config")
-            })
-            .map_err(|e| {
-                err(
-                    "cannot open a window (is DISPLAY set? use `relief shot` headless)",
-                    e,
-                )
-            })?;
+        let builder = DisplayBuilder::new().with_window_attributes(Some(attributes));
+        let built = match event_loop {
+            Loop::Active(l) => builder.build(l, template, pick),
+            Loop::Idle(l) => builder.build(l, template, pick),
+        };
+        let (window, config) = built.map_err(|e| err("cannot open a window", e))?;
         let window =
             window.ok_or_else(|| GpuError::Context("the window was not created".into()))?;
         let handle = window
@@ -61,6 +81,7 @@ impl WindowGl {
             .map_err(|e| err("no window handle", e))?
             .as_raw();
         let display = config.display();
+        let api = display.version_string();
         let attributes = ContextAttributesBuilder::new()
             .with_profile(GlProfile::Core)
             .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 1))))
@@ -70,7 +91,7 @@ impl WindowGl {
             Ok(c) => c,
             Err(e) => {
                 return Err(GpuError::Version {
-                    found: format!("not offered by this display ({e})"),
+                    found: format!("not offered by {api} ({e})"),
                 })
             }
         };
@@ -83,36 +104,63 @@ impl WindowGl {
         let context = not_current
             .make_current(&surface)
             .map_err(|e| err("cannot make the context current", e))?;
-        if let Err(e) = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN)) {
-            log::warn!("vsync unavailable: {e}");
-        }
         // SAFETY: the context is current on this thread.
         let gl =
             unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
+        Ok((
+            gl,
+            WindowContext {
+                surface,
+                context,
+                window,
+                api,
+            },
+        ))
+    }
+}
+
+impl WindowGl {
+    pub fn new(
+        event_loop: &ActiveEventLoop,
+        attributes: WindowAttributes,
+    ) -> Result<WindowGl, GpuError> {
+        let (gl, parts) =
+            WindowContext::create(Loop::Active(event_loop), attributes).map_err(|e| match e {
+                GpuError::Context(why) => GpuError::Context(format!(
+                    "{why} (is DISPLAY set? `relief shot` renders without a window)"
+                )),
+                other => other,
+            })?;
+        if let Err(e) = parts
+            .surface
+            .set_swap_interval(&parts.context, SwapInterval::Wait(NonZeroU32::MIN))
+        {
+            log::warn!("vsync unavailable: {e}");
+        }
         let gpu = Gpu::new(gl)?;
-        log::info!("window {}", gpu.info());
-        Ok(WindowGl {
-            gpu,
-            surface,
-            context,
-            window,
-        })
+        log::info!("window {} through {}", gpu.info(), parts.api);
+        Ok(WindowGl { gpu, parts })
+    }
+
+    pub fn window(&self) -> &Window {
+        &self.parts.window
     }
 
     pub fn size(&self) -> (u32, u32) {
-        let s = self.window.inner_size();
+        let s = self.parts.window.inner_size();
         (s.width.max(1), s.height.max(1))
     }
 
     pub fn resize(&self, width: u32, height: u32) {
         if let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) {
-            self.surface.resize(&self.context, w, h);
+            self.parts.surface.resize(&self.parts.context, w, h);
         }
     }
 
     pub fn present(&self) -> Result<(), GpuError> {
-        self.surface
-            .swap_buffers(&self.context)
+        self.parts
+            .surface
+            .swap_buffers(&self.parts.context)
             .map_err(|e| err("swap failed", e))
     }
 }

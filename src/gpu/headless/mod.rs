@@ -1,0 +1,172 @@
+//! A headless OpenGL context: what `shot`, `record`, `test` and `check` draw with. Frames go
+//! into framebuffer objects (`super::Framebuffer`), so the picture does not depend on which
+//! backend made the context.
+//!
+//! Two backends, chosen automatically (README, "Running headless in CI"):
+//! - **egl**: an EGL device, surfaceless (Linux, and Windows where a libEGL exists). Needs no
+//!   X server: Mesa's software device renders on a machine without GPU or display.
+//! - **window**: the platform's window-system context. On X11 and Windows it lives on a
+//!   window that is never shown (GLX, else EGL, on X11; WGL on Windows); on macOS it is a CGL
+//!   context with no drawable at all, so it needs no window and no main thread.
+//!
+//! `RELIEF_HEADLESS=egl|window` forces one; otherwise egl is tried first (except on macOS,
+//! which has no EGL) and window takes over when it fails.
+
+#[cfg(not(target_os = "macos"))]
+mod egl;
+mod native;
+
+use super::{Gpu, GpuError};
+
+/// Which backend a headless context comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    #[cfg(not(target_os = "macos"))]
+    Egl,
+    Window,
+}
+
+impl Backend {
+    /// The backends `RELIEF_HEADLESS` asks for, in the order to try them.
+    fn wanted(value: Option<&str>) -> Result<Vec<Backend>, GpuError> {
+        #[cfg(target_os = "macos")]
+        let (auto, egl) = (
+            vec![Backend::Window],
+            Err(GpuError::Context(
+                "RELIEF_HEADLESS=egl: macOS has no EGL; use RELIEF_HEADLESS=window or leave it unset"
+                    .into(),
+            )),
+        );
+        #[cfg(not(target_os = "macos"))]
+        let (auto, egl) = (vec![Backend::Egl, Backend::Window], Ok(vec![Backend::Egl]));
+        match value.map(str::trim) {
+            None | Some("") | Some("auto") => Ok(auto),
+            Some("window") => Ok(vec![Backend::Window]),
+            Some("egl") => egl,
+            Some(other) => Err(GpuError::Context(format!(
+                "RELIEF_HEADLESS={other}: expected egl, window or auto"
+            ))),
+        }
+    }
+}
+
+enum Keep {
+    #[cfg(not(target_os = "macos"))]
+    Egl(#[allow(dead_code)] egl::EglContext),
+    Window(native::NativeContext),
+}
+
+/// Keeps the context alive for as long as the [`Gpu`] is used.
+pub struct Headless {
+    // Field order is drop order: GL objects die before the context that owns them.
+    pub gpu: Gpu,
+    keep: Keep,
+}
+
+impl Headless {
+    /// Creates an OpenGL 4.1+ core context, current on this thread, drawing only into
+    /// framebuffer objects. When every backend fails, the error names each one's reason.
+    pub fn new() -> Result<Headless, GpuError> {
+        let wanted = Backend::wanted(std::env::var("RELIEF_HEADLESS").ok().as_deref())?;
+        let mut failures = Vec::new();
+        for &backend in &wanted {
+            match Self::with(backend) {
+                Ok(h) => {
+                    log::info!("headless {} through {}", h.gpu.info(), h.describe());
+                    return Ok(h);
+                }
+                Err(e) => {
+                    log::debug!("headless {backend:?} failed: {e}");
+                    failures.push((backend, e));
+                }
+            }
+        }
+        match failures.len() {
+            1 => Err(failures.remove(0).1),
+            _ => Err(GpuError::Context(
+                failures
+                    .iter()
+                    .map(|(b, e)| {
+                        let name = match b {
+                            #[cfg(not(target_os = "macos"))]
+                            Backend::Egl => "EGL device",
+                            Backend::Window => "hidden window",
+                        };
+                        let why = match e {
+                            GpuError::Context(why) => why.clone(),
+                            other => other.to_string(),
+                        };
+                        format!("{name}: {why}")
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            )),
+        }
+    }
+
+    fn with(backend: Backend) -> Result<Headless, GpuError> {
+        let (gl, keep) = match backend {
+            #[cfg(not(target_os = "macos"))]
+            Backend::Egl => {
+                let (gl, c) = egl::create()?;
+                (gl, Keep::Egl(c))
+            }
+            Backend::Window => {
+                let (gl, c) = native::create()?;
+                (gl, Keep::Window(c))
+            }
+        };
+        Ok(Headless {
+            gpu: Gpu::new(gl)?,
+            keep,
+        })
+    }
+
+    /// The backend this context came from.
+    pub fn backend(&self) -> Backend {
+        match self.keep {
+            #[cfg(not(target_os = "macos"))]
+            Keep::Egl(_) => Backend::Egl,
+            Keep::Window(_) => Backend::Window,
+        }
+    }
+
+    /// "EGL device" or "hidden window (GLX 1.4)": for logs and failure messages.
+    pub fn describe(&self) -> String {
+        match &self.keep {
+            #[cfg(not(target_os = "macos"))]
+            Keep::Egl(_) => "an EGL device".into(),
+            Keep::Window(c) => format!("a hidden window ({})", c.api()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Backend;
+
+    #[test]
+    fn relief_headless_picks_the_backends() {
+        let auto = Backend::wanted(None).unwrap();
+        assert_eq!(
+            auto.last(),
+            Some(&Backend::Window),
+            "the window is the fallback"
+        );
+        #[cfg(target_os = "macos")]
+        assert_eq!(auto, [Backend::Window]);
+        #[cfg(not(target_os = "macos"))]
+        {
+            assert_eq!(auto, [Backend::Egl, Backend::Window]);
+            assert_eq!(Backend::wanted(Some("egl")).unwrap(), [Backend::Egl]);
+        }
+        assert_eq!(Backend::wanted(Some("")).unwrap(), auto);
+        assert_eq!(Backend::wanted(Some("auto")).unwrap(), auto);
+        assert_eq!(Backend::wanted(Some("window")).unwrap(), [Backend::Window]);
+        let e = Backend::wanted(Some("glx")).unwrap_err().to_string();
+        assert!(
+            e.contains("RELIEF_HEADLESS=glx") && e.contains("egl, window"),
+            "{e}"
+        );
+    }
+}
