@@ -41,6 +41,10 @@ pub struct GlInfo {
     pub renderer: String,
     pub major: u32,
     pub minor: u32,
+    /// GL_CONTEXT_FLAG_FORWARD_COMPATIBLE_BIT is set: the deprecated features that 4.1 core
+    /// still has are gone too (wide lines: glLineWidth above 1 is GL_INVALID_VALUE). macOS
+    /// only offers such contexts; Mesa gives one with MESA_GL_VERSION_OVERRIDE=4.1FC.
+    pub forward_compatible: bool,
 }
 
 impl std::fmt::Display for GlInfo {
@@ -86,10 +90,11 @@ impl Gpu {
     /// Wraps a freshly loaded context; fails unless it is OpenGL 4.1 or newer.
     pub fn new(gl: glow::Context) -> Result<Gpu, GpuError> {
         // SAFETY: the context is current on this thread (the callers just made it so).
-        let (version, renderer) = unsafe {
+        let (version, renderer, flags) = unsafe {
             (
                 gl.get_parameter_string(glow::VERSION),
                 gl.get_parameter_string(glow::RENDERER),
+                gl.get_parameter_i32(glow::CONTEXT_FLAGS) as u32,
             )
         };
         let (major, minor) = parse_version(&version).unwrap_or((0, 0));
@@ -98,6 +103,7 @@ impl Gpu {
             renderer,
             major,
             minor,
+            forward_compatible: flags & glow::CONTEXT_FLAG_FORWARD_COMPATIBLE_BIT != 0,
         };
         if (major, minor) < (4, 1) {
             return Err(GpuError::Version {
@@ -204,7 +210,8 @@ impl Gpu {
         unsafe { self.gl.finish() }
     }
 
-    /// GL errors since the last call, as names (debug aid; empty when all is well).
+    /// GL errors since the last call, as names like GL_INVALID_VALUE (empty when all is
+    /// well).
     pub fn errors(&self) -> Vec<String> {
         let mut out = Vec::new();
         for _ in 0..16 {
@@ -213,9 +220,21 @@ impl Gpu {
             if e == glow::NO_ERROR {
                 break;
             }
-            out.push(format!("0x{e:04x}"));
+            out.push(error_name(e));
         }
         out
+    }
+}
+
+/// The name of a glGetError code (the codes OpenGL 4.1 core can return).
+fn error_name(code: u32) -> String {
+    match code {
+        glow::INVALID_ENUM => "GL_INVALID_ENUM".into(),
+        glow::INVALID_VALUE => "GL_INVALID_VALUE".into(),
+        glow::INVALID_OPERATION => "GL_INVALID_OPERATION".into(),
+        glow::INVALID_FRAMEBUFFER_OPERATION => "GL_INVALID_FRAMEBUFFER_OPERATION".into(),
+        glow::OUT_OF_MEMORY => "GL_OUT_OF_MEMORY".into(),
+        other => format!("GL error 0x{other:04x}"),
     }
 }
 
@@ -230,5 +249,11 @@ mod tests {
         assert_eq!(super::parse_version("4.1 ATI-4.14.1"), Some((4, 1)));
         assert_eq!(super::parse_version("3.3.0 NVIDIA 535"), Some((3, 3)));
         assert_eq!(super::parse_version("garbage"), None);
+    }
+
+    #[test]
+    fn errors_have_names() {
+        assert_eq!(super::error_name(glow::INVALID_VALUE), "GL_INVALID_VALUE");
+        assert_eq!(super::error_name(0x1234), "GL error 0x1234");
     }
 }

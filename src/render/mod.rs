@@ -65,6 +65,19 @@ struct LiveTexture {
     texture: Texture,
 }
 
+/// A GL error after a pass is a relief bug: debug builds (every test run) stop on it with
+/// the pass and the error names, like `debug_assert!`; release builds do not ask the driver.
+fn check_pass(gpu: &Gpu, pass: std::fmt::Arguments) {
+    if cfg!(debug_assertions) {
+        let errors = gpu.errors();
+        assert!(
+            errors.is_empty(),
+            "relief bug: {pass} raised {}",
+            errors.join(", ")
+        );
+    }
+}
+
 impl Renderer {
     pub fn new(gpu: &Gpu, loader: &dyn Loader) -> Result<Renderer, RenderError> {
         let started = Instant::now();
@@ -247,6 +260,7 @@ impl Renderer {
             Output::Color => scene::CLEAR_COLOR,
             _ => [0.0; 4],
         });
+        check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
             match scene.stereo {
@@ -268,8 +282,13 @@ impl Renderer {
             // Each eye keeps the full-target frustum (half side-by-side squeezes the image).
             let proj = camera::projection(w, h, eye);
             self.draw_surface(gpu, scene, view, proj, output);
+            check_pass(
+                gpu,
+                format_args!("the surface pass ({eye:?} eye, {output:?})"),
+            );
             if output == Output::Color {
                 self.draw_decorations(gpu, scene, view, proj);
+                check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
             }
         }
         gpu.color_mask(true, true, true);
