@@ -1,7 +1,9 @@
 #version 410 core
-in vec3 vColor;
+in DecoVertex {
+    vec3 color;
+} fIn;
 out vec4 fragColor;
 
 void main() {
-    fragColor = vec4(vColor, 1.0);
+    fragColor = vec4(fIn.color, 1.0);
 }

@@ -9,17 +9,20 @@ uniform mat4 uProj;
 uniform int uMode;    // 0: vertex colour, 1: uColor shaded by the normal, 2: flat uColor
 uniform vec3 uColor;
 
-out vec3 vColor;
+// A block, so that the wide-line variant's geometry stage (deco_wide.geom) can pass it on.
+out DecoVertex {
+    vec3 color;
+} vOut;
 
 void main() {
     mat4 modelView = uView * uModel;
     gl_Position = uProj * modelView * vec4(aPosition, 1.0);
     if (uMode == 0) {
-        vColor = aColor;
+        vOut.color = aColor;
     } else if (uMode == 1) {
         vec3 n = normalize(mat3(modelView) * aColor);
-        vColor = uColor * (0.4 + 0.6 * max(n.z, 0.0));
+        vOut.color = uColor * (0.4 + 0.6 * max(n.z, 0.0));
     } else {
-        vColor = uColor;
+        vOut.color = uColor;
     }
 }

@@ -23,6 +23,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("lighting.glsl", include_str!("../shaders/lighting.glsl")),
     ("deco.vert", include_str!("../shaders/deco.vert")),
     ("deco.frag", include_str!("../shaders/deco.frag")),
+    ("deco_wide.geom", include_str!("../shaders/deco_wide.geom")),
 ];
 
 /// The default scripts, embedded like the shaders.

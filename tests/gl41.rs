@@ -47,6 +47,7 @@ const IRREGULAR: &[(&str, &[&str])] = &[
     ("tex_storage_2d", &["glTexStorage2D"]),
     ("uniform_1_f32", &["glUniform1f"]),
     ("uniform_1_i32", &["glUniform1i"]),
+    ("uniform_2_f32", &["glUniform2f"]),
     ("uniform_3_f32", &["glUniform3f"]),
     ("uniform_4_f32", &["glUniform4f"]),
     ("uniform_matrix_4_f32_slice", &["glUniformMatrix4fv"]),

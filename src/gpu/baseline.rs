@@ -15,6 +15,8 @@ use glow::HasContext;
 pub struct Baseline {
     surface: glow::Program,
     deco: glow::Program,
+    /// The decorations with the geometry stage that widens the axes (as the renderer does).
+    deco_wide: glow::Program,
     vaos: Vec<glow::VertexArray>,
     buffers: Vec<glow::Buffer>,
     sphere_count: i32,
@@ -79,6 +81,7 @@ fn stage_enum(stage: super::Stage) -> u32 {
         super::Stage::Vertex => glow::VERTEX_SHADER,
         super::Stage::TessControl => glow::TESS_CONTROL_SHADER,
         super::Stage::TessEval => glow::TESS_EVALUATION_SHADER,
+        super::Stage::Geometry => glow::GEOMETRY_SHADER,
         super::Stage::Fragment => glow::FRAGMENT_SHADER,
     }
 }
@@ -124,6 +127,7 @@ impl Baseline {
         let gl = &*gpu.gl;
         let surface = compile(gl, loader, Kind::Surface)?;
         let deco = compile(gl, loader, Kind::Deco)?;
+        let deco_wide = compile(gl, loader, Kind::DecoWide)?;
         let view = scene.view();
         let proj = scene.projection(Eye::Mono);
         let (sv, si) = geometry::sphere(12, 24);
@@ -178,6 +182,15 @@ impl Baseline {
             gl.use_program(Some(deco));
             m4(deco, "uView", view);
             m4(deco, "uProj", proj);
+            gl.use_program(Some(deco_wide));
+            m4(deco_wide, "uView", view);
+            m4(deco_wide, "uProj", proj);
+            m4(deco_wide, "uModel", Mat4::IDENTITY);
+            gl.uniform_1_i32(loc(deco_wide, "uMode").as_ref(), 0);
+            let (w, h) = scene.viewport;
+            gl.uniform_2_f32(loc(deco_wide, "uViewport").as_ref(), w as f32, h as f32);
+            let half = crate::render::AXES_WIDTH / 2.0;
+            gl.uniform_1_f32(loc(deco_wide, "uHalfWidth").as_ref(), half);
 
             let mut vaos = Vec::new();
             let mut buffers = Vec::new();
@@ -194,6 +207,7 @@ impl Baseline {
             Ok(Baseline {
                 surface,
                 deco,
+                deco_wide,
                 vaos,
                 buffers,
                 sphere_count: si.len() as i32,
@@ -231,10 +245,10 @@ impl Baseline {
             gl.uniform_1_i32(self.deco_mode.as_ref(), 0);
             gl.bind_vertex_array(Some(self.vaos[1]));
             gl.draw_arrays(glow::LINES, 0, 24);
-            gl.line_width(2.0);
+            gl.use_program(Some(self.deco_wide));
             gl.bind_vertex_array(Some(self.vaos[2]));
             gl.draw_arrays(glow::LINES, 0, 6);
-            gl.line_width(1.0);
+            gl.use_program(Some(self.deco));
             gl.uniform_1_i32(self.deco_mode.as_ref(), 1);
             gl.uniform_3_f32(self.deco_color.as_ref(), 1.0, 1.0, 0.5);
             gl.bind_vertex_array(Some(self.vaos[3]));
@@ -252,6 +266,7 @@ impl Baseline {
         unsafe {
             gl.delete_program(self.surface);
             gl.delete_program(self.deco);
+            gl.delete_program(self.deco_wide);
             for v in self.vaos {
                 gl.delete_vertex_array(v);
             }

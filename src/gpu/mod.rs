@@ -199,11 +199,6 @@ impl Gpu {
         unsafe { self.gl.polygon_mode(glow::FRONT_AND_BACK, mode) }
     }
 
-    pub fn line_width(&self, width: f32) {
-        // SAFETY: state call; widths above 1 are clamped by drivers that lack wide lines.
-        unsafe { self.gl.line_width(width) }
-    }
-
     /// Waits until the GPU has finished every command (for benchmarks and readback).
     pub fn finish(&self) {
         // SAFETY: synchronisation call.

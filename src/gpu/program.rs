@@ -52,6 +52,7 @@ pub enum Stage {
     Vertex,
     TessControl,
     TessEval,
+    Geometry,
     Fragment,
 }
 
@@ -61,6 +62,7 @@ impl Stage {
             Stage::Vertex => glow::VERTEX_SHADER,
             Stage::TessControl => glow::TESS_CONTROL_SHADER,
             Stage::TessEval => glow::TESS_EVALUATION_SHADER,
+            Stage::Geometry => glow::GEOMETRY_SHADER,
             Stage::Fragment => glow::FRAGMENT_SHADER,
         }
     }
@@ -251,6 +253,11 @@ impl Program {
 
     pub fn set_bool(&self, name: &'static str, v: bool) {
         self.set_i32(name, v as i32)
+    }
+
+    pub fn set_vec2(&self, name: &'static str, x: f32, y: f32) {
+        let loc = self.location(name);
+        unsafe { self.gl.uniform_2_f32(loc.as_ref(), x, y) }
     }
 
     pub fn set_vec3(&self, name: &'static str, v: Vec3) {

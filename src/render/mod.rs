@@ -11,7 +11,7 @@ use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
-pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, SURFACE_STAGES};
+pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES};
 use std::time::Instant;
 
 /// What a frame writes into its target.
@@ -64,6 +64,9 @@ struct LiveTexture {
     hash: u64,
     texture: Texture,
 }
+
+/// The axes' width in pixels.
+pub const AXES_WIDTH: f32 = 2.0;
 
 /// A GL error after a pass is a relief bug: debug builds (every test run) stop on it with
 /// the pass and the error names, like `debug_assert!`; release builds do not ask the driver.
@@ -263,6 +266,8 @@ impl Renderer {
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
+            // The eye's viewport size in pixels.
+            let mut viewport = (w, h);
             match scene.stereo {
                 Stereo::Mono | Stereo::Left | Stereo::Right => {}
                 Stereo::Anaglyph => {
@@ -277,6 +282,7 @@ impl Renderer {
                     let x = if eye == Eye::Left { 0 } else { half };
                     let width = if eye == Eye::Left { half } else { w - half };
                     gpu.viewport(x, 0, width, h);
+                    viewport = (width, h);
                 }
             }
             // Each eye keeps the full-target frustum (half side-by-side squeezes the image).
@@ -287,7 +293,7 @@ impl Renderer {
                 format_args!("the surface pass ({eye:?} eye, {output:?})"),
             );
             if output == Output::Color {
-                self.draw_decorations(gpu, scene, view, proj);
+                self.draw_decorations(scene, view, proj, viewport);
                 check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
             }
         }
@@ -362,19 +368,27 @@ impl Renderer {
         gpu.clip_planes(false);
     }
 
-    fn draw_decorations(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4) {
+    /// The box, the axes, the light spheres and rays; `viewport` is the eye's size in pixels.
+    fn draw_decorations(&self, scene: &Scene, view: Mat4, proj: Mat4, viewport: (u32, u32)) {
         let d = &self.programs[Kind::Deco as usize].program;
         d.bind();
         d.set_mat4("uView", &view);
         d.set_mat4("uProj", &proj);
         d.set_mat4("uModel", &Mat4::IDENTITY);
         d.set_i32("uMode", 0);
-        gpu.line_width(1.0);
         self.cube.draw();
         if scene.axes {
-            gpu.line_width(2.0);
+            // Wider than the 1-px lines every core context has: the geometry stage widens them.
+            let wide = &self.programs[Kind::DecoWide as usize].program;
+            wide.bind();
+            wide.set_mat4("uView", &view);
+            wide.set_mat4("uProj", &proj);
+            wide.set_mat4("uModel", &Mat4::IDENTITY);
+            wide.set_i32("uMode", 0);
+            wide.set_vec2("uViewport", viewport.0 as f32, viewport.1 as f32);
+            wide.set_f32("uHalfWidth", AXES_WIDTH / 2.0);
             self.axes.draw();
-            gpu.line_width(1.0);
+            d.bind();
         }
         for light in scene.lights {
             d.set_i32("uMode", 1);

@@ -15,23 +15,33 @@ pub const SURFACE_STAGES: [(Stage, &str); 4] = [
 ];
 pub const DECO_STAGES: [(Stage, &str); 2] =
     [(Stage::Vertex, "deco.vert"), (Stage::Fragment, "deco.frag")];
+/// The decorations drawn as wide lines (the axes): a geometry stage turns each segment into
+/// a quad, because a forward-compatible core context has no glLineWidth above 1.
+pub const DECO_WIDE_STAGES: [(Stage, &str); 3] = [
+    (Stage::Vertex, "deco.vert"),
+    (Stage::Geometry, "deco_wide.geom"),
+    (Stage::Fragment, "deco.frag"),
+];
 
 /// The renderer's programs. The numeric outputs are a variant of the surface program
 /// (`RELIEF_AOV 1`), so the colour program carries none of their per-pixel evaluation.
+/// The wide-line decorations are the decoration program with a geometry stage.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
     Surface,
     SurfaceAov,
     Deco,
+    DecoWide,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 3] = [Kind::Surface, Kind::SurfaceAov, Kind::Deco];
+    pub const ALL: [Kind; 4] = [Kind::Surface, Kind::SurfaceAov, Kind::Deco, Kind::DecoWide];
 
     pub fn stages(self) -> &'static [(Stage, &'static str)] {
         match self {
             Kind::Surface | Kind::SurfaceAov => &SURFACE_STAGES,
             Kind::Deco => &DECO_STAGES,
+            Kind::DecoWide => &DECO_WIDE_STAGES,
         }
     }
 
