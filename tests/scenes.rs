@@ -47,3 +47,23 @@ fn every_scene_script_passes() {
     let shots: usize = report.cases.iter().map(|c| c.screenshots).sum();
     assert!(shots >= 40, "only {shots} screenshots compared");
 }
+
+/// `.ci/run` runs this suite a second time with `MESA_GL_VERSION_OVERRIDE=4.1FC`, where
+/// every GL error after a pass (debug builds check) stands for a Mac failing. That run only
+/// has teeth if Mesa honoured the override: the context must be 4.1 and forward-compatible.
+#[test]
+fn a_forward_compatible_override_gives_that_context() {
+    let Some(asked) = std::env::var("MESA_GL_VERSION_OVERRIDE")
+        .ok()
+        .and_then(|v| v.strip_suffix("FC").map(str::to_string))
+    else {
+        return; // the ordinary run: nothing was overridden
+    };
+    let headless = relief::gpu::headless::Headless::new().expect("a headless context");
+    let info = headless.gpu.info();
+    assert!(
+        info.forward_compatible && asked == format!("{}.{}", info.major, info.minor),
+        "MESA_GL_VERSION_OVERRIDE={asked}FC was not honoured: {info}, forward-compatible: {}",
+        info.forward_compatible
+    );
+}
