@@ -1,6 +1,7 @@
 // Blinn-Phong with two lights, positional (w = 1) or directional (w = 0), and a local or
-// infinite viewer (E5, E6). Everything is in eye space.
-uniform vec4 uLightPosition[2];  // eye space; w = 0: the light shines from this direction
+// infinite viewer (E5, E6). Everything is in eye space: uView takes the lights there.
+uniform mat4 uView;
+uniform vec4 uLightWorld[2];  // world space; w = 0: the light shines from this direction
 uniform vec3 uLightAmbient[2];
 uniform vec3 uLightDiffuse[2];
 uniform vec3 uLightSpecular[2];
@@ -18,9 +19,8 @@ vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {
 
     vec3 color = uGlobalAmbient * uMatAmbient;
     for (int i = 0; i < 2; ++i) {
-        vec3 L = uLightPosition[i].w == 0.0
-            ? normalize(uLightPosition[i].xyz)
-            : normalize(uLightPosition[i].xyz - posEye);
+        vec4 light = uView * uLightWorld[i];
+        vec3 L = light.w == 0.0 ? normalize(light.xyz) : normalize(light.xyz - posEye);
         float NdotL = max(dot(N, L), 0.0);
         color += uLightAmbient[i] * uMatAmbient + uLightDiffuse[i] * matDiffuse * NdotL;
         if (NdotL > 0.0) {

@@ -7,7 +7,7 @@ in vec3 vWorldPos;
 in vec3 vNormal;
 in vec2 vParam;
 
-uniform mat4 uView;
+// uView comes from lighting.glsl
 uniform vec3 uMatDiffuse;
 uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
 uniform sampler2D uColorMap;

@@ -152,9 +152,9 @@ impl Baseline {
             gl.uniform_1_i32(loc(surface, "uOutput").as_ref(), 0);
             let w = if scene.light_positional { 1.0 } else { 0.0 };
             for i in 0..2 {
-                let p = view * Vec4::from((scene.lights[i], w));
+                let p = Vec4::from((scene.lights[i], w));
                 gl.uniform_4_f32(
-                    loc(surface, &format!("uLightPosition[{i}]")).as_ref(),
+                    loc(surface, &format!("uLightWorld[{i}]")).as_ref(),
                     p.x,
                     p.y,
                     p.z,

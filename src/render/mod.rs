@@ -346,12 +346,17 @@ impl Renderer {
             },
         );
         let w = if scene.light_positional { 1.0 } else { 0.0 };
+        // World space: lighting.glsl takes them to eye space with uView. uLightPosition is
+        // the eye-space form that shaders written by an older `relief init` read.
+        const WORLD: [&str; 2] = ["uLightWorld[0]", "uLightWorld[1]"];
         const POSITION: [&str; 2] = ["uLightPosition[0]", "uLightPosition[1]"];
         const AMBIENT: [&str; 2] = ["uLightAmbient[0]", "uLightAmbient[1]"];
         const DIFFUSE: [&str; 2] = ["uLightDiffuse[0]", "uLightDiffuse[1]"];
         const SPECULAR: [&str; 2] = ["uLightSpecular[0]", "uLightSpecular[1]"];
         for i in 0..2 {
-            p.set_vec4(POSITION[i], view * Vec4::from((scene.lights[i], w)));
+            let light = Vec4::from((scene.lights[i], w));
+            p.set_vec4(WORLD[i], light);
+            p.set_vec4(POSITION[i], view * light);
             p.set_vec3(AMBIENT[i], Vec3::splat(scene::LIGHT_AMBIENT));
             p.set_vec3(DIFFUSE[i], Vec3::splat(scene::LIGHT_DIFFUSE));
             p.set_vec3(SPECULAR[i], Vec3::splat(scene::LIGHT_SPECULAR));
