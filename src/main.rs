@@ -444,8 +444,8 @@ fn test(
     };
     let scripts = testrun::collect(&paths).map_err(usage)?;
     let options = testrun::Options {
-        root: root.to_path_buf(),
         bless,
+        ..testrun::Options::new(root)
     };
     let report = testrun::run(&scripts, &options, &mut |case| {
         if case.failures.is_empty() {

@@ -15,8 +15,8 @@ fn every_scene_script_passes() {
     let scripts = testrun::collect(&[repo().join("tests/scenes")]).unwrap();
     assert!(scripts.len() >= 25, "only {} scene scripts", scripts.len());
     let options = Options {
-        root: repo(),
         bless: std::env::var("RELIEF_BLESS").is_ok_and(|v| v == "1"),
+        ..Options::new(repo())
     };
     let report = testrun::run(&scripts, &options, &mut |case| {
         let status = if case.failures.is_empty() {

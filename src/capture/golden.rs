@@ -94,7 +94,7 @@ pub fn compare(
     Ok((comparison, diff))
 }
 
-/// Where failing comparisons leave their images.
+/// Where failing comparisons leave their images by default.
 pub fn failure_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -103,13 +103,14 @@ pub fn failure_dir() -> PathBuf {
 }
 
 /// Checks `actual` against the golden PNG. With `bless`, a missing or differing golden is
-/// (re)written instead. On failure the error says why and where the images went.
+/// (re)written instead. On failure the error says why and where in `out_dir` the images went.
 pub fn check(
     actual: &RgbaImage,
     golden: &Path,
     name: &str,
     tol: &Tolerance,
     bless: bool,
+    out_dir: &Path,
 ) -> Result<Comparison, String> {
     let write_golden = || -> Result<Comparison, String> {
         if let Some(dir) = golden.parent() {
@@ -128,7 +129,7 @@ pub fn check(
         Ok(img) => img.into_rgba8(),
         Err(_) if bless => return write_golden(),
         Err(e) => {
-            let actual_path = failure_dir().join(format!("{name}.actual.png"));
+            let actual_path = out_dir.join(format!("{name}.actual.png"));
             if let Some(parent) = actual_path.parent() {
                 let _ = std::fs::create_dir_all(parent);
             }
@@ -149,7 +150,7 @@ pub fn check(
     if bless {
         return write_golden();
     }
-    let dir = failure_dir();
+    let dir = out_dir;
     let actual_path = dir.join(format!("{name}.actual.png"));
     let diff_path = dir.join(format!("{name}.diff.png"));
     if let Some(parent) = actual_path.parent() {
@@ -206,9 +207,10 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("relief-golden-{}", std::process::id()));
         let golden = dir.join("g.png");
         let tol = Tolerance::default();
-        check(&solid(8, 8, 0), &golden, "unit-g", &tol, true).unwrap();
-        assert!(check(&solid(8, 8, 0), &golden, "unit-g", &tol, false).is_ok());
-        let err = check(&solid(8, 8, 255), &golden, "unit-g", &tol, false).unwrap_err();
+        let out = failure_dir();
+        check(&solid(8, 8, 0), &golden, "unit-g", &tol, true, &out).unwrap();
+        assert!(check(&solid(8, 8, 0), &golden, "unit-g", &tol, false, &out).is_ok());
+        let err = check(&solid(8, 8, 255), &golden, "unit-g", &tol, false, &out).unwrap_err();
         assert!(
             err.contains("unit-g.actual.png") && err.contains("unit-g.diff.png"),
             "{err}"

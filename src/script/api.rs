@@ -61,6 +61,8 @@ pub(crate) struct Session {
     pub effects: Vec<Effect>,
     /// (seconds from now, action, where the script asked for it).
     pub actions: Vec<(f64, Action, Position)>,
+    /// Asserts that ran and held (a failed one comes back as an action).
+    pub asserts: usize,
     pub link: Option<Link>,
 }
 
@@ -541,7 +543,11 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         let (s, r) = (slot.clone(), rec.clone());
         move |pos: Position, cond: bool, message: String| -> Res<()> {
             if cond {
-                if !in_closure(&s)? {
+                let inside = with_session(&s, |session| {
+                    session.asserts += 1;
+                    Ok(())
+                })?;
+                if inside.is_none() {
                     with_timeline(&r, |tl| {
                         tl.passed += 1;
                         Ok(())

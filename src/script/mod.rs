@@ -391,6 +391,7 @@ impl Script {
             scene: scene.clone(),
             effects: Vec::new(),
             actions: Vec::new(),
+            asserts: 0,
             link: None,
         };
         let result = match host {
@@ -451,6 +452,7 @@ impl Script {
                 Called {
                     effects: session.effects,
                     actions: session.actions,
+                    asserts: session.asserts,
                 }
             }
             None => Called::default(),
@@ -503,6 +505,8 @@ pub struct Called {
     pub effects: Vec<Effect>,
     /// Timeline actions it asked for: (seconds from now, action, position).
     pub actions: Vec<(f64, Action, Position)>,
+    /// Asserts that ran and held.
+    pub asserts: usize,
 }
 
 /// `uniform float rp_NAME;` for each param.

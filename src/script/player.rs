@@ -55,8 +55,8 @@ pub struct Player {
     paths: Vec<CameraPath>,
     /// The instant events last fired at, and how many fired then.
     instant: (f64, usize),
-    /// Top-level asserts that held at load.
-    passed: usize,
+    /// Asserts that ran so far, held or failed (top-level ones that held at load included).
+    asserts: usize,
 }
 
 impl Player {
@@ -86,7 +86,7 @@ impl Player {
             captions: Vec::new(),
             paths,
             instant: (f64::NAN, 0),
-            passed: set.scripts.iter().map(|s| s.timeline.passed).sum(),
+            asserts: set.scripts.iter().map(|s| s.timeline.passed).sum(),
         }
     }
 
@@ -105,16 +105,10 @@ impl Player {
         !self.pending.is_empty() || !self.paths.is_empty() || self.end > 0.0
     }
 
-    /// Whether anything can check the frames: a screenshot, an assert, or a closure (which
-    /// may assert).
-    pub fn has_checks(&self) -> bool {
-        self.passed > 0
-            || self.pending.iter().any(|p| {
-                matches!(
-                    p.event.action,
-                    Action::Screenshot { .. } | Action::Fail(_) | Action::Call(_)
-                )
-            })
+    /// How many asserts have run so far, held or failed: a test checks something only if
+    /// one ran (or a screenshot was compared), not because a closure could have asserted.
+    pub fn asserts_run(&self) -> usize {
+        self.asserts
     }
 
     /// True once every event has fired and the end is reached.
@@ -304,6 +298,7 @@ impl Player {
             }
             Action::Call(f) => match s.call(&f, scene, host) {
                 Ok(done) => {
+                    self.asserts += done.asserts;
                     cues.extend(
                         done.effects
                             .into_iter()
@@ -369,7 +364,10 @@ impl Player {
                 name,
                 tolerance,
             }),
-            Action::Fail(message) => cues.push(Cue::Failure(position_error(&s.file, pos, message))),
+            Action::Fail(message) => {
+                self.asserts += 1;
+                cues.push(Cue::Failure(position_error(&s.file, pos, message)))
+            }
         }
     }
 
@@ -588,6 +586,17 @@ mod tests {
     }
 
     #[test]
+    fn only_asserts_that_ran_count_as_checks() {
+        let (_, _, p) = play(&set_of("at(0, || {});\n"), &[1.0]);
+        assert_eq!(p.asserts_run(), 0, "an empty closure checks nothing");
+        let set = set_of("at(1, || { if get(\"z_scale\") > 5 { assert(true, \"never\"); } });\nat(2, || assert(get(\"z_scale\") == get(\"z_scale\"), \"z\"));\nat(3, || assert(false, \"f\"));\n");
+        for (t, want) in [(1.0, 0), (2.0, 1), (3.0, 2)] {
+            let (_, _, p) = play(&set, &[t]);
+            assert_eq!(p.asserts_run(), want, "at {t} s (a failed assert ran too)");
+        }
+    }
+
+    #[test]
     fn closure_work_extends_the_end_and_nested_closures_get_the_host() {
         let set = set_of("at(1, || { caption(\"bye\", 3); at(0, || press(\"g\")); });\n");
         let mut scene = Scene::default();
@@ -605,8 +614,9 @@ mod tests {
         );
         assert!(!p.finished());
         let checks = set_of("assert(1 + 1 == 2, \"math\");\n");
-        assert!(
-            Player::new(&checks).has_checks(),
+        assert_eq!(
+            Player::new(&checks).asserts_run(),
+            1,
             "a top-level assert that held is a check"
         );
     }
