@@ -12,17 +12,23 @@ uniform vec3 uMatDiffuse;
 uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
 uniform sampler2D uColorMap;
 uniform bool uShowNormals;  // key n
-uniform int uOutput;        // with RELIEF_AOV: 1 world position, 2 world normal
+uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's
 
 out vec4 fragColor;
 
 void main() {
 #if RELIEF_AOV
-    // Numeric outputs: the exact surface at this pixel's (x, y), not its tessellated
-    // chords, so tests can compare every pixel with the CPU function.
+    if (uOutput <= 2) {
+        // What was drawn: the evaluation stage's outputs, interpolated over the rasterised
+        // triangle and cut by its clip planes (the normal renormalised after interpolation).
+        fragColor = vec4(uOutput == 1 ? vWorldPos : normalize(vNormal), 1.0);
+        return;
+    }
+    // The exact surface at this pixel's (x, y), not its tessellated chords, for tests of the
+    // Rhai -> GLSL translator against the CPU function.
     vec3 p = surfacePoint(vParam);
     if (abs(p.z) > 2.0) discard;
-    fragColor = vec4(uOutput == 1 ? p : surfaceNormal(vParam), 1.0);
+    fragColor = vec4(uOutput == 3 ? p : surfaceNormal(vParam), 1.0);
 #else
     vec3 n = normalize(vNormal);
     if (uShowNormals) {

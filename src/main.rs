@@ -50,8 +50,14 @@ struct SceneArgs {
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum Aov {
     Color,
+    /// The displaced position as drawn (the tessellated, clipped geometry).
     Position,
+    /// The evaluation stage's numerical normal as drawn.
     Normal,
+    /// The exact surface's position at each pixel.
+    SurfacePosition,
+    /// The exact surface's normal at each pixel.
+    SurfaceNormal,
 }
 
 #[derive(Subcommand)]
@@ -194,7 +200,7 @@ fn check_extension(path: &Path, aov: Aov) -> Result<(), Failure> {
         .unwrap_or_default();
     let ok = match aov {
         Aov::Color => matches!(ext.as_str(), "png" | "jpg" | "jpeg" | "bmp"),
-        Aov::Position | Aov::Normal => ext == "exr",
+        _ => ext == "exr",
     };
     if ok {
         return Ok(());
@@ -269,6 +275,8 @@ fn shot(
         Aov::Color => Output::Color,
         Aov::Position => Output::Position,
         Aov::Normal => Output::Normal,
+        Aov::SurfacePosition => Output::SurfacePosition,
+        Aov::SurfaceNormal => Output::SurfaceNormal,
     };
     let captions = if timeline {
         play_to(

@@ -42,7 +42,9 @@ fn texture_displacement_matches_the_cpu_bilinear_sample() {
                 "camera_phi=40".into(),
             ];
             let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-            let pos = floats(&o, &scene(600, 400, "", &sets), Output::Position);
+            // The exact per-pixel sample: a bilinear texture has kinks at texel edges, so the
+            // drawn chords are held to the goldens, the sampling to the CPU here.
+            let pos = floats(&o, &scene(600, 400, "", &sets), Output::SurfacePosition);
             let (mut covered, mut worst) = (0usize, 0f32);
             for p in pos.pixels().filter(|p| p[3] > 0.0) {
                 covered += 1;

@@ -19,7 +19,8 @@ pub struct RenderHost<'a> {
     /// The decoded textures, in the renderer's order (for texture displacement).
     pub textures: &'a [TextureImage],
     /// The frames of the last probed scene: probing many pixels renders once.
-    cache: Option<(Scene, Rgba32FImage, Rgba32FImage, RgbaImage)>,
+    /// Position, normal, surface position and surface normal, then colour.
+    cache: Option<(Scene, [Rgba32FImage; 4], RgbaImage)>,
 }
 
 impl<'a> RenderHost<'a> {
@@ -38,22 +39,25 @@ impl<'a> RenderHost<'a> {
         }
     }
 
-    fn frames(
-        &mut self,
-        scene: &Scene,
-    ) -> Result<&(Scene, Rgba32FImage, Rgba32FImage, RgbaImage), String> {
+    fn frames(&mut self, scene: &Scene) -> Result<&(Scene, [Rgba32FImage; 4], RgbaImage), String> {
         if self.cache.as_ref().is_none_or(|(s, ..)| s != scene) {
             let render = |output| {
                 render_frame(self.gpu, self.renderer, scene, output).map_err(|e| e.to_string())
             };
-            let (Frame::Float(position), Frame::Float(normal), Frame::Color(color)) = (
-                render(Output::Position)?,
-                render(Output::Normal)?,
-                render(Output::Color)?,
-            ) else {
-                return Err("probe: unexpected frame formats".into());
+            let float = |output| match render(output)? {
+                Frame::Float(img) => Ok(img),
+                Frame::Color(_) => Err("probe: unexpected frame format".to_string()),
             };
-            self.cache = Some((scene.clone(), position, normal, color));
+            let floats = [
+                float(Output::Position)?,
+                float(Output::Normal)?,
+                float(Output::SurfacePosition)?,
+                float(Output::SurfaceNormal)?,
+            ];
+            let Frame::Color(color) = render(Output::Color)? else {
+                return Err("probe: unexpected frame format".into());
+            };
+            self.cache = Some((scene.clone(), floats, color));
         }
         self.cache.as_ref().ok_or_else(|| "probe: no frame".into())
     }
@@ -66,16 +70,15 @@ impl Host for RenderHost<'_> {
             return Err(format!("probe({px}, {py}): outside the {w}x{h} frame"));
         }
         let (x, y) = (px as u32, py as u32);
-        let (_, position, normal, color) = self.frames(scene)?;
-        let (p, n, c) = (
-            position.get_pixel(x, y),
-            normal.get_pixel(x, y),
-            color.get_pixel(x, y),
-        );
+        let (_, floats, color) = self.frames(scene)?;
+        let [p, n, sp, sn] = floats.each_ref().map(|img| *img.get_pixel(x, y));
+        let c = color.get_pixel(x, y);
         Ok(Probe {
             hit: p[3] > 0.0,
             position: [p[0], p[1], p[2]],
             normal: [n[0], n[1], n[2]],
+            surface_position: [sp[0], sp[1], sp[2]],
+            surface_normal: [sn[0], sn[1], sn[2]],
             color: [
                 c[0] as f32 / 255.0,
                 c[1] as f32 / 255.0,

@@ -20,10 +20,18 @@ pub enum Output {
     /// The lit image with decorations.
     #[default]
     Color,
-    /// World position per pixel (alpha 0 on the background); needs a float target.
+    /// World position per pixel as drawn: the evaluation stage's displaced position,
+    /// interpolated over the rasterised triangles and clipped (alpha 0 on the background);
+    /// needs a float target.
     Position,
-    /// World normal per pixel, as SPEC §1 computes it (z < 0); needs a float target.
+    /// World normal per pixel as drawn: the evaluation stage's numerical normal (z < 0, see
+    /// the README), interpolated and renormalised; needs a float target.
     Normal,
+    /// The exact surface's position at each pixel's (x, y), evaluated per pixel (for tests of
+    /// the translator); |z| > 2 is left empty like the clip planes would.
+    SurfacePosition,
+    /// The exact surface's numerical normal at each pixel's (x, y).
+    SurfaceNormal,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -343,6 +351,8 @@ impl Renderer {
                 Output::Color => 0,
                 Output::Position => 1,
                 Output::Normal => 2,
+                Output::SurfacePosition => 3,
+                Output::SurfaceNormal => 4,
             },
         );
         let w = if scene.light_positional { 1.0 } else { 0.0 };

@@ -23,8 +23,13 @@ type Res<T> = Result<T, Box<EvalAltResult>>;
 pub struct Probe {
     /// Whether the surface covers the pixel (false: background or a decoration).
     pub hit: bool,
+    /// What was drawn there: the tessellated, clipped geometry (`--aov position`).
     pub position: [f32; 3],
+    /// The evaluation stage's normal, interpolated (`--aov normal`).
     pub normal: [f32; 3],
+    /// The exact surface at the pixel's (x, y) (`--aov surface-position`, `surface-normal`).
+    pub surface_position: [f32; 3],
+    pub surface_normal: [f32; 3],
     pub color: [f32; 3],
 }
 
@@ -522,6 +527,14 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
             m.insert(
                 format!("n{axis}").into(),
                 Dynamic::from_float(p.normal[i] as f64),
+            );
+            m.insert(
+                format!("s{axis}").into(),
+                Dynamic::from_float(p.surface_position[i] as f64),
+            );
+            m.insert(
+                format!("sn{axis}").into(),
+                Dynamic::from_float(p.surface_normal[i] as f64),
             );
         }
         for (i, c) in ["r", "g", "b"].iter().enumerate() {

@@ -1,4 +1,6 @@
 // E8 and key t: texture displacement, k*(r+g+b)/30 at mip level 0, function off.
+// The probes read the exact surface (p.sx, p.sy, p.sz): the GPU's bilinear sample against
+// the CPU's; a bilinear texture has kinks at texel edges, so chord bounds (e03) don't apply.
 set("camera_phi", 45);
 set("z_scale", 4);
 for n in 0..5 { press("t"); }
@@ -12,7 +14,7 @@ at(0, || {
             let p = probe(px, py);
             if p.hit {
                 hits += 1;
-                worst = max(worst, abs(p.z - height(p.x, p.y)));
+                worst = max(worst, abs(p.sz - height(p.sx, p.sy)));
             }
         }
     }

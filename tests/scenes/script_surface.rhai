@@ -1,4 +1,6 @@
 // A script surface joins the f cycle, is translated to GLSL, and the GPU agrees with Rhai.
+// The probes read the exact surface (p.sx, p.sy, p.sz), so this checks the translator;
+// the tessellated geometry is e03_heights' job.
 fn ripple(x, y) {
     let r = sqrt(x * x + y * y);
     0.6 * cos(3.0 * r) * exp(-0.3 * r)
@@ -16,7 +18,7 @@ at(0, || {
             let p = probe(px, py);
             if p.hit {
                 hits += 1;
-                worst = max(worst, abs(p.z - ripple(p.x, p.y)));
+                worst = max(worst, abs(p.sz - ripple(p.sx, p.sy)));
             }
         }
     }
