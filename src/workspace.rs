@@ -229,9 +229,21 @@ impl Loader for Workspace {
                 let shown = display(&path);
                 std::fs::read_to_string(&path)
                     .map(|text| (text, shown.clone()))
-                    .map_err(|e| PpError::Read {
-                        file: shown,
-                        reason: e.to_string(),
+                    .map_err(|e| {
+                        let mut reason = e.to_string();
+                        // A workspace made by an older relief lacks the files added since.
+                        if e.kind() == std::io::ErrorKind::NotFound
+                            && SHADERS.iter().any(|(n, _)| *n == name)
+                        {
+                            reason.push_str(
+                                "; relief ships this file: relief init on the workspace \
+                                 writes the missing defaults and keeps yours",
+                            );
+                        }
+                        PpError::Read {
+                            file: shown,
+                            reason,
+                        }
                     })
             }
             None => SHADERS
