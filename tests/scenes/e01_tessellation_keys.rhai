@@ -25,3 +25,8 @@ wait(0.1);
 set("tess_inner", 2);
 set("tess_outer", 8);
 screenshot("inner-2-outer-8");
+// Odd levels too: equal spacing cuts an edge into exactly n segments. A fractional spacing
+// rounds 3 and 5 up to 4 and 6, which the even levels above cannot show.
+set("tess_inner", 3);
+set("tess_outer", 5);
+screenshot("inner-3-outer-5");

@@ -1,0 +1,294 @@
+//! Mutation tests for the scene tests: each mutant is one line of a shader changed the way a
+//! plausible bug would change it, applied to a copy of the workspace, and the scene scripts
+//! of tests/scenes/ (through `relief test`'s runner, on one context) must fail on it. A
+//! mutant that survives is a missing scene test.
+//!
+//! Each mutant runs its suspects first (the scripts most likely to catch it) and stops at
+//! the first failing script; only a survivor plays every script. A mutant whose original
+//! text is no longer in its shader fails this test, so mutants cannot rot silently.
+//!
+//! Two bugs of the kind are Rust-side and cannot be a shader line: the anaglyph colour masks
+//! swapped and the double-stereo halves swapped (GL state that src/render/mod.rs sets). See
+//! the README's "The tests" for how they were checked by hand.
+
+use relief::testrun::{self, Options, Runner};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+struct Mutant {
+    name: &'static str,
+    /// The shader file in shaders/.
+    file: &'static str,
+    /// The exact text replaced (it must occur once in the file) and its replacement.
+    from: &'static str,
+    to: &'static str,
+    /// Script stems in tests/scenes/ to run first.
+    suspects: &'static [&'static str],
+}
+
+const MUTANTS: &[Mutant] = &[
+    Mutant {
+        name: "no displacement in .tese",
+        file: "surface.tese",
+        from: "vec3 world = surfacePoint(xy);",
+        to: "vec3 world = vec3(xy, 0.0);",
+        suspects: &["e03_heights", "e01_default"],
+    },
+    Mutant {
+        name: "facteurZ ignored",
+        file: "surface_common.glsl",
+        from: "return uZScale * Fct(uFunction, p);",
+        to: "return Fct(uFunction, p);",
+        suspects: &["e11_z_scale", "e03_heights"],
+    },
+    Mutant {
+        name: "the model matrix applied twice",
+        file: "surface.tese",
+        from: "vec2 xy = (uModel * mix(a, b, gl_TessCoord.y)).xy;",
+        to: "vec2 xy = (uModel * uModel * mix(a, b, gl_TessCoord.y)).xy;",
+        suspects: &["e01_default", "e03_heights"],
+    },
+    Mutant {
+        name: "top clip plane removed",
+        file: "surface.tese",
+        from: "gl_ClipDistance[0] = dot(CLIP_TOP, vec4(world, 1.0));",
+        to: "gl_ClipDistance[0] = 1.0;",
+        suspects: &["e02_clipping"],
+    },
+    Mutant {
+        name: "bottom clip plane removed",
+        file: "surface.tese",
+        from: "gl_ClipDistance[1] = dot(CLIP_BOTTOM, vec4(world, 1.0));",
+        to: "gl_ClipDistance[1] = 1.0;",
+        suspects: &["e02_clipping"],
+    },
+    Mutant {
+        name: "top clip plane at z = 1",
+        file: "surface.tese",
+        from: "const vec4 CLIP_TOP = vec4(0.0, 0.0, -1.0, 2.0);",
+        to: "const vec4 CLIP_TOP = vec4(0.0, 0.0, -1.0, 1.0);",
+        suspects: &["e02_clipping"],
+    },
+    Mutant {
+        name: "bottom clip plane at z = -1",
+        file: "surface.tese",
+        from: "const vec4 CLIP_BOTTOM = vec4(0.0, 0.0, 1.0, 2.0);",
+        to: "const vec4 CLIP_BOTTOM = vec4(0.0, 0.0, 1.0, 1.0);",
+        suspects: &["e02_clipping"],
+    },
+    Mutant {
+        name: "the normal's sign flipped",
+        file: "surface_common.glsl",
+        from: "return normalize(vec3(gx, gy, -1.0));",
+        to: "return -normalize(vec3(gx, gy, -1.0));",
+        suspects: &["key_n_normals", "e04_normals"],
+    },
+    Mutant {
+        name: "the finite-difference step x100",
+        file: "surface_common.glsl",
+        from: "const float EPSILON = RELIEF_EPSILON;",
+        to: "const float EPSILON = RELIEF_EPSILON * 100.0;",
+        suspects: &["e04_normals", "key_n_normals"],
+    },
+    Mutant {
+        name: "lights not moved into eye space",
+        file: "lighting.glsl",
+        from: "vec4 light = uView * uLightWorld[i];",
+        to: "vec4 light = uLightWorld[i];",
+        suspects: &["e05_lights_positional", "e05_light_keys", "e01_default"],
+    },
+    Mutant {
+        name: "directional lights treated as positional",
+        file: "lighting.glsl",
+        from: "vec3 L = light.w == 0.0 ? normalize(light.xyz) : normalize(light.xyz - posEye);",
+        to: "vec3 L = normalize(light.xyz - posEye);",
+        suspects: &["e05_lights_positional", "e05_light_keys"],
+    },
+    Mutant {
+        name: "the local viewer ignored",
+        file: "lighting.glsl",
+        from: "vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);",
+        to: "vec3 V = vec3(0.0, 0.0, 1.0);",
+        suspects: &["e06_local_viewer"],
+    },
+    Mutant {
+        name: "the viewer always local",
+        file: "lighting.glsl",
+        from: "vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);",
+        to: "vec3 V = toEye;",
+        suspects: &["e06_local_viewer", "e01_default"],
+    },
+    Mutant {
+        name: "texture displacement sampled without (x + 2)/4",
+        file: "surface_common.glsl",
+        from: "vec3 t = textureLod(uDisplaceMap, textureCoord(p), 0.0).rgb;",
+        to: "vec3 t = textureLod(uDisplaceMap, p, 0.0).rgb;",
+        suspects: &["e08_displace_texture", "e07_textures"],
+    },
+    Mutant {
+        name: "the colour texture ignored",
+        file: "surface.frag",
+        from: "vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;",
+        to: "vec3 diffuse = uMatDiffuse;",
+        suspects: &["e09_color_texture", "e07_textures"],
+    },
+    Mutant {
+        name: "one inner tessellation level ignored (stays at the default 40)",
+        file: "surface.tesc",
+        from: "gl_TessLevelInner[1] = uTessInner;",
+        to: "gl_TessLevelInner[1] = 40.0;",
+        suspects: &["e01_tessellation_keys", "e03_heights"],
+    },
+    Mutant {
+        name: "one outer tessellation level ignored (stays at the default 40)",
+        file: "surface.tesc",
+        from: "gl_TessLevelOuter[3] = uTessOuter;",
+        to: "gl_TessLevelOuter[3] = 40.0;",
+        suspects: &["e01_tessellation_keys", "key_g_wireframe"],
+    },
+    // Beyond the list: bugs as plausible as those above.
+    Mutant {
+        name: "fractional even spacing (odd levels round up)",
+        file: "surface.tese",
+        from: "layout(quads, equal_spacing, ccw) in;",
+        to: "layout(quads, fractional_even_spacing, ccw) in;",
+        suspects: &["e01_tessellation_keys", "e03_heights"],
+    },
+    Mutant {
+        name: "the z key ignored (always displaced)",
+        file: "surface_common.glsl",
+        from: "return vec3(p, uDisplace ? displacement(p) : 0.0);",
+        to: "return vec3(p, displacement(p));",
+        suspects: &["e10_displace_toggle"],
+    },
+    Mutant {
+        name: "one-sided lighting",
+        file: "lighting.glsl",
+        from: "if (dot(N, toEye) < 0.0) N = -N;",
+        to: "",
+        suspects: &["e01_default"],
+    },
+    Mutant {
+        name: "the colour texture sampled without (x + 2)/4",
+        file: "surface.frag",
+        from: "texture(uColorMap, textureCoord(vParam))",
+        to: "texture(uColorMap, vParam)",
+        suspects: &["e09_color_texture", "e07_textures"],
+    },
+    Mutant {
+        name: "the light spheres drawn at the origin",
+        file: "deco.vert",
+        from: "mat4 modelView = uView * uModel;",
+        to: "mat4 modelView = uView;",
+        suspects: &["e05_light_keys", "mouse_light"],
+    },
+];
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_file() {
+            std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
+        }
+    }
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem().unwrap().to_string_lossy().to_string()
+}
+
+#[test]
+fn every_shader_mutant_fails_a_scene_test() {
+    let started = Instant::now();
+    let ws = std::env::temp_dir().join(format!("relief-mutants-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&ws);
+    for dir in ["shaders", "scripts", "textures"] {
+        copy_dir(&repo().join(dir), &ws.join(dir));
+    }
+    let scripts = testrun::collect(&[repo().join("tests/scenes")]).unwrap();
+    let stems: Vec<String> = scripts.iter().map(|s| stem(s)).collect();
+    // Rot: every mutant's original text is still in its shader, once, and its suspects exist.
+    for m in MUTANTS {
+        let text = std::fs::read_to_string(ws.join("shaders").join(m.file)).unwrap();
+        assert_eq!(
+            text.matches(m.from).count(),
+            1,
+            "mutant {:?}: shaders/{} should hold {:?} exactly once; update the mutant with the shader",
+            m.name,
+            m.file,
+            m.from
+        );
+        for s in m.suspects {
+            assert!(
+                stems.iter().any(|x| x == s),
+                "mutant {:?}: no script {s}",
+                m.name
+            );
+        }
+    }
+    let out = ws.join("out");
+    let mut runner = Runner::new(Options {
+        out_dir: out.clone(),
+        ..Options::new(&ws)
+    })
+    .unwrap();
+    let shader_dir = ws.join("shaders").display().to_string();
+    let mut rows = Vec::new();
+    let mut survivors = Vec::new();
+    let mut runs = 0;
+    for m in MUTANTS {
+        let path = ws.join("shaders").join(m.file);
+        let original = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, original.replacen(m.from, m.to, 1)).unwrap();
+        let mut order: Vec<&PathBuf> = m
+            .suspects
+            .iter()
+            .filter_map(|s| scripts.iter().find(|p| stem(p) == *s))
+            .collect();
+        order.extend(
+            scripts
+                .iter()
+                .filter(|p| !m.suspects.contains(&stem(p).as_str())),
+        );
+        let mut killer = None;
+        for script in order {
+            runs += 1;
+            let case = runner.run_one(script);
+            if let Some(first) = case.failures.first() {
+                assert!(
+                    !first.contains(&shader_dir),
+                    "mutant {:?} does not compile, so it tests nothing: {first}",
+                    m.name
+                );
+                killer = Some((stem(script), first.clone()));
+                break;
+            }
+        }
+        std::fs::write(&path, &original).unwrap();
+        match killer {
+            Some(k) => rows.push((m.name, k)),
+            None => survivors.push(m.name),
+        }
+    }
+    eprintln!("\n{:<62} killed by", "mutant");
+    for (name, (script, line)) in &rows {
+        let line: String = line.chars().take(160).collect();
+        eprintln!("{name:<62} {script}: {line}");
+    }
+    eprintln!(
+        "{} mutants, {} killed, {runs} script runs, {:.1} s",
+        MUTANTS.len(),
+        rows.len(),
+        started.elapsed().as_secs_f64()
+    );
+    let _ = std::fs::remove_dir_all(&ws);
+    assert!(
+        survivors.is_empty(),
+        "mutants no scene test caught (a missing test each): {survivors:?}"
+    );
+}
