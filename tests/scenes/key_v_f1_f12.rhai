@@ -1,14 +1,12 @@
-// v (reload), F1 (help overlay) and F12 (screenshot) ask the program, not the scene.
-at(0, || {
-    set("function", 4);
-    let before = probe(450, 330);
-    press("v");
-    press("F1");
-    press("F12");
-    press("F1");
-    let after = probe(450, 330);
-    assert(get("function") == 4, "the scene state stays");
-    assert(before.r == after.r && before.z == after.z, "the frame stays");
-});
+// v (reload), F1 (help overlay) and F12 (screenshot) ask the program, not the scene. The
+// files are unchanged here, so after v rebuilds every program the frame is the golden one.
+// tests/keys_v_f12.rs changes a shader on disk to show that v re-reads it (and F1 does not)
+// and that F12 writes the frame it is pressed on.
+set("function", 4);
+press("v");
+press("F1");
+press("F12");
+press("F1");
+at(0, || assert(get("function") == 4, "the scene state stays"));
 wait(0.1);
 screenshot("function-4");
