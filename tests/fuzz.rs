@@ -2,8 +2,11 @@
 //! translator (`Script::load`/`ScriptSet::load`: compile, sandboxed run, translation) and the
 //! shader preprocessor (includes, defines, the driver-log parser and its line map).
 //!
-//! Properties, for every case: no panic; no hang (each case finishes within [`CASE_LIMIT`],
-//! and a watchdog aborts the run, naming the case, if one never returns); an error is one
+//! Properties, for every case: no panic; bounded work, counted rather than timed (no Rhai
+//! call of a loaded script used more than [`MAX_OPERATIONS`], no surface's GLSL with its
+//! calls inlined over [`MAX_INLINED_BYTES`], measured on the text too, no assembled shader
+//! over [`shader_pp::MAX_LINES`] lines), with a watchdog that aborts the run as a hang,
+//! naming the case, if one has not returned after [`HANG`]; an error is one
 //! line that starts with `file:line:col: error: ` (scripts) or `file:line: ` (includes); a
 //! script that loads translates to GLSL the driver compiles; an assembled shader maps every
 //! line back to the line it came from. Valid scripts still load, and reformatting them
@@ -16,7 +19,8 @@ use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRu
 use relief::gpu::headless::Headless;
 use relief::gpu::program::StageSource;
 use relief::gpu::{Program, Stage};
-use relief::script::{Script, ScriptError, ScriptSet};
+use relief::script::translate::MAX_INLINED_BYTES;
+use relief::script::{Script, ScriptError, ScriptSet, MAX_OPERATIONS};
 use relief::shader_pp::{self, Assembled, Columns, Loader, PpError};
 use std::collections::HashMap;
 use std::fmt::Debug;
@@ -24,16 +28,16 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// The longest one case may take (a debug build on a loaded 2-core machine).
-const CASE_LIMIT: Duration = Duration::from_secs(2);
-/// A case still running after this is a hang: the watchdog aborts the whole run.
-const HANG: Duration = Duration::from_secs(30);
+/// A case still running after this is a hang: the watchdog aborts the whole run. Generous
+/// (the slowest case takes well under a second): it is there for hangs, not for speed, which
+/// the properties bound by counting work instead.
+const HANG: Duration = Duration::from_secs(60);
 
 const SURFACES: &str = include_str!("../scripts/surfaces.rhai");
 const CORPUS: &str = include_str!("scripts/corpus.rhai");
 
 // ---------------------------------------------------------------------------------------
-// The runner: a fixed ChaCha seed per property, no failure files, a per-case time check.
+// The runner: a fixed ChaCha seed per property, no failure files, a watchdog for hangs.
 
 /// The case being run, for the watchdog: (started, property, description).
 type Current = Arc<Mutex<Option<(Instant, String)>>>;
@@ -121,9 +125,7 @@ fn fuzz<S>(
         if let Ok(mut s) = slowest.lock() {
             *s = (*s).max(took);
         }
-        outcome?;
-        prop_assert!(took < CASE_LIMIT, "the case took {took:?}");
-        Ok(())
+        outcome
     });
     done.store(true, Ordering::Relaxed);
     eprintln!(
@@ -531,7 +533,7 @@ fn typed_script() -> impl Strategy<Value = String> {
 
 /// Deep nesting of every kind the parser, the sandbox and the translator recurse on.
 fn deep_script() -> impl Strategy<Value = String> {
-    (0usize..10, 0usize..400).prop_map(|(kind, n)| match kind {
+    (0usize..11, 0usize..400).prop_map(|(kind, n)| match kind {
         0 => format!(
             "surface(\"s\", |x, y| {}x{});",
             "(".repeat(n),
@@ -577,6 +579,16 @@ fn deep_script() -> impl Strategy<Value = String> {
                 })
                 .collect();
             src.push_str("fn f31(x, y) { x * y }\nsurface(\"s\", f0);\n");
+            src
+        }
+        // Helpers that call the next one twice: the GLSL doubles with each level once calls
+        // are inlined, and crosses the translator's bound near ten levels.
+        10 => {
+            let d = n % 21;
+            let mut src: String = (0..d)
+                .map(|i| format!("fn f{i}(x, y) {{ f{}(y, x) + f{}(x, y) }}\n", i + 1, i + 1))
+                .collect();
+            src.push_str(&format!("fn f{d}(x, y) {{ x * y }}\nsurface(\"s\", f0);\n"));
             src
         }
         // A long flat chain of operators: a deep tree that no parser limit sees.
@@ -742,8 +754,45 @@ fn check_error(files: &[&str], e: &ScriptError) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// A loaded script translated every surface, and evaluating them on the CPU returns.
+/// Function `name`'s size in `glsl` with every call inlined, measured on the generated text
+/// (its body plus, for each call, the callee's inlined size), so that a miscount in the
+/// translator cannot hide a surface that would take a driver minutes to compile.
+fn inlined_from_text(glsl: &str, name: &str, memo: &mut HashMap<String, u64>) -> u64 {
+    if let Some(&n) = memo.get(name) {
+        return n;
+    }
+    // `float NAME(args) {\n` BODY `}\n`
+    let Some(start) = glsl.find(&format!("float {name}(")) else {
+        return 0;
+    };
+    let Some(open) = glsl[start..].find(") {\n").map(|i| start + i + 4) else {
+        return 0;
+    };
+    let close = glsl[open..]
+        .find("\n}\n")
+        .map_or(glsl.len(), |e| open + e + 1);
+    let body = &glsl[open..close];
+    memo.insert(name.to_string(), 0); // translated GLSL has no recursion; this guards anyway
+    let mut total = body.len() as u64;
+    let mut rest = body;
+    while let Some(i) = rest.find("rf_") {
+        let tail = &rest[i..];
+        let len = tail
+            .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .unwrap_or(tail.len());
+        if tail[len..].starts_with('(') {
+            total = total.saturating_add(inlined_from_text(glsl, &tail[..len], memo));
+        }
+        rest = &tail[len..];
+    }
+    memo.insert(name.to_string(), total);
+    total
+}
+
+/// A loaded script translated every surface within the GLSL size bound, evaluating them on
+/// the CPU returns, and no call used more operations than the sandbox allows.
 fn check_loaded(s: &Script) -> Result<(), TestCaseError> {
+    let mut memo = HashMap::new();
     for (i, surface) in s.surfaces.iter().enumerate() {
         prop_assert!(
             s.glsl.contains(&format!("float {}(float r_", surface.glsl)),
@@ -751,17 +800,39 @@ fn check_loaded(s: &Script) -> Result<(), TestCaseError> {
             surface.name,
             s.glsl
         );
+        let measured = inlined_from_text(&s.glsl, &surface.glsl, &mut memo);
+        prop_assert!(
+            measured <= MAX_INLINED_BYTES,
+            "surface {}: {measured} bytes of GLSL once inlined (at most {MAX_INLINED_BYTES})",
+            surface.name
+        );
+        prop_assert_eq!(
+            measured,
+            surface.inlined_bytes,
+            "surface {}: the text's inlined size against the translator's count",
+            &surface.name
+        );
         for (x, y) in [(0.3, -0.7), (2.0, 2.0)] {
             if let Err(e) = s.eval(i, x, y) {
                 check_error(&[s.file.as_str()], &e)?;
             }
         }
     }
+    let ops = s.peak_operations();
+    prop_assert!(
+        ops <= MAX_OPERATIONS,
+        "a call used {ops} Rhai operations (the sandbox allows {MAX_OPERATIONS})"
+    );
     Ok(())
 }
 
 fn load_checked(file: &str, source: &str) -> Result<Option<Script>, TestCaseError> {
-    match Script::load(file, source) {
+    let (loaded, ops) = Script::load_counted(file, source);
+    prop_assert!(
+        ops <= MAX_OPERATIONS,
+        "loading used {ops} Rhai operations in one call (the sandbox allows {MAX_OPERATIONS})"
+    );
+    match loaded {
         Ok(s) => {
             check_loaded(&s)?;
             Ok(Some(s))
@@ -1158,6 +1229,12 @@ fn check_assembled(
 ) -> Result<(), TestCaseError> {
     let lines: Vec<&str> = a.source.split_terminator('\n').collect();
     prop_assert_eq!(lines.len(), a.origins.len(), "one origin per line");
+    prop_assert!(
+        lines.len() <= shader_pp::MAX_LINES,
+        "{} assembled lines (at most {})",
+        lines.len(),
+        shader_pp::MAX_LINES
+    );
     prop_assert_eq!(a.source.matches('\n').count(), a.origins.len());
     for (i, (line, o)) in lines.iter().zip(&a.origins).enumerate() {
         if o.file == "<defines>" {

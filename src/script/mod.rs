@@ -12,6 +12,7 @@ use crate::scene::{Effect, Key, Scene};
 use api::{Host, Link, Reply, Request, Session, Slot};
 use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, OptimizationLevel, Position, Scope, AST};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, RwLock};
 use timeline::{Action, Timeline};
 use translate::{TranslateError, Translator};
@@ -56,6 +57,9 @@ pub struct Surface {
     /// The Rhai function behind it (a named function or a closure's generated name).
     pub function: String,
     pub glsl: String,
+    /// Its GLSL size with every call inlined, as drivers compile it (at most
+    /// [`translate::MAX_INLINED_BYTES`]).
+    pub inlined_bytes: u64,
 }
 
 impl std::fmt::Debug for Script {
@@ -93,6 +97,8 @@ pub struct Script {
     pub glsl: String,
     /// Only the translated functions (what a [`ScriptSet`] joins into `surfaces.glsl`).
     functions: String,
+    /// The most operations one Rhai call of this script has used so far (load included).
+    operations: Arc<AtomicU64>,
 }
 
 /// The error inside nested function calls: its position is where the problem is.
@@ -217,7 +223,21 @@ pub fn engine(values: Values) -> Engine {
 impl Script {
     /// Compiles and runs a script, collecting its surfaces and translating them to GLSL.
     pub fn load(file: &str, source: &str) -> Result<Script, ScriptError> {
-        Self::load_with_prefix(file, source, "", &[])
+        Self::load_with_prefix(file, source, "", &[], &Arc::default())
+    }
+
+    /// [`Script::load`], and the most Rhai operations one call of the load used, also when
+    /// it failed (the sandbox stops a call at [`MAX_OPERATIONS`]).
+    pub fn load_counted(file: &str, source: &str) -> (Result<Script, ScriptError>, u64) {
+        let operations: Arc<AtomicU64> = Arc::default();
+        let result = Self::load_with_prefix(file, source, "", &[], &operations);
+        (result, operations.load(Ordering::Relaxed))
+    }
+
+    /// The most Rhai operations one call of this script has used so far: the load's run,
+    /// a CPU evaluation, a closure (never more than [`MAX_OPERATIONS`]).
+    pub fn peak_operations(&self) -> u64 {
+        self.operations.load(Ordering::Relaxed)
     }
 
     /// `known` are the params of the scripts loaded before this one.
@@ -226,6 +246,7 @@ impl Script {
         source: &str,
         prefix: &str,
         known: &[Param],
+        operations: &Arc<AtomicU64>,
     ) -> Result<Script, ScriptError> {
         let values: Values = Arc::default();
         if let Ok(mut v) = values.write() {
@@ -235,6 +256,13 @@ impl Script {
             }
         }
         let mut engine = engine(values.clone());
+        // The sandbox stops a call at MAX_OPERATIONS; the peak shows what calls really use.
+        let operations = operations.clone();
+        let peak = operations.clone();
+        engine.on_progress(move |ops| {
+            peak.fetch_max(ops, Ordering::Relaxed);
+            None
+        });
         let params: Arc<Mutex<Vec<Param>>> = Arc::default();
         let (param_sink, param_values) = (params.clone(), values.clone());
         engine.register_fn(
@@ -334,6 +362,7 @@ impl Script {
             surfaces.push(Surface {
                 name,
                 function: f.fn_name().to_string(),
+                inlined_bytes: translator.inlined_bytes(&glsl),
                 glsl,
             });
         }
@@ -364,6 +393,7 @@ impl Script {
                 uniform_declarations(&params)
             ),
             functions,
+            operations,
             engine,
             values,
             slot,
@@ -572,7 +602,8 @@ impl ScriptSet {
         let mut scripts = Vec::new();
         let mut params: Vec<Param> = Vec::new();
         for (i, (file, source)) in files.iter().enumerate() {
-            let script = Script::load_with_prefix(file, source, &i.to_string(), &params)?;
+            let script =
+                Script::load_with_prefix(file, source, &i.to_string(), &params, &Arc::default())?;
             for p in &script.params {
                 if !params.iter().any(|q| q.name == p.name) {
                     params.push(p.clone());

@@ -220,6 +220,11 @@ impl<'a> Translator<'a> {
         }
     }
 
+    /// The size of finished function `glsl` with every call inlined (0 if unknown).
+    pub fn inlined_bytes(&self, glsl: &str) -> u64 {
+        self.inlined.get(glsl).copied().unwrap_or(0)
+    }
+
     /// Translates script function `name` (and what it calls); returns its GLSL name.
     pub fn function(
         &mut self,
