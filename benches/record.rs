@@ -44,7 +44,7 @@ fn main() {
             player.advance_to(&set, &mut scene, i as f64 / FPS, None);
             off.renderer
                 .draw(gpu, &scene, &Target::Offscreen(&fb), Output::Color);
-            captions.paint(SIZE.0, SIZE.1, &player.captions());
+            captions.paint(SIZE.0, SIZE.1, scene.scale, &player.captions());
             gpu.finish();
         }
         frames as f64 / t.elapsed().as_secs_f64()

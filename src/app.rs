@@ -61,6 +61,7 @@ pub fn map_key(event: &KeyEvent) -> Option<Key> {
 
 #[derive(Default)]
 struct Mouse {
+    /// In logical pixels (winit's device pixels over the scene's scale).
     position: Option<(f64, f64)>,
     left: bool,
     middle: bool,
@@ -555,6 +556,8 @@ impl ApplicationHandler<UserEvent> for App {
         }
         let (width, height) = gl.size();
         self.scene.apply(Command::Resize { width, height });
+        self.scene
+            .apply(Command::Scale(gl.window().scale_factor() as f32));
         self.gl = Some(gl);
         self.last_frame = Instant::now();
         self.redraw();
@@ -591,10 +594,12 @@ impl ApplicationHandler<UserEvent> for App {
                 _ => {}
             }
         }
+        // winit gives device pixels; the scene's mouse commands take logical ones.
+        let scale = self.scene.scale as f64;
         if consumed && mouse {
             // A slider is being used: the camera and lights stay put.
             if let WindowEvent::CursorMoved { position, .. } = event {
-                self.mouse.position = Some((position.x, position.y));
+                self.mouse.position = Some((position.x / scale, position.y / scale));
             }
             self.redraw();
             return;
@@ -617,6 +622,11 @@ impl ApplicationHandler<UserEvent> for App {
                 };
                 self.command(event_loop, command);
             }
+            // A Retina screen, Windows display scaling, or the window moved to such a screen
+            // (a Resized with the new device size follows).
+            WindowEvent::ScaleFactorChanged { scale_factor, .. } => {
+                self.command(event_loop, Command::Scale(scale_factor as f32));
+            }
             // Presses that winit makes up on focus-in (keys already held) are not the user's.
             WindowEvent::KeyboardInput {
                 event,
@@ -630,7 +640,7 @@ impl ApplicationHandler<UserEvent> for App {
                 }
             }
             WindowEvent::CursorMoved { position, .. } => {
-                let (x, y) = (position.x, position.y);
+                let (x, y) = (position.x / scale, position.y / scale);
                 if let Some((px, py)) = self.mouse.position {
                     let (dx, dy) = ((x - px) as f32, (y - py) as f32);
                     if self.mouse.left {

@@ -58,18 +58,30 @@ impl CaptionPainter {
         })
     }
 
-    /// Draws `lines` over the bound `width`×`height` framebuffer.
-    pub fn paint(&mut self, width: u32, height: u32, lines: &[&str]) {
+    /// Draws `lines` over the bound `width`×`height` framebuffer of `scale` device pixels per
+    /// logical pixel ([`crate::scene::Scene::scale`]): laid out in logical points as the
+    /// window's overlay does, so a scale-2 frame has the scale-1 captions, sharper.
+    pub fn paint(&mut self, width: u32, height: u32, scale: f32, lines: &[&str]) {
         if lines.is_empty() {
             return;
         }
-        let size = Vec2::new(width as f32, height as f32);
-        let input = egui::RawInput {
+        let scale = if scale.is_finite() && scale > 0.0 {
+            scale
+        } else {
+            1.0
+        };
+        let size = Vec2::new(width as f32, height as f32) / scale;
+        let mut input = egui::RawInput {
             screen_rect: Some(Rect::from_min_size(Pos2::ZERO, size)),
             // A fixed clock: nothing animates, so equal captions give equal pixels.
             time: Some(0.0),
             ..Default::default()
         };
+        input
+            .viewports
+            .entry(egui::ViewportId::ROOT)
+            .or_default()
+            .native_pixels_per_point = Some(scale);
         let output = self.ctx.run_pass(input, |ctx| draw(ctx, size, lines));
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
         let mut textures = output.textures_delta;

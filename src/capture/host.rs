@@ -61,11 +61,16 @@ impl<'a> RenderHost<'a> {
 
 impl Host for RenderHost<'_> {
     fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String> {
-        let (w, h) = scene.viewport;
+        // Logical pixels, as the mouse counts them (the same as device pixels headless).
+        let (w, h) = scene.logical_size(scene.viewport.0, scene.viewport.1);
         if !(px >= 0.0 && py >= 0.0 && px < w as f64 && py < h as f64) {
             return Err(format!("probe({px}, {py}): outside the {w}x{h} frame"));
         }
-        let (x, y) = (px as u32, py as u32);
+        let s = scene.scale as f64;
+        let (x, y) = (
+            ((px * s) as u32).min(scene.viewport.0 - 1),
+            ((py * s) as u32).min(scene.viewport.1 - 1),
+        );
         let (_, position, normal, color) = self.frames(scene)?;
         let (p, n, c) = (
             position.get_pixel(x, y),

@@ -65,7 +65,7 @@ pub fn render_captioned(
     lines: &[&str],
 ) -> Result<RgbaImage, GpuError> {
     let frame = render_frame_with(gpu, renderer, scene, Output::Color, |w, h| {
-        captions.paint(w, h, lines)
+        captions.paint(w, h, scene.scale, lines)
     })?;
     match frame {
         Frame::Color(img) => Ok(img),

@@ -261,7 +261,7 @@ impl Recorder {
     ) -> Result<(), String> {
         renderer.draw(gpu, scene, &Target::Offscreen(&self.fb), Output::Color);
         let (w, h) = self.fb.size();
-        self.captions.paint(w, h, captions);
+        self.captions.paint(w, h, scene.scale, captions);
         self.frames += 1;
         match self.ring.read(&self.fb) {
             Some(done) => self.writer.push(done),

@@ -285,8 +285,10 @@ impl Renderer {
                     viewport = (width, h);
                 }
             }
-            // Each eye keeps the full-target frustum (half side-by-side squeezes the image).
-            let proj = camera::projection(w, h, eye);
+            // Each eye keeps the full-target frustum (half side-by-side squeezes the image),
+            // in logical pixels: a HiDPI target shows the scale-1 picture, sharper.
+            let (lw, lh) = scene.logical_size(w, h);
+            let proj = camera::projection(lw, lh, eye);
             self.draw_surface(gpu, scene, view, proj, output);
             check_pass(
                 gpu,

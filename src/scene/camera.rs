@@ -2,7 +2,8 @@
 
 use glam::{Mat4, Vec3, Vec4Swizzles};
 
-/// Pixels per world unit on the physical screen.
+/// Logical pixels per world unit on the physical screen (a HiDPI window has more device
+/// pixels per logical pixel, so it shows the same picture, sharper).
 pub const RESOLUTION: f32 = 100.0;
 pub const NEAR: f32 = 4.0;
 pub const FAR: f32 = 20.0;
@@ -68,13 +69,14 @@ impl Camera {
     }
 }
 
-/// The physical-screen frustum for a viewport of `w`×`h` pixels, shared by mono and both eyes:
+/// The physical-screen frustum for a viewport of `w`×`h` logical pixels, shared by mono and
+/// both eyes:
 /// P = frustum((−w/2R − shift)k, (w/2R − shift)k, −h/2R·k, h/2R·k, near, far) · translate(−shift).
-pub fn projection(width: u32, height: u32, eye: Eye) -> Mat4 {
+pub fn projection(width: f32, height: f32, eye: Eye) -> Mat4 {
     let shift = 0.5 * eye.offset() * EYE_SEPARATION;
     let k = NEAR / SCREEN_DISTANCE;
-    let half_w = 0.5 * width.max(1) as f32 / RESOLUTION;
-    let half_h = 0.5 * height.max(1) as f32 / RESOLUTION;
+    let half_w = 0.5 * width.max(1.0) / RESOLUTION;
+    let half_h = 0.5 * height.max(1.0) / RESOLUTION;
     Mat4::frustum_rh_gl(
         (-half_w - shift) * k,
         (half_w - shift) * k,
@@ -85,23 +87,24 @@ pub fn projection(width: u32, height: u32, eye: Eye) -> Mat4 {
     ) * Mat4::from_translation(Vec3::new(-shift, 0.0, 0.0))
 }
 
-/// Projects a world point to window pixels (origin top-left, y down), with its NDC depth.
-pub fn project(view_proj: Mat4, width: u32, height: u32, p: Vec3) -> Option<(f32, f32, f32)> {
+/// Projects a world point to window pixels (origin top-left, y down) of a `width`×`height`
+/// frame, with its NDC depth.
+pub fn project(view_proj: Mat4, width: f32, height: f32, p: Vec3) -> Option<(f32, f32, f32)> {
     let clip = view_proj * p.extend(1.0);
     if clip.w <= 1e-6 {
         return None;
     }
     let ndc = clip.xyz() / clip.w;
-    let x = (ndc.x * 0.5 + 0.5) * width as f32;
-    let y = (1.0 - (ndc.y * 0.5 + 0.5)) * height as f32;
+    let x = (ndc.x * 0.5 + 0.5) * width;
+    let y = (1.0 - (ndc.y * 0.5 + 0.5)) * height;
     Some((x, y, ndc.z))
 }
 
 /// The inverse of [`project`]: a window pixel and an NDC depth back to world space.
-pub fn unproject(view_proj: Mat4, width: u32, height: u32, x: f32, y: f32, depth: f32) -> Vec3 {
+pub fn unproject(view_proj: Mat4, width: f32, height: f32, x: f32, y: f32, depth: f32) -> Vec3 {
     let ndc = glam::Vec4::new(
-        2.0 * x / width.max(1) as f32 - 1.0,
-        1.0 - 2.0 * y / height.max(1) as f32,
+        2.0 * x / width.max(1.0) - 1.0,
+        1.0 - 2.0 * y / height.max(1.0),
         depth,
         1.0,
     );
@@ -122,11 +125,11 @@ mod tests {
 
     #[test]
     fn focal_length_is_1000_px_whatever_the_size() {
-        for (w, h) in [(900, 600), (1800, 1200), (320, 200)] {
+        for (w, h) in [(900.0, 600.0), (1800.0, 1200.0), (320.0, 200.0)] {
             let p = projection(w, h, Eye::Mono);
             // A point 1 unit right of the axis at depth 10 lands 100 px right of centre.
             let (x, _, _) = project(p, w, h, Vec3::new(1.0, 0.0, -10.0)).unwrap();
-            assert!((x - (w as f32 / 2.0 + 100.0)).abs() < 1e-2, "{w}x{h}: {x}");
+            assert!((x - (w / 2.0 + 100.0)).abs() < 1e-2, "{w}x{h}: {x}");
         }
     }
 
@@ -134,21 +137,27 @@ mod tests {
     fn eyes_agree_at_the_screen_distance() {
         // Zero parallax at zs: a point on the physical screen projects to the same pixel.
         let on_screen = Vec3::new(0.3, 0.2, -SCREEN_DISTANCE);
-        let l = project(projection(900, 600, Eye::Left), 900, 600, on_screen).unwrap();
-        let r = project(projection(900, 600, Eye::Right), 900, 600, on_screen).unwrap();
+        let l = project(projection(900.0, 600.0, Eye::Left), 900.0, 600.0, on_screen).unwrap();
+        let r = project(
+            projection(900.0, 600.0, Eye::Right),
+            900.0,
+            600.0,
+            on_screen,
+        )
+        .unwrap();
         assert!((l.0 - r.0).abs() < 1e-3 && (l.1 - r.1).abs() < 1e-3);
         let far = Vec3::new(0.3, 0.2, -15.0);
-        let l = project(projection(900, 600, Eye::Left), 900, 600, far).unwrap();
-        let r = project(projection(900, 600, Eye::Right), 900, 600, far).unwrap();
+        let l = project(projection(900.0, 600.0, Eye::Left), 900.0, 600.0, far).unwrap();
+        let r = project(projection(900.0, 600.0, Eye::Right), 900.0, 600.0, far).unwrap();
         assert!(r.0 > l.0 + 1.0, "a far point has positive parallax");
     }
 
     #[test]
     fn unproject_inverts_project() {
-        let vp = projection(900, 600, Eye::Mono) * Camera::default().view();
+        let vp = projection(900.0, 600.0, Eye::Mono) * Camera::default().view();
         let p = Vec3::new(0.7, -1.0, 1.5);
-        let (x, y, z) = project(vp, 900, 600, p).unwrap();
-        assert!((unproject(vp, 900, 600, x, y, z) - p).length() < 1e-3);
+        let (x, y, z) = project(vp, 900.0, 600.0, p).unwrap();
+        assert!((unproject(vp, 900.0, 600.0, x, y, z) - p).length() < 1e-3);
     }
 
     #[test]

@@ -103,18 +103,22 @@ pub struct ParamValue {
 pub enum Command {
     /// A key of the key table; see [`Scene::apply`] for what each does.
     Key(Key),
-    /// Left drag by (dx, dy) pixels.
+    /// Left drag by (dx, dy) logical pixels (mouse positions are all in logical pixels:
+    /// device pixels divided by [`Scene::scale`]).
     Orbit { dx: f32, dy: f32 },
     /// Mouse wheel, in notches (positive away from the user).
     Wheel(f32),
     /// Middle or right press at a window pixel: selects the nearest light on screen.
     PickLight { x: f32, y: f32 },
-    /// Middle drag: moves the selected light in depth by dy pixels.
+    /// Middle drag: moves the selected light in depth by dy logical pixels.
     LightDepth { dy: f32 },
     /// Right button: moves the selected light under the cursor, keeping its depth.
     LightToCursor { x: f32, y: f32 },
-    /// The window (or off-screen target) is now this many pixels.
+    /// The window (or off-screen target) is now this many device pixels.
     Resize { width: u32, height: u32 },
+    /// Device pixels per logical pixel (the window's scale factor: 2 on a Retina screen,
+    /// 1.5 at 150 % Windows scaling). Non-finite or non-positive values are ignored.
+    Scale(f32),
     /// Scene time passes; the animation moves only when it is not paused.
     Advance(f64),
     /// How many textures are loaded (the t/c/e cycles are 0..=count).
@@ -170,7 +174,11 @@ pub struct Scene {
     pub paused: bool,
     /// Scene time in seconds; it runs while the animation is not paused.
     pub time: f64,
+    /// The frame in device pixels.
     pub viewport: (u32, u32),
+    /// Device pixels per logical pixel; the frustum and the mouse count logical pixels, so a
+    /// HiDPI window frames the scene as a scale-1 one does, only sharper. 1 headless.
+    pub scale: f32,
     anim_z_dir: f32,
     anim_phi_dir: f32,
 }
@@ -201,6 +209,7 @@ impl Default for Scene {
             paused: true,
             time: 0.0,
             viewport: (900, 600),
+            scale: 1.0,
             anim_z_dir: 1.0,
             anim_phi_dir: 1.0,
         }
@@ -248,6 +257,11 @@ impl Scene {
             }
             Command::LightToCursor { x, y } => self.light_to_cursor(x, y),
             Command::Resize { width, height } => self.viewport = (width.max(1), height.max(1)),
+            Command::Scale(scale) => {
+                if scale.is_finite() && scale > 0.0 {
+                    self.scale = scale;
+                }
+            }
             Command::Advance(dt) => self.advance(dt),
             Command::Bindings(keys) => self.bindings = keys,
             Command::Params(params) => {
@@ -386,17 +400,27 @@ impl Scene {
     }
 
     pub fn projection(&self, eye: Eye) -> Mat4 {
-        camera::projection(self.viewport.0, self.viewport.1, eye)
+        let (w, h) = self.logical_size(self.viewport.0, self.viewport.1);
+        camera::projection(w, h, eye)
     }
 
-    /// The eye that shows window pixel column `x`, its view-projection, and `x` in that
-    /// eye's full-size frame: double stereo squeezes each eye into half the width, and a
-    /// single-eye mode draws that eye's frustum (anaglyph picks with the mono one).
+    /// A `width`×`height` device-pixel frame in logical pixels (the frustum's units).
+    pub fn logical_size(&self, width: u32, height: u32) -> (f32, f32) {
+        (
+            width.max(1) as f32 / self.scale,
+            height.max(1) as f32 / self.scale,
+        )
+    }
+
+    /// The eye that shows logical column `x`, its view-projection, and `x` in that eye's
+    /// full-size frame: double stereo squeezes each eye into half the width (the renderer's
+    /// device-pixel halves), and a single-eye mode draws that eye's frustum (anaglyph picks
+    /// with the mono one).
     pub fn eye_at(&self, x: f32) -> (Eye, Mat4, f32) {
-        let w = self.viewport.0 as f32;
+        let (w, _) = self.logical_size(self.viewport.0, self.viewport.1);
         let (eye, x) = match self.stereo {
             Stereo::Double => {
-                let half = (self.viewport.0 / 2) as f32;
+                let half = (self.viewport.0 / 2) as f32 / self.scale;
                 if x < half {
                     (Eye::Left, x * w / half.max(1.0))
                 } else {
@@ -412,7 +436,7 @@ impl Scene {
 
     fn pick_light(&mut self, x: f32, y: f32) {
         let (_, vp, x) = self.eye_at(x);
-        let (w, h) = self.viewport;
+        let (w, h) = self.logical_size(self.viewport.0, self.viewport.1);
         let distance = |p: Vec3| {
             camera::project(vp, w, h, p)
                 .map(|(px, py, _)| (px - x).hypot(py - y))
@@ -427,7 +451,7 @@ impl Scene {
 
     fn light_to_cursor(&mut self, x: f32, y: f32) {
         let (_, vp, x) = self.eye_at(x);
-        let (w, h) = self.viewport;
+        let (w, h) = self.logical_size(self.viewport.0, self.viewport.1);
         if let Some((_, _, depth)) = camera::project(vp, w, h, self.lights[self.light]) {
             let p = camera::unproject(vp, w, h, x, y, depth);
             if p.is_finite() {

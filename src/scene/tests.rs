@@ -200,7 +200,7 @@ fn orbit_follows_the_drag_and_clamps_phi() {
 fn mouse_picks_the_nearest_light_and_moves_it() {
     let mut s = Scene::default();
     let vp = s.projection(camera::Eye::Mono) * s.view();
-    let (x1, y1, _) = camera::project(vp, 900, 600, s.lights[1]).unwrap();
+    let (x1, y1, _) = camera::project(vp, 900.0, 600.0, s.lights[1]).unwrap();
     s.apply(Command::PickLight { x: x1 + 3.0, y: y1 });
     assert_eq!(s.light, 1);
     // Right button: the light goes under the cursor at its old depth.
@@ -209,7 +209,7 @@ fn mouse_picks_the_nearest_light_and_moves_it() {
         x: x1 + 50.0,
         y: y1 - 20.0,
     });
-    let (nx, ny, _) = camera::project(vp, 900, 600, s.lights[1]).unwrap();
+    let (nx, ny, _) = camera::project(vp, 900.0, 600.0, s.lights[1]).unwrap();
     assert!((nx - (x1 + 50.0)).abs() < 0.05 && (ny - (y1 - 20.0)).abs() < 0.05);
     let depth_after = (s.lights[1] - s.camera.eye()).dot(-s.camera.eye().normalize());
     assert!((depth_before - depth_after).abs() < 1e-3);
@@ -353,19 +353,19 @@ fn double_stereo_picks_and_moves_lights_in_the_half_under_the_cursor() {
     s.apply(Command::Key(Key::Char('s')));
     s.apply(Command::Key(Key::Char('s')));
     assert_eq!(s.stereo, Stereo::Double);
-    let (w, h) = s.viewport;
-    let half = (w / 2) as f32;
+    let (w, h) = (s.viewport.0 as f32, s.viewport.1 as f32);
+    let half = (s.viewport.0 / 2) as f32;
     // Where light 1 shows in the right half: the right eye's pixel, squeezed.
     let vp = s.projection(Eye::Right) * s.view();
     let (ex, ey, _) = camera::project(vp, w, h, s.lights[1]).unwrap();
-    let (wx, wy) = (half + ex * (w as f32 - half) / w as f32, ey);
+    let (wx, wy) = (half + ex * (w - half) / w, ey);
     s.apply(Command::PickLight { x: wx, y: wy });
     assert_eq!(s.light, 1, "the light under the cursor in the right half");
     // And light 0 in the left half.
     let vp = s.projection(Eye::Left) * s.view();
     let (lx, ly, _) = camera::project(vp, w, h, s.lights[0]).unwrap();
     s.apply(Command::PickLight {
-        x: lx * half / w as f32,
+        x: lx * half / w,
         y: ly,
     });
     assert_eq!(s.light, 0);
@@ -374,7 +374,7 @@ fn double_stereo_picks_and_moves_lights_in_the_half_under_the_cursor() {
     s.apply(Command::LightToCursor { x: cx, y: cy });
     let (px, py, _) = camera::project(vp, w, h, s.lights[0]).unwrap();
     assert!(
-        (px * half / w as f32 - cx).abs() < 0.5 && (py - cy).abs() < 0.5,
+        (px * half / w - cx).abs() < 0.5 && (py - cy).abs() < 0.5,
         "({px}, {py})"
     );
     // In mono the same pixel means the mono frustum.
@@ -387,4 +387,48 @@ fn double_stereo_picks_and_moves_lights_in_the_half_under_the_cursor() {
         Eye::Mono,
         "anaglyph picks with the mono frustum"
     );
+}
+
+#[test]
+fn a_hidpi_scene_frames_picks_and_moves_lights_as_the_scale_1_one_in_logical_pixels() {
+    use super::camera::Eye;
+    // The same window at scale 1 (900x600 device pixels) and 2 (1800x1200): the same picture,
+    // and a mouse at the same logical pixel does the same thing, in every stereo mode.
+    for stereo in Stereo::ALL {
+        let mut one = Scene::default();
+        one.stereo = stereo;
+        let mut two = one.clone();
+        two.apply(Command::Resize {
+            width: 1800,
+            height: 1200,
+        });
+        two.apply(Command::Scale(2.0));
+        for eye in [Eye::Mono, Eye::Left, Eye::Right] {
+            let (a, b) = (one.projection(eye), two.projection(eye));
+            assert!(a.abs_diff_eq(b, 1e-6), "{stereo:?} {eye:?}: {a} vs {b}");
+        }
+        for (x, y) in [(200.0, 150.0), (640.0, 420.0), (449.5, 300.0)] {
+            assert_eq!(one.eye_at(x).0, two.eye_at(x).0, "{stereo:?} at {x}");
+            let (xa, xb) = (one.eye_at(x).2, two.eye_at(x).2);
+            assert!((xa - xb).abs() < 1e-3, "{stereo:?} at {x}: {xa} vs {xb}");
+            for s in [&mut one, &mut two] {
+                s.apply(Command::PickLight { x, y });
+                s.apply(Command::LightToCursor { x, y });
+                s.apply(Command::LightDepth { dy: 12.0 });
+                s.apply(Command::Orbit { dx: 30.0, dy: -9.0 });
+            }
+            assert_eq!(one.light, two.light, "{stereo:?} at ({x}, {y})");
+            let d = (one.lights[one.light] - two.lights[two.light]).length();
+            assert!(
+                d < 1e-3,
+                "{stereo:?} at ({x}, {y}): the lights are {d} apart"
+            );
+            assert_eq!(one.camera, two.camera);
+        }
+    }
+    let mut s = Scene::default();
+    for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        s.apply(Command::Scale(bad));
+        assert_eq!(s.scale, 1.0, "scale {bad} is ignored");
+    }
 }
