@@ -62,6 +62,12 @@ impl Xvfb {
     /// the number once it accepts connections, or it exits when the display is taken (also by
     /// a concurrent test), and then the next one is tried.
     pub fn start() -> Xvfb {
+        Xvfb::start_screen("1280x800")
+    }
+
+    /// [`Xvfb::start`] with a screen of `size` pixels ("WxH"): a window must fit on it
+    /// whole for `import` to capture all of it.
+    pub fn start_screen(size: &str) -> Xvfb {
         for n in 90..190 {
             if Path::new(&format!("/tmp/.X{n}-lock")).exists()
                 || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
@@ -71,8 +77,8 @@ impl Xvfb {
             let mut child = Command::new("Xvfb")
                 .arg(format!(":{n}"))
                 .args(["-displayfd", "1", "-nolisten", "tcp", "-noreset"])
-                // 96 dpi: winit's scale factor is 1, so the window is 900x600 pixels.
-                .args(["-screen", "0", "1280x800x24", "-dpi", "96"])
+                // 96 dpi: winit's scale factor is 1 (WINIT_X11_SCALE_FACTOR overrides it).
+                .args(["-screen", "0", &format!("{size}x24"), "-dpi", "96"])
                 .stdin(Stdio::null())
                 .stdout(Stdio::piped())
                 .stderr(Stdio::null())
