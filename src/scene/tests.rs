@@ -395,8 +395,10 @@ fn a_hidpi_scene_frames_picks_and_moves_lights_as_the_scale_1_one_in_logical_pix
     // The same window at scale 1 (900x600 device pixels) and 2 (1800x1200): the same picture,
     // and a mouse at the same logical pixel does the same thing, in every stereo mode.
     for stereo in Stereo::ALL {
-        let mut one = Scene::default();
-        one.stereo = stereo;
+        let mut one = Scene {
+            stereo,
+            ..Scene::default()
+        };
         let mut two = one.clone();
         two.apply(Command::Resize {
             width: 1800,
