@@ -11,6 +11,7 @@ pub mod check;
 pub mod gpu;
 pub mod live;
 pub mod overlay;
+pub mod paths;
 pub mod render;
 pub mod scene;
 pub mod script;

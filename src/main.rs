@@ -569,7 +569,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             junit,
         }) => test(&root, paths, bless, junit),
         Some(Verb::Transpile { script }) => {
-            let shown = script.display().to_string();
+            let shown = relief::paths::shown(&script);
             let source =
                 std::fs::read_to_string(&script).map_err(|e| usage(format!("{shown}: {e}")))?;
             let loaded = relief::script::Script::load(&shown, &source)

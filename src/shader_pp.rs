@@ -25,13 +25,14 @@ pub struct Assembled {
 pub enum PpError {
     #[error("{file}: {reason}")]
     Read { file: String, reason: String },
-    #[error("{at}: cannot include {name:?}: {reason}")]
+    /// `at` is `file:line:col` of the `#include`; "error:" keeps the $gcc shape (src/paths.rs).
+    #[error("{at}: error: cannot include {name:?}: {reason}")]
     Include {
         at: String,
         name: String,
         reason: String,
     },
-    #[error("{at}: malformed #include (expected #include \"file.glsl\")")]
+    #[error("{at}: error: malformed #include (expected #include \"file.glsl\")")]
     Syntax { at: String },
 }
 
@@ -89,7 +90,8 @@ fn include_into(
         let number = index as u32 + 1;
         let trimmed = line.trim_start();
         if let Some(rest) = trimmed.strip_prefix("#include") {
-            let at = format!("{display}:{number}");
+            let col = line[..line.len() - trimmed.len()].chars().count() + 1;
+            let at = format!("{display}:{number}:{col}");
             let name = parse_include(rest).ok_or_else(|| PpError::Syntax { at: at.clone() })?;
             if stack.len() >= MAX_DEPTH {
                 return Err(PpError::Include {
@@ -449,7 +451,7 @@ mod tests {
         let e = assemble(&fs, "a.glsl", &[]).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "shaders/a.glsl:2: cannot include \"missing.glsl\": No such file or directory"
+            "shaders/a.glsl:2:1: error: cannot include \"missing.glsl\": No such file or directory"
         );
         let fs = files(&[
             ("a.glsl", "#include \"b.glsl\"\n"),

@@ -111,7 +111,7 @@ pub fn run(
     for script in scripts {
         let started = Instant::now();
         let mut case = Case {
-            file: script.display().to_string(),
+            file: crate::paths::shown(script),
             ..Case::default()
         };
         if let Err(e) = run_one(&workspace, script, &images, &mut offscreen, opts, &mut case) {

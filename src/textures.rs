@@ -118,8 +118,7 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
 
 /// A path as messages show it: `textures/x.png` rather than `./textures/x.png`.
 pub fn shown(path: &Path) -> String {
-    let s = path.display().to_string();
-    s.strip_prefix("./").map(str::to_string).unwrap_or(s)
+    crate::paths::shown(path)
 }
 
 /// Decodes one file.

@@ -51,10 +51,9 @@ pub struct Workspace {
     scripts: Option<Arc<ScriptSet>>,
 }
 
-/// Shows a path the way a user typed it: `shaders/x` rather than `./shaders/x`.
+/// Shows a path the way a user typed it, in diagnostics' shape (see [`crate::paths`]).
 fn display(path: &Path) -> String {
-    let s = path.display().to_string();
-    s.strip_prefix("./").map(str::to_string).unwrap_or(s)
+    crate::paths::shown(path)
 }
 
 impl Workspace {

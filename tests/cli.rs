@@ -112,7 +112,7 @@ fn a_missing_or_broken_shader_names_the_file() {
     std::fs::remove_file(ws.join("shaders/lighting.glsl")).unwrap();
     assert_bad_input(
         &args,
-        "shaders/surface.frag:4: cannot include \"lighting.glsl\"",
+        "shaders/surface.frag:4:1: error: cannot include \"lighting.glsl\"",
     );
     // A compile error is reported against the user's file and line, in compiler style.
     std::fs::write(

@@ -108,7 +108,7 @@ fn crlf_shaders_and_includes_keep_true_lines_and_columns() {
     let first = stdout(&o).lines().next().unwrap_or_default().to_string();
     assert!(
         first.starts_with(&format!(
-            "lab/shaders/lighting.glsl:{include_line}: cannot include \"nope.glsl\": "
+            "lab/shaders/lighting.glsl:{include_line}:1: error: cannot include \"nope.glsl\": "
         )),
         "{first}"
     );

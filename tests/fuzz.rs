@@ -1145,10 +1145,15 @@ fn defines() -> impl Strategy<Value = Vec<(String, String)>> {
 }
 
 /// `shaders/a.glsl:3` → (its text's line 3), when it is one.
+/// The text at `file:line:col`, from the column on.
 fn line_at<'f>(files: &'f Files, at: &str) -> Option<&'f str> {
+    let (at, col) = at.rsplit_once(':')?;
     let (file, line) = at.rsplit_once(':')?;
-    let line: usize = line.parse().ok()?;
-    files.text(file)?.lines().nth(line.checked_sub(1)?)
+    let (line, col): (usize, usize) = (line.parse().ok()?, col.parse().ok()?);
+    let text = files.text(file)?.lines().nth(line.checked_sub(1)?)?;
+    text.char_indices()
+        .nth(col.checked_sub(1)?)
+        .map(|(i, _)| &text[i..])
 }
 
 fn check_assembled(
@@ -1198,7 +1203,7 @@ fn check_pp_error(files: &Files, entry: &str, e: &PpError) -> Result<(), TestCas
             prop_assert!(text.starts_with(&format!("{at}: ")), "{text:?}");
             let line = line_at(files, at);
             prop_assert!(
-                line.is_some_and(|l| l.trim_start().starts_with("#include")),
+                line.is_some_and(|l| l.starts_with("#include")),
                 "{at} is not an #include line: {line:?}"
             );
         }

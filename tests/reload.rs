@@ -270,7 +270,7 @@ fn a_missing_include_names_the_line_that_includes_it() {
     h.wait_until("the error", |h| !h.live.status.shader_errors.is_empty());
     let errors = h.live.status.shader_errors.join("\n");
     let expected = format!(
-        "{}:2: cannot include \"tnit.glsl\"",
+        "{}:2:1: error: cannot include \"tnit.glsl\"",
         relief::textures::shown(&target)
     );
     assert!(errors.contains(&expected), "{expected} in {errors}");

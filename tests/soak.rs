@@ -448,7 +448,7 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
             let file = shown(&frag_path);
             let expected = match kind {
                 Broken::Compile => format!("{file}:5:22: error: `oops' undeclared"),
-                Broken::Include => format!("{file}:2: cannot include \"soak_tnit.glsl\""),
+                Broken::Include => format!("{file}:2:1: error: cannot include \"soak_tnit.glsl\""),
                 Broken::Link => "error: link: ".to_string(),
             };
             assert!(
