@@ -126,3 +126,101 @@ fn debounce_loop(
         last_delivery = Some(Instant::now());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU32, Ordering};
+    use std::sync::{Arc, Mutex};
+
+    /// What an FSEvents stream (macOS) does to a burst of saves: `Save` writes the next
+    /// version of the file, `Event` delivers one event for the saves since the last one
+    /// (coalesced), and `Wait` is time passing: the stream's latency, or the gap between saves.
+    #[derive(Clone, Copy)]
+    enum Step {
+        Save,
+        Event,
+        Wait(u64),
+    }
+
+    /// Runs `steps` through the debouncer with a sink that reads the file's version when a
+    /// batch arrives (as [`crate::live::Live`] re-reads files and compares content hashes);
+    /// returns the version each batch saw and the final version.
+    fn play(steps: &[Step]) -> (Vec<u32>, u32) {
+        let version = Arc::new(AtomicU32::new(0));
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let (tx, rx) = mpsc::channel();
+        let sink = {
+            let (version, seen) = (version.clone(), seen.clone());
+            move |b: Batch| {
+                assert_eq!(b.paths, vec![PathBuf::from("shaders/surface.frag")]);
+                seen.lock().unwrap().push(version.load(Ordering::SeqCst));
+            }
+        };
+        let debouncer = std::thread::spawn(move || debounce_loop(rx, DEBOUNCE, sink));
+        for step in steps {
+            match *step {
+                Step::Save => {
+                    version.fetch_add(1, Ordering::SeqCst);
+                }
+                Step::Event => {
+                    let paths = vec![PathBuf::from("shaders/surface.frag")];
+                    tx.send((Instant::now(), paths)).unwrap();
+                }
+                Step::Wait(ms) => std::thread::sleep(Duration::from_millis(ms)),
+            }
+        }
+        // The stream ends; the debouncer flushes what it holds and stops.
+        drop(tx);
+        debouncer.join().unwrap();
+        let seen = seen.lock().unwrap().clone();
+        (seen, version.load(Ordering::SeqCst))
+    }
+
+    #[test]
+    fn late_coalesced_events_still_end_on_the_last_save() {
+        use Step::{Event, Save, Wait};
+        let scenarios: Vec<(&str, Vec<Step>)> = vec![
+            // NoDefer: the first save's event at once; two more saves once the debouncer has
+            // delivered it, coalesced into one event that comes 30 ms late.
+            (
+                "late after a delivery",
+                vec![Save, Event, Wait(20), Save, Wait(2), Save, Wait(30), Event],
+            ),
+            // The late event lands in the rapid-fire window and waits BURST_QUIET.
+            (
+                "in the rapid window",
+                vec![
+                    Save,
+                    Event,
+                    Wait(20),
+                    Save,
+                    Event,
+                    Wait(5),
+                    Save,
+                    Wait(60),
+                    Event,
+                ],
+            ),
+            // The last save's event was coalesced into the one before: the earlier event is
+            // the last one, and it arrives after the save.
+            ("coalesced ahead", vec![Save, Wait(3), Save, Event]),
+            // Saves for longer than MAX_DELAY, events in pairs, then the last one late.
+            (
+                "long storm",
+                (0..40)
+                    .flat_map(|_| [Save, Wait(2), Save, Wait(3), Event])
+                    .chain([Wait(2), Save, Wait(50), Event])
+                    .collect(),
+            ),
+        ];
+        for (what, steps) in scenarios {
+            let (seen, last) = play(&steps);
+            assert_eq!(
+                seen.last(),
+                Some(&last),
+                "{what}: the last batch reads the last save (batches saw {seen:?})"
+            );
+        }
+    }
+}
