@@ -73,7 +73,7 @@ struct LiveTexture {
     texture: Texture,
 }
 
-/// The axes' width in pixels.
+/// The axes' width in logical pixels (twice as many device pixels on a scale-2 screen).
 pub const AXES_WIDTH: f32 = 2.0;
 
 /// A GL error after a pass is a relief bug: debug builds (every test run) stop on it with
@@ -398,7 +398,7 @@ impl Renderer {
             wide.set_mat4("uModel", &Mat4::IDENTITY);
             wide.set_i32("uMode", 0);
             wide.set_vec2("uViewport", viewport.0 as f32, viewport.1 as f32);
-            wide.set_f32("uHalfWidth", AXES_WIDTH / 2.0);
+            wide.set_f32("uHalfWidth", AXES_WIDTH * scene.scale / 2.0);
             self.axes.draw();
             d.bind();
         }
