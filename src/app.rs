@@ -81,7 +81,6 @@ struct App {
     proxy: EventLoopProxy<UserEvent>,
     live: Option<Live>,
     watcher: Option<Watcher>,
-    // Drop order: GL users before the window's context.
     overlay: Option<Overlay>,
     renderer: Option<Renderer>,
     gl: Option<WindowGl>,
@@ -689,14 +688,11 @@ impl ApplicationHandler<UserEvent> for App {
     }
 
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
-        // GL objects go while the context is still current.
+        // A recording in progress is finished (its frames flushed); GL objects free themselves
+        // whenever they drop, since each keeps the context alive.
         self.watcher = None;
         if self.recording.is_some() {
             self.toggle_recording();
         }
-        if let Some(mut o) = self.overlay.take() {
-            o.destroy();
-        }
-        self.renderer = None;
     }
 }

@@ -46,6 +46,8 @@ pub fn draw(ctx: &egui::Context, size: Vec2, lines: &[&str]) {
 pub struct CaptionPainter {
     ctx: egui::Context,
     painter: egui_glow::Painter,
+    /// Keeps the context alive until the painter is destroyed (in `Drop`).
+    _gpu: Gpu,
 }
 
 impl CaptionPainter {
@@ -55,6 +57,7 @@ impl CaptionPainter {
         Ok(CaptionPainter {
             ctx: egui::Context::default(),
             painter,
+            _gpu: gpu.clone(),
         })
     }
 

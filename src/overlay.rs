@@ -23,6 +23,8 @@ pub struct Overlay {
     ctx: egui::Context,
     state: egui_winit::State,
     painter: egui_glow::Painter,
+    /// Keeps the context alive until the painter is destroyed (in `Drop`).
+    _gpu: Gpu,
     pub hud: bool,
 }
 
@@ -51,6 +53,7 @@ impl Overlay {
             ctx,
             state,
             painter,
+            _gpu: gpu.clone(),
             hud: false,
         })
     }
@@ -103,8 +106,10 @@ impl Overlay {
             .is_some_and(|v| v.repaint_delay.is_zero());
         Painted { repaint, changes }
     }
+}
 
-    pub fn destroy(&mut self) {
+impl Drop for Overlay {
+    fn drop(&mut self) {
         self.painter.destroy();
     }
 }

@@ -105,7 +105,6 @@ pub enum OffscreenError {
 
 /// A headless context with a renderer: what `shot`, `record` and the tests draw with.
 pub struct Offscreen {
-    // Drop order: the renderer's GL objects before the context.
     pub renderer: Renderer,
     pub headless: Headless,
 }

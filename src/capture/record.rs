@@ -231,7 +231,6 @@ fn finish_ffmpeg(
 
 /// Draws frames (scene + captions) into one off-screen target and streams them to a writer.
 pub struct Recorder {
-    // Drop order: GL objects before anything else goes.
     ring: PackRing,
     fb: Framebuffer,
     captions: CaptionPainter,

@@ -96,7 +96,11 @@ unsafe fn upload(
     gl.bind_vertex_array(Some(vao));
     let vbo = gl.create_buffer()?;
     gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-    gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, bytemuck_f32(data), glow::STATIC_DRAW);
+    gl.buffer_data_u8_slice(
+        glow::ARRAY_BUFFER,
+        bytemuck::cast_slice::<f32, u8>(data),
+        glow::STATIC_DRAW,
+    );
     let stride: i32 = layout.iter().sum();
     let mut offset = 0;
     for (i, size) in layout.iter().enumerate() {
@@ -108,17 +112,15 @@ unsafe fn upload(
     if let Some(idx) = indices {
         let ebo = gl.create_buffer()?;
         gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ebo));
-        let bytes = std::slice::from_raw_parts(idx.as_ptr().cast(), std::mem::size_of_val(idx));
-        gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, bytes, glow::STATIC_DRAW);
+        gl.buffer_data_u8_slice(
+            glow::ELEMENT_ARRAY_BUFFER,
+            bytemuck::cast_slice(idx),
+            glow::STATIC_DRAW,
+        );
         buffers.push(ebo);
     }
     gl.bind_vertex_array(None);
     Ok((vao, buffers))
-}
-
-fn bytemuck_f32(data: &[f32]) -> &[u8] {
-    // SAFETY: any f32 bit pattern is valid bytes.
-    unsafe { std::slice::from_raw_parts(data.as_ptr().cast(), std::mem::size_of_val(data)) }
 }
 
 impl Baseline {

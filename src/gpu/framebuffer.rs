@@ -1,9 +1,9 @@
 //! Off-screen render targets and readback (rows come bottom-up from GL; we flip them).
 
-use super::{Gpu, GpuError};
+use super::{Context, Gpu, GpuError};
 use glow::HasContext;
 use image::{Rgba32FImage, RgbaImage};
-use std::sync::Arc;
+use std::rc::Rc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PixelFormat {
@@ -14,7 +14,7 @@ pub enum PixelFormat {
 }
 
 pub struct Framebuffer {
-    gl: Arc<glow::Context>,
+    gl: Rc<Context>,
     fbo: glow::Framebuffer,
     color: glow::Renderbuffer,
     depth: glow::Renderbuffer,
@@ -42,7 +42,8 @@ impl Framebuffer {
             return Err(fail(format!("each side must be within 1..={MAX_SIZE}")));
         }
         let gl = gpu.gl.clone();
-        // SAFETY: creating and attaching objects we own; errors delete them.
+        // SAFETY: creating and attaching objects we own. Until they are all made, an error
+        // deletes what was made; from then on the Framebuffer owns them and its Drop does.
         unsafe {
             let max = gl.get_parameter_i32(glow::MAX_RENDERBUFFER_SIZE).max(0) as u32;
             if width > max || height > max {
@@ -51,12 +52,36 @@ impl Framebuffer {
                 )));
             }
             let fbo = gl.create_framebuffer().map_err(fail)?;
-            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
+            let color = match gl.create_renderbuffer() {
+                Ok(color) => color,
+                Err(e) => {
+                    gl.delete_framebuffer(fbo);
+                    return Err(fail(e));
+                }
+            };
+            let depth = match gl.create_renderbuffer() {
+                Ok(depth) => depth,
+                Err(e) => {
+                    gl.delete_renderbuffer(color);
+                    gl.delete_framebuffer(fbo);
+                    return Err(fail(e));
+                }
+            };
+            let fb = Framebuffer {
+                gl,
+                fbo,
+                color,
+                depth,
+                width,
+                height,
+                format,
+            };
+            let gl = &fb.gl;
             let internal = match format {
                 PixelFormat::Rgba8 => glow::RGBA8,
                 PixelFormat::Rgba32F => glow::RGBA32F,
             };
-            let color = gl.create_renderbuffer().map_err(fail)?;
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(color));
             gl.renderbuffer_storage(glow::RENDERBUFFER, internal, width as i32, height as i32);
             gl.framebuffer_renderbuffer(
@@ -65,7 +90,6 @@ impl Framebuffer {
                 glow::RENDERBUFFER,
                 Some(color),
             );
-            let depth = gl.create_renderbuffer().map_err(fail)?;
             gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
             gl.renderbuffer_storage(
                 glow::RENDERBUFFER,
@@ -81,16 +105,8 @@ impl Framebuffer {
             );
             let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            let fb = Framebuffer {
-                gl,
-                fbo,
-                color,
-                depth,
-                width,
-                height,
-                format,
-            };
             if status != glow::FRAMEBUFFER_COMPLETE {
+                // `fb` drops here and deletes its objects.
                 return Err(fail(format!(
                     "incomplete (status 0x{status:x}); out of memory?"
                 )));

@@ -1,8 +1,8 @@
 //! Vertex data on the GPU: one VAO + VBO (+ optional index buffer) per mesh.
 
-use super::Gpu;
+use super::{Context, Gpu};
 use glow::HasContext;
-use std::sync::Arc;
+use std::rc::Rc;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Primitive {
@@ -13,7 +13,7 @@ pub enum Primitive {
 }
 
 pub struct Mesh {
-    gl: Arc<glow::Context>,
+    gl: Rc<Context>,
     vao: glow::VertexArray,
     vbo: glow::Buffer,
     ebo: Option<glow::Buffer>,
@@ -39,7 +39,11 @@ impl Mesh {
             gl.bind_vertex_array(Some(vao));
             let vbo = gl.create_buffer()?;
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-            gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, bytes(vertices), glow::STATIC_DRAW);
+            gl.buffer_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                bytemuck::cast_slice(vertices),
+                glow::STATIC_DRAW,
+            );
             let mut offset = 0;
             for (loc, size) in layout.iter().enumerate() {
                 gl.enable_vertex_attrib_array(loc as u32);
@@ -59,7 +63,7 @@ impl Mesh {
                     gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ebo));
                     gl.buffer_data_u8_slice(
                         glow::ELEMENT_ARRAY_BUFFER,
-                        bytes(idx),
+                        bytemuck::cast_slice(idx),
                         glow::STATIC_DRAW,
                     );
                     (Some(ebo), idx.len() as i32)
@@ -99,11 +103,6 @@ impl Mesh {
             }
         }
     }
-}
-
-fn bytes<T: Copy>(data: &[T]) -> &[u8] {
-    // SAFETY: f32/u32 slices reinterpreted as bytes; any bit pattern is a valid u8.
-    unsafe { std::slice::from_raw_parts(data.as_ptr().cast(), std::mem::size_of_val(data)) }
 }
 
 impl Drop for Mesh {

@@ -14,6 +14,8 @@ pub mod texture;
 pub mod window;
 
 use glow::HasContext;
+use std::any::Any;
+use std::rc::Rc;
 use std::sync::Arc;
 
 pub use framebuffer::{Framebuffer, PixelFormat};
@@ -60,10 +62,29 @@ fn parse_version(text: &str) -> Option<(u32, u32)> {
     Some((parts.next()?.parse().ok()?, parts.next()?.parse().ok()?))
 }
 
-/// A current GL context and the state-setting calls the renderer needs.
-pub struct Gpu {
+/// A GL context: the loaded functions and the platform objects that keep it alive (EGL
+/// display and context, a window and its surface, ...). Every GL object relief makes holds an
+/// `Rc` of it, so the platform context is destroyed only after the last of them is freed,
+/// whatever order their owners drop in (ARCHITECTURE.md, "Lifetimes").
+pub struct Context {
     gl: Arc<glow::Context>,
-    info: GlInfo,
+    _owner: Box<dyn Any>,
+}
+
+impl std::ops::Deref for Context {
+    type Target = glow::Context;
+
+    fn deref(&self) -> &glow::Context {
+        &self.gl
+    }
+}
+
+/// A current GL context and the state-setting calls the renderer needs. Cloning it is
+/// cheap and keeps the context alive.
+#[derive(Clone)]
+pub struct Gpu {
+    gl: Rc<Context>,
+    info: Rc<GlInfo>,
 }
 
 /// The framebuffer a frame is drawn into.
@@ -87,8 +108,9 @@ impl Target<'_> {
 }
 
 impl Gpu {
-    /// Wraps a freshly loaded context; fails unless it is OpenGL 4.1 or newer.
-    pub fn new(gl: glow::Context) -> Result<Gpu, GpuError> {
+    /// Wraps a freshly loaded context and the platform objects that own it (dropped after
+    /// every GL object made from it); fails unless it is OpenGL 4.1 or newer.
+    pub fn new(gl: glow::Context, owner: impl Any) -> Result<Gpu, GpuError> {
         // SAFETY: the context is current on this thread (the callers just made it so).
         let (version, renderer, flags) = unsafe {
             (
@@ -111,8 +133,11 @@ impl Gpu {
             });
         }
         Ok(Gpu {
-            gl: Arc::new(gl),
-            info,
+            gl: Rc::new(Context {
+                gl: Arc::new(gl),
+                _owner: Box::new(owner),
+            }),
+            info: Rc::new(info),
         })
     }
 
@@ -121,8 +146,9 @@ impl Gpu {
     }
 
     /// The shared context, for libraries that draw with glow themselves (the egui overlay).
+    /// They must also hold a clone of this [`Gpu`] while they use it, to keep it alive.
     pub fn shared_context(&self) -> Arc<glow::Context> {
-        self.gl.clone()
+        self.gl.gl.clone()
     }
 
     /// Binds the target's framebuffer and sets the viewport to all of it.

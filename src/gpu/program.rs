@@ -1,14 +1,14 @@
 //! Shader programs: compile assembled sources stage by stage, link, report driver logs mapped
 //! back to the user's files, and set uniforms by name (locations are looked up once).
 
-use super::Gpu;
+use super::{Context, Gpu};
 use crate::shader_pp::{Assembled, Columns, Diagnostic};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 use std::cell::RefCell;
 use std::collections::HashMap;
+use std::rc::Rc;
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
-use std::sync::Arc;
 
 /// Programs alive right now (leak checks).
 pub static LIVE_PROGRAMS: AtomicUsize = AtomicUsize::new(0);
@@ -110,7 +110,7 @@ pub struct StageSource<'a> {
 }
 
 pub struct Program {
-    gl: Arc<glow::Context>,
+    gl: Rc<Context>,
     raw: glow::Program,
     locations: RefCell<HashMap<&'static str, Option<glow::UniformLocation>>>,
     /// Locations of uniforms named at run time (script params).

@@ -2,15 +2,15 @@
 //! one buffer returns frame N-1 from the other, so the copy out of GL overlaps the next
 //! frame's drawing instead of stalling it.
 
-use super::{Framebuffer, Gpu, GpuError};
+use super::{Context, Framebuffer, Gpu, GpuError};
 use glow::HasContext;
-use std::sync::Arc;
+use std::rc::Rc;
 
 /// Bottom-up RGBA8 rows of one frame (flip with [`super::framebuffer::flip_rows`]).
 pub type RawFrame = Vec<u8>;
 
 pub struct PackRing {
-    gl: Arc<glow::Context>,
+    gl: Rc<Context>,
     buffers: Vec<glow::Buffer>,
     /// Whether each buffer holds a read that was not taken yet, in start order.
     pending: std::collections::VecDeque<usize>,

@@ -1,10 +1,10 @@
 //! 2D textures: RGBA16 upload with mipmaps, clamp-to-edge, bound to a unit for drawing.
 
-use super::Gpu;
+use super::{Context, Gpu};
 use crate::textures::TextureImage;
 use glow::HasContext;
+use std::rc::Rc;
 use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
-use std::sync::Arc;
 
 /// Textures alive right now (leak checks).
 pub static LIVE_TEXTURES: AtomicUsize = AtomicUsize::new(0);
@@ -25,17 +25,13 @@ pub fn driver_count(gpu: &Gpu) -> usize {
 }
 
 pub struct Texture {
-    gl: Arc<glow::Context>,
+    gl: Rc<Context>,
     raw: glow::Texture,
 }
 
 impl Texture {
     pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, String> {
         let gl = gpu.gl.clone();
-        fn bytes(t: &[u16]) -> &[u8] {
-            // SAFETY: u16 texels viewed as bytes; any bit pattern is a valid u8.
-            unsafe { std::slice::from_raw_parts(t.as_ptr().cast(), std::mem::size_of_val(t)) }
-        }
         // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
         unsafe {
             let max = gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as u32;
@@ -62,7 +58,9 @@ impl Texture {
                     0,
                     glow::RGBA,
                     glow::UNSIGNED_SHORT,
-                    glow::PixelUnpackData::Slice(Some(bytes(&level_image.texels))),
+                    glow::PixelUnpackData::Slice(Some(bytemuck::cast_slice::<u16, u8>(
+                        &level_image.texels,
+                    ))),
                 );
                 if level_image.width == 1 && level_image.height == 1 {
                     break;

@@ -15,6 +15,7 @@ use glutin::surface::{Surface, SwapInterval, WindowSurface};
 use glutin_winit::{DisplayBuilder, GlWindow};
 use raw_window_handle::HasWindowHandle;
 use std::num::NonZeroU32;
+use std::rc::Rc;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Window, WindowAttributes};
 
@@ -42,7 +43,7 @@ fn pick(configs: Box<dyn Iterator<Item = glutin::config::Config> + '_>) -> gluti
 
 /// A window, its surface and the context current on it.
 pub struct WindowContext {
-    // Field order is drop order: the surface and context, then the window.
+    // The surface and the context go before the window they were made on.
     surface: Surface<WindowSurface>,
     context: PossiblyCurrentContext,
     pub window: Window,
@@ -50,10 +51,11 @@ pub struct WindowContext {
     pub api: String,
 }
 
+/// The window's context: the [`Gpu`] holds the window and its surface too (an `Rc`), so they
+/// outlast every GL object drawn into them.
 pub struct WindowGl {
-    // Field order is drop order: GL objects, then the surface, context and window.
     pub gpu: Gpu,
-    parts: WindowContext,
+    parts: Rc<WindowContext>,
 }
 
 fn err(what: &str, e: impl std::fmt::Display) -> GpuError {
@@ -137,7 +139,8 @@ impl WindowGl {
         {
             log::warn!("vsync unavailable: {e}");
         }
-        let gpu = Gpu::new(gl)?;
+        let parts = Rc::new(parts);
+        let gpu = Gpu::new(gl, parts.clone())?;
         log::info!("window {} through {}", gpu.info(), parts.api);
         Ok(WindowGl { gpu, parts })
     }

@@ -50,17 +50,12 @@ impl Backend {
     }
 }
 
-enum Keep {
-    #[cfg(not(target_os = "macos"))]
-    Egl(#[allow(dead_code)] egl::EglContext),
-    Window(native::NativeContext),
-}
-
-/// Keeps the context alive for as long as the [`Gpu`] is used.
+/// Keeps the context current for drawing; the platform objects live in the [`Gpu`]'s context,
+/// so they outlast every GL object made with it.
 pub struct Headless {
-    // Field order is drop order: GL objects die before the context that owns them.
     pub gpu: Gpu,
-    keep: Keep,
+    backend: Backend,
+    describe: String,
 }
 
 impl Headless {
@@ -105,39 +100,33 @@ impl Headless {
     }
 
     fn with(backend: Backend) -> Result<Headless, GpuError> {
-        let (gl, keep) = match backend {
+        let (gpu, describe) = match backend {
             #[cfg(not(target_os = "macos"))]
             Backend::Egl => {
-                let (gl, c) = egl::create()?;
-                (gl, Keep::Egl(c))
+                let (gl, owner) = egl::create()?;
+                (Gpu::new(gl, owner)?, "an EGL device".to_string())
             }
             Backend::Window => {
-                let (gl, c) = native::create()?;
-                (gl, Keep::Window(c))
+                let (gl, owner) = native::create()?;
+                let describe = format!("a hidden window ({})", owner.api());
+                (Gpu::new(gl, owner)?, describe)
             }
         };
         Ok(Headless {
-            gpu: Gpu::new(gl)?,
-            keep,
+            gpu,
+            backend,
+            describe,
         })
     }
 
     /// The backend this context came from.
     pub fn backend(&self) -> Backend {
-        match self.keep {
-            #[cfg(not(target_os = "macos"))]
-            Keep::Egl(_) => Backend::Egl,
-            Keep::Window(_) => Backend::Window,
-        }
+        self.backend
     }
 
-    /// "EGL device" or "hidden window (GLX 1.4)": for logs and failure messages.
-    pub fn describe(&self) -> String {
-        match &self.keep {
-            #[cfg(not(target_os = "macos"))]
-            Keep::Egl(_) => "an EGL device".into(),
-            Keep::Window(c) => format!("a hidden window ({})", c.api()),
-        }
+    /// "an EGL device" or "a hidden window (GLX 1.4)": for logs and failure messages.
+    pub fn describe(&self) -> &str {
+        &self.describe
     }
 }
 

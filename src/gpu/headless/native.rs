@@ -4,9 +4,9 @@
 use crate::gpu::GpuError;
 
 #[cfg(target_os = "macos")]
-pub use cgl::{create, NativeContext};
+pub use cgl::create;
 #[cfg(not(target_os = "macos"))]
-pub use hidden::{create, NativeContext};
+pub use hidden::create;
 
 /// X11 and Windows: a context on a window that is never shown. winit allows one event loop
 /// per process, so the first one made is kept (leaked) for this thread's later contexts.
