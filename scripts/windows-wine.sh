@@ -1,0 +1,270 @@
+#!/usr/bin/env bash
+# Builds relief for Windows (x86_64-pc-windows-gnu with MinGW) and runs relief.exe under
+# Wine on a private Xvfb and a private WINEPREFIX: --version, a headless `shot` compared
+# with the Linux render, `check` (Windows paths, true lines, CRLF files), `test` on a few
+# scene scripts, and the real window (drawn, quits on q). Every check prints PASS or FAIL;
+# the exit code is 1 if one failed. See the README, "Running the Windows build under Wine".
+#
+#   bash scripts/windows-wine.sh            # .ci/run calls it like this
+#   RELIEF_WINE_PROFILE=debug bash scripts/windows-wine.sh   # quicker build, same checks
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+TRIPLE=x86_64-pc-windows-gnu
+PROFILE=${RELIEF_WINE_PROFILE:-release}
+TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
+[[ $TARGET_DIR = /* ]] || TARGET_DIR=$ROOT/$TARGET_DIR
+OUT=$TARGET_DIR/$TRIPLE/$PROFILE
+EXE=$OUT/relief.exe
+WORK=$TARGET_DIR/wine            # prefix, scratch workspaces, the PNGs the checks write
+# The scene scripts `relief.exe test` runs: fast ones that cover probes and asserts, every
+# function, texture files, stereo and captions (egui's fonts).
+SCENES=(e01_default e03_functions e07_textures e12_stereo timeline_captions)
+
+# --- timing and reporting --------------------------------------------------------------------
+now() { date +%s.%N; }
+secs() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
+TIMES=()
+FAILED=()
+timed_phase() { TIMES+=("$(printf '%-42s %6s s' "$1" "$2")"); }
+say() { echo "windows-wine: $*"; }
+summary() {
+    echo "windows-wine: time per phase"
+    for t in "${TIMES[@]}"; do echo "    $t"; done
+}
+
+# Runs a check function; prints PASS or FAIL with its time and keeps going.
+check() {
+    local name=$1 t
+    shift
+    t=$(now)
+    if "$@"; then
+        echo "PASS $name ($(secs "$t") s)"
+    else
+        echo "FAIL $name ($(secs "$t") s)"
+        FAILED+=("$name")
+    fi
+    timed_phase "check: $name" "$(secs "$t")"
+}
+
+# --- 1. install what is missing --------------------------------------------------------------
+t=$(now)
+# wine64 runs the exe; its opengl32 draws through the host's GLX, so Mesa's GL drivers too.
+need=()
+for pkg in gcc-mingw-w64-x86-64 wine64 libgl1 libglx-mesa0 libgl1-mesa-dri xvfb xdotool imagemagick; do
+    dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
+done
+if [ ${#need[@]} -gt 0 ]; then
+    say "installing ${need[*]}"
+    sudo=()
+    [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+    export DEBIAN_FRONTEND=noninteractive
+    "${sudo[@]}" apt-get update -qq
+    "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${need[@]}"
+fi
+rustup target list --installed | grep -qx "$TRIPLE" || rustup target add "$TRIPLE"
+# Debian installs the loader as /usr/lib/wine/wine64 and no `wine64` on PATH.
+WINE=$(command -v wine64 || true)
+[ -n "$WINE" ] || WINE=/usr/lib/wine/wine64
+WINESERVER=$(command -v wineserver || true)
+[ -n "$WINESERVER" ] || WINESERVER=/usr/lib/wine/wineserver
+[ -x "$WINE" ] && [ -x "$WINESERVER" ] || { say "no wine64/wineserver after installing wine64"; exit 2; }
+timed_phase install "$(secs "$t")"
+
+# --- 2. build --------------------------------------------------------------------------------
+t=$(now)
+profile_flag=()
+[ "$PROFILE" = debug ] || profile_flag=(--profile "$PROFILE")
+cargo build --quiet "${profile_flag[@]}" --target "$TRIPLE" --bin relief
+timed_phase "build relief.exe ($PROFILE)" "$(secs "$t")"
+t=$(now)
+# Rust's std imports ProcessPrng from bcryptprimitives.dll, which Wine 8 lacks; our stub
+# forwards it to RtlGenRandom (see the comment in the C file). The loader looks beside the
+# exe first.
+x86_64-w64-mingw32-gcc -shared -O2 -Wall -o "$OUT/bcryptprimitives.dll" \
+    scripts/windows/bcryptprimitives.c -ladvapi32
+# The Linux relief renders the reference frames the Windows shot is compared with (after
+# `cargo test` in .ci/run this is already built).
+cargo build --quiet --bin relief
+LINUX_RELIEF=$TARGET_DIR/debug/relief
+timed_phase "build stub DLL + Linux relief" "$(secs "$t")"
+
+# --- 3. Xvfb and the Wine prefix ---------------------------------------------------------------
+t=$(now)
+mkdir -p "$WORK"
+XVFB_PID=
+WINDOW_PID=
+cleanup() {
+    local rc=$?
+    [ -z "$WINDOW_PID" ] || kill "$WINDOW_PID" 2>/dev/null || true
+    # Stops this prefix's wineserver and every Wine process of it (only ours: the prefix is ours).
+    [ -z "${WINEPREFIX:-}" ] || "$WINESERVER" -k 2>/dev/null || true
+    [ -z "$XVFB_PID" ] || kill "$XVFB_PID" 2>/dev/null || true
+    [ ${#TIMES[@]} -eq 0 ] || summary
+    exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+# A free display from :200 up (tests/e2e.rs uses :90 and up); -displayfd says when it is ready.
+for n in $(seq 200 299); do
+    [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] && continue
+    : > "$WORK/xvfb.ready"
+    Xvfb ":$n" -displayfd 3 -nolisten tcp -noreset -screen 0 1280x800x24 -dpi 96 \
+        3>"$WORK/xvfb.ready" >/dev/null 2>&1 &
+    XVFB_PID=$!
+    for _ in $(seq 100); do
+        [ -s "$WORK/xvfb.ready" ] && break
+        kill -0 "$XVFB_PID" 2>/dev/null || break
+        sleep 0.1
+    done
+    [ "$(tr -d '\n' < "$WORK/xvfb.ready")" = "$n" ] && break
+    kill "$XVFB_PID" 2>/dev/null || true
+    XVFB_PID=
+done
+[ -n "$XVFB_PID" ] || { say "cannot start Xvfb on any display :200-:299"; exit 2; }
+export DISPLAY=":$n"
+
+export WINEPREFIX=$WORK/prefix WINEARCH=win64 WINEDEBUG=-all
+# No Mono or Gecko install dialogs: relief needs neither.
+export WINEDLLOVERRIDES="mscoree,mshtml="
+# llvmpipe reads GALLIVM_PERF from the Unix environment, which the exe's own default (see the
+# README's performance notes) does not reach under Wine; set it here so frames match goldens.
+export GALLIVM_PERF=${GALLIVM_PERF:-no_opt}
+# A prefix made by this Wine is reused; another Wine's is made anew.
+stamp="$("$WINE" --version 2>/dev/null || echo unknown)"
+if [ "$(cat "$WORK/prefix.stamp" 2>/dev/null)" != "$stamp" ]; then
+    rm -rf "$WINEPREFIX" "$WORK/prefix.stamp"
+    # 64-bit only: wineboot's note that the 32-bit rundll32 is missing is expected.
+    "$WINE" wineboot -i >"$WORK/wineboot.log" 2>&1 || { cat "$WORK/wineboot.log"; exit 2; }
+    "$WINESERVER" -w
+    echo "$stamp" > "$WORK/prefix.stamp"
+    prefix_note="new prefix"
+else
+    prefix_note="prefix reused"
+fi
+timed_phase "Xvfb + Wine prefix ($prefix_note)" "$(secs "$t")"
+say "$stamp, DISPLAY=$DISPLAY, WINEPREFIX=$WINEPREFIX, $EXE"
+
+# Runs relief.exe with a time limit (a hung Wine must not hang CI).
+wrelief() { timeout 300 "$WINE" "$EXE" "$@"; }
+
+# --- 4. the checks ---------------------------------------------------------------------------
+check_version() {
+    local out want
+    want="relief $(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)"
+    out=$(wrelief --version) || return 1
+    echo "    $out"
+    [ "$out" = "$want" ] || { echo "    expected \"$want\""; return 1; }
+}
+
+# Writes a test script that screenshots a scene as "frame" and makes PNG its golden, so the
+# Linux relief compares its own render with PNG by relief's golden tolerance.
+golden_case() {
+    local dir=$1 name=$2 body=$3 png=$4
+    mkdir -p "$dir/golden/$name"
+    printf '%s\nscreenshot("frame");\n' "$body" > "$dir/$name.rhai"
+    cp "$png" "$dir/golden/$name/frame.png"
+}
+
+check_shot() {
+    local dir=$WORK/shot
+    rm -rf "$dir" && mkdir -p "$dir" || return 1
+    # Without an EGL device (as under Wine) relief falls back to a hidden window by itself.
+    wrelief shot -o "$dir/win.png" || return 1
+    golden_case "$dir" default '// the default scene' "$dir/win.png"
+    # The control: a different scene against the same PNG must fail, or the comparison
+    # proves nothing.
+    golden_case "$dir" control 'set("function", "sombrero");' "$dir/win.png"
+    (cd "$dir" && "$LINUX_RELIEF" test default.rhai) | sed 's/^/    /' || return 1
+    if (cd "$dir" && "$LINUX_RELIEF" test control.rhai >control.log 2>&1); then
+        echo "    the control (another scene) matched the Windows shot too: the comparison is blind"
+        return 1
+    fi
+    echo "    control: the sombrero scene does not match the Windows shot (as it should not)"
+}
+
+# relief check on a workspace with an error appended to surface.frag: the Windows path, the
+# error's true line, exit 1. Then the same with every file in CRLF, as git's autocrlf checks
+# them out on Windows: same line, still one error.
+check_check() {
+    local dir=$WORK/check line out rc want
+    rm -rf "$dir" && mkdir -p "$dir" || return 1
+    (cd "$dir" && wrelief init lab >/dev/null) || return 1
+    printf 'oops\n' >> "$dir/lab/shaders/surface.frag"
+    line=$(wc -l < "$dir/lab/shaders/surface.frag")
+    want="lab\\shaders\\surface.frag:$line:1: error: "
+    for eol in LF CRLF; do
+        if [ "$eol" = CRLF ]; then
+            find "$dir/lab/shaders" "$dir/lab/scripts" -type f -exec sed -i 's/$/\r/' {} +
+        fi
+        rc=0
+        out=$(cd "$dir" && wrelief check --root lab 2>&1) || rc=$?
+        echo "$out" | sed "s/^/    $eol: /"
+        [ "$rc" -eq 1 ] || { echo "    $eol: exit $rc, expected 1"; return 1; }
+        grep -qF "$want" <<<"$out" || { echo "    $eol: no line starting \"$want\""; return 1; }
+        grep -q '^relief check: .* 1 error(s)$' <<<"$out" || { echo "    $eol: expected exactly 1 error"; return 1; }
+    done
+}
+
+check_test() {
+    local args=() s out rc=0
+    for s in "${SCENES[@]}"; do args+=("tests/scenes/$s.rhai"); done
+    out=$(wrelief test "${args[@]}" 2>&1) || rc=$?
+    echo "$out" | sed 's/^/    /'
+    [ "$rc" -eq 0 ] && grep -qx "${#SCENES[@]} passed, 0 failed" <<<"$out"
+}
+
+check_window() {
+    local dir=$WORK/window wid= rc=0 colours
+    rm -rf "$dir" && mkdir -p "$dir" || return 1
+    "$WINE" "$EXE" >"$dir/stdout.log" 2>"$dir/stderr.log" &
+    WINDOW_PID=$!
+    for _ in $(seq 120); do
+        wid=$(xdotool search --onlyvisible --name '^relief' 2>/dev/null | head -1 || true)
+        [ -n "$wid" ] && break
+        kill -0 "$WINDOW_PID" 2>/dev/null || break
+        sleep 0.5
+    done
+    [ -n "$wid" ] || { echo "    no relief window appeared"; cat "$dir/stderr.log"; return 1; }
+    # The first frames JIT-compile the shaders: poll until the picture holds still.
+    local prev= cur
+    for i in $(seq 40); do
+        import -window "$wid" "$dir/window.png" 2>/dev/null || true
+        cur=$(md5sum < "$dir/window.png" 2>/dev/null || true)
+        [ -n "$prev" ] && [ "$cur" = "$prev" ] && break
+        prev=$cur
+        sleep 0.5
+    done
+    colours=$(identify -format '%k' "$dir/window.png" 2>/dev/null || echo 0)
+    echo "    window $wid: $(identify -format '%wx%h' "$dir/window.png"), $colours colours"
+    # Not blank, and the frame the Linux headless render makes of the same scene.
+    [ "$colours" -gt 100 ] || { echo "    the window looks blank"; return 1; }
+    golden_case "$dir" window '// the default scene' "$dir/window.png"
+    (cd "$dir" && "$LINUX_RELIEF" test window.rhai) | sed 's/^/    /' || return 1
+    xdotool windowfocus --sync "$wid" && xdotool key q || return 1
+    for _ in $(seq 60); do
+        kill -0 "$WINDOW_PID" 2>/dev/null || break
+        sleep 0.5
+    done
+    if kill -0 "$WINDOW_PID" 2>/dev/null; then
+        echo "    q did not close the window within 30 s"
+        return 1
+    fi
+    wait "$WINDOW_PID" || rc=$?
+    WINDOW_PID=
+    echo "    q: exit $rc"
+    [ "$rc" -eq 0 ]
+}
+
+check "relief.exe --version" check_version
+check "relief.exe shot = Linux render" check_shot
+check "relief.exe check (Windows paths)" check_check
+check "relief.exe test (${#SCENES[@]} scenes)" check_test
+check "relief.exe window + q" check_window
+
+if [ ${#FAILED[@]} -gt 0 ]; then
+    say "${#FAILED[@]} check(s) failed: ${FAILED[*]} (files in $WORK)"
+    exit 1
+fi
+say "all checks passed (files in $WORK)"
