@@ -102,6 +102,15 @@ pub fn failure_dir() -> PathBuf {
         .join("relief-test")
 }
 
+/// `failure_dir()/<name><suffix>`, `name`'s `/`-separated parts (`<script>/<screenshot>`)
+/// becoming path components, so the printed path has one kind of separator on Windows too
+/// (`target\relief-test\e01_default\default.actual.png`).
+fn failure_path(name: &str, suffix: &str) -> PathBuf {
+    let mut path = failure_dir();
+    path.extend(format!("{name}{suffix}").split('/'));
+    path
+}
+
 /// Checks `actual` against the golden PNG. With `bless`, a missing or differing golden is
 /// (re)written instead. On failure the error says why and where the images went.
 pub fn check(
@@ -128,7 +137,7 @@ pub fn check(
         Ok(img) => img.into_rgba8(),
         Err(_) if bless => return write_golden(),
         Err(e) => {
-            let actual_path = failure_dir().join(format!("{name}.actual.png"));
+            let actual_path = failure_path(name, ".actual.png");
             if let Some(parent) = actual_path.parent() {
                 let _ = std::fs::create_dir_all(parent);
             }
@@ -149,9 +158,8 @@ pub fn check(
     if bless {
         return write_golden();
     }
-    let dir = failure_dir();
-    let actual_path = dir.join(format!("{name}.actual.png"));
-    let diff_path = dir.join(format!("{name}.diff.png"));
+    let actual_path = failure_path(name, ".actual.png");
+    let diff_path = failure_path(name, ".diff.png");
     if let Some(parent) = actual_path.parent() {
         std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
     }
