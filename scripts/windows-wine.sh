@@ -125,7 +125,8 @@ done
 [ -n "$XVFB_PID" ] || { say "cannot start Xvfb on any display :200-:299"; exit 2; }
 export DISPLAY=":$n"
 
-export WINEPREFIX=$WORK/prefix WINEARCH=win64 WINEDEBUG=-all
+# Quiet, except for the loader saying which DLL or import is missing.
+export WINEPREFIX=$WORK/prefix WINEARCH=win64 WINEDEBUG=-all,err+module
 # No Mono or Gecko install dialogs: relief needs neither.
 export WINEDLLOVERRIDES="mscoree,mshtml="
 # llvmpipe reads GALLIVM_PERF from the Unix environment, which the exe's own default (see the
@@ -208,33 +209,51 @@ check_check() {
 }
 
 check_test() {
-    local args=() s out rc=0
+    local args=() s out rc=0 dir=$WORK/test-control want
     for s in "${SCENES[@]}"; do args+=("tests/scenes/$s.rhai"); done
     out=$(wrelief test "${args[@]}" 2>&1) || rc=$?
     echo "$out" | sed 's/^/    /'
-    [ "$rc" -eq 0 ] && grep -qx "${#SCENES[@]} passed, 0 failed" <<<"$out"
+    [ "$rc" -eq 0 ] && grep -qx "${#SCENES[@]} passed, 0 failed" <<<"$out" || return 1
+    # The control: e01_default against another scene's golden must fail, and name the
+    # images it left with Windows paths.
+    rm -rf "$dir" && mkdir -p "$dir/golden/e01_default" || return 1
+    cp tests/scenes/e01_default.rhai "$dir/"
+    cp tests/scenes/golden/e11_z_scale/*.png "$dir/golden/e01_default/default.png"
+    rc=0
+    out=$(cd "$dir" && wrelief test e01_default.rhai 2>&1) || rc=$?
+    want='target\relief-test\e01_default\default.actual.png'
+    if [ "$rc" -ne 1 ] || ! grep -qF "$want" <<<"$out" \
+        || [ ! -s "$dir/target/relief-test/e01_default/default.actual.png" ]; then
+        echo "$out" | sed 's/^/    control: /'
+        echo "    control: expected exit 1 naming $want (exit $rc)"
+        return 1
+    fi
+    echo "    control: e01_default against another scene's golden fails, naming $want"
 }
 
-check_window() {
+window_steps() {
     local dir=$WORK/window wid= rc=0 colours
     rm -rf "$dir" && mkdir -p "$dir" || return 1
     "$WINE" "$EXE" >"$dir/stdout.log" 2>"$dir/stderr.log" &
     WINDOW_PID=$!
     for _ in $(seq 120); do
-        wid=$(xdotool search --onlyvisible --name '^relief' 2>/dev/null | head -1 || true)
+        wid=$(xdotool search --onlyvisible --pid "$WINDOW_PID" --name '^relief' 2>/dev/null | head -1 || true)
         [ -n "$wid" ] && break
         kill -0 "$WINDOW_PID" 2>/dev/null || break
         sleep 0.5
     done
-    [ -n "$wid" ] || { echo "    no relief window appeared"; cat "$dir/stderr.log"; return 1; }
-    # The first frames JIT-compile the shaders: poll until the picture holds still.
+    [ -n "$wid" ] || { echo "    no relief window appeared"; return 1; }
+    # The first frames JIT-compile the shaders: poll (up to 30 s) until the picture is not
+    # blank and holds still for two grabs in a row.
     local prev= cur
-    for i in $(seq 40); do
-        import -window "$wid" "$dir/window.png" 2>/dev/null || true
-        cur=$(md5sum < "$dir/window.png" 2>/dev/null || true)
-        [ -n "$prev" ] && [ "$cur" = "$prev" ] && break
-        prev=$cur
+    for _ in $(seq 60); do
         sleep 0.5
+        import -window "$wid" "$dir/window.png" 2>/dev/null || continue
+        colours=$(identify -format '%k' "$dir/window.png" 2>/dev/null || echo 0)
+        [ "$colours" -gt 100 ] || { prev=; continue; }
+        cur=$(md5sum < "$dir/window.png")
+        [ "$cur" = "$prev" ] && break
+        prev=$cur
     done
     colours=$(identify -format '%k' "$dir/window.png" 2>/dev/null || echo 0)
     echo "    window $wid: $(identify -format '%wx%h' "$dir/window.png"), $colours colours"
@@ -255,6 +274,13 @@ check_window() {
     WINDOW_PID=
     echo "    q: exit $rc"
     [ "$rc" -eq 0 ]
+}
+
+# The window from start to q; on failure, what relief said.
+check_window() {
+    window_steps && return 0
+    sed 's/^/    relief stderr: /' "$WORK/window/stderr.log" 2>/dev/null || true
+    return 1
 }
 
 check "relief.exe --version" check_version
