@@ -5,13 +5,19 @@
 # scene scripts, and the real window (drawn, quits on q). Every check prints PASS or FAIL;
 # the exit code is 1 if one failed. See the README, "Running the Windows build under Wine".
 #
-#   bash scripts/windows-wine.sh            # .ci/run calls it like this
-#   RELIEF_WINE_PROFILE=debug bash scripts/windows-wine.sh   # quicker build, same checks
+#   bash scripts/windows-wine.sh                             # .ci/run calls it like this
+#   RELIEF_WINE_PROFILE=release bash scripts/windows-wine.sh # the exe users get
+#
+# The default is a debug build: from clean on two cores it takes 110 s against 256 s for
+# release (the host's build scripts and proc macros are shared with cargo test's build), and
+# the checks pass and take the same ~10 s with either. What they look for (the exe loads,
+# WGL contexts, Windows paths, CRLF) does not depend on the optimisation level.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 TRIPLE=x86_64-pc-windows-gnu
-PROFILE=${RELIEF_WINE_PROFILE:-release}
+PROFILE=${RELIEF_WINE_PROFILE:-debug}
+[ "$PROFILE" != dev ] || PROFILE=debug   # cargo's dev profile builds into debug/
 TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
 [[ $TARGET_DIR = /* ]] || TARGET_DIR=$ROOT/$TARGET_DIR
 OUT=$TARGET_DIR/$TRIPLE/$PROFILE
@@ -49,9 +55,12 @@ check() {
 
 # --- 1. install what is missing --------------------------------------------------------------
 t=$(now)
-# wine64 runs the exe; its opengl32 draws through the host's GLX, so Mesa's GL drivers too.
+# wine64 runs the exe; its opengl32 draws through the host's GLX, so Mesa's GL drivers too,
+# and its X11 driver loads the X extension libraries that libwine only recommends.
 need=()
-for pkg in gcc-mingw-w64-x86-64 wine64 libgl1 libglx-mesa0 libgl1-mesa-dri xvfb xdotool imagemagick; do
+for pkg in gcc-mingw-w64-x86-64 wine64 libgl1 libglx-mesa0 libgl1-mesa-dri \
+    libxrender1 libxrandr2 libxi6 libxcursor1 libxcomposite1 libxinerama1 libxfixes3 libxxf86vm1 \
+    xvfb xdotool imagemagick; do
     dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
