@@ -23,6 +23,7 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("lighting.glsl", include_str!("../shaders/lighting.glsl")),
     ("deco.vert", include_str!("../shaders/deco.vert")),
     ("deco.frag", include_str!("../shaders/deco.frag")),
+    ("deco_wide.geom", include_str!("../shaders/deco_wide.geom")),
 ];
 
 /// The default scripts, embedded like the shaders.
@@ -50,10 +51,9 @@ pub struct Workspace {
     scripts: Option<Arc<ScriptSet>>,
 }
 
-/// Shows a path the way a user typed it: `shaders/x` rather than `./shaders/x`.
+/// Shows a path the way a user typed it, in diagnostics' shape (see [`crate::paths`]).
 fn display(path: &Path) -> String {
-    let s = path.display().to_string();
-    s.strip_prefix("./").map(str::to_string).unwrap_or(s)
+    crate::paths::shown(path)
 }
 
 impl Workspace {
@@ -228,9 +228,21 @@ impl Loader for Workspace {
                 let shown = display(&path);
                 std::fs::read_to_string(&path)
                     .map(|text| (text, shown.clone()))
-                    .map_err(|e| PpError::Read {
-                        file: shown,
-                        reason: e.to_string(),
+                    .map_err(|e| {
+                        let mut reason = e.to_string();
+                        // A workspace made by an older relief lacks the files added since.
+                        if e.kind() == std::io::ErrorKind::NotFound
+                            && SHADERS.iter().any(|(n, _)| *n == name)
+                        {
+                            reason.push_str(
+                                "; relief ships this file: relief init on the workspace \
+                                 writes the missing defaults and keeps yours",
+                            );
+                        }
+                        PpError::Read {
+                            file: shown,
+                            reason,
+                        }
                     })
             }
             None => SHADERS

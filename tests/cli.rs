@@ -112,7 +112,7 @@ fn a_missing_or_broken_shader_names_the_file() {
     std::fs::remove_file(ws.join("shaders/lighting.glsl")).unwrap();
     assert_bad_input(
         &args,
-        "shaders/surface.frag:4: cannot include \"lighting.glsl\"",
+        "shaders/surface.frag:4:1: error: cannot include \"lighting.glsl\"",
     );
     // A compile error is reported against the user's file and line, in compiler style.
     std::fs::write(
@@ -343,7 +343,7 @@ fn check_lints_every_program_and_sets_the_exit_code() {
     assert!(out.lines().any(|l| l == tese_line), "{tese_line} in\n{out}");
     assert!(out.lines().any(|l| l == deco_line), "{deco_line} in\n{out}");
     assert!(
-        stderr(&o).contains("3 program(s), 2 error(s)"),
+        stderr(&o).contains("4 program(s), 2 error(s)"),
         "{}",
         stderr(&o)
     );

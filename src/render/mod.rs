@@ -11,7 +11,7 @@ use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
-pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, SURFACE_STAGES};
+pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES};
 use std::time::Instant;
 
 /// What a frame writes into its target.
@@ -20,10 +20,18 @@ pub enum Output {
     /// The lit image with decorations.
     #[default]
     Color,
-    /// World position per pixel (alpha 0 on the background); needs a float target.
+    /// World position per pixel as drawn: the evaluation stage's displaced position,
+    /// interpolated over the rasterised triangles and clipped (alpha 0 on the background);
+    /// needs a float target.
     Position,
-    /// World normal per pixel, as SPEC §1 computes it (z < 0); needs a float target.
+    /// World normal per pixel as drawn: the evaluation stage's numerical normal (z < 0, see
+    /// the README), interpolated and renormalised; needs a float target.
     Normal,
+    /// The exact surface's position at each pixel's (x, y), evaluated per pixel (for tests of
+    /// the translator); |z| > 2 is left empty like the clip planes would.
+    SurfacePosition,
+    /// The exact surface's numerical normal at each pixel's (x, y).
+    SurfaceNormal,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -63,6 +71,22 @@ struct LiveTexture {
     name: String,
     hash: u64,
     texture: Texture,
+}
+
+/// The axes' width in logical pixels (twice as many device pixels on a scale-2 screen).
+pub const AXES_WIDTH: f32 = 2.0;
+
+/// A GL error after a pass is a relief bug: debug builds (every test run) stop on it with
+/// the pass and the error names, like `debug_assert!`; release builds do not ask the driver.
+fn check_pass(gpu: &Gpu, pass: std::fmt::Arguments) {
+    if cfg!(debug_assertions) {
+        let errors = gpu.errors();
+        assert!(
+            errors.is_empty(),
+            "relief bug: {pass} raised {}",
+            errors.join(", ")
+        );
+    }
 }
 
 impl Renderer {
@@ -247,8 +271,11 @@ impl Renderer {
             Output::Color => scene::CLEAR_COLOR,
             _ => [0.0; 4],
         });
+        check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
+            // The eye's viewport size in pixels.
+            let mut viewport = (w, h);
             match scene.stereo {
                 Stereo::Mono | Stereo::Left | Stereo::Right => {}
                 Stereo::Anaglyph => {
@@ -263,13 +290,21 @@ impl Renderer {
                     let x = if eye == Eye::Left { 0 } else { half };
                     let width = if eye == Eye::Left { half } else { w - half };
                     gpu.viewport(x, 0, width, h);
+                    viewport = (width, h);
                 }
             }
-            // Each eye keeps the full-target frustum (half side-by-side squeezes the image).
-            let proj = camera::projection(w, h, eye);
+            // Each eye keeps the full-target frustum (half side-by-side squeezes the image),
+            // in logical pixels: a HiDPI target shows the scale-1 picture, sharper.
+            let (lw, lh) = scene.logical_size(w, h);
+            let proj = camera::projection(lw, lh, eye);
             self.draw_surface(gpu, scene, view, proj, output);
+            check_pass(
+                gpu,
+                format_args!("the surface pass ({eye:?} eye, {output:?})"),
+            );
             if output == Output::Color {
-                self.draw_decorations(gpu, scene, view, proj);
+                self.draw_decorations(scene, view, proj, viewport);
+                check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
             }
         }
         gpu.color_mask(true, true, true);
@@ -318,6 +353,8 @@ impl Renderer {
                 Output::Color => 0,
                 Output::Position => 1,
                 Output::Normal => 2,
+                Output::SurfacePosition => 3,
+                Output::SurfaceNormal => 4,
             },
         );
         let w = if scene.light_positional { 1.0 } else { 0.0 };
@@ -343,19 +380,27 @@ impl Renderer {
         gpu.clip_planes(false);
     }
 
-    fn draw_decorations(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4) {
+    /// The box, the axes, the light spheres and rays; `viewport` is the eye's size in pixels.
+    fn draw_decorations(&self, scene: &Scene, view: Mat4, proj: Mat4, viewport: (u32, u32)) {
         let d = &self.programs[Kind::Deco as usize].program;
         d.bind();
         d.set_mat4("uView", &view);
         d.set_mat4("uProj", &proj);
         d.set_mat4("uModel", &Mat4::IDENTITY);
         d.set_i32("uMode", 0);
-        gpu.line_width(1.0);
         self.cube.draw();
         if scene.axes {
-            gpu.line_width(2.0);
+            // Wider than the 1-px lines every core context has: the geometry stage widens them.
+            let wide = &self.programs[Kind::DecoWide as usize].program;
+            wide.bind();
+            wide.set_mat4("uView", &view);
+            wide.set_mat4("uProj", &proj);
+            wide.set_mat4("uModel", &Mat4::IDENTITY);
+            wide.set_i32("uMode", 0);
+            wide.set_vec2("uViewport", viewport.0 as f32, viewport.1 as f32);
+            wide.set_f32("uHalfWidth", AXES_WIDTH * scene.scale / 2.0);
             self.axes.draw();
-            gpu.line_width(1.0);
+            d.bind();
         }
         for light in scene.lights {
             d.set_i32("uMode", 1);
