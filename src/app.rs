@@ -61,6 +61,7 @@ pub fn map_key(event: &KeyEvent) -> Option<Key> {
 
 #[derive(Default)]
 struct Mouse {
+    /// In logical pixels (winit's device pixels over the scene's scale).
     position: Option<(f64, f64)>,
     left: bool,
     middle: bool,
@@ -80,7 +81,6 @@ struct App {
     proxy: EventLoopProxy<UserEvent>,
     live: Option<Live>,
     watcher: Option<Watcher>,
-    // Drop order: GL users before the window's context.
     overlay: Option<Overlay>,
     renderer: Option<Renderer>,
     gl: Option<WindowGl>,
@@ -555,6 +555,8 @@ impl ApplicationHandler<UserEvent> for App {
         }
         let (width, height) = gl.size();
         self.scene.apply(Command::Resize { width, height });
+        self.scene
+            .apply(Command::Scale(gl.window().scale_factor() as f32));
         self.gl = Some(gl);
         self.last_frame = Instant::now();
         self.redraw();
@@ -591,10 +593,12 @@ impl ApplicationHandler<UserEvent> for App {
                 _ => {}
             }
         }
+        // winit gives device pixels; the scene's mouse commands take logical ones.
+        let scale = self.scene.scale as f64;
         if consumed && mouse {
             // A slider is being used: the camera and lights stay put.
             if let WindowEvent::CursorMoved { position, .. } = event {
-                self.mouse.position = Some((position.x, position.y));
+                self.mouse.position = Some((position.x / scale, position.y / scale));
             }
             self.redraw();
             return;
@@ -617,6 +621,11 @@ impl ApplicationHandler<UserEvent> for App {
                 };
                 self.command(event_loop, command);
             }
+            // A Retina screen, Windows display scaling, or the window moved to such a screen
+            // (a Resized with the new device size follows).
+            WindowEvent::ScaleFactorChanged { scale_factor, .. } => {
+                self.command(event_loop, Command::Scale(scale_factor as f32));
+            }
             // Presses that winit makes up on focus-in (keys already held) are not the user's.
             WindowEvent::KeyboardInput {
                 event,
@@ -630,7 +639,7 @@ impl ApplicationHandler<UserEvent> for App {
                 }
             }
             WindowEvent::CursorMoved { position, .. } => {
-                let (x, y) = (position.x, position.y);
+                let (x, y) = (position.x / scale, position.y / scale);
                 if let Some((px, py)) = self.mouse.position {
                     let (dx, dy) = ((x - px) as f32, (y - py) as f32);
                     if self.mouse.left {
@@ -679,14 +688,11 @@ impl ApplicationHandler<UserEvent> for App {
     }
 
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
-        // GL objects go while the context is still current.
+        // A recording in progress is finished (its frames flushed); GL objects free themselves
+        // whenever they drop, since each keeps the context alive.
         self.watcher = None;
         if self.recording.is_some() {
             self.toggle_recording();
         }
-        if let Some(mut o) = self.overlay.take() {
-            o.destroy();
-        }
-        self.renderer = None;
     }
 }

@@ -126,7 +126,7 @@ fn every_drawn_pixel_is_within_the_chord_bound_of_its_level() {
         let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
         let s = scene(600, 400, "", &sets);
         let pos = floats(&o, &s, Output::Position);
-        let view_proj = camera::projection(600, 400, Eye::Mono) * s.camera.view();
+        let view_proj = camera::projection(600.0, 400.0, Eye::Mono) * s.camera.view();
         let bound = chord_bound(index, k, level);
         let (mut covered, mut worst, mut at) = (0usize, 0f64, (0, 0));
         for (px, py, p) in pos.enumerate_pixels() {
@@ -136,7 +136,7 @@ fn every_drawn_pixel_is_within_the_chord_bound_of_its_level() {
             covered += 1;
             // The position output is where the pixel's fragment is: projected with the
             // camera it lands on the pixel (the output and gl_Position are one point).
-            let (x, y, _) = camera::project(view_proj, 600, 400, Vec3::new(p[0], p[1], p[2]))
+            let (x, y, _) = camera::project(view_proj, 600.0, 400.0, Vec3::new(p[0], p[1], p[2]))
                 .expect("in front of the eye");
             let (dx, dy) = (x - (px as f32 + 0.5), y - (py as f32 + 0.5));
             assert!(

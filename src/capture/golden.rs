@@ -102,6 +102,15 @@ pub fn failure_dir() -> PathBuf {
         .join("relief-test")
 }
 
+/// `out_dir/<name><suffix>`, `name`'s `/`-separated parts (`<script>/<screenshot>`)
+/// becoming path components, so the printed path has one kind of separator on Windows too
+/// (`target\relief-test\e01_default\default.actual.png`).
+fn failure_path(out_dir: &Path, name: &str, suffix: &str) -> PathBuf {
+    let mut path = out_dir.to_path_buf();
+    path.extend(format!("{name}{suffix}").split('/'));
+    path
+}
+
 /// Checks `actual` against the golden PNG. With `bless`, a missing or differing golden is
 /// (re)written instead. On failure the error says why and where in `out_dir` the images went.
 pub fn check(
@@ -129,7 +138,7 @@ pub fn check(
         Ok(img) => img.into_rgba8(),
         Err(_) if bless => return write_golden(),
         Err(e) => {
-            let actual_path = out_dir.join(format!("{name}.actual.png"));
+            let actual_path = failure_path(out_dir, name, ".actual.png");
             if let Some(parent) = actual_path.parent() {
                 let _ = std::fs::create_dir_all(parent);
             }
@@ -150,9 +159,8 @@ pub fn check(
     if bless {
         return write_golden();
     }
-    let dir = out_dir;
-    let actual_path = dir.join(format!("{name}.actual.png"));
-    let diff_path = dir.join(format!("{name}.diff.png"));
+    let actual_path = failure_path(out_dir, name, ".actual.png");
+    let diff_path = failure_path(out_dir, name, ".diff.png");
     if let Some(parent) = actual_path.parent() {
         std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
     }

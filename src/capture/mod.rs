@@ -65,7 +65,7 @@ pub fn render_captioned(
     lines: &[&str],
 ) -> Result<RgbaImage, GpuError> {
     let frame = render_frame_with(gpu, renderer, scene, Output::Color, |w, h| {
-        captions.paint(w, h, lines)
+        captions.paint(w, h, scene.scale, lines)
     })?;
     match frame {
         Frame::Color(img) => Ok(img),
@@ -105,7 +105,6 @@ pub enum OffscreenError {
 
 /// A headless context with a renderer: what `shot`, `record` and the tests draw with.
 pub struct Offscreen {
-    // Drop order: the renderer's GL objects before the context.
     pub renderer: Renderer,
     pub headless: Headless,
 }

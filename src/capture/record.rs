@@ -231,7 +231,6 @@ fn finish_ffmpeg(
 
 /// Draws frames (scene + captions) into one off-screen target and streams them to a writer.
 pub struct Recorder {
-    // Drop order: GL objects before anything else goes.
     ring: PackRing,
     fb: Framebuffer,
     captions: CaptionPainter,
@@ -261,7 +260,7 @@ impl Recorder {
     ) -> Result<(), String> {
         renderer.draw(gpu, scene, &Target::Offscreen(&self.fb), Output::Color);
         let (w, h) = self.fb.size();
-        self.captions.paint(w, h, captions);
+        self.captions.paint(w, h, scene.scale, captions);
         self.frames += 1;
         match self.ring.read(&self.fb) {
             Some(done) => self.writer.push(done),

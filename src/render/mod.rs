@@ -73,7 +73,7 @@ struct LiveTexture {
     texture: Texture,
 }
 
-/// The axes' width in pixels.
+/// The axes' width in logical pixels (twice as many device pixels on a scale-2 screen).
 pub const AXES_WIDTH: f32 = 2.0;
 
 /// A GL error after a pass is a relief bug: debug builds (every test run) stop on it with
@@ -293,8 +293,10 @@ impl Renderer {
                     viewport = (width, h);
                 }
             }
-            // Each eye keeps the full-target frustum (half side-by-side squeezes the image).
-            let proj = camera::projection(w, h, eye);
+            // Each eye keeps the full-target frustum (half side-by-side squeezes the image),
+            // in logical pixels: a HiDPI target shows the scale-1 picture, sharper.
+            let (lw, lh) = scene.logical_size(w, h);
+            let proj = camera::projection(lw, lh, eye);
             self.draw_surface(gpu, scene, view, proj, output);
             check_pass(
                 gpu,
@@ -401,7 +403,7 @@ impl Renderer {
             wide.set_mat4("uModel", &Mat4::IDENTITY);
             wide.set_i32("uMode", 0);
             wide.set_vec2("uViewport", viewport.0 as f32, viewport.1 as f32);
-            wide.set_f32("uHalfWidth", AXES_WIDTH / 2.0);
+            wide.set_f32("uHalfWidth", AXES_WIDTH * scene.scale / 2.0);
             self.axes.draw();
             d.bind();
         }

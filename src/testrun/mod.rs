@@ -170,7 +170,7 @@ impl Runner {
     pub fn run_observed(&mut self, script: &Path, observe: &mut dyn FnMut(Effect)) -> Case {
         let started = Instant::now();
         let mut case = Case {
-            file: script.display().to_string(),
+            file: crate::paths::shown(script),
             ..Case::default()
         };
         if let Err(e) = self.play(script, &mut case, observe) {
