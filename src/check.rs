@@ -29,7 +29,11 @@ pub fn resolve(path: &Path) -> Result<(PathBuf, Option<PathBuf>), String> {
         } else {
             dir
         };
-        let root = if dir.file_name().is_some_and(|n| n == "shaders") {
+        // A file in shaders/ or scripts/ belongs to the workspace above that folder.
+        let root = if dir
+            .file_name()
+            .is_some_and(|n| n == "shaders" || n == "scripts")
+        {
             dir.parent().unwrap_or(Path::new(".")).to_path_buf()
         } else {
             dir.to_path_buf()
@@ -41,7 +45,10 @@ pub fn resolve(path: &Path) -> Result<(PathBuf, Option<PathBuf>), String> {
         };
         return Ok((root, Some(path.to_path_buf())));
     }
-    if path.file_name().is_some_and(|n| n == "shaders") && !path.join("shaders").is_dir() {
+    // A workspace's shaders/ or scripts/ folder stands for the workspace.
+    let is_part =
+        |name: &str| path.file_name().is_some_and(|n| n == name) && !path.join(name).is_dir();
+    if is_part("shaders") || is_part("scripts") {
         let parent = path.parent().unwrap_or(Path::new("."));
         let parent = if parent.as_os_str().is_empty() {
             Path::new(".")
@@ -61,6 +68,17 @@ pub fn check_workspace(
     report: &mut Report,
 ) {
     let mut used = Vec::new();
+    // A script outside the workspace's scripts/ is checked as a verb's SCRIPT argument would
+    // load it: after the workspace's own scripts, into the same programs.
+    if let Some(file) = file.filter(|f| is_script(f)) {
+        let own = workspace.script_dir().is_some_and(|dir| {
+            let canonical = |p: &Path| p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
+            file.parent().map(canonical) == Some(canonical(&dir))
+        });
+        if !own {
+            workspace.set_script(Some(file.to_path_buf()));
+        }
+    }
     // Scripts first: their surfaces are part of the surface programs.
     if let Err(e) = workspace.load_scripts() {
         report.errors += 1;
@@ -85,7 +103,7 @@ pub fn check_workspace(
             }
         }
     }
-    if let Some(file) = file {
+    if let Some(file) = file.filter(|f| !is_script(f)) {
         let canonical = |p: &Path| p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
         let wanted = canonical(file);
         if !used.iter().any(|u| canonical(Path::new(u)) == wanted) {
@@ -102,4 +120,9 @@ pub fn check_workspace(
             e.file, e.reason
         ));
     }
+}
+
+fn is_script(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("rhai"))
 }

@@ -77,6 +77,11 @@ impl Workspace {
     }
 
     /// The SCRIPT argument, if any.
+    /// Sets or clears the SCRIPT argument (as [`Workspace::with_script`]).
+    pub fn set_script(&mut self, script: Option<PathBuf>) {
+        self.script = script;
+    }
+
     pub fn script(&self) -> Option<&Path> {
         self.script.as_deref()
     }
