@@ -20,11 +20,19 @@ const IRREGULAR: &[(&str, &[&str])] = &[
     ("buffer_data_u8_slice", &["glBufferData"]),
     ("create_buffer", &["glGenBuffers"]),
     ("create_framebuffer", &["glGenFramebuffers"]),
+    ("create_query", &["glGenQueries"]),
     ("create_renderbuffer", &["glGenRenderbuffers"]),
     ("create_texture", &["glGenTextures"]),
     ("create_vertex_array", &["glGenVertexArrays"]),
     ("delete_buffer", &["glDeleteBuffers"]),
     ("delete_framebuffer", &["glDeleteFramebuffers"]),
+    ("delete_query", &["glDeleteQueries"]),
+    // glow 0.17's get_query_parameter_u32/u64 call glGetQueryBufferObjectiv's presence (4.5)
+    // into the decision; src/gpu/query.rs uses this one, which checks the 3.3 function.
+    (
+        "get_query_parameter_u64_with_offset",
+        &["glGetQueryObjectui64v"],
+    ),
     ("delete_renderbuffer", &["glDeleteRenderbuffers"]),
     ("delete_texture", &["glDeleteTextures"]),
     ("delete_vertex_array", &["glDeleteVertexArrays"]),

@@ -9,6 +9,7 @@ pub mod framebuffer;
 pub mod headless;
 pub mod mesh;
 pub mod program;
+pub mod query;
 pub mod readback;
 pub mod texture;
 pub mod window;

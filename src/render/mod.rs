@@ -4,6 +4,7 @@
 pub mod geometry;
 pub mod programs;
 
+use crate::gpu::query::{FrameQueries, FrameStats, Pass};
 use crate::gpu::texture::Texture;
 use crate::gpu::{Gpu, Mesh, Primitive, ProgramError, Target};
 use crate::scene::camera::{self, Eye};
@@ -12,6 +13,7 @@ use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
 pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES};
+use std::cell::RefCell;
 use std::time::Instant;
 
 /// What a frame writes into its target.
@@ -64,6 +66,8 @@ pub struct Renderer {
     sphere: Mesh,
     ray: Mesh,
     textures: Vec<LiveTexture>,
+    /// GPU counters per frame, once [`Renderer::enable_stats`] asked for them.
+    queries: RefCell<Option<FrameQueries>>,
 }
 
 /// An uploaded texture and the file it came from.
@@ -110,6 +114,7 @@ impl Renderer {
             sphere: mesh(Primitive::Triangles, &sphere_v, &[3, 3], Some(&sphere_i))?,
             ray: mesh(Primitive::Lines, &geometry::unit_ray(), &[3, 3], None)?,
             textures: Vec::new(),
+            queries: RefCell::new(None),
         })
     }
 
@@ -262,8 +267,48 @@ impl Renderer {
         self.programs[kind as usize].hash
     }
 
+    /// From now on, every frame counts its primitives and times its passes on the GPU
+    /// (non-blocking timer queries, read a frame or two late).
+    pub fn enable_stats(&self, gpu: &Gpu) {
+        let mut q = self.queries.borrow_mut();
+        if q.is_none() {
+            *q = Some(FrameQueries::new(gpu));
+        }
+    }
+
+    /// The newest frame whose counters have come back (None before any, or when disabled).
+    pub fn stats(&self) -> Option<FrameStats> {
+        self.queries
+            .borrow()
+            .as_ref()
+            .and_then(FrameQueries::latest)
+    }
+
+    /// Waits for the counters of the last frame drawn (for one-off frames such as a shot).
+    pub fn wait_stats(&self) -> Option<FrameStats> {
+        self.queries
+            .borrow_mut()
+            .as_mut()
+            .and_then(FrameQueries::wait)
+    }
+
+    /// Marks the end of a pass drawn by someone else after [`Renderer::draw`] in the same
+    /// frame (the window's overlay).
+    pub fn stamp_overlay(&self) {
+        self.stamp(Some(Pass::Overlay));
+    }
+
+    fn stamp(&self, pass: Option<Pass>) {
+        if let Some(q) = self.queries.borrow_mut().as_mut() {
+            q.stamp(pass);
+        }
+    }
+
     /// Draws one frame of `scene` into `target`.
     pub fn draw(&self, gpu: &Gpu, scene: &Scene, target: &Target, output: Output) {
+        if let Some(q) = self.queries.borrow_mut().as_mut() {
+            q.begin_frame();
+        }
         let (w, h) = target.size();
         gpu.bind_target(target);
         gpu.frame_state();
@@ -297,13 +342,21 @@ impl Renderer {
             // in logical pixels: a HiDPI target shows the scale-1 picture, sharper.
             let (lw, lh) = scene.logical_size(w, h);
             let proj = camera::projection(lw, lh, eye);
+            if let Some(q) = self.queries.borrow_mut().as_mut() {
+                q.begin_primitives();
+            }
             self.draw_surface(gpu, scene, view, proj, output);
+            if let Some(q) = self.queries.borrow_mut().as_mut() {
+                q.end_primitives();
+                q.stamp(Some(Pass::Surface));
+            }
             check_pass(
                 gpu,
                 format_args!("the surface pass ({eye:?} eye, {output:?})"),
             );
             if output == Output::Color {
                 self.draw_decorations(scene, view, proj, viewport);
+                self.stamp(Some(Pass::Deco));
                 check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
             }
         }
