@@ -80,7 +80,8 @@ impl Live {
             .shader_files()
             .iter()
             .filter_map(|f| Path::new(f).parent().map(canonical))
-            .filter(|d| Some(d) != self.shader_dir.as_ref())
+            // shaders/ is watched with its subfolders: only folders outside it count here.
+            .filter(|d| !self.shader_dir.as_ref().is_some_and(|s| d.starts_with(s)))
             .collect();
         dirs.sort();
         dirs.dedup();
@@ -118,14 +119,22 @@ impl Live {
 
     /// Starts a watcher on [`Self::watch_dirs`] that hands each batch to `sink`.
     pub fn watch(&self, sink: impl Fn(Batch) + Send + 'static) -> Result<Watcher, WatchError> {
-        Watcher::start(self.watch_dirs(), watch::DEBOUNCE, sink)
+        // shaders/ with its subfolders, so an include from a folder made after start-up
+        // (`#include "lib/noise.glsl"` before lib/ exists) is seen once it appears.
+        let recursive: Vec<PathBuf> = self.shader_dir.iter().cloned().collect();
+        Watcher::start(self.watch_dirs(), &recursive, watch::DEBOUNCE, sink)
     }
 
+    /// A file in shaders/ or any folder below it (watched recursively), or in an include
+    /// folder elsewhere.
     fn is_shader_path(&self, p: &Path) -> bool {
-        let parent = p.parent().map(canonical);
-        parent.is_some()
-            && (parent == self.shader_dir
-                || self.include_dirs.iter().any(|d| Some(d) == parent.as_ref()))
+        let Some(parent) = p.parent().map(canonical) else {
+            return false;
+        };
+        self.shader_dir
+            .as_ref()
+            .is_some_and(|dir| parent.starts_with(dir))
+            || self.include_dirs.contains(&parent)
     }
 
     fn is_texture_path(&self, p: &Path) -> bool {

@@ -43,10 +43,12 @@ pub struct WatchError {
 }
 
 impl Watcher {
-    /// Watches `dirs` (non-recursively); `sink` is called from a background thread with
-    /// each debounced batch.
+    /// Watches `dirs`, non-recursively except those also in `recursive` (their subfolders,
+    /// also ones made later, are watched too); `sink` is called from a background thread
+    /// with each debounced batch.
     pub fn start(
         dirs: Vec<PathBuf>,
+        recursive: &[PathBuf],
         debounce: Duration,
         sink: impl Fn(Batch) + Send + 'static,
     ) -> Result<Watcher, WatchError> {
@@ -66,7 +68,14 @@ impl Watcher {
             })?;
         for dir in &dirs {
             watcher
-                .watch(dir, RecursiveMode::NonRecursive)
+                .watch(
+                    dir,
+                    if recursive.contains(dir) {
+                        RecursiveMode::Recursive
+                    } else {
+                        RecursiveMode::NonRecursive
+                    },
+                )
                 .map_err(|e| WatchError {
                     path: dir.display().to_string(),
                     reason: e.to_string(),

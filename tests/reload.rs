@@ -280,6 +280,32 @@ fn a_missing_include_names_the_line_that_includes_it() {
 }
 
 #[test]
+fn an_include_from_a_folder_made_after_start_up_goes_live() {
+    let mut h = Harness::new("later-folder");
+    let target = h.path("surface.frag");
+    // The shader includes lib/tint.glsl before lib/ exists: an error, and nothing to watch yet.
+    std::fs::write(
+        &target,
+        frag([40, 80, 120]).replace("tint.glsl", "lib/tint.glsl"),
+    )
+    .unwrap();
+    h.wait_until("the error", |h| !h.live.status.shader_errors.is_empty());
+    assert_eq!(h.pixel(), [10, 20, 30], "the last good frame stays");
+    // Making the folder and then the file, as an editor's "save as" does, is seen.
+    std::fs::create_dir(h.path("lib")).unwrap();
+    std::thread::sleep(Duration::from_millis(50));
+    std::fs::write(h.path("lib/tint.glsl"), TINT).unwrap();
+    h.assert_live([40, 80, 120]);
+    // And later saves of the file in the new folder go live too.
+    std::fs::write(
+        h.path("lib/tint.glsl"),
+        TINT.replace("vec3(1.0);", "vec3(0.5);"),
+    )
+    .unwrap();
+    h.assert_live([20, 40, 60]);
+}
+
+#[test]
 fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
     let mut h = Harness::new("texture");
     // The real lighting shader, with colour texture 1 on a flat, evenly lit square.
