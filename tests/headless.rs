@@ -210,3 +210,39 @@ fn test_record_and_check_run_through_the_fallback() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(backend(&o), "window");
 }
+
+#[test]
+fn a_display_without_opengl_configs_is_one_line_and_exit_2_for_the_window_too() {
+    xvfb::require_tools();
+    // An 8-bit screen: GLX and EGL on it offer no config relief can use.
+    let x = Xvfb::start_screen("900x700x8");
+    let out = dir("eight-bit").join("x.png");
+    let out = out.to_str().unwrap();
+    // The window, then shot through the hidden window.
+    for args in [&[][..], &["shot", "-o", out][..]] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_relief"));
+        cmd.args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env("DISPLAY", &x.display)
+            .env("RELIEF_HEADLESS", "window");
+        let mut child = cmd
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("run relief");
+        let status = xvfb::wait_timeout(&mut child, std::time::Duration::from_secs(20));
+        let Some(status) = status else {
+            xvfb::stop(&mut child);
+            panic!("relief {args:?} went on with an 8-bit screen instead of refusing");
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        // Mesa's libEGL may add its own warnings; relief says one line.
+        let ours: Vec<&str> = err.lines().filter(|l| !l.starts_with("libEGL ")).collect();
+        assert_eq!(status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(ours.len(), 1, "{args:?}: {err}");
+        assert!(
+            ours[0].starts_with("relief: no OpenGL context: ") && !ours[0].contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}

@@ -1,18 +1,18 @@
-//! A window with an OpenGL 4.1+ core context, through glutin-winit (GLX or EGL on X11, WGL,
-//! CGL). Only creation, resize and present live here; drawing goes through [`Gpu`].
+//! A window with an OpenGL 4.1+ core context, through glutin and winit (GLX, else EGL, on
+//! X11; WGL, else EGL, on Windows; CGL on macOS). Only creation, resize and present live here; drawing goes through [`Gpu`].
 //!
 //! [`WindowContext::create`] also serves the headless fallback (`super::headless`): the same
 //! context on a window that is never shown, for machines without an EGL device.
 
 use super::{Gpu, GpuError};
-use glutin::config::{ConfigTemplateBuilder, GlConfig};
+use glutin::config::{Config, ConfigTemplateBuilder, GlConfig};
 use glutin::context::{
     ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
 };
-use glutin::display::GetGlDisplay;
+use glutin::display::{Display, DisplayApiPreference, GetGlDisplay};
 use glutin::prelude::*;
 use glutin::surface::{Surface, SwapInterval, WindowSurface};
-use glutin_winit::{DisplayBuilder, GlWindow};
+use glutin_winit::GlWindow;
 use raw_window_handle::HasWindowHandle;
 use std::num::NonZeroU32;
 use std::rc::Rc;
@@ -27,10 +27,73 @@ pub enum Loop<'a> {
     Idle(&'a EventLoop<()>),
 }
 
-/// Prefer a config without multisampling: the lab's images are aliased, and the window
-/// should match headless shots.
-fn pick(configs: Box<dyn Iterator<Item = glutin::config::Config> + '_>) -> glutin::config::Config {
-    configs
+impl Loop<'_> {
+    /// WGL loads its extensions through a window, so Windows makes it before the display.
+    #[cfg(windows)]
+    #[allow(deprecated)] // EventLoop::create_window: the idle loop never runs, so it has no ActiveEventLoop
+    fn create_window(self, attributes: WindowAttributes) -> Result<Window, GpuError> {
+        match self {
+            Loop::Active(l) => l.create_window(attributes),
+            Loop::Idle(l) => l.create_window(attributes),
+        }
+        .map_err(|e| err("cannot open a window", e))
+    }
+
+    fn display(self) -> Result<raw_window_handle::RawDisplayHandle, GpuError> {
+        use raw_window_handle::HasDisplayHandle;
+        match self {
+            Loop::Active(l) => l.display_handle(),
+            Loop::Idle(l) => l.display_handle(),
+        }
+        .map(|h| h.as_raw())
+        .map_err(|e| err("no display handle", e))
+    }
+
+    /// The window for a chosen config (X11 picks the visual from it).
+    #[cfg(not(windows))]
+    fn finalize(self, attributes: WindowAttributes, config: &Config) -> Result<Window, GpuError> {
+        match self {
+            Loop::Active(l) => glutin_winit::finalize_window(l, attributes, config),
+            Loop::Idle(l) => glutin_winit::finalize_window(l, attributes, config),
+        }
+        .map_err(|e| err("cannot open a window", e))
+    }
+}
+
+/// The display and the window for it. glutin-winit's DisplayBuilder does the same, but its
+/// config picker must return a config, so an empty list could only panic; here it is an
+/// error. WGL needs the window first, to load its extensions; X11 needs the config first.
+fn display_and_window(
+    event_loop: Loop,
+    attributes: WindowAttributes,
+) -> Result<(Config, Window), GpuError> {
+    let template = ConfigTemplateBuilder::new().with_depth_size(24);
+    #[cfg(windows)]
+    let (window, preference, template) = {
+        let window = event_loop.create_window(attributes)?;
+        let handle = window
+            .window_handle()
+            .map_err(|e| err("no window handle", e))?
+            .as_raw();
+        (
+            window,
+            DisplayApiPreference::WglThenEgl(Some(handle)),
+            template.compatible_with_native_window(handle),
+        )
+    };
+    #[cfg(target_os = "macos")]
+    let preference = DisplayApiPreference::Cgl;
+    #[cfg(all(unix, not(target_os = "macos")))]
+    let preference =
+        DisplayApiPreference::GlxThenEgl(Box::new(winit::platform::x11::register_xlib_error_hook));
+    // SAFETY: the display handle comes from the live event loop.
+    let display = unsafe { Display::new(event_loop.display()?, preference) }
+        .map_err(|e| err("cannot open a window", e))?;
+    // SAFETY: plain config queries on a valid display.
+    let config = unsafe { display.find_configs(template.build()) }
+        .map_err(|e| err("no OpenGL config", e))?
+        // Prefer a config without multisampling: the lab's images are aliased, and the
+        // window should match headless shots.
         .reduce(|a, b| {
             if b.num_samples() < a.num_samples() {
                 b
@@ -38,7 +101,15 @@ fn pick(configs: Box<dyn Iterator<Item = glutin::config::Config> + '_>) -> gluti
                 a
             }
         })
-        .expect("the display offers no OpenGL config")
+        .ok_or_else(|| {
+            GpuError::Context(format!(
+                "{} offers no OpenGL config with a depth buffer (is an OpenGL driver installed?)",
+                display.version_string()
+            ))
+        })?;
+    #[cfg(not(windows))]
+    let window = event_loop.finalize(attributes, &config)?;
+    Ok((config, window))
 }
 
 /// A window, its surface and the context current on it.
@@ -69,15 +140,7 @@ impl WindowContext {
         event_loop: Loop,
         attributes: WindowAttributes,
     ) -> Result<(glow::Context, WindowContext), GpuError> {
-        let template = ConfigTemplateBuilder::new().with_depth_size(24);
-        let builder = DisplayBuilder::new().with_window_attributes(Some(attributes));
-        let built = match event_loop {
-            Loop::Active(l) => builder.build(l, template, pick),
-            Loop::Idle(l) => builder.build(l, template, pick),
-        };
-        let (window, config) = built.map_err(|e| err("cannot open a window", e))?;
-        let window =
-            window.ok_or_else(|| GpuError::Context("the window was not created".into()))?;
+        let (config, window) = display_and_window(event_loop, attributes)?;
         let handle = window
             .window_handle()
             .map_err(|e| err("no window handle", e))?

@@ -65,9 +65,14 @@ impl Xvfb {
         Xvfb::start_screen("1280x800")
     }
 
-    /// [`Xvfb::start`] with a screen of `size` pixels ("WxH"): a window must fit on it
-    /// whole for `import` to capture all of it.
+    /// [`Xvfb::start`] with a screen of `size` pixels ("WxH", or "WxHxDEPTH"): a window must
+    /// fit on it whole for `import` to capture all of it.
     pub fn start_screen(size: &str) -> Xvfb {
+        // "WxH" is a 24-bit screen; "WxHxD" names the depth too.
+        let screen = match size.matches('x').count() {
+            1 => format!("{size}x24"),
+            _ => size.to_string(),
+        };
         for n in 90..190 {
             if Path::new(&format!("/tmp/.X{n}-lock")).exists()
                 || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
@@ -78,7 +83,7 @@ impl Xvfb {
                 .arg(format!(":{n}"))
                 .args(["-displayfd", "1", "-nolisten", "tcp", "-noreset"])
                 // 96 dpi: winit's scale factor is 1 (WINIT_X11_SCALE_FACTOR overrides it).
-                .args(["-screen", "0", &format!("{size}x24"), "-dpi", "96"])
+                .args(["-screen", "0", &screen, "-dpi", "96"])
                 .stdin(Stdio::null())
                 .stdout(Stdio::piped())
                 .stderr(Stdio::null())
