@@ -1,6 +1,6 @@
 //! relief: a live playground for tessellated, displaced surfaces.
 //!
-//! The flow (see DESIGN.md): input → [`scene::Command`] → [`scene::Scene`] (plain data) →
+//! The flow (ARCHITECTURE.md, Layers): input → [`scene::Command`] → [`scene::Scene`] (plain data) →
 //! [`render::Renderer::draw`] into a window or an off-screen target → readback
 //! ([`capture`]). GL lives in [`gpu`] only.
 
@@ -19,5 +19,7 @@ pub mod shader_pp;
 pub mod testrun;
 pub mod texgen;
 pub mod textures;
+pub mod tolerance;
+pub mod uniforms;
 pub mod watch;
 pub mod workspace;

@@ -72,10 +72,7 @@ fn gpu_eval(h: &Headless, script: &Script, index: usize) -> Vec<[f32; 3]> {
     program.bind();
     program.set_f32("uTime", 0.0);
     for p in &script.params {
-        program.set_f32_named(
-            &relief::script::translate::param_uniform(&p.name),
-            p.default as f32,
-        );
+        program.set_f32_named(&relief::uniforms::param_uniform(&p.name), p.default as f32);
     }
     quad.draw();
     fb.read_rgba32f()

@@ -7,25 +7,7 @@
 use image::{RgbImage, RgbaImage};
 use std::path::{Path, PathBuf};
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tolerance {
-    /// Minimum image-compare RMS score (1.0 is identical).
-    pub min_score: f64,
-    /// A pixel differs when a channel differs by more than this (0..1).
-    pub pixel_threshold: f32,
-    /// Largest fraction of differing pixels allowed.
-    pub max_bad_fraction: f64,
-}
-
-impl Default for Tolerance {
-    fn default() -> Self {
-        Tolerance {
-            min_score: 0.99,
-            pixel_threshold: 0.1,
-            max_bad_fraction: 0.002,
-        }
-    }
-}
+pub use crate::tolerance::Tolerance;
 
 #[derive(Clone, Debug)]
 pub struct Comparison {

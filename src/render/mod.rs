@@ -325,10 +325,10 @@ impl Renderer {
         p.set_f32("uTessOuter", scene.tess_outer as f32);
         p.set_i32("uFunction", scene.active_function() as i32);
         p.set_f32("uZScale", scene.z_scale);
-        p.set_f32("uTime", scene.time as f32);
+        p.set_f32(crate::uniforms::TIME, scene.time as f32);
         for param in &scene.params {
             p.set_f32_named(
-                &crate::script::translate::param_uniform(&param.name),
+                &crate::uniforms::param_uniform(&param.name),
                 param.value as f32,
             );
         }

@@ -9,9 +9,9 @@
 
 use super::number;
 use super::timeline::{Action, CameraPath, Easing, Event, Keyframe, Timeline};
-use crate::capture::golden::Tolerance;
 use crate::scene::props::Value;
 use crate::scene::{Command, Effect, Key, Scene};
+use crate::tolerance::Tolerance;
 use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, Map, NativeCallContext, Position};
 use std::sync::mpsc::{Receiver, Sender};
 use std::sync::{Arc, Mutex};

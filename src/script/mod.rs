@@ -543,7 +543,12 @@ pub struct Called {
 fn uniform_declarations(params: &[Param]) -> String {
     params
         .iter()
-        .map(|p| format!("uniform float {};\n", translate::param_uniform(&p.name)))
+        .map(|p| {
+            format!(
+                "uniform float {};\n",
+                crate::uniforms::param_uniform(&p.name)
+            )
+        })
         .collect()
 }
 

@@ -7,10 +7,10 @@
 use super::api::Host;
 use super::timeline::{Action, ActiveCaption, ActiveTween, CameraPath, Event};
 use super::{position_error, ScriptError, ScriptSet};
-use crate::capture::golden::Tolerance;
 use crate::scene::camera::{PHI_MAX, PHI_MIN};
 use crate::scene::props::Value;
 use crate::scene::{Command, Effect, Scene};
+use crate::tolerance::Tolerance;
 use rhai::Position;
 
 /// What playing asks of the caller.

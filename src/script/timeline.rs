@@ -7,9 +7,9 @@
 //! moves on. Timeline time always runs while a timeline plays; the scene's own clock (`time`,
 //! the SPACE animation) runs only while the scene is unpaused.
 
-use crate::capture::golden::Tolerance;
 use crate::scene::props::Value;
 use crate::scene::Key;
+use crate::tolerance::Tolerance;
 use rhai::{FnPtr, Position};
 
 /// How a camera path or a tween moves between its ends.

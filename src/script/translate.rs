@@ -8,6 +8,7 @@
 //! loops over constant integer ranges. Anything else is an error at its line:col, never a
 //! wrong shader.
 
+use crate::uniforms;
 use rhai::{ASTNode, Expr, Position, Stmt, AST};
 use std::collections::{BTreeMap, HashMap, HashSet};
 
@@ -95,11 +96,6 @@ impl Ty {
 /// The GLSL name of a script identifier (prefixed, so no GLSL keyword or built-in clashes).
 pub fn local_name(name: &str) -> String {
     format!("r_{name}")
-}
-
-/// The GLSL uniform of a script param.
-pub fn param_uniform(name: &str) -> String {
-    format!("rp_{name}")
 }
 
 /// The GLSL function generated for script function `name` with `arity` arguments.
@@ -605,12 +601,12 @@ impl<'a> Translator<'a> {
                     return Ok((local_name(name), ty));
                 }
                 if self.params.contains(name) {
-                    return Ok((param_uniform(name), Ty::Float));
+                    return Ok((uniforms::param_uniform(name), Ty::Float));
                 }
                 match name {
                     "PI" => Ok((float_literal(std::f64::consts::PI), Ty::Float)),
                     "E" => Ok((float_literal(std::f64::consts::E), Ty::Float)),
-                    "time" => Ok(("uTime".to_string(), Ty::Float)),
+                    "time" => Ok((uniforms::TIME.to_string(), Ty::Float)),
                     _ => Err(err(*pos, format!("unknown variable `{name}`"))),
                 }
             }
