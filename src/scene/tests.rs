@@ -1,4 +1,5 @@
-//! Unit tests of `Scene::apply` for every key of SPEC §2 and of the named properties.
+//! Unit tests of `Scene::apply` for every key of the key table (README, Keys and mouse) and of
+//! the named properties.
 
 use super::props::{PropError, Value};
 use super::*;
@@ -315,6 +316,59 @@ fn every_property_round_trips_through_print_state() {
         }
     }
     assert_eq!(s.state_lines(), t.state_lines());
+}
+
+#[test]
+fn each_property_reads_back_what_was_set_and_changes_only_itself() {
+    // One non-default value per property: a row of the table whose reader or writer
+    // touched another field shows up here.
+    let values = [
+        ("tess_inner", "7"),
+        ("tess_outer", "9"),
+        ("z_scale", "2.5"),
+        ("function", "3"),
+        ("displace_texture", "2"),
+        ("color_texture", "1"),
+        ("displace", "false"),
+        ("show_normals", "true"),
+        ("wireframe", "true"),
+        ("axes", "false"),
+        ("stereo", "double"),
+        ("light", "1"),
+        ("light_positional", "false"),
+        ("local_viewer", "true"),
+        ("camera_theta", "33"),
+        ("camera_phi", "77"),
+        ("camera_dist", "9"),
+        ("paused", "false"),
+        ("time", "4"),
+    ];
+    assert_eq!(
+        values.iter().map(|(n, _)| *n).collect::<Vec<_>>(),
+        props::NAMES,
+        "one value per property, in table order"
+    );
+    let mut fresh = Scene::default();
+    fresh.apply(Command::TextureCount(3));
+    for (name, text) in values {
+        let mut s = fresh.clone();
+        s.set_str(name, text)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(s.get(name).unwrap().to_string(), text, "{name}");
+        let changed: Vec<String> = s
+            .state_lines()
+            .into_iter()
+            .zip(fresh.state_lines())
+            .filter(|(a, b)| a != b)
+            .map(|(a, _)| a)
+            .collect();
+        // A displacement texture turns the function off.
+        let expected = match name {
+            "displace_texture" => vec!["function=0".to_string(), format!("{name}={text}")],
+            _ => vec![format!("{name}={text}")],
+        };
+        assert_eq!(changed, expected, "{name}");
+    }
 }
 
 #[test]
