@@ -1,4 +1,4 @@
-//! The spherical camera and the physical-screen projection of SPEC §1 (pure math, no GL).
+//! The spherical camera and the course's physical-screen projection (pure math, no GL).
 
 use glam::{Mat4, Vec3, Vec4Swizzles};
 

@@ -16,7 +16,7 @@ pub const NAMES: [&str; 7] = [
 
 pub const COUNT: usize = NAMES.len();
 
-/// Fct_i(x, y), exactly as SPEC §1 E3 lists them.
+/// Fct_i(x, y), exactly as the course lists them (the surfaces of scripts/surfaces.rhai).
 pub fn eval(index: usize, x: f32, y: f32) -> f32 {
     match index {
         1 => 0.5 * (x * x - y * y),

@@ -1,7 +1,8 @@
-//! Key names: the vocabulary shared by the window, `--keys` and (later) the script `press()`.
+//! Key names: the vocabulary shared by the window, `--keys`, and the scripts' `press()` and
+//! `bind()`.
 //!
-//! A key is a single character of the key table (SPEC §2) or one of the named keys. Parsing a
-//! name never panics: an unknown name is an error that quotes it.
+//! A key is a single character of the key table (README, Keys and mouse) or one of the named
+//! keys. Parsing a name never panics: an unknown name is an error that quotes it.
 
 use std::fmt;
 
@@ -21,7 +22,7 @@ pub enum Key {
     PageDown,
     Space,
     Escape,
-    /// Toggles the help/state overlay (added key; no collision with SPEC §2).
+    /// Toggles the help/state overlay (added key; the course's table does not use it).
     F1,
     /// Starts or stops recording the window's frames (added key).
     F9,
@@ -47,7 +48,7 @@ const NAMED: &[(&str, Key)] = &[
     ("F12", Key::F12),
 ];
 
-/// The single-character keys that mean something (SPEC §2).
+/// The single-character keys that mean something (README, Keys and mouse).
 pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnz";
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -107,7 +108,8 @@ impl Key {
         }
     }
 
-    /// Whether the key table (SPEC §2, plus F1/F9/F12) already gives this key a meaning.
+    /// Whether the key table (README, Keys and mouse, F1/F9/F12 included) already gives this key
+    /// a meaning.
     pub fn in_table(self) -> bool {
         match self {
             Key::Char(c) => CHAR_KEYS.contains(c),

@@ -8,10 +8,13 @@ pub mod camera;
 pub mod functions;
 pub mod keys;
 pub mod props;
+mod screen;
+mod setup;
 
 use camera::{Camera, Eye};
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 pub use keys::Key;
+pub use setup::SetupError;
 
 pub const TESS_MIN: u32 = 1;
 pub const TESS_MAX: u32 = 64;
@@ -394,72 +397,6 @@ impl Scene {
         );
     }
 
-    /// The view matrix and the projection for one eye over the full viewport.
-    pub fn view(&self) -> Mat4 {
-        self.camera.view()
-    }
-
-    pub fn projection(&self, eye: Eye) -> Mat4 {
-        let (w, h) = self.logical_size(self.viewport.0, self.viewport.1);
-        camera::projection(w, h, eye)
-    }
-
-    /// A `width`×`height` device-pixel frame in logical pixels (the frustum's units).
-    pub fn logical_size(&self, width: u32, height: u32) -> (f32, f32) {
-        (
-            width.max(1) as f32 / self.scale,
-            height.max(1) as f32 / self.scale,
-        )
-    }
-
-    /// The eye that shows logical column `x`, its view-projection, and `x` in that eye's
-    /// full-size frame: double stereo squeezes each eye into half the width (the renderer's
-    /// device-pixel halves), and a single-eye mode draws that eye's frustum (anaglyph picks
-    /// with the mono one).
-    pub fn eye_at(&self, x: f32) -> (Eye, Mat4, f32) {
-        let (w, _) = self.logical_size(self.viewport.0, self.viewport.1);
-        let (eye, x) = match self.stereo {
-            Stereo::Double => {
-                let half = (self.viewport.0 / 2) as f32 / self.scale;
-                if x < half {
-                    (Eye::Left, x * w / half.max(1.0))
-                } else {
-                    (Eye::Right, (x - half) * w / (w - half).max(1.0))
-                }
-            }
-            Stereo::Left => (Eye::Left, x),
-            Stereo::Right => (Eye::Right, x),
-            Stereo::Mono | Stereo::Anaglyph => (Eye::Mono, x),
-        };
-        (eye, self.projection(eye) * self.view(), x)
-    }
-
-    fn pick_light(&mut self, x: f32, y: f32) {
-        let (_, vp, x) = self.eye_at(x);
-        let (w, h) = self.logical_size(self.viewport.0, self.viewport.1);
-        let distance = |p: Vec3| {
-            camera::project(vp, w, h, p)
-                .map(|(px, py, _)| (px - x).hypot(py - y))
-                .unwrap_or(f32::INFINITY)
-        };
-        if distance(self.lights[1]) < distance(self.lights[0]) {
-            self.light = 1;
-        } else {
-            self.light = 0;
-        }
-    }
-
-    fn light_to_cursor(&mut self, x: f32, y: f32) {
-        let (_, vp, x) = self.eye_at(x);
-        let (w, h) = self.logical_size(self.viewport.0, self.viewport.1);
-        if let Some((_, _, depth)) = camera::project(vp, w, h, self.lights[self.light]) {
-            let p = camera::unproject(vp, w, h, x, y, depth);
-            if p.is_finite() {
-                self.lights[self.light] = p;
-            }
-        }
-    }
-
     /// The function index actually used for displacement (0 while a texture displaces).
     pub fn active_function(&self) -> usize {
         if self.displace_texture != 0 {
@@ -472,71 +409,3 @@ impl Scene {
 
 #[cfg(test)]
 mod tests;
-
-/// A bad `--set`, `--keys` or `--time` on the command line.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SetupError {
-    #[error("--set {text}: {error}")]
-    Set {
-        text: String,
-        error: props::PropError,
-    },
-    #[error("--keys: {0}")]
-    Keys(#[from] keys::UnknownKey),
-    #[error("--time {0}: expected a number of seconds >= 0")]
-    Time(f64),
-    #[error("--keys: {0}")]
-    Binding(String),
-}
-
-impl Scene {
-    /// Applies command-line scene options: every `--set` in order, then the `--keys` through
-    /// the same [`Command`] path as the window, then `--time`. Nothing is applied unless all of
-    /// it parses. Returns the effects the keys asked for (quit, reload, ...).
-    pub fn configure(
-        &mut self,
-        sets: &[String],
-        keys: &str,
-        time: Option<f64>,
-    ) -> Result<Vec<Effect>, SetupError> {
-        self.configure_with(sets, keys, time, &mut |scene, key| {
-            Ok(scene.apply(Command::Key(key)))
-        })
-    }
-
-    /// [`Scene::configure`] with a custom key handler (scripts' bindings run there).
-    pub fn configure_with(
-        &mut self,
-        sets: &[String],
-        keys: &str,
-        time: Option<f64>,
-        press: &mut dyn FnMut(&mut Scene, Key) -> Result<Effect, String>,
-    ) -> Result<Vec<Effect>, SetupError> {
-        let keys = Key::parse_sequence_with(keys, &self.bindings)?;
-        let mut next = self.clone();
-        for text in sets {
-            let set_error = |error| SetupError::Set {
-                text: text.clone(),
-                error,
-            };
-            let (name, value) = props::parse_assignment(text).map_err(set_error)?;
-            next.set_str(name, value).map_err(set_error)?;
-        }
-        let mut effects = Vec::new();
-        for k in keys {
-            effects.push(press(&mut next, k).map_err(SetupError::Binding)?);
-        }
-        if let Some(t) = time {
-            if !t.is_finite() || t < 0.0 {
-                return Err(SetupError::Time(t));
-            }
-            next.set("time", props::Value::Float(t))
-                .map_err(|error| SetupError::Set {
-                    text: format!("time={t}"),
-                    error,
-                })?;
-        }
-        *self = next;
-        Ok(effects)
-    }
-}

@@ -233,3 +233,6 @@ impl Scene {
         lines
     }
 }
+
+#[cfg(test)]
+mod tests;
