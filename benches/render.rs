@@ -1,8 +1,11 @@
 //! Frame cost of the renderer against a bare-GL baseline, and the wall time of `relief shot`.
 //!
-//! Run with `cargo bench --bench render`. Both loops draw the default scene at tessellation 64,
-//! off-screen at 900×600, with the same shader files, in the same process, interleaved in
-//! rounds so that drift on a busy machine hits both alike. Prints medians and their ratio.
+//! Run with `cargo bench --bench render --features bench` (the baseline is built only then).
+//! Both loops draw the default scene at tessellation 64, off-screen at 900×600, with the same
+//! shader files, in the same process, interleaved in rounds so that drift on a busy machine
+//! hits both alike. Prints medians and their ratio.
+
+mod baseline;
 
 use relief::capture::Offscreen;
 use relief::gpu::baseline::Baseline;
@@ -41,7 +44,8 @@ fn main() {
         .unwrap();
     let fb = Framebuffer::new(gpu, 900, 600, PixelFormat::Rgba8).unwrap();
     let target = Target::Offscreen(&fb);
-    let baseline = Baseline::new(gpu, &ws, &scene).unwrap_or_else(|e| panic!("baseline: {e}"));
+    let setup = baseline::setup(&ws, &scene).unwrap_or_else(|e| panic!("baseline: {e}"));
+    let baseline = Baseline::new(gpu, &setup).unwrap_or_else(|e| panic!("baseline: {e}"));
 
     // Warm up both paths (shader JIT, first-use allocations).
     for _ in 0..3 {

@@ -1,24 +1,69 @@
-//! The benchmark's reference: the same frame drawn with bare glow calls and no abstraction.
+//! The benchmark's reference: the renderer's frame drawn with bare glow calls and no
+//! abstraction. Built only with the `bench` feature (`cargo bench --bench render --features
+//! bench`); benches/baseline/ prepares what it draws from the scene, the same assembled shader
+//! files and the renderer's geometry, so this module needs nothing above the GL layer.
 //!
-//! Programs are compiled from the same assembled shader files, every uniform location and
-//! value is resolved once up front, and the loop issues only the draw calls. `benches/render.rs`
-//! times this against [`crate::render::Renderer::draw`] to price the renderer's structure.
+//! Every uniform is set once up front and the loop issues only the draw calls.
+//! `benches/render.rs` times this against `Renderer::draw` to price the renderer's structure.
 
-use super::{Gpu, Target};
-use crate::render::{geometry, Kind};
-use crate::scene::{self, camera::Eye, Scene};
-use crate::shader_pp::{self, Loader};
+use super::{Gpu, Stage, Target};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
+
+/// The baseline's three programs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pass {
+    Surface,
+    Deco,
+    /// The decorations with the geometry stage that widens the axes (as the renderer does).
+    DecoWide,
+}
+
+/// A uniform value, set once.
+#[derive(Clone, Copy, Debug)]
+pub enum Uniform {
+    F32(f32),
+    I32(i32),
+    Vec2(f32, f32),
+    Vec3(Vec3),
+    Vec4(Vec4),
+    Mat4(Mat4),
+}
+
+/// Vertex data: interleaved floats, the size of each attribute, and indices if any.
+pub struct Geometry {
+    pub data: Vec<f32>,
+    pub layout: Vec<i32>,
+    pub indices: Option<Vec<u32>>,
+}
+
+/// Everything the baseline draws, as plain data.
+pub struct Setup {
+    /// Each program's (stage, assembled GLSL).
+    pub surface: Vec<(Stage, String)>,
+    pub deco: Vec<(Stage, String)>,
+    pub deco_wide: Vec<(Stage, String)>,
+    /// Set once, in order.
+    pub uniforms: Vec<(Pass, String, Uniform)>,
+    /// The surface's patch (2 floats a vertex), drawn as one patch of 4 vertices.
+    pub patch: Geometry,
+    /// The box's and the axes' lines (position and colour).
+    pub box_lines: Geometry,
+    pub axes: Geometry,
+    /// The light sphere (indexed triangles), drawn once per light.
+    pub sphere: Geometry,
+    pub lights: [Vec3; 2],
+}
 
 /// GL objects of the baseline; freed by [`Baseline::destroy`].
 pub struct Baseline {
     surface: glow::Program,
     deco: glow::Program,
-    /// The decorations with the geometry stage that widens the axes (as the renderer does).
     deco_wide: glow::Program,
     vaos: Vec<glow::VertexArray>,
     buffers: Vec<glow::Buffer>,
+    box_count: i32,
+    axes_count: i32,
     sphere_count: i32,
     deco_model: Option<glow::UniformLocation>,
     deco_mode: Option<glow::UniformLocation>,
@@ -26,20 +71,13 @@ pub struct Baseline {
     lights: [Vec3; 2],
 }
 
-fn compile(gl: &glow::Context, loader: &dyn Loader, kind: Kind) -> Result<glow::Program, String> {
+fn compile(gl: &glow::Context, stages: &[(Stage, String)]) -> Result<glow::Program, String> {
     // SAFETY: object creation on the current context; failures return before use.
     unsafe {
         let program = gl.create_program()?;
         let mut shaders = Vec::new();
         let mut result = Ok(());
-        for (stage, file) in kind.stages() {
-            let source = match shader_pp::assemble(loader, file, &kind.defines()) {
-                Ok(s) => s,
-                Err(e) => {
-                    result = Err(e.to_string());
-                    break;
-                }
-            };
+        for (stage, source) in stages {
             let shader = match gl.create_shader(stage_enum(*stage)) {
                 Ok(s) => s,
                 Err(e) => {
@@ -48,7 +86,7 @@ fn compile(gl: &glow::Context, loader: &dyn Loader, kind: Kind) -> Result<glow::
                 }
             };
             shaders.push(shader);
-            gl.shader_source(shader, &source.source);
+            gl.shader_source(shader, source);
             gl.compile_shader(shader);
             if !gl.get_shader_compile_status(shader) {
                 result = Err(gl.get_shader_info_log(shader));
@@ -76,40 +114,39 @@ fn compile(gl: &glow::Context, loader: &dyn Loader, kind: Kind) -> Result<glow::
     }
 }
 
-fn stage_enum(stage: super::Stage) -> u32 {
+fn stage_enum(stage: Stage) -> u32 {
     match stage {
-        super::Stage::Vertex => glow::VERTEX_SHADER,
-        super::Stage::TessControl => glow::TESS_CONTROL_SHADER,
-        super::Stage::TessEval => glow::TESS_EVALUATION_SHADER,
-        super::Stage::Geometry => glow::GEOMETRY_SHADER,
-        super::Stage::Fragment => glow::FRAGMENT_SHADER,
+        Stage::Vertex => glow::VERTEX_SHADER,
+        Stage::TessControl => glow::TESS_CONTROL_SHADER,
+        Stage::TessEval => glow::TESS_EVALUATION_SHADER,
+        Stage::Geometry => glow::GEOMETRY_SHADER,
+        Stage::Fragment => glow::FRAGMENT_SHADER,
     }
 }
 
+/// Uploads `g`; returns its vertex array, its buffers and how many vertices it has.
 unsafe fn upload(
     gl: &glow::Context,
-    data: &[f32],
-    layout: &[i32],
-    indices: Option<&[u32]>,
-) -> Result<(glow::VertexArray, Vec<glow::Buffer>), String> {
+    g: &Geometry,
+) -> Result<(glow::VertexArray, Vec<glow::Buffer>, i32), String> {
     let vao = gl.create_vertex_array()?;
     gl.bind_vertex_array(Some(vao));
     let vbo = gl.create_buffer()?;
     gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
     gl.buffer_data_u8_slice(
         glow::ARRAY_BUFFER,
-        bytemuck::cast_slice::<f32, u8>(data),
+        bytemuck::cast_slice::<f32, u8>(&g.data),
         glow::STATIC_DRAW,
     );
-    let stride: i32 = layout.iter().sum();
+    let stride: i32 = g.layout.iter().sum();
     let mut offset = 0;
-    for (i, size) in layout.iter().enumerate() {
+    for (i, size) in g.layout.iter().enumerate() {
         gl.enable_vertex_attrib_array(i as u32);
         gl.vertex_attrib_pointer_f32(i as u32, *size, glow::FLOAT, false, stride * 4, offset * 4);
         offset += size;
     }
     let mut buffers = vec![vbo];
-    if let Some(idx) = indices {
+    if let Some(idx) = &g.indices {
         let ebo = gl.create_buffer()?;
         gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ebo));
         gl.buffer_data_u8_slice(
@@ -120,91 +157,50 @@ unsafe fn upload(
         buffers.push(ebo);
     }
     gl.bind_vertex_array(None);
-    Ok((vao, buffers))
+    let count = match &g.indices {
+        Some(idx) => idx.len(),
+        None => g.data.len() / stride.max(1) as usize,
+    };
+    Ok((vao, buffers, count as i32))
 }
 
 impl Baseline {
-    /// Compiles the shaders and sets every uniform for `scene` once (mono, colour output).
-    pub fn new(gpu: &Gpu, loader: &dyn Loader, scene: &Scene) -> Result<Baseline, String> {
+    /// Compiles the programs, sets every uniform once and uploads the geometry.
+    pub fn new(gpu: &Gpu, setup: &Setup) -> Result<Baseline, String> {
         let gl = &*gpu.gl;
-        let surface = compile(gl, loader, Kind::Surface)?;
-        let deco = compile(gl, loader, Kind::Deco)?;
-        let deco_wide = compile(gl, loader, Kind::DecoWide)?;
-        let view = scene.view();
-        let proj = scene.projection(Eye::Mono);
-        let (sv, si) = geometry::sphere(12, 24);
+        let surface = compile(gl, &setup.surface)?;
+        let deco = compile(gl, &setup.deco)?;
+        let deco_wide = compile(gl, &setup.deco_wide)?;
         // SAFETY: uniform and buffer setup on programs and objects created just above.
         unsafe {
-            let loc = |p, n: &str| gl.get_uniform_location(p, n);
-            gl.use_program(Some(surface));
-            let m4 = |p, n: &str, m: Mat4| {
-                gl.uniform_matrix_4_f32_slice(loc(p, n).as_ref(), false, &m.to_cols_array())
-            };
-            m4(surface, "uModel", Mat4::from_scale(Vec3::splat(2.0)));
-            m4(surface, "uView", view);
-            m4(surface, "uProj", proj);
-            gl.uniform_1_f32(loc(surface, "uTessInner").as_ref(), scene.tess_inner as f32);
-            gl.uniform_1_f32(loc(surface, "uTessOuter").as_ref(), scene.tess_outer as f32);
-            gl.uniform_1_i32(
-                loc(surface, "uFunction").as_ref(),
-                scene.active_function() as i32,
-            );
-            gl.uniform_1_f32(loc(surface, "uZScale").as_ref(), scene.z_scale);
-            gl.uniform_1_i32(loc(surface, "uDisplace").as_ref(), scene.displace as i32);
-            gl.uniform_1_i32(loc(surface, "uOutput").as_ref(), 0);
-            let w = if scene.light_positional { 1.0 } else { 0.0 };
-            for i in 0..2 {
-                let p = Vec4::from((scene.lights[i], w));
-                gl.uniform_4_f32(
-                    loc(surface, &format!("uLightWorld[{i}]")).as_ref(),
-                    p.x,
-                    p.y,
-                    p.z,
-                    p.w,
-                );
-                for (name, v) in [
-                    ("uLightAmbient", scene::LIGHT_AMBIENT),
-                    ("uLightDiffuse", scene::LIGHT_DIFFUSE),
-                    ("uLightSpecular", scene::LIGHT_SPECULAR),
-                ] {
-                    gl.uniform_3_f32(loc(surface, &format!("{name}[{i}]")).as_ref(), v, v, v);
+            for (pass, name, value) in &setup.uniforms {
+                let program = match pass {
+                    Pass::Surface => surface,
+                    Pass::Deco => deco,
+                    Pass::DecoWide => deco_wide,
+                };
+                gl.use_program(Some(program));
+                let loc = gl.get_uniform_location(program, name);
+                let loc = loc.as_ref();
+                match *value {
+                    Uniform::F32(v) => gl.uniform_1_f32(loc, v),
+                    Uniform::I32(v) => gl.uniform_1_i32(loc, v),
+                    Uniform::Vec2(x, y) => gl.uniform_2_f32(loc, x, y),
+                    Uniform::Vec3(v) => gl.uniform_3_f32(loc, v.x, v.y, v.z),
+                    Uniform::Vec4(v) => gl.uniform_4_f32(loc, v.x, v.y, v.z, v.w),
+                    Uniform::Mat4(m) => {
+                        gl.uniform_matrix_4_f32_slice(loc, false, &m.to_cols_array())
+                    }
                 }
             }
-            for (name, v) in [
-                ("uMatAmbient", scene::MATERIAL_AMBIENT),
-                ("uMatDiffuse", scene::MATERIAL_DIFFUSE),
-                ("uMatSpecular", scene::MATERIAL_SPECULAR),
-            ] {
-                gl.uniform_3_f32(loc(surface, name).as_ref(), v, v, v);
-            }
-            gl.uniform_1_f32(
-                loc(surface, "uMatShininess").as_ref(),
-                scene::MATERIAL_SHININESS,
-            );
-            gl.use_program(Some(deco));
-            m4(deco, "uView", view);
-            m4(deco, "uProj", proj);
-            gl.use_program(Some(deco_wide));
-            m4(deco_wide, "uView", view);
-            m4(deco_wide, "uProj", proj);
-            m4(deco_wide, "uModel", Mat4::IDENTITY);
-            gl.uniform_1_i32(loc(deco_wide, "uMode").as_ref(), 0);
-            let (w, h) = scene.viewport;
-            gl.uniform_2_f32(loc(deco_wide, "uViewport").as_ref(), w as f32, h as f32);
-            let half = crate::render::AXES_WIDTH / 2.0;
-            gl.uniform_1_f32(loc(deco_wide, "uHalfWidth").as_ref(), half);
-
             let mut vaos = Vec::new();
             let mut buffers = Vec::new();
-            for (data, layout, idx) in [
-                (geometry::PATCH.to_vec(), &[2][..], None),
-                (geometry::box_lines(), &[3, 3][..], None),
-                (geometry::axes_lines(), &[3, 3][..], None),
-                (sv, &[3, 3][..], Some(&si[..])),
-            ] {
-                let (vao, b) = upload(gl, &data, layout, idx)?;
+            let mut counts = Vec::new();
+            for g in [&setup.patch, &setup.box_lines, &setup.axes, &setup.sphere] {
+                let (vao, b, count) = upload(gl, g)?;
                 vaos.push(vao);
                 buffers.extend(b);
+                counts.push(count);
             }
             Ok(Baseline {
                 surface,
@@ -212,11 +208,13 @@ impl Baseline {
                 deco_wide,
                 vaos,
                 buffers,
-                sphere_count: si.len() as i32,
-                deco_model: loc(deco, "uModel"),
-                deco_mode: loc(deco, "uMode"),
-                deco_color: loc(deco, "uColor"),
-                lights: scene.lights,
+                box_count: counts[1],
+                axes_count: counts[2],
+                sphere_count: counts[3],
+                deco_model: gl.get_uniform_location(deco, "uModel"),
+                deco_mode: gl.get_uniform_location(deco, "uMode"),
+                deco_color: gl.get_uniform_location(deco, "uColor"),
+                lights: setup.lights,
             })
         }
     }
@@ -246,10 +244,10 @@ impl Baseline {
             );
             gl.uniform_1_i32(self.deco_mode.as_ref(), 0);
             gl.bind_vertex_array(Some(self.vaos[1]));
-            gl.draw_arrays(glow::LINES, 0, 24);
+            gl.draw_arrays(glow::LINES, 0, self.box_count);
             gl.use_program(Some(self.deco_wide));
             gl.bind_vertex_array(Some(self.vaos[2]));
-            gl.draw_arrays(glow::LINES, 0, 6);
+            gl.draw_arrays(glow::LINES, 0, self.axes_count);
             gl.use_program(Some(self.deco));
             gl.uniform_1_i32(self.deco_mode.as_ref(), 1);
             gl.uniform_3_f32(self.deco_color.as_ref(), 1.0, 1.0, 0.5);

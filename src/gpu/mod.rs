@@ -4,6 +4,7 @@
 //! glutin-winit), programs, meshes, framebuffers and readback. Everything above it speaks in
 //! the safe types defined here.
 
+#[cfg(feature = "bench")]
 pub mod baseline;
 pub mod framebuffer;
 pub mod headless;
