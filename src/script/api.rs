@@ -7,58 +7,17 @@
 //! script there is no scene yet: the same calls are scheduled on the script's [`Timeline`]
 //! at its cursor, which `wait` moves on.
 
+pub use super::bridge::{Host, Probe};
+use super::bridge::{Link, Reply, Request};
 use super::number;
 use super::timeline::{Action, CameraPath, Easing, Event, Keyframe, Timeline};
 use crate::scene::props::Value;
 use crate::scene::{Command, Effect, Key, Scene};
 use crate::tolerance::Tolerance;
 use rhai::{Dynamic, Engine, EvalAltResult, FnPtr, Map, NativeCallContext, Position};
-use std::sync::mpsc::{Receiver, Sender};
 use std::sync::{Arc, Mutex};
 
 type Res<T> = Result<T, Box<EvalAltResult>>;
-
-/// What is on screen at one pixel, as `probe(px, py)` returns it.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Probe {
-    /// Whether the surface covers the pixel (false: background or a decoration).
-    pub hit: bool,
-    /// What was drawn there: the tessellated, clipped geometry (`--aov position`).
-    pub position: [f32; 3],
-    /// The evaluation stage's normal, interpolated (`--aov normal`).
-    pub normal: [f32; 3],
-    /// The exact surface at the pixel's (x, y) (`--aov surface-position`, `surface-normal`).
-    pub surface_position: [f32; 3],
-    pub surface_normal: [f32; 3],
-    pub color: [f32; 3],
-}
-
-/// The renderer side of `probe` and `height`: it runs on the GL thread while a closure
-/// runs on another, and answers for the scene as the closure has changed it so far.
-pub trait Host {
-    /// World position, normal and colour at pixel (px, py), counted from the top left.
-    fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String>;
-    /// The CPU evaluation of the displayed height z at world (x, y).
-    fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, String>;
-}
-
-pub(crate) enum Request {
-    Probe(Scene, f64, f64),
-    Height(Scene, f64, f64),
-    /// The closure returned.
-    Done,
-}
-
-pub(crate) enum Reply {
-    Probe(Result<Probe, String>),
-    Height(Result<f64, String>),
-}
-
-/// The channel pair a closure thread talks to the host through.
-pub(crate) struct Link {
-    pub requests: Sender<Request>,
-    pub replies: Receiver<Reply>,
-}
 
 /// A closure at work: the scene it changes, and what it asks of the player.
 pub(crate) struct Session {
