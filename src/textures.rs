@@ -241,7 +241,7 @@ impl TextureImage {
         })
     }
 
-    /// The displacement of SPEC §1 E8 at world (x, y): facteurZ·(r + g + b)/30.
+    /// The course's texture displacement at world (x, y): facteurZ·(r + g + b)/30.
     pub fn displacement(&self, z_scale: f32, x: f32, y: f32) -> f32 {
         let [r, g, b, _] = self.sample((x + 2.0) / 4.0, (y + 2.0) / 4.0);
         z_scale * (r + g + b) / 30.0

@@ -1,4 +1,4 @@
-//! The workspace: where relief finds shaders/, scripts/ and textures/ (SPEC §4).
+//! The workspace: where relief finds shaders/, scripts/ and textures/ (README, Workspaces).
 //!
 //! A workspace is a directory. Each of its three folders is used when it exists; otherwise the
 //! defaults embedded in the binary stand in, so an installed relief runs anywhere.

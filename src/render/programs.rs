@@ -50,7 +50,7 @@ impl Kind {
         let aov = if self == Kind::SurfaceAov { "1" } else { "0" };
         vec![
             ("RELIEF".to_string(), "1".to_string()),
-            // The finite-difference step of the normals, in world units (SPEC §1).
+            // The finite-difference step of the normals, in world units (the course's 0.01).
             ("RELIEF_EPSILON".to_string(), "0.01".to_string()),
             ("RELIEF_AOV".to_string(), aov.to_string()),
         ]
