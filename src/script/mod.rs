@@ -56,15 +56,6 @@ pub struct Surface {
     pub inlined_bytes: u64,
 }
 
-impl std::fmt::Debug for Script {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Script")
-            .field("file", &self.file)
-            .field("surfaces", &self.surfaces)
-            .finish()
-    }
-}
-
 /// One `bind(key, f)`.
 #[derive(Debug, Clone)]
 pub struct Binding {
@@ -93,6 +84,15 @@ pub struct Script {
     functions: String,
     /// The most operations one Rhai call of this script has used so far (load included).
     operations: Arc<AtomicU64>,
+}
+
+impl std::fmt::Debug for Script {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Script")
+            .field("file", &self.file)
+            .field("surfaces", &self.surfaces)
+            .finish()
+    }
 }
 
 impl Script {

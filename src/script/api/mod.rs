@@ -1,11 +1,11 @@
 //! The scene and timeline functions a script can call, and where each call goes.
 //!
-//! Inside a `bind(key, f)` or `at(t, f)` closure, a [`Session`] holds a copy of the scene:
+//! Inside a `bind(key, f)` or `at(t, f)` closure, a `Session` holds a copy of the scene:
 //! `press`, `set`, `get` and `camera` change it at once, `probe` and `height` ask the
 //! [`Host`] (the renderer's thread) for what is on screen, and `tween`, `caption`,
 //! `screenshot` and `assert` come back as actions for the player. At the top level of a
 //! script there is no scene yet: the same calls are scheduled on the script's [`Timeline`]
-//! at its cursor, which `wait` moves on. [`Calls`] holds that rule in one place; each
+//! at its cursor, which `wait` moves on. `Calls` holds that rule in one place; each
 //! built-in (builtins.rs) states only what it does in each case.
 
 mod builtins;
