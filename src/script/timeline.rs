@@ -162,12 +162,49 @@ pub enum Action {
     Fail(String),
 }
 
+impl Action {
+    /// The script call that makes this action, for messages.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Action::Key(_) => "press",
+            Action::Commands(_) => "drag/click",
+            Action::Set(..) => "set",
+            Action::Camera(..) => "camera",
+            Action::Call(_) => "at",
+            Action::Tween { .. } => "tween",
+            Action::Caption { .. } => "caption",
+            Action::Screenshot { .. } => "screenshot",
+            Action::Fail(_) => "assert",
+        }
+    }
+}
+
 /// An action at a timeline time, from the script position that scheduled it.
 #[derive(Clone, Debug)]
 pub struct Event {
     pub t: f64,
     pub action: Action,
     pub pos: Position,
+}
+
+/// The one-hour limit: no timeline time (a wait's cursor, an event, a tween's or caption's
+/// end, a camera key) may lie past it, in any mode, so playback and frame counts stay
+/// bounded whatever a script asks (`wait(1e300)`).
+pub const MAX_SECONDS: f64 = 3600.0;
+
+/// Refuses a timeline time past [`MAX_SECONDS`], naming the call.
+pub fn within_limit(what: &str, t: f64) -> Result<(), String> {
+    if t > MAX_SECONDS {
+        let shown = if t < 1e9 {
+            format!("{t}")
+        } else {
+            format!("{t:e}")
+        };
+        return Err(format!(
+            "{what}: the timeline would reach {shown} s, past its one-hour limit ({MAX_SECONDS} s)"
+        ));
+    }
+    Ok(())
 }
 
 /// A script's timeline, as its top level left it.

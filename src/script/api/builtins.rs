@@ -8,7 +8,7 @@ use super::{Calls, Recorder, Reply, Request, Res, Session, Slot};
 use crate::scene::props::Value;
 use crate::scene::{Command, Key};
 use crate::script::number;
-use crate::script::timeline::{Action, CameraPath, Easing};
+use crate::script::timeline::{within_limit, Action, CameraPath, Easing};
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
 /// The built-ins with two spellings (an optional last argument) share these.
@@ -80,6 +80,7 @@ impl Calls {
         self.timeline(|tl| {
             for f in &mut frames {
                 f.t += tl.cursor;
+                within_limit("camera_path", f.t)?;
             }
             tl.paths.push(CameraPath::new(frames, ease)?);
             Ok(())
@@ -223,6 +224,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
             );
         }
         c.timeline(|tl| {
+            within_limit("wait", tl.cursor + dt)?;
             tl.cursor += dt;
             Ok(())
         })

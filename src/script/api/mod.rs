@@ -13,7 +13,7 @@ mod convert;
 
 pub use super::bridge::{Host, Probe};
 use super::bridge::{Link, Reply, Request};
-use super::timeline::{Action, Event, Timeline};
+use super::timeline::{within_limit, Action, Event, Timeline};
 use crate::scene::{Command, Effect, Scene};
 use rhai::{EvalAltResult, Position};
 use std::sync::{Arc, Mutex};
@@ -115,11 +115,15 @@ impl Calls {
                 Ok(())
             },
             |tl| {
-                tl.events.push(Event {
-                    t: tl.cursor + offset,
-                    action,
-                    pos,
-                });
+                let t = tl.cursor + offset;
+                let end = match &action {
+                    Action::Tween { duration, .. } | Action::Caption { duration, .. } => {
+                        t + duration
+                    }
+                    _ => t,
+                };
+                within_limit(action.name(), end)?;
+                tl.events.push(Event { t, action, pos });
                 Ok(())
             },
         )
