@@ -6,12 +6,11 @@
 //! pixel-pack ring and PNG encoding + writing on the writer thread. Three rounds each,
 //! alternating; prints the best frames/s of each and their ratio.
 
-use relief::caption::CaptionPainter;
-use relief::capture::record::{self, Sink, Take, Writer};
-use relief::capture::Offscreen;
+use relief::capture::record::{self, Sink, Writer};
 use relief::gpu::{Framebuffer, PixelFormat, Target};
-use relief::render::Output;
 use relief::script::player::Player;
+use relief::session::record::Take;
+use relief::session::{Canvas, Session};
 use relief::workspace::Workspace;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -30,55 +29,58 @@ fn main() {
         .with_script(Some(root.join("demos/bench.rhai")));
     let set = ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (images, _) = ws.load_textures();
-    let (off, _) = Offscreen::new(&ws, &images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
-    let gpu = off.gpu();
+    let (canvas, _) =
+        Canvas::headless(&ws, images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
     let frames = record::frame_count(seconds, FPS);
-    let scene0 = set.scene(SIZE.0, SIZE.1, off.renderer.texture_count());
+    let scene0 = set.scene(SIZE.0, SIZE.1, canvas.renderer.texture_count());
 
-    let render_only = || {
-        let fb = Framebuffer::new(gpu, SIZE.0, SIZE.1, PixelFormat::Rgba8).unwrap();
-        let mut captions = CaptionPainter::new(gpu).unwrap();
+    // The session's own drawing (scene + captions) into one target, without readback.
+    let render_only = |canvas: &mut Canvas| {
+        let fb = Framebuffer::new(&canvas.gpu, SIZE.0, SIZE.1, PixelFormat::Rgba8).unwrap();
         let (mut scene, mut player) = (scene0.clone(), Player::new(&set));
         let t = Instant::now();
         for i in 0..frames {
             player.advance_to(&set, &mut scene, i as f64 / FPS, None);
-            off.renderer
-                .draw(gpu, &scene, &Target::Offscreen(&fb), Output::Color);
-            captions.paint(SIZE.0, SIZE.1, scene.scale, &player.captions());
-            gpu.finish();
+            canvas
+                .draw(&scene, &player.captions(), &Target::Offscreen(&fb))
+                .unwrap();
+            canvas.gpu.finish();
         }
         frames as f64 / t.elapsed().as_secs_f64()
     };
     let out = std::env::temp_dir().join(format!("relief-bench-record-{}", std::process::id()));
-    let recorded = || {
+    let recorded = |canvas: Canvas| -> (f64, Canvas) {
         let _ = std::fs::remove_dir_all(&out);
         let take = Take {
-            offscreen: &off,
-            scripts: &set,
-            textures: &images,
             fps: FPS,
             frames: Some(frames),
             stills: out.clone(),
         };
+        let mut session = Session::new(set.clone(), scene0.clone()).with_canvas(canvas);
         let writer = Writer::new(Sink::Pngs(out.clone()), SIZE.0, SIZE.1, FPS).unwrap();
         let t = Instant::now();
-        let n = record::record_timeline(&take, scene0.clone(), writer, &mut |_, _| {}, &mut |c| {
-            panic!("{c:?}")
-        })
-        .unwrap();
+        let n = session
+            .record(&take, writer, &mut |_, _| {}, &mut |c| panic!("{c:?}"))
+            .unwrap();
         assert_eq!(n.frames, frames);
-        frames as f64 / t.elapsed().as_secs_f64()
+        let rate = frames as f64 / t.elapsed().as_secs_f64();
+        (rate, session.into_canvas().unwrap())
     };
     // Warm up (shader JIT, first allocations).
-    render_only();
+    let mut canvas = canvas;
+    render_only(&mut canvas);
     let (mut r, mut w) = (Vec::new(), Vec::new());
     for round in 0..3 {
         if round % 2 == 0 {
-            r.push(render_only());
-            w.push(recorded());
+            r.push(render_only(&mut canvas));
+            let (rate, c) = recorded(canvas);
+            w.push(rate);
+            canvas = c;
         } else {
-            w.push(recorded());
-            r.push(render_only());
+            let (rate, c) = recorded(canvas);
+            w.push(rate);
+            canvas = c;
+            r.push(render_only(&mut canvas));
         }
     }
     let best = |v: &[f64]| v.iter().cloned().fold(0.0, f64::max);

@@ -1,6 +1,6 @@
 //! relief: a live playground for tessellated, displaced surfaces.
 //!
-//! The flow (see DESIGN.md): input → [`scene::Command`] → [`scene::Scene`] (plain data) →
+//! The flow (README, "Layout"): input → [`scene::Command`] → [`scene::Scene`] (plain data) →
 //! [`render::Renderer::draw`] into a window or an off-screen target → readback
 //! ([`capture`]). GL lives in [`gpu`] only.
 
@@ -15,9 +15,11 @@ pub mod paths;
 pub mod render;
 pub mod scene;
 pub mod script;
+pub mod session;
 pub mod shader_pp;
 pub mod testrun;
 pub mod texgen;
 pub mod textures;
+pub mod verbs;
 pub mod watch;
 pub mod workspace;

@@ -1,7 +1,7 @@
 //! The window's overlay (egui): the shader-error panel, shown whenever the live build has
-//! errors, the F1 HUD with the scene state and reload figures, and the timeline's captions.
-//! Shots and recordings never contain the panels; captions are drawn by [`crate::caption`],
-//! which recordings use too.
+//! errors, and the F1 HUD with the scene state and reload figures. Shots and recordings never
+//! contain the panels. The timeline's captions are not the overlay's: they are part of the
+//! frame the session draws ([`crate::caption`]), in the window as in every shot.
 
 use crate::gpu::Gpu;
 use crate::live::Status;
@@ -58,9 +58,8 @@ impl Overlay {
         })
     }
 
-    /// Feeds a window event to egui (the overlay is passive: it never takes keys away).
-    /// Feeds a window event to egui; true when egui used it (a slider being dragged), so
-    /// the scene should not also see it.
+    /// Feeds a window event to egui; true when egui used it (a slider being dragged), so the
+    /// scene should not also see it (the window asks this of mouse events only).
     pub fn on_event(&mut self, window: &Window, event: &WindowEvent) -> bool {
         self.state.on_window_event(window, event).consumed
     }
@@ -72,22 +71,18 @@ impl Overlay {
         size: (u32, u32),
         scene: &Scene,
         figures: &Figures,
-        captions: &[&str],
     ) -> Painted {
         let st = figures.status;
         let quiet = st.shader_errors.is_empty()
             && st.texture_errors.is_empty()
             && st.script_errors.is_empty();
-        if !self.hud && quiet && captions.is_empty() {
+        if !self.hud && quiet {
             return Painted::default();
         }
         let input = self.state.take_egui_input(window);
         let hud = self.hud;
         let mut changes = Vec::new();
         let output = self.ctx.run_pass(input, |ctx| {
-            // The same captions as recordings get, in window points.
-            let points = egui::vec2(size.0 as f32, size.1 as f32) / ctx.pixels_per_point();
-            crate::caption::draw(ctx, points, captions);
             if hud {
                 hud_window(ctx, scene, figures, &mut changes);
             }

@@ -4,19 +4,18 @@
 //! event that cannot run and every script that does not load is a failure with its line. A
 //! script checks something only if a screenshot was compared or an assert ran. The keys
 //! that ask the program act as in the window: `v` re-reads the workspace, F12 saves the frame.
+//! Each script plays on a [`Session`] of its own, drawn by the one [`Canvas`] of the run.
 
 mod junit;
 pub use junit::junit;
 
-use crate::caption::CaptionPainter;
 use crate::capture::golden;
-use crate::capture::host::RenderHost;
 use crate::capture::record::MAX_UNTIL_END;
-use crate::capture::{render_captioned, render_frame, Offscreen};
+use crate::capture::Frame;
 use crate::live::Live;
-use crate::render::Output;
-use crate::scene::{Command, Effect, Scene};
-use crate::script::player::{Cue, Player};
+use crate::scene::{Effect, Scene};
+use crate::script::player::Cue;
+use crate::session::{Canvas, Session};
 use crate::textures::TextureImage;
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -141,8 +140,10 @@ pub fn run(
 pub struct Runner {
     opts: Options,
     workspace: Workspace,
+    /// The decoded textures, until the canvas is made with them.
     images: Vec<TextureImage>,
-    offscreen: Option<(Offscreen, CaptionPainter)>,
+    /// The context, renderer and caption painter every script's session draws with.
+    canvas: Option<Canvas>,
 }
 
 impl Runner {
@@ -156,7 +157,7 @@ impl Runner {
             opts,
             workspace,
             images,
-            offscreen: None,
+            canvas: None,
         })
     }
 
@@ -192,29 +193,54 @@ impl Runner {
             .with_script(Some(script.to_path_buf()));
         let set = workspace.load_scripts().map_err(|e| e.to_string())?;
         // One context for the whole run: each script only rebuilds what its surfaces change.
-        match &mut self.offscreen {
-            Some((o, _)) => {
-                o.renderer
-                    .refresh_shaders(&o.headless.gpu, &workspace, false)
+        match &mut self.canvas {
+            Some(c) => {
+                c.renderer
+                    .refresh_shaders(&c.gpu, &workspace, false)
                     .map_err(|e| e.to_string())?;
             }
             None => {
-                let (o, refused) =
-                    Offscreen::new(&workspace, &self.images).map_err(|e| e.to_string())?;
+                let images = std::mem::take(&mut self.images);
+                let (c, refused) =
+                    Canvas::headless(&workspace, images).map_err(|e| e.to_string())?;
                 for e in refused {
                     eprintln!("relief: {e} (skipped)");
                 }
-                let captions = CaptionPainter::new(o.gpu())?;
-                self.offscreen = Some((o, captions));
+                self.canvas = Some(c);
             }
         }
-        let Some((o, captions)) = self.offscreen.as_mut() else {
-            return Err("no off-screen context".into());
-        };
-        let mut live = Live::new(&workspace, &o.renderer);
+        let canvas = self.canvas.take().ok_or("no off-screen context")?;
+        let live = Live::new(&workspace, &canvas.renderer);
         let (w, h) = set.size().unwrap_or(DEFAULT_SIZE);
-        let mut scene = set.scene(w, h, o.renderer.texture_count());
-        let mut player = Player::new(&set);
+        let scene = set.scene(w, h, canvas.renderer.texture_count());
+        let mut session = Session::new(set, scene).with_canvas(canvas);
+        let mut play = Play {
+            script,
+            case,
+            opts: &self.opts,
+            workspace,
+            live,
+            observe,
+        };
+        let result = play.run(&mut session);
+        self.canvas = session.into_canvas();
+        result
+    }
+}
+
+/// One script's session as the runner plays it.
+struct Play<'a> {
+    script: &'a Path,
+    case: &'a mut Case,
+    opts: &'a Options,
+    workspace: Workspace,
+    live: Live,
+    observe: &'a mut dyn FnMut(Effect),
+}
+
+impl Play<'_> {
+    fn run(&mut self, session: &mut Session) -> Result<(), String> {
+        let script = self.script;
         let goldens = golden_dir(script);
         let stem = script
             .file_stem()
@@ -224,102 +250,82 @@ impl Runner {
         let mut taken: Vec<String> = Vec::new();
         let mut quit = false;
         // Until the timeline ends, as it plays: closures may schedule past the first end.
-        while !player.finished() && !quit {
-            if player.now() > MAX_UNTIL_END {
+        while !session.player().finished() && !quit {
+            if session.player().now() > MAX_UNTIL_END {
                 return Err(format!(
                     "{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)",
                     script.display()
                 ));
             }
-            let end = player.end();
+            let end = session.player().end();
             // Each cue with the scene and captions of its moment. Playing stops after a reload
             // (what follows must see the re-read workspace) and a quit (nothing follows).
             let mut cues: Vec<(Scene, Vec<String>, Cue)> = Vec::new();
-            {
-                let mut host = RenderHost::new(o.gpu(), &o.renderer, &set, &self.images);
-                player.advance_each(
-                    &set,
-                    &mut scene,
-                    end,
-                    Some(&mut host),
-                    &mut |now, lines, cue| {
-                        let stop = matches!(cue, Cue::Effect(Effect::Reload | Effect::Quit));
-                        cues.push((
-                            now.clone(),
-                            lines.iter().map(|l| l.to_string()).collect(),
-                            cue,
-                        ));
-                        !stop
-                    },
-                );
-            }
+            session.play_to(end, &mut |moment, cue| {
+                let stop = matches!(cue, Cue::Effect(Effect::Reload | Effect::Quit));
+                let lines = moment.captions.iter().map(|l| l.to_string()).collect();
+                cues.push((moment.scene.clone(), lines, cue));
+                !stop
+            });
             for (now, lines, cue) in cues {
+                let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
+                let canvas = session.canvas_mut().ok_or("no off-screen context")?;
                 match cue {
                     Cue::Screenshot {
                         name, tolerance, ..
                     } => {
                         if taken.contains(&name) {
-                            case.failures.push(format!(
+                            self.case.failures.push(format!(
                                 "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
                                 script.display()
                             ));
                             continue;
                         }
                         taken.push(name.clone());
-                        case.screenshots += 1;
-                        let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
-                        let img = render_captioned(o.gpu(), &o.renderer, &now, captions, &lines)
-                            .map_err(|e| e.to_string())?;
+                        self.case.screenshots += 1;
+                        let img = canvas.frame(&now, &lines)?;
                         let golden = goldens.join(format!("{name}.png"));
                         let existed = golden.exists();
                         let named = format!("{stem}/{name}");
                         let bless = self.opts.bless;
-                        match golden::check(
-                            &img,
-                            &golden,
-                            &named,
-                            &tolerance,
-                            bless,
-                            &self.opts.out_dir,
-                        ) {
-                            Ok(_) if bless && !existed => case.blessed += 1,
+                        let out_dir = &self.opts.out_dir;
+                        match golden::check(&img, &golden, &named, &tolerance, bless, out_dir) {
+                            Ok(_) if bless && !existed => self.case.blessed += 1,
                             Ok(_) => {}
-                            Err(e) => case.failures.push(format!("{e} [{}]", o.gpu().info())),
+                            Err(e) => {
+                                let e = format!("{e} [{}]", canvas.gpu.info());
+                                self.case.failures.push(e);
+                            }
                         }
                     }
-                    Cue::Failure(e) | Cue::Error(e) => case.failures.push(e.to_string()),
+                    Cue::Failure(e) | Cue::Error(e) => self.case.failures.push(e.to_string()),
                     Cue::Effect(effect) => {
-                        observe(effect);
+                        (self.observe)(effect);
                         match effect {
                             // q stops the timeline: nothing after it runs.
                             Effect::Quit => quit = true,
                             Effect::Reload => {
-                                let outcome =
-                                    live.force(&o.headless.gpu, &mut o.renderer, &mut workspace);
-                                if outcome.textures_changed {
-                                    // The CPU copies that height() samples follow the GPU's.
-                                    self.images = workspace.load_textures().0;
-                                }
-                                apply_reload(&mut scene, outcome, o.renderer.texture_count());
-                                let status = &live.status;
+                                session.reload(&mut self.live, &mut self.workspace, None);
+                                let status = &self.live.status;
                                 let errors = status.script_errors.iter();
                                 let errors = errors.chain(&status.shader_errors);
                                 let errors = errors.chain(&status.texture_errors);
-                                case.failures.extend(errors.map(|e| format!("v: {e}")));
+                                let failures = errors.map(|e| format!("v: {e}"));
+                                self.case.failures.extend(failures);
                             }
+                            // F12: the frame of that moment, captions included, as the window.
                             Effect::Screenshot => {
-                                let path =
-                                    out.join(format!("relief-{:03}.png", case.saved.len() + 1));
+                                let n = self.case.saved.len() + 1;
+                                let path = out.join(format!("relief-{n:03}.png"));
                                 let saved = std::fs::create_dir_all(&out)
                                     .map_err(|e| format!("{}: {e}", out.display()))
-                                    .and_then(|()| {
-                                        render_frame(o.gpu(), &o.renderer, &now, Output::Color)
-                                            .map_err(|e| e.to_string())
-                                    })
-                                    .and_then(|frame| frame.save(&path).map_err(|e| e.to_string()));
+                                    .and_then(|()| canvas.frame(&now, &lines))
+                                    .and_then(|img| {
+                                        Frame::Color(img).save(&path).map_err(|e| e.to_string())
+                                    });
                                 match saved {
-                                    Ok(()) => case.saved.push(path),
-                                    Err(e) => case.failures.push(format!("F12: {e}")),
+                                    Ok(()) => self.case.saved.push(path),
+                                    Err(e) => self.case.failures.push(format!("F12: {e}")),
                                 }
                             }
                             // The HUD and recording are the window's.
@@ -329,30 +335,13 @@ impl Runner {
                 }
             }
         }
-        if case.screenshots == 0 && player.asserts_run() == 0 {
+        if self.case.screenshots == 0 && session.player().asserts_run() == 0 {
             return Err(format!(
                 "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
                 script.display()
             ));
         }
         Ok(())
-    }
-}
-
-/// What a good reload changes in the scene, as in the window: the texture count, the `f`
-/// cycle, the params and the bound keys.
-fn apply_reload(scene: &mut Scene, outcome: crate::live::Outcome, textures: usize) {
-    if outcome.textures_changed {
-        scene.apply(Command::TextureCount(textures));
-    }
-    if let Some(names) = outcome.surfaces {
-        scene.apply(Command::Surfaces(names));
-    }
-    if let Some(params) = outcome.params {
-        scene.apply(Command::Params(params));
-    }
-    if let Some(keys) = outcome.bindings {
-        scene.apply(Command::Bindings(keys));
     }
 }
 

@@ -1,0 +1,84 @@
+//! One window frame: the session's clock moves on by the time since the last frame (its
+//! screenshots taken as they fire), the session draws into the F9 recording and the window's
+//! surface, the overlay's panels go on top, and what the timeline asked for follows.
+
+use super::{shots, App};
+use crate::gpu::Target;
+use crate::overlay::Figures;
+use crate::script::player::Cue;
+use std::time::Instant;
+use winit::event_loop::ActiveEventLoop;
+
+impl App {
+    pub(super) fn draw(&mut self, event_loop: &ActiveEventLoop) {
+        let now = Instant::now();
+        let dt = now.duration_since(self.last_frame).as_secs_f64();
+        self.last_frame = now;
+        // Long stalls (a dragged window, a debugger) should not make the animation jump.
+        let dt = dt.min(0.1);
+        if let Some(set) = self.workspace.scripts() {
+            self.session.follow(set);
+        }
+        if self.gl.is_none() || self.session.canvas().is_none() {
+            return;
+        }
+        let mut cues = Vec::new();
+        let root = self.workspace.root().to_path_buf();
+        self.session.tick(dt, &mut |moment, cue| {
+            match cue {
+                // Taken as its event fires, before later events of this frame.
+                Cue::Screenshot { name, .. } => {
+                    shots::save(moment.frame(), &root.join(format!("{name}.png")))
+                }
+                other => cues.push(other),
+            }
+            true
+        });
+        let stop_recording = !self.record_frame();
+        let Some(gl) = &self.gl else {
+            return;
+        };
+        let (width, height) = gl.size();
+        if let Err(e) = self.session.draw(&Target::Window { width, height }) {
+            log::warn!("{e}");
+        }
+        if let (Some(overlay), Some(live)) = (&mut self.overlay, &self.live) {
+            let names = self
+                .session
+                .canvas()
+                .map(|c| c.renderer.texture_names())
+                .unwrap_or_default();
+            let workspace = self.workspace.describe();
+            let figures = Figures {
+                status: &live.status,
+                frame_ms: self.frame_ms,
+                texture_names: &names,
+                workspace: &workspace,
+            };
+            let painted =
+                overlay.paint(gl.window(), (width, height), &self.session.scene, &figures);
+            if painted.repaint || !painted.changes.is_empty() {
+                gl.window().request_redraw();
+            }
+            for (name, v) in painted.changes {
+                let value = crate::scene::props::Value::Float(v);
+                if let Err(e) = self.session.scene.set(&name, value) {
+                    log::warn!("{e}");
+                }
+            }
+        }
+        // The frame time the HUD shows: drawing, before the wait for the swap.
+        self.frame_ms = now.elapsed().as_secs_f64() * 1e3;
+        if let Err(e) = gl.present() {
+            log::warn!("{e}");
+        }
+        let timeline = self.session.playing() && self.session.running();
+        if !self.session.scene.paused || timeline || self.recording.is_some() {
+            gl.window().request_redraw();
+        }
+        if stop_recording {
+            self.toggle_recording();
+        }
+        self.on_cues(event_loop, cues);
+    }
+}

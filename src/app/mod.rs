@@ -1,0 +1,265 @@
+//! The window: a winit `ApplicationHandler` around a [`Session`]. It supplies what only a
+//! window has: input (keys and mouse turned into [`Command`]s, [`input`]), the surface the
+//! session draws each frame into ([`frame`]), the overlay's panels, live reload from the
+//! watcher with its reports ([`reload`]), F9 recording ([`recording`]) and F12's file names
+//! ([`shots`]). Stepping the timeline, its cues, captions, probes and every frame's pixels
+//! are the session's, as in `relief shot`, `record` and `test` (ARCHITECTURE.md, "One
+//! session").
+
+mod frame;
+mod input;
+mod recording;
+mod reload;
+mod shots;
+
+pub use input::map_key;
+
+use crate::capture::record::Recorder;
+use crate::gpu::window::WindowGl;
+use crate::live::Live;
+use crate::overlay::Overlay;
+use crate::render::Renderer;
+use crate::scene::{Command, Effect};
+use crate::script::player::Cue;
+use crate::session::{Canvas, Session};
+use crate::textures::TextureImage;
+use crate::watch::{Batch, Watcher};
+use crate::workspace::Workspace;
+use input::Mouse;
+use std::path::PathBuf;
+use std::time::Instant;
+use winit::application::ApplicationHandler;
+use winit::dpi::LogicalSize;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
+use winit::window::{Window, WindowId};
+
+pub const TITLE: &str = "relief";
+
+/// Events from other threads, delivered on the GL thread.
+#[derive(Debug)]
+pub enum UserEvent {
+    /// The watcher saw files change.
+    Files(Batch),
+}
+
+struct App {
+    workspace: Workspace,
+    /// The scene, its timeline and (once the context exists) the canvas.
+    session: Session,
+    proxy: EventLoopProxy<UserEvent>,
+    live: Option<Live>,
+    watcher: Option<Watcher>,
+    overlay: Option<Overlay>,
+    gl: Option<WindowGl>,
+    fatal: Option<String>,
+    mouse: Mouse,
+    last_frame: Instant,
+    shots: u32,
+    /// Decoded textures, handed to the session's canvas once the context exists.
+    textures: Vec<TextureImage>,
+    frame_ms: f64,
+    /// The errors last printed to stderr, so each is printed once.
+    reported: Vec<String>,
+    /// F9: the window's frames going to a folder, through the recording pipeline.
+    recording: Option<(Recorder, PathBuf)>,
+    recordings: u32,
+}
+
+/// Opens the window on `session` and runs until it is closed. Returns an error line on
+/// failure.
+pub fn run(
+    workspace: Workspace,
+    session: Session,
+    textures: Vec<TextureImage>,
+) -> Result<(), String> {
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .map_err(|e| {
+            // winit prefixes its OS errors with a source location; users need only the reason.
+            let text = e.to_string();
+            let reason = match text.rsplit_once(".rs:") {
+                Some((_, rest)) => rest.split_once(": ").map_or(rest, |(_, m)| m).to_string(),
+                None => text,
+            };
+            format!("cannot open a window: {reason} (`relief shot` renders without one)")
+        })?;
+    event_loop.set_control_flow(ControlFlow::Wait);
+    let mut app = App {
+        workspace,
+        session,
+        proxy: event_loop.create_proxy(),
+        live: None,
+        watcher: None,
+        overlay: None,
+        gl: None,
+        fatal: None,
+        mouse: Mouse::default(),
+        last_frame: Instant::now(),
+        shots: 0,
+        textures,
+        frame_ms: 0.0,
+        reported: Vec::new(),
+        recording: None,
+        recordings: 0,
+    };
+    event_loop
+        .run_app(&mut app)
+        .map_err(|e| format!("window event loop: {e}"))?;
+    match app.fatal {
+        Some(message) => Err(message),
+        None => Ok(()),
+    }
+}
+
+impl App {
+    fn window(&self) -> Option<&Window> {
+        self.gl.as_ref().map(|g| g.window())
+    }
+
+    fn redraw(&self) {
+        if let Some(w) = self.window() {
+            w.request_redraw();
+        }
+    }
+
+    fn command(&mut self, event_loop: &ActiveEventLoop, command: Command) {
+        let effect = self.session.scene.apply(command);
+        self.effect(event_loop, effect);
+        self.redraw();
+    }
+
+    fn effect(&mut self, event_loop: &ActiveEventLoop, effect: Effect) {
+        match effect {
+            Effect::None => {}
+            Effect::Quit => event_loop.exit(),
+            Effect::Reload => self.reload(),
+            Effect::ToggleHud => {
+                if let Some(o) = &mut self.overlay {
+                    o.hud = !o.hud;
+                }
+            }
+            Effect::Screenshot => self.screenshot(),
+            Effect::Record => self.toggle_recording(),
+        }
+    }
+
+    /// What the timeline asked for during a frame, besides its screenshots (taken as their
+    /// events fired).
+    fn on_cues(&mut self, event_loop: &ActiveEventLoop, cues: Vec<Cue>) {
+        for cue in cues {
+            match cue {
+                Cue::Screenshot { name, .. } => self.screenshot_named(&format!("{name}.png")),
+                Cue::Effect(e) => self.effect(event_loop, e),
+                Cue::Failure(e) | Cue::Error(e) => {
+                    eprintln!("{e}");
+                    if let Some(live) = &mut self.live {
+                        live.status.script_errors = vec![e.to_string()];
+                    }
+                }
+            }
+        }
+    }
+
+    /// The context, the renderer and the watcher: made on the first resume.
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), String> {
+        let attributes = Window::default_attributes()
+            .with_title(TITLE)
+            .with_inner_size(LogicalSize::new(900.0, 600.0));
+        let gl = WindowGl::new(event_loop, attributes).map_err(|e| e.to_string())?;
+        let mut r = Renderer::new(&gl.gpu, &self.workspace).map_err(|e| e.to_string())?;
+        for e in r.set_textures(&gl.gpu, &self.textures) {
+            eprintln!("relief: {e} (skipped)");
+        }
+        let scene = &mut self.session.scene;
+        scene.apply(Command::TextureCount(r.texture_count()));
+        let live = Live::new(&self.workspace, &r);
+        let proxy = self.proxy.clone();
+        match live.watch(move |batch| {
+            let _ = proxy.send_event(UserEvent::Files(batch));
+        }) {
+            Ok(w) => self.watcher = Some(w),
+            Err(e) => eprintln!("relief: {e}; saves will not reload by themselves (press v)"),
+        }
+        self.live = Some(live);
+        let textures = std::mem::take(&mut self.textures);
+        self.session.attach(Canvas::new(&gl.gpu, r, textures));
+        match Overlay::new(&gl.gpu, gl.window()) {
+            Ok(o) => self.overlay = Some(o),
+            Err(e) => eprintln!("relief: {e} (running without the overlay)"),
+        }
+        let (width, height) = gl.size();
+        let scene = &mut self.session.scene;
+        scene.apply(Command::Resize { width, height });
+        scene.apply(Command::Scale(gl.window().scale_factor() as f32));
+        self.gl = Some(gl);
+        self.last_frame = Instant::now();
+        self.redraw();
+        Ok(())
+    }
+}
+
+impl ApplicationHandler<UserEvent> for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gl.is_some() {
+            return;
+        }
+        if let Err(e) = self.start(event_loop) {
+            self.fatal = Some(e);
+            event_loop.exit();
+        }
+    }
+
+    fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: UserEvent) {
+        match event {
+            UserEvent::Files(batch) => self.on_files(batch),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let consumed = match (&mut self.overlay, &self.gl) {
+            (Some(overlay), Some(gl)) => overlay.on_event(gl.window(), &event),
+            _ => false,
+        };
+        if self.overlay_took(&event, consumed) {
+            return;
+        }
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                if let Some(gl) = &self.gl {
+                    gl.resize(size.width, size.height);
+                }
+                let command = Command::Resize {
+                    width: size.width,
+                    height: size.height,
+                };
+                self.command(event_loop, command);
+            }
+            // A Retina screen, Windows display scaling, or the window moved to such a screen
+            // (a Resized with the new device size follows).
+            WindowEvent::ScaleFactorChanged { scale_factor, .. } => {
+                self.command(event_loop, Command::Scale(scale_factor as f32));
+            }
+            WindowEvent::KeyboardInput {
+                event,
+                is_synthetic,
+                ..
+            } => self.keyboard(event_loop, &event, is_synthetic),
+            WindowEvent::CursorMoved { .. }
+            | WindowEvent::MouseInput { .. }
+            | WindowEvent::MouseWheel { .. } => self.mouse_event(event_loop, &event),
+            WindowEvent::RedrawRequested => self.draw(event_loop),
+            _ => {}
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        // A recording in progress is finished (its frames flushed); GL objects free themselves
+        // whenever they drop, since each keeps the context alive.
+        self.watcher = None;
+        if self.recording.is_some() {
+            self.toggle_recording();
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! F9: the window's frames, as the session draws them (captions included), recorded to
+//! `relief-rec-NNN/` through the recording pipeline of `relief record`.
+
+use super::App;
+use crate::capture::record::{Recorder, Sink, Writer};
+
+impl App {
+    /// Starts recording to the next `relief-rec-NNN/`, or stops and says where it went.
+    pub(super) fn toggle_recording(&mut self) {
+        if let Some((recorder, dir)) = self.recording.take() {
+            match recorder.finish() {
+                Ok(n) => eprintln!("relief: recorded {n} frames to {}", dir.display()),
+                Err(e) => eprintln!("relief: recording failed: {e}"),
+            }
+            return;
+        }
+        let Some(gl) = &self.gl else {
+            return;
+        };
+        let (w, h) = self.session.scene.viewport;
+        // The next folder that does not exist yet: earlier sessions' recordings stay whole.
+        let dir = loop {
+            self.recordings += 1;
+            let dir = self
+                .workspace
+                .root()
+                .join(format!("relief-rec-{:03}", self.recordings));
+            if !dir.exists() {
+                break dir;
+            }
+        };
+        let started = Writer::new(Sink::Pngs(dir.clone()), w, h, 60.0)
+            .and_then(|writer| Recorder::new(&gl.gpu, w, h, writer));
+        match started {
+            Ok(r) => {
+                eprintln!("relief: recording to {} (F9 stops)", dir.display());
+                self.recording = Some((r, dir));
+                self.redraw();
+            }
+            Err(e) => eprintln!("relief: cannot record: {e}"),
+        }
+    }
+
+    /// Queues this frame of the session to the recording; false when recording must stop
+    /// (the window changed size, or writing failed), said on stderr.
+    pub(super) fn record_frame(&mut self) -> bool {
+        let Some((recorder, _)) = &mut self.recording else {
+            return true;
+        };
+        if self.session.scene.viewport != recorder.size() {
+            eprintln!("relief: the window changed size: recording stopped");
+            return false;
+        }
+        if let Err(e) = self.session.record_frame(recorder) {
+            eprintln!("relief: recording failed: {e}");
+            return false;
+        }
+        true
+    }
+}

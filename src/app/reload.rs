@@ -1,0 +1,73 @@
+//! Live reload in the window: the watcher's batches and key `v` go through the session
+//! (which applies what changed to the scene); here they are reported: each error once on
+//! stderr, in the title and the overlay's panel, and "all good again" when they clear.
+
+use super::{App, TITLE};
+use crate::live::Outcome;
+use crate::watch::Batch;
+
+impl App {
+    /// Key `v`: re-read everything now.
+    pub(super) fn reload(&mut self) {
+        let Some(live) = &mut self.live else {
+            return;
+        };
+        let outcome = self.session.reload(live, &mut self.workspace, None);
+        self.after_reload(outcome);
+    }
+
+    pub(super) fn on_files(&mut self, batch: Batch) {
+        let Some(live) = &mut self.live else {
+            return;
+        };
+        let outcome = self.session.reload(live, &mut self.workspace, Some(&batch));
+        if outcome != Outcome::default() {
+            log::info!(
+                "reload {:.1} ms after the first file event",
+                batch.first_event.elapsed().as_secs_f64() * 1e3
+            );
+            self.after_reload(outcome);
+        }
+    }
+
+    /// Reports the reload on stderr (each error once) and in the title, and redraws.
+    fn after_reload(&mut self, outcome: Outcome) {
+        // A good script reload: the timeline follows it (bound keys press the new scripts).
+        if let Some(set) = self.workspace.scripts() {
+            self.session.follow(set);
+        }
+        let (Some(gl), Some(live)) = (&self.gl, &self.live) else {
+            return;
+        };
+        let status = &live.status;
+        let errors: Vec<String> = status
+            .script_errors
+            .iter()
+            .chain(&status.shader_errors)
+            .chain(&status.texture_errors)
+            .cloned()
+            .collect();
+        if errors != self.reported {
+            for e in errors.iter().filter(|e| !self.reported.contains(e)) {
+                eprintln!("{e}");
+            }
+            if errors.is_empty() {
+                eprintln!("relief: all good again");
+            }
+            self.reported = errors;
+        }
+        if let Some(crate::render::Refresh::Rebuilt { compile_ms }) = outcome.shaders {
+            eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
+        }
+        let title = match status
+            .script_errors
+            .first()
+            .or(status.shader_errors.first())
+        {
+            Some(first) => format!("{TITLE} — error: {first}"),
+            None => TITLE.to_string(),
+        };
+        gl.window().set_title(&title);
+        gl.window().request_redraw();
+    }
+}

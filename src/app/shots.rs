@@ -1,0 +1,40 @@
+//! F12 and the timeline's `screenshot(name)` in the window: the session's frame of that
+//! moment, captions included, written to the workspace (the frame `relief shot` renders).
+
+use super::App;
+use crate::capture::Frame;
+use image::RgbaImage;
+use std::path::Path;
+
+impl App {
+    /// F12: the frame now as `relief-NNN.png`, the next name not taken yet (so an earlier
+    /// session's shots are not overwritten).
+    pub(super) fn screenshot(&mut self) {
+        let name = loop {
+            self.shots += 1;
+            let name = format!("relief-{:03}.png", self.shots);
+            if !self.workspace.root().join(&name).exists() {
+                break name;
+            }
+        };
+        self.screenshot_named(&name);
+    }
+
+    /// The frame now as `file` in the workspace.
+    pub(super) fn screenshot_named(&mut self, file: &str) {
+        if self.session.canvas().is_none() {
+            return;
+        }
+        let path = self.workspace.root().join(file);
+        save(self.session.frame(), &path);
+    }
+}
+
+/// Writes a screenshot and says where, or why not.
+pub(super) fn save(frame: Result<RgbaImage, String>, path: &Path) {
+    let result = frame.and_then(|img| Frame::Color(img).save(path).map_err(|e| e.to_string()));
+    match result {
+        Ok(()) => eprintln!("relief: saved {}", path.display()),
+        Err(e) => eprintln!("relief: screenshot failed: {e}"),
+    }
+}

@@ -1,0 +1,265 @@
+//! One timeline session: the scene, the scripts' [`Player`] and the [`Canvas`] that draws
+//! them. The window, `relief shot`, `relief record` and `relief test` each drive a
+//! [`Session`]: it steps the player, applies its cues to the scene, answers the scripts'
+//! probes, follows reloads, and makes every frame with the same captions at the same scale.
+//! A mode supplies only where frames go (the window's surface, a PNG, the recorder, a golden
+//! comparison) and where input comes from (ARCHITECTURE.md, "One session").
+
+pub mod canvas;
+pub mod record;
+
+pub use canvas::Canvas;
+
+use crate::capture::host::RenderHost;
+use crate::gpu::{Gpu, Target};
+use crate::live::{Live, Outcome};
+use crate::render::Renderer;
+use crate::scene::{Command, Effect, Key, Scene};
+use crate::script::player::{Cue, Player};
+use crate::script::{ScriptError, ScriptSet};
+use crate::watch::Batch;
+use crate::workspace::Workspace;
+use image::RgbaImage;
+use std::sync::Arc;
+
+pub struct Session {
+    /// What the player, the keys and the mouse change.
+    pub scene: Scene,
+    /// The scripts the player was made from.
+    scripts: Arc<ScriptSet>,
+    player: Player,
+    /// False while the window's SPACE holds the timeline.
+    playing: bool,
+    /// None until there is a context (the window's comes with its first resume), or never
+    /// (`relief shot --print-state`: probes then say they need a renderer).
+    canvas: Option<Canvas>,
+}
+
+/// A cue's moment: the scene and the captions as its event fired (not as later events of the
+/// same step leave them), and the canvas to take that moment's frame.
+pub struct Moment<'a> {
+    pub scene: &'a Scene,
+    pub captions: &'a [&'a str],
+    canvas: Option<(
+        &'a Gpu,
+        &'a Renderer,
+        &'a mut Option<crate::caption::CaptionPainter>,
+    )>,
+}
+
+impl Moment<'_> {
+    /// The frame of this moment, captions included (what a `screenshot(name)` shows).
+    pub fn frame(&mut self) -> Result<RgbaImage, String> {
+        match &mut self.canvas {
+            Some((gpu, renderer, painter)) => {
+                canvas::color_frame(gpu, renderer, painter, self.scene, self.captions)
+            }
+            None => Err("a screenshot needs a renderer".into()),
+        }
+    }
+}
+
+impl Session {
+    /// `scene` with the timeline of `scripts` at time 0, and nothing to draw with yet.
+    pub fn new(scripts: Arc<ScriptSet>, scene: Scene) -> Session {
+        Session {
+            scene,
+            player: Player::new(&scripts),
+            scripts,
+            playing: true,
+            canvas: None,
+        }
+    }
+
+    /// The session drawing with `canvas`.
+    pub fn with_canvas(mut self, canvas: Canvas) -> Session {
+        self.attach(canvas);
+        self
+    }
+
+    pub fn attach(&mut self, canvas: Canvas) {
+        self.canvas = Some(canvas);
+    }
+
+    pub fn canvas(&self) -> Option<&Canvas> {
+        self.canvas.as_ref()
+    }
+
+    pub fn canvas_mut(&mut self) -> Option<&mut Canvas> {
+        self.canvas.as_mut()
+    }
+
+    /// Ends the session, handing its canvas back (the test runner keeps one for every script).
+    pub fn into_canvas(self) -> Option<Canvas> {
+        self.canvas
+    }
+
+    pub fn scripts(&self) -> &Arc<ScriptSet> {
+        &self.scripts
+    }
+
+    /// The timeline's clock: now, end, finished, asserts run.
+    pub fn player(&self) -> &Player {
+        &self.player
+    }
+
+    /// The captions on screen now, oldest first.
+    pub fn captions(&self) -> Vec<&str> {
+        self.player.captions()
+    }
+
+    /// Whether the scripts have a timeline that has not ended yet.
+    pub fn running(&self) -> bool {
+        self.player.has_timeline() && !self.player.finished()
+    }
+
+    /// False while the timeline is held (the window's SPACE).
+    pub fn playing(&self) -> bool {
+        self.playing
+    }
+
+    /// Holds or resumes the timeline (and with it the scene clock); returns whether it plays.
+    pub fn toggle_playing(&mut self) -> bool {
+        self.playing = !self.playing;
+        self.playing
+    }
+
+    /// Plays the timeline on to `t` seconds, handing `on_cue` each cue with its [`Moment`] as
+    /// its event fires; `on_cue` returns false to stop there (then this returns false, and
+    /// the next call goes on from the event after it). Events that fail change nothing.
+    pub fn play_to(&mut self, t: f64, on_cue: &mut dyn FnMut(&mut Moment, Cue) -> bool) -> bool {
+        let Session {
+            scene,
+            scripts,
+            player,
+            canvas,
+            ..
+        } = self;
+        let scripts: &ScriptSet = scripts;
+        let Some(canvas) = canvas else {
+            return player.advance_each(scripts, scene, t, None, &mut |now, captions, cue| {
+                let mut moment = Moment {
+                    scene: now,
+                    captions,
+                    canvas: None,
+                };
+                on_cue(&mut moment, cue)
+            });
+        };
+        let (gpu, renderer, textures, painter) = canvas.parts();
+        let mut host = RenderHost::new(gpu, renderer, scripts, textures);
+        player.advance_each(
+            scripts,
+            scene,
+            t,
+            Some(&mut host),
+            &mut |now, captions, cue| {
+                let mut moment = Moment {
+                    scene: now,
+                    captions,
+                    canvas: Some((gpu, renderer, &mut *painter)),
+                };
+                on_cue(&mut moment, cue)
+            },
+        )
+    }
+
+    /// The window's clock: `dt` seconds pass. A timeline that runs and is not held plays on
+    /// (it drives the scene clock, as in `relief record`); without one, or once it has
+    /// ended, the scene's own animation runs.
+    pub fn tick(&mut self, dt: f64, on_cue: &mut dyn FnMut(&mut Moment, Cue) -> bool) {
+        if self.running() {
+            if self.playing {
+                let t = self.player.now() + dt;
+                self.play_to(t, on_cue);
+            }
+        } else {
+            self.scene.apply(Command::Advance(dt));
+        }
+    }
+
+    /// Follows a script reload: a new player for `scripts` when they are not the ones playing,
+    /// carrying on from the old one's time (their presses are not replayed).
+    pub fn follow(&mut self, scripts: &Arc<ScriptSet>) {
+        if Arc::ptr_eq(scripts, &self.scripts) {
+            return;
+        }
+        let was = self.player.has_timeline().then(|| self.player.now());
+        self.player = Player::new(scripts);
+        if let Some(t) = was.filter(|_| self.player.has_timeline()) {
+            self.player.skip_to(t);
+        }
+        self.scripts = scripts.clone();
+    }
+
+    /// A key press: the scripts' binding for it when there is one, else the key table.
+    pub fn press(&mut self, key: Key) -> Result<Vec<Effect>, ScriptError> {
+        if self.scene.bindings.contains(&key) {
+            self.scripts.press(key, &mut self.scene)
+        } else {
+            Ok(vec![self.scene.apply(Command::Key(key))])
+        }
+    }
+
+    /// Re-reads the workspace through `live`: what `batch` names (the watcher), or all of it
+    /// (key `v`). What a good reload changes reaches the scene as in every mode: the texture
+    /// count (and the CPU copies `height()` samples), the `f` cycle, the params, the bound
+    /// keys. Nothing happens before there is a canvas.
+    pub fn reload(
+        &mut self,
+        live: &mut Live,
+        workspace: &mut Workspace,
+        batch: Option<&Batch>,
+    ) -> Outcome {
+        let Some(c) = &mut self.canvas else {
+            return Outcome::default();
+        };
+        let outcome = match batch {
+            Some(batch) => live.on_batch(batch, &c.gpu, &mut c.renderer, workspace),
+            None => live.force(&c.gpu, &mut c.renderer, workspace),
+        };
+        if outcome.textures_changed {
+            c.textures = workspace.load_textures().0;
+            self.scene
+                .apply(Command::TextureCount(c.renderer.texture_count()));
+        }
+        if let Some(names) = &outcome.surfaces {
+            self.scene.apply(Command::Surfaces(names.clone()));
+        }
+        if let Some(params) = &outcome.params {
+            self.scene.apply(Command::Params(params.clone()));
+        }
+        if let Some(keys) = &outcome.bindings {
+            self.scene.apply(Command::Bindings(keys.clone()));
+        }
+        outcome
+    }
+
+    /// Draws the scene now, captions included, into `target` (the window's surface).
+    pub fn draw(&mut self, target: &Target) -> Result<(), String> {
+        let Session {
+            scene,
+            player,
+            canvas,
+            ..
+        } = self;
+        match canvas {
+            Some(c) => c.draw(scene, &player.captions(), target),
+            None => Err("nothing to draw with yet".into()),
+        }
+    }
+
+    /// The frame of the scene now, captions included: F12, and `relief shot`.
+    pub fn frame(&mut self) -> Result<RgbaImage, String> {
+        let Session {
+            scene,
+            player,
+            canvas,
+            ..
+        } = self;
+        match canvas {
+            Some(c) => c.frame(scene, &player.captions()),
+            None => Err("a frame needs a renderer".into()),
+        }
+    }
+}

@@ -1,0 +1,154 @@
+//! The verbs of the command line, as library calls: the window, `shot`, `record`, `test`,
+//! `check`, `transpile` and `init` (README, "Command line"). `src/main.rs` only parses the
+//! arguments into these options and turns a [`Failure`] into its lines and exit code. Lines
+//! meant for stdout go to the `out` each verb is given; diagnostics go to stderr.
+
+mod check;
+mod record;
+mod shot;
+mod test;
+
+pub use check::check;
+pub use record::{record, RecordOptions};
+pub use shot::{shot, ShotOptions};
+pub use test::{test, TestOptions};
+
+use crate::scene::{Effect, Scene};
+use crate::script::ScriptSet;
+use crate::session::Session;
+use crate::textures::TextureImage;
+use crate::workspace::Workspace;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A verb that did not succeed: its message (one line per problem; each gets the `relief: `
+/// prefix unless it starts with `relief`) and the exit code (1 a check or test failed, 2 bad
+/// usage or unreadable input).
+#[derive(Debug, PartialEq, Eq)]
+pub struct Failure {
+    pub message: String,
+    pub code: u8,
+}
+
+/// Bad usage or unreadable input: exit code 2.
+pub fn usage(message: impl ToString) -> Failure {
+    Failure {
+        message: message.to_string(),
+        code: 2,
+    }
+}
+
+/// What a check or test found: exit code 1.
+pub fn failed(message: impl ToString) -> Failure {
+    Failure {
+        message: message.to_string(),
+        code: 1,
+    }
+}
+
+/// The scene options every verb with a scene takes: `--keys`, `--set`, `--time`.
+#[derive(Clone, Debug, Default)]
+pub struct SceneOptions {
+    /// Key presses applied in order, e.g. "f f g PAGEUP".
+    pub keys: String,
+    /// NAME=VALUE property settings, applied first, in order.
+    pub sets: Vec<String>,
+    /// Scene time in seconds (a script's timeline plays to it instead, in `shot`).
+    pub time: Option<f64>,
+}
+
+/// Opens the workspace with the verb's SCRIPT and loads its scripts' surfaces.
+pub fn open_workspace(
+    root: &Path,
+    script: Option<PathBuf>,
+) -> Result<(Workspace, Arc<ScriptSet>), Failure> {
+    let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
+    let set = workspace.load_scripts().map_err(usage)?;
+    for w in set.warnings() {
+        eprintln!("{w}");
+    }
+    Ok((workspace, set))
+}
+
+/// Decodes the workspace's textures; a bad file is reported and skipped, never fatal.
+pub fn textures(workspace: &Workspace) -> Vec<TextureImage> {
+    let (good, bad) = workspace.load_textures();
+    for e in bad {
+        eprintln!("relief: {e} (skipped; the other textures stay)");
+    }
+    good
+}
+
+/// The scripts' scene at `size` after the options: sets, then keys (a script's binding runs
+/// for its key), then the time.
+pub fn scene_from(
+    options: &SceneOptions,
+    size: (u32, u32),
+    texture_count: usize,
+    scripts: &ScriptSet,
+) -> Result<Scene, Failure> {
+    let mut scene = scripts.scene(size.0, size.1, texture_count);
+    scene
+        .configure_with(
+            &options.sets,
+            &options.keys,
+            options.time,
+            &mut |scene, key| {
+                scripts
+                    .press(key, scene)
+                    .map(|effects| effects.last().copied().unwrap_or(Effect::None))
+                    .map_err(|e| e.to_string())
+            },
+        )
+        .map_err(usage)?;
+    Ok(scene)
+}
+
+/// `relief [SCRIPT]`: opens the window on the workspace at `root` and runs until it closes.
+pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> Result<(), Failure> {
+    if let Some(s) = &script {
+        // `relief shoot`: a mistyped verb, not a script.
+        if !s.exists() && s.extension().is_none() && s.components().count() == 1 {
+            return Err(usage(format!(
+                "{}: not a verb (shot, record, test, check, transpile, init) nor a script file",
+                s.display()
+            )));
+        }
+    }
+    let (workspace, surfaces) = open_workspace(root, script)?;
+    let images = textures(&workspace);
+    let scene = scene_from(options, (900, 600), images.len(), &surfaces)?;
+    let session = Session::new(surfaces, scene);
+    crate::app::run(workspace, session, images).map_err(usage)
+}
+
+/// `relief transpile SCRIPT`: the GLSL of the script's surfaces.
+pub fn transpile(script: &Path, out: &mut dyn Write) -> Result<(), Failure> {
+    let shown = crate::paths::shown(script);
+    let source = std::fs::read_to_string(script).map_err(|e| usage(format!("{shown}: {e}")))?;
+    let loaded = crate::script::Script::load(&shown, &source).map_err(failed)?;
+    for s in &loaded.surfaces {
+        let _ = writeln!(
+            out,
+            "// surface {:?}: {} (from `{}`)",
+            s.name, s.glsl, s.function
+        );
+    }
+    let _ = writeln!(out, "{}", loaded.glsl);
+    Ok(())
+}
+
+/// `relief init DIR`: the default shaders, scripts and textures, to edit.
+pub fn init(dir: &Path, out: &mut dyn Write) -> Result<(), Failure> {
+    let (written, kept) = Workspace::init(dir).map_err(usage)?;
+    let _ = writeln!(
+        out,
+        "relief: wrote {} files into {} ({} existing kept); run `relief --root {}` to edit them live",
+        written.len(),
+        dir.display(),
+        kept.len(),
+        dir.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,129 @@
+//! `relief shot`: one frame headless, to a PNG (or a float32 EXR of a numeric output). With a
+//! script that has a timeline the session plays it to `--time` first, so the shot is the
+//! frame the window and `relief record` show then, captions included.
+
+use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
+use crate::render::Output;
+use crate::scene::Scene;
+use crate::script::player::Cue;
+use crate::session::{Canvas, Session};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub struct ShotOptions {
+    /// The workspace folder.
+    pub root: PathBuf,
+    /// A script whose surfaces join the f cycle (and whose timeline plays).
+    pub script: Option<PathBuf>,
+    /// Where to write the image; None: only `--print-state`.
+    pub output: Option<PathBuf>,
+    pub size: (u32, u32),
+    /// What to write: the lit colour image, or a numeric output.
+    pub aov: Output,
+    /// Print every property as `name=value` after the options.
+    pub print_state: bool,
+    pub scene: SceneOptions,
+}
+
+fn check_extension(path: &Path, aov: Output) -> Result<(), Failure> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    let ok = match aov {
+        Output::Color => matches!(ext.as_str(), "png" | "jpg" | "jpeg" | "bmp"),
+        _ => ext == "exr",
+    };
+    if ok {
+        return Ok(());
+    }
+    Err(usage(match aov {
+        Output::Color => format!(
+            "-o {}: a colour shot is written as .png (or .jpg, .bmp)",
+            path.display()
+        ),
+        _ => format!(
+            "-o {}: --aov position/normal writes float32 OpenEXR: name the file .exr",
+            path.display()
+        ),
+    }))
+}
+
+/// Plays the session's timeline to `t` seconds; its errors go to stderr (each event that
+/// fails changes nothing).
+fn play_to(session: &mut Session, t: f64) {
+    session.play_to(t, &mut |_, cue| {
+        if let Cue::Failure(e) | Cue::Error(e) = cue {
+            eprintln!("{e}");
+        }
+        true
+    });
+}
+
+pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
+    let started = std::time::Instant::now();
+    let since = |what: &str| {
+        log::info!(
+            "shot: {what} at {:.1} ms",
+            started.elapsed().as_secs_f64() * 1e3
+        )
+    };
+    let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
+    let images = textures(&workspace);
+    since("scripts and textures loaded");
+    let mut session = Session::new(surfaces.clone(), Scene::default());
+    // A script's timeline plays to --time (timeline seconds) instead of the clock jumping.
+    let timeline = session.player().has_timeline();
+    let time = options.scene.time.unwrap_or(0.0);
+    let args = &SceneOptions {
+        time: if timeline { None } else { options.scene.time },
+        ..options.scene.clone()
+    };
+    session.scene = scene_from(args, options.size, images.len(), &surfaces)?;
+    let mut print = |scene: &Scene| {
+        for line in scene.state_lines() {
+            let _ = writeln!(out, "{line}");
+        }
+    };
+    let Some(output) = &options.output else {
+        if options.print_state {
+            if timeline {
+                // No renderer: probe() in the timeline reports that it needs one.
+                play_to(&mut session, time);
+            }
+            print(&session.scene);
+            return Ok(());
+        }
+        return Err(usage("shot: give -o OUT.png (or --print-state)"));
+    };
+    check_extension(output, options.aov)?;
+    let (canvas, refused) = Canvas::headless(&workspace, images).map_err(usage)?;
+    since("context, programs and textures ready");
+    for e in &refused {
+        eprintln!("relief: {e} (skipped)");
+    }
+    if !refused.is_empty() {
+        // Fewer textures made it to the GPU: re-apply the options against the real cycle.
+        let count = canvas.renderer.texture_count();
+        session.scene = scene_from(args, options.size, count, &surfaces)?;
+    }
+    session.attach(canvas);
+    if timeline {
+        play_to(&mut session, time);
+    }
+    let frame = match (options.aov, session.canvas()) {
+        // The scene with the timeline's captions, as the window and `record` show it.
+        (Output::Color, _) => session.frame().map(crate::capture::Frame::Color),
+        (aov, Some(canvas)) => canvas.render(&session.scene, aov),
+        (_, None) => Err("no renderer".into()),
+    }
+    .map_err(usage)?;
+    since("frame read back");
+    frame.save(output).map_err(usage)?;
+    since("image written");
+    if options.print_state {
+        print(&session.scene);
+    }
+    Ok(())
+}
