@@ -1,6 +1,8 @@
 //! Captions (`caption(text, seconds)` in a timeline): drawn by egui at the bottom centre of
-//! the frame. The window's overlay and the off-screen frames of `relief record` / `relief
-//! test` use the same [`draw`], so a recording shows what the window showed.
+//! the frame. One [`CaptionPainter`] per session paints them over every frame the session
+//! makes, the window's as well as F12's, `shot`'s, `record`'s and `test`'s, laid out in
+//! logical points at the scene's scale, so a recording shows what the window showed
+//! (ARCHITECTURE.md, "One session").
 //!
 //! They are painted directly on a layer (no egui window), which lays out in one pass: the
 //! first frame that shows a caption already has it, and equal inputs give equal pixels.
