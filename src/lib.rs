@@ -1,6 +1,7 @@
 //! relief: a live playground for tessellated, displaced surfaces.
 //!
-//! The flow (ARCHITECTURE.md, Layers): input → [`scene::Command`] → [`scene::Scene`] (plain data) →
+//! The flow (ARCHITECTURE.md, "Flow" and "Layers"): input → [`scene::Command`] →
+//! [`scene::Scene`] (plain data) →
 //! [`render::Renderer::draw`] into a window or an off-screen target → readback
 //! ([`capture`]). GL lives in [`gpu`] only.
 
@@ -15,11 +16,13 @@ pub mod paths;
 pub mod render;
 pub mod scene;
 pub mod script;
+pub mod session;
 pub mod shader_pp;
 pub mod testrun;
 pub mod texgen;
 pub mod textures;
 pub mod tolerance;
 pub mod uniforms;
+pub mod verbs;
 pub mod watch;
 pub mod workspace;

@@ -13,7 +13,7 @@ use relief::render::Output;
 use relief::scene::camera::{self, Eye};
 use relief::scene::functions;
 
-/// The analytic normal of z = k·F(x, y) in the convention of SPEC §1 (z component −1).
+/// The analytic normal of z = k·F(x, y) in the lab's convention (README, --aov; z component −1).
 fn analytic_normal(index: usize, k: f64, x: f32, y: f32) -> [f64; 3] {
     let (gx, gy) = functions::gradient(index, x, y);
     let n = [k * gx, k * gy, -1.0];
