@@ -11,8 +11,12 @@ fn xml_escape(s: &str) -> String {
             '>' => "&gt;".to_string(),
             '"' => "&quot;".to_string(),
             '\'' => "&apos;".to_string(),
-            c if (c as u32) < 0x20 && !matches!(c, '\n' | '\t' | '\r') => {
-                format!("&#{};", c as u32)
+            // XML 1.0 allows no other control characters, not even as character references
+            // (`&#1;` makes parsers reject the file): they are spelled out instead.
+            c if ((c as u32) < 0x20 && !matches!(c, '\n' | '\t' | '\r'))
+                || matches!(c, '\u{fffe}' | '\u{ffff}') =>
+            {
+                format!("\\u{{{:04x}}}", c as u32)
             }
             c => c.to_string(),
         })
@@ -93,5 +97,28 @@ mod tests {
         );
         assert_eq!(xml.matches("<testcase").count(), 2);
         assert_eq!(xml.matches("<failure").count(), 1);
+    }
+
+    #[test]
+    fn junit_is_xml_a_parser_accepts_whatever_a_message_holds() {
+        let nasty = "bad \u{1}\u{8}\u{1b}[31m\u{fffe} <&> \"'\tend\r\nnext";
+        let report = Report {
+            cases: vec![Case {
+                file: "t.rhai".into(),
+                failures: vec![format!("t.rhai:1:10: error: {nasty}")],
+                ..Case::default()
+            }],
+        };
+        let xml = junit(&report);
+        let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{e}: {xml}"));
+        let failure = doc
+            .descendants()
+            .find(|n| n.has_tag_name("failure"))
+            .expect("a failure element");
+        let message = failure.attribute("message").unwrap();
+        assert!(
+            message.starts_with("t.rhai:1:10: error: bad \\u{0001}\\u{0008}\\u{001b}[31m\\u{fffe} <&> \"'"),
+            "{message}"
+        );
     }
 }
