@@ -46,9 +46,9 @@ impl PackRing {
     }
 
     /// Starts reading `fb`'s colour; returns the oldest finished frame when the ring is full.
-    pub fn read(&mut self, fb: &Framebuffer) -> Option<RawFrame> {
+    pub fn read(&mut self, fb: &Framebuffer) -> Result<Option<RawFrame>, GpuError> {
         let taken = if self.pending.len() == self.buffers.len() {
-            self.take()
+            self.take()?
         } else {
             None
         };
@@ -74,13 +74,17 @@ impl PackRing {
         }
         self.pending.push_back(self.next);
         self.next = (self.next + 1) % self.buffers.len();
-        taken
+        Ok(taken)
     }
 
-    /// The oldest frame still in the ring, if any (call until None at the end).
-    pub fn take(&mut self) -> Option<RawFrame> {
-        let i = self.pending.pop_front()?;
+    /// The oldest frame still in the ring, if any (call until None at the end). A buffer the
+    /// driver cannot map is an error, never a black frame.
+    pub fn take(&mut self) -> Result<Option<RawFrame>, GpuError> {
+        let Some(i) = self.pending.pop_front() else {
+            return Ok(None);
+        };
         let mut out = vec![0u8; self.bytes];
+        let mut mapped = false;
         // SAFETY: mapping our buffer for reading exactly its size, then unmapping it.
         unsafe {
             self.gl
@@ -94,10 +98,19 @@ impl PackRing {
             if !ptr.is_null() {
                 std::ptr::copy_nonoverlapping(ptr, out.as_mut_ptr(), self.bytes);
                 self.gl.unmap_buffer(glow::PIXEL_PACK_BUFFER);
+                mapped = true;
             }
             self.gl.bind_buffer(glow::PIXEL_PACK_BUFFER, None);
         }
-        Some(out)
+        if !mapped {
+            let (width, height) = self.size;
+            return Err(GpuError::Framebuffer {
+                width,
+                height,
+                reason: "the driver could not map the frame read back (out of memory?)".into(),
+            });
+        }
+        Ok(Some(out))
     }
 }
 

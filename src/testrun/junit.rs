@@ -117,7 +117,9 @@ mod tests {
             .expect("a failure element");
         let message = failure.attribute("message").unwrap();
         assert!(
-            message.starts_with("t.rhai:1:10: error: bad \\u{0001}\\u{0008}\\u{001b}[31m\\u{fffe} <&> \"'"),
+            message.starts_with(
+                "t.rhai:1:10: error: bad \\u{0001}\\u{0008}\\u{001b}[31m\\u{fffe} <&> \"'"
+            ),
             "{message}"
         );
     }

@@ -44,7 +44,7 @@ impl Recorder {
     ) -> Result<(), String> {
         draw(&Target::Offscreen(&self.fb))?;
         self.frames += 1;
-        match self.ring.read(&self.fb) {
+        match self.ring.read(&self.fb).map_err(|e| e.to_string())? {
             Some(done) => self.writer.push(done),
             None => Ok(()),
         }
@@ -56,7 +56,7 @@ impl Recorder {
 
     /// Drains the ring and the writer; returns how many frames were written.
     pub fn finish(mut self) -> Result<usize, String> {
-        while let Some(done) = self.ring.take() {
+        while let Some(done) = self.ring.take().map_err(|e| e.to_string())? {
             self.writer.push(done)?;
         }
         self.writer.finish()
