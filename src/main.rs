@@ -93,6 +93,9 @@ enum Verb {
         /// Also write the results as JUnit XML to FILE.
         #[arg(long, value_name = "FILE")]
         junit: Option<PathBuf>,
+        /// Run the K-th of N disjoint slices of the scripts, ordered by path (a CI matrix).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<relief::testrun::Shard>,
     },
     /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
@@ -218,12 +221,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             paths,
             bless,
             junit,
+            shard,
         }) => verbs::test(
             &verbs::TestOptions {
                 root,
                 paths,
                 bless,
                 junit,
+                shard,
             },
             out,
         ),

@@ -526,3 +526,59 @@ fn script_bindings_run_for_keys_in_shot() {
         .any(|l| l == "wireframe=true"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn test_shards_run_every_script_exactly_once_and_name_themselves() {
+    let dir = temp("shards");
+    let names = ["a", "b", "c", "d", "e"];
+    for (i, n) in names.iter().enumerate() {
+        std::fs::write(
+            dir.join(format!("{n}.rhai")),
+            format!("assert({i} + 1 > 0, \"{n}\");\n"),
+        )
+        .unwrap();
+    }
+    let mut ran = Vec::new();
+    for k in 1..=3 {
+        let junit = dir.join(format!("junit-{k}.xml"));
+        let shard = format!("{k}/3");
+        let o = relief(&[
+            "test",
+            dir.to_str().unwrap(),
+            "--shard",
+            &shard,
+            "--junit",
+            junit.to_str().unwrap(),
+        ]);
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(o.status.success(), "{out}{}", stderr(&o));
+        let lines: Vec<&str> = out.lines().collect();
+        assert!(lines[0].starts_with(&format!("shard {shard}: ")), "{out}");
+        for l in &lines {
+            if let Some(rest) = l.strip_prefix("ok   ") {
+                ran.push(rest.split(' ').next().unwrap().to_string());
+            }
+        }
+        let xml = std::fs::read_to_string(&junit).unwrap();
+        assert!(
+            xml.contains(&format!("name=\"relief test (shard {shard})\"")),
+            "{xml}"
+        );
+    }
+    let expected: Vec<String> = names
+        .iter()
+        .map(|n| dir.join(format!("{n}.rhai")).display().to_string())
+        .collect();
+    assert_eq!(
+        ran, expected,
+        "the shards in order are every script once, by path"
+    );
+    let o = relief(&["test", dir.to_str().unwrap(), "--shard", "0/3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("expected K/N with 1 <= K <= N"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

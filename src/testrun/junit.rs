@@ -27,8 +27,12 @@ fn xml_escape(s: &str) -> String {
 pub fn junit(report: &Report) -> String {
     let total: f64 = report.cases.iter().map(|c| c.seconds).sum();
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let suite = match report.shard {
+        Some(shard) => format!("relief test (shard {shard})"),
+        None => "relief test".to_string(),
+    };
     out.push_str(&format!(
-        "<testsuites tests=\"{n}\" failures=\"{f}\" time=\"{total:.3}\">\n  <testsuite name=\"relief test\" tests=\"{n}\" failures=\"{f}\" errors=\"0\" time=\"{total:.3}\">\n",
+        "<testsuites tests=\"{n}\" failures=\"{f}\" time=\"{total:.3}\">\n  <testsuite name=\"{suite}\" tests=\"{n}\" failures=\"{f}\" errors=\"0\" time=\"{total:.3}\">\n",
         n = report.cases.len(),
         f = report.failed()
     ));
@@ -83,6 +87,7 @@ mod tests {
                     ..Case::default()
                 },
             ],
+            shard: None,
         };
         assert_eq!(report.summary(), "1 passed, 1 failed");
         let xml = junit(&report);
@@ -108,8 +113,13 @@ mod tests {
                 failures: vec![format!("t.rhai:1:10: error: {nasty}")],
                 ..Case::default()
             }],
+            shard: Some(super::super::Shard { index: 2, count: 3 }),
         };
         let xml = junit(&report);
+        assert!(
+            xml.contains("<testsuite name=\"relief test (shard 2/3)\""),
+            "{xml}"
+        );
         let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{e}: {xml}"));
         let failure = doc
             .descendants()

@@ -7,7 +7,9 @@
 //! Each script plays on a [`Session`] of its own, drawn by the one [`Canvas`] of the run.
 
 mod junit;
+mod shard;
 pub use junit::junit;
+pub use shard::Shard;
 
 use crate::capture::golden;
 use crate::capture::record::MAX_UNTIL_END;
@@ -61,6 +63,8 @@ pub struct Case {
 #[derive(Debug, Default)]
 pub struct Report {
     pub cases: Vec<Case>,
+    /// `--shard K/N`, when the run was one slice of the scripts.
+    pub shard: Option<Shard>,
 }
 
 impl Report {

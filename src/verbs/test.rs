@@ -15,6 +15,8 @@ pub struct TestOptions {
     pub bless: bool,
     /// Also write the results as JUnit XML to this file.
     pub junit: Option<PathBuf>,
+    /// Run only this slice of the scripts (`--shard K/N`).
+    pub shard: Option<testrun::Shard>,
 }
 
 pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
@@ -31,7 +33,12 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
     } else {
         options.paths.clone()
     };
-    let scripts = testrun::collect(&paths).map_err(usage)?;
+    let mut scripts = testrun::collect(&paths).map_err(usage)?;
+    if let Some(shard) = options.shard {
+        let all = scripts.len();
+        scripts = shard.pick(&scripts);
+        let _ = writeln!(out, "shard {shard}: {} of {all} script(s)", scripts.len());
+    }
     let opts = testrun::Options {
         bless: options.bless,
         ..testrun::Options::new(root)
@@ -56,6 +63,10 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         }
     })
     .map_err(usage)?;
+    let report = testrun::Report {
+        shard: options.shard,
+        ..report
+    };
     if let Some(path) = &options.junit {
         std::fs::write(path, testrun::junit(&report))
             .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;
