@@ -96,6 +96,9 @@ enum Verb {
         /// Run the K-th of N disjoint slices of the scripts, ordered by path (a CI matrix).
         #[arg(long, value_name = "K/N")]
         shard: Option<relief::testrun::Shard>,
+        /// Also write a self-contained HTML report (index.html and its images) into DIR.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
     },
     /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
@@ -222,6 +225,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             bless,
             junit,
             shard,
+            report,
         }) => verbs::test(
             &verbs::TestOptions {
                 root,
@@ -229,6 +233,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 bless,
                 junit,
                 shard,
+                report,
             },
             out,
         ),

@@ -87,7 +87,7 @@ pub fn failure_dir() -> PathBuf {
 /// `out_dir/<name><suffix>`, `name`'s `/`-separated parts (`<script>/<screenshot>`)
 /// becoming path components, so the printed path has one kind of separator on Windows too
 /// (`target\relief-test\e01_default\default.actual.png`).
-fn failure_path(out_dir: &Path, name: &str, suffix: &str) -> PathBuf {
+pub fn failure_path(out_dir: &Path, name: &str, suffix: &str) -> PathBuf {
     let mut path = out_dir.to_path_buf();
     path.extend(format!("{name}{suffix}").split('/'));
     path

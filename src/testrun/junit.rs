@@ -88,6 +88,7 @@ mod tests {
                 },
             ],
             shard: None,
+            renderer: String::new(),
         };
         assert_eq!(report.summary(), "1 passed, 1 failed");
         let xml = junit(&report);
@@ -114,6 +115,7 @@ mod tests {
                 ..Case::default()
             }],
             shard: Some(super::super::Shard { index: 2, count: 3 }),
+            renderer: String::new(),
         };
         let xml = junit(&report);
         assert!(

@@ -7,8 +7,10 @@
 //! Each script plays on a [`Session`] of its own, drawn by the one [`Canvas`] of the run.
 
 mod junit;
+mod report;
 mod shard;
 pub use junit::junit;
+pub use report::write_report;
 pub use shard::Shard;
 
 use crate::capture::golden;
@@ -58,11 +60,29 @@ pub struct Case {
     pub seconds: f64,
     /// The frames F12 saved.
     pub saved: Vec<PathBuf>,
+    /// Every screenshot compared, passed or not (for `--report`).
+    pub shots: Vec<Shot>,
+}
+
+/// One screenshot's comparison with its golden.
+#[derive(Clone, Debug)]
+pub struct Shot {
+    pub name: String,
+    pub golden: PathBuf,
+    /// Written on a failure: the frame and the difference image.
+    pub actual: Option<PathBuf>,
+    pub diff: Option<PathBuf>,
+    /// None when there was nothing to compare with (no golden, or another size).
+    pub comparison: Option<golden::Comparison>,
+    pub tolerance: crate::tolerance::Tolerance,
+    pub passed: bool,
 }
 
 #[derive(Debug, Default)]
 pub struct Report {
     pub cases: Vec<Case>,
+    /// The GL version and renderer the run drew with (empty when nothing was drawn).
+    pub renderer: String,
     /// `--shard K/N`, when the run was one slice of the scripts.
     pub shard: Option<Shard>,
 }
@@ -134,6 +154,9 @@ pub fn run(
         let case = runner.run_one(script);
         progress(&case);
         report.cases.push(case);
+    }
+    if let Some(canvas) = &runner.canvas {
+        report.renderer = canvas.gpu.info().to_string();
     }
     Ok(report)
 }
@@ -293,14 +316,37 @@ impl Play<'_> {
                         let named = format!("{stem}/{name}");
                         let bless = self.opts.bless;
                         let out_dir = &self.opts.out_dir;
-                        match golden::check(&img, &golden, &named, &tolerance, bless, out_dir) {
+                        let checked =
+                            golden::check(&img, &golden, &named, &tolerance, bless, out_dir);
+                        let mut shot = Shot {
+                            name: name.clone(),
+                            golden: golden.clone(),
+                            actual: None,
+                            diff: None,
+                            comparison: checked.as_ref().ok().cloned(),
+                            tolerance,
+                            passed: checked.is_ok(),
+                        };
+                        match checked {
                             Ok(_) if bless && !existed => self.case.blessed += 1,
                             Ok(_) => {}
                             Err(e) => {
                                 let e = format!("{e} [{}]", canvas.gpu.info());
                                 self.case.failures.push(e);
+                                let written = |suffix| {
+                                    Some(golden::failure_path(out_dir, &named, suffix))
+                                        .filter(|p| p.exists())
+                                };
+                                shot.actual = written(".actual.png");
+                                shot.diff = written(".diff.png");
+                                shot.comparison = image::open(&golden).ok().and_then(|g| {
+                                    golden::compare(&img, &g.into_rgba8(), &tolerance)
+                                        .ok()
+                                        .map(|(c, _)| c)
+                                });
                             }
                         }
+                        self.case.shots.push(shot);
                     }
                     Cue::Failure(e) | Cue::Error(e) => self.case.failures.push(e.to_string()),
                     Cue::Effect(effect) => {

@@ -17,6 +17,8 @@ pub struct TestOptions {
     pub junit: Option<PathBuf>,
     /// Run only this slice of the scripts (`--shard K/N`).
     pub shard: Option<testrun::Shard>,
+    /// Also write an HTML report into this folder.
+    pub report: Option<PathBuf>,
 }
 
 pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
@@ -67,6 +69,9 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         shard: options.shard,
         ..report
     };
+    if let Some(dir) = &options.report {
+        testrun::write_report(dir, &report).map_err(usage)?;
+    }
     if let Some(path) = &options.junit {
         std::fs::write(path, testrun::junit(&report))
             .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;

@@ -1,0 +1,228 @@
+//! `relief test --report DIR`: the run as one self-contained HTML page. DIR holds
+//! `index.html` and copies of every image it shows, linked by relative paths, so the folder
+//! still works when moved or zipped as a CI artefact. Plain HTML and CSS: no script, no
+//! network, readable with JavaScript off.
+//!
+//! Failures come first, each failed screenshot as golden | actual | diff (full size on
+//! click) with its score against the tolerance; assert and load errors as their
+//! `file:line:col` lines; passing scripts folded away, with thumbnails of their goldens.
+
+use super::{Case, Report, Shot};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Writes `report` into `dir` (created if needed; an earlier report's images are replaced).
+pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
+    let fail = |p: &Path, e: std::io::Error| format!("--report {}: {e}", p.display());
+    let images = dir.join("img");
+    let _ = std::fs::remove_dir_all(&images);
+    std::fs::create_dir_all(&images).map_err(|e| fail(&images, e))?;
+    let mut copier = Copier {
+        dir: dir.to_path_buf(),
+        n: 0,
+    };
+    let mut html = String::new();
+    head(&mut html, report);
+    let (failed, passed): (Vec<&Case>, Vec<&Case>) =
+        report.cases.iter().partition(|c| !c.failures.is_empty());
+    if !failed.is_empty() {
+        html.push_str("<h2>Failed</h2>\n");
+    }
+    for case in &failed {
+        failed_case(&mut html, case, &mut copier)?;
+    }
+    if !passed.is_empty() {
+        html.push_str("<h2>Passed</h2>\n");
+    }
+    for case in &passed {
+        passed_case(&mut html, case, &mut copier)?;
+    }
+    html.push_str("</body>\n</html>\n");
+    let index = dir.join("index.html");
+    std::fs::write(&index, html).map_err(|e| fail(&index, e))
+}
+
+/// Copies images into `img/` under short unique names and returns their relative paths.
+struct Copier {
+    dir: PathBuf,
+    n: usize,
+}
+
+impl Copier {
+    fn copy(&mut self, from: &Path) -> Result<String, String> {
+        self.n += 1;
+        let stem = from
+            .file_stem()
+            .map(|s| {
+                s.to_string_lossy()
+                    .replace(|c: char| !c.is_ascii_alphanumeric() && c != '-', "_")
+            })
+            .unwrap_or_default();
+        let rel = format!("img/{:03}-{stem}.png", self.n);
+        std::fs::copy(from, self.dir.join(&rel))
+            .map_err(|e| format!("--report: cannot copy {}: {e}", from.display()))?;
+        Ok(rel)
+    }
+}
+
+fn esc(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            c if c.is_control() && c != '\n' && c != '\t' => {
+                let _ = write!(out, "\\u{{{:04x}}}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn head(html: &mut String, report: &Report) {
+    let shard = report
+        .shard
+        .map(|s| format!(", shard {s}"))
+        .unwrap_or_default();
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>relief test: {summary}{shard}</title>\n<style>\n{CSS}</style>\n</head>\n<body>\n\
+         <h1>relief test</h1>\n<p class=\"summary {class}\">{summary}{shard}</p>\n\
+         <p class=\"meta\">Rendered with {renderer}, on {date}.</p>\n",
+        summary = esc(&report.summary()),
+        class = if report.failed() > 0 { "bad" } else { "good" },
+        renderer = esc(if report.renderer.is_empty() {
+            "no renderer (nothing was drawn)"
+        } else {
+            &report.renderer
+        }),
+        date = today(),
+    );
+}
+
+const CSS: &str = "body { font: 15px/1.4 system-ui, sans-serif; margin: 2em; color: #222; }
+h2 { margin-top: 2em; border-bottom: 1px solid #ccc; }
+.summary { font-size: 1.3em; font-weight: bold; }
+.summary.bad { color: #b00; } .summary.good { color: #070; }
+.meta { color: #666; }
+.case { margin: 1.5em 0; }
+pre { background: #f5f5f5; padding: .6em; white-space: pre-wrap; }
+.triple { display: flex; gap: 1em; flex-wrap: wrap; }
+figure { margin: 0; } figcaption { color: #555; font-size: .9em; }
+.triple img { max-width: 300px; border: 1px solid #999; }
+.thumbs img { width: 150px; border: 1px solid #ccc; margin: .2em; }
+details { margin: .4em 0; } summary { cursor: pointer; }
+";
+
+fn failed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<(), String> {
+    let _ = write!(
+        html,
+        "<section class=\"case failed\">\n<h3>FAIL {}</h3>\n<pre>{}</pre>\n",
+        esc(&case.file),
+        esc(&case.failures.join("\n"))
+    );
+    for shot in case.shots.iter().filter(|s| !s.passed) {
+        failed_shot(html, shot, copier)?;
+    }
+    html.push_str("</section>\n");
+    Ok(())
+}
+
+fn failed_shot(html: &mut String, shot: &Shot, copier: &mut Copier) -> Result<(), String> {
+    let _ = writeln!(html, "<h4>screenshot \"{}\"</h4>", esc(&shot.name));
+    let tol = &shot.tolerance;
+    match &shot.comparison {
+        Some(c) => {
+            let _ = writeln!(
+                html,
+                "<p>score {:.5} (at least {} to pass); {} of {} pixels off by more than {} \
+                 ({:.3}%, at most {:.3}% to pass)</p>",
+                c.score,
+                tol.min_score,
+                c.bad_pixels,
+                c.total_pixels,
+                tol.pixel_threshold,
+                100.0 * c.bad_pixels as f64 / c.total_pixels.max(1) as f64,
+                100.0 * tol.max_bad_fraction
+            );
+        }
+        None => html.push_str("<p>nothing to compare with (see the lines above)</p>\n"),
+    }
+    html.push_str("<div class=\"triple\">\n");
+    let panes = [
+        ("golden", Some(&shot.golden).filter(|p| p.exists())),
+        ("actual", shot.actual.as_ref()),
+        ("diff", shot.diff.as_ref()),
+    ];
+    for (label, path) in panes {
+        if let Some(path) = path {
+            let rel = copier.copy(path)?;
+            let _ = writeln!(
+                html,
+                "<figure><a href=\"{rel}\"><img src=\"{rel}\" alt=\"{label}\"></a>\
+                 <figcaption>{label}</figcaption></figure>"
+            );
+        }
+    }
+    html.push_str("</div>\n");
+    Ok(())
+}
+
+fn passed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<(), String> {
+    let _ = write!(
+        html,
+        "<details class=\"case passed\">\n<summary>ok {} ({} screenshot(s), {:.2} s)</summary>\n\
+         <div class=\"thumbs\">\n",
+        esc(&case.file),
+        case.screenshots,
+        case.seconds
+    );
+    for shot in case.shots.iter().filter(|s| s.golden.exists()) {
+        let rel = copier.copy(&shot.golden)?;
+        let _ = writeln!(
+            html,
+            "<a href=\"{rel}\"><img src=\"{rel}\" alt=\"{}\" title=\"{}\"></a>",
+            esc(&shot.name),
+            esc(&shot.name)
+        );
+    }
+    html.push_str("</div>\n</details>\n");
+    Ok(())
+}
+
+/// Today's date (UTC), as YYYY-MM-DD.
+fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let (y, m, d) = civil(secs as i64 / 86_400);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// Days since 1970-01-01 to (year, month, day) in the proleptic Gregorian calendar.
+fn civil(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    (yoe + era * 400 + i64::from(m <= 2), m, d)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn civil_dates() {
+        assert_eq!(super::civil(0), (1970, 1, 1));
+        assert_eq!(super::civil(19_723), (2024, 1, 1));
+        assert_eq!(super::civil(20_802), (2026, 12, 15));
+        assert_eq!(super::civil(-1), (1969, 12, 31));
+    }
+}
