@@ -31,7 +31,12 @@ pub struct Overlay {
 /// What the HUD shows besides the scene.
 pub struct Figures<'a> {
     pub status: &'a Status,
-    pub frame_ms: f64,
+    /// Swap to swap, smoothed (None before the second frame).
+    pub frame_ms: Option<f64>,
+    /// The CPU's part of the last frame, before the swap.
+    pub cpu_ms: f64,
+    /// The GPU's counters of a recent frame (None: not back yet, or no timer queries).
+    pub gpu: Option<crate::gpu::query::FrameStats>,
     pub texture_names: &'a [String],
     pub workspace: &'a str,
 }
@@ -150,7 +155,22 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                         if scene.local_viewer { "on" } else { "off" }
                     ),
                     format!("stereo      {}", scene.stereo.name()),
-                    format!("frame       {:.1} ms", f.frame_ms),
+                    format!(
+                        "frame       {} swap to swap, cpu {:.1} ms",
+                        f.frame_ms.map_or("-".into(), |ms| format!("{ms:.1} ms")),
+                        f.cpu_ms
+                    ),
+                    match f.gpu {
+                        Some(g) => format!(
+                            "gpu         surface {:.2} ms, deco {:.2} ms, overlay {:.2} ms",
+                            g.surface_ms, g.deco_ms, g.overlay_ms
+                        ),
+                        None => "gpu         n/a".to_string(),
+                    },
+                    match f.gpu {
+                        Some(g) => format!("triangles   {}", g.primitives),
+                        None => "triangles   n/a".to_string(),
+                    },
                     format!(
                         "compile     {}",
                         f.status

@@ -5,9 +5,34 @@
 use super::{shots, App};
 use crate::gpu::Target;
 use crate::overlay::Figures;
+use std::time::Duration;
 use crate::script::player::Cue;
 use std::time::Instant;
 use winit::event_loop::ActiveEventLoop;
+
+/// The HUD's clock: swap-to-swap frame time (what a user waits per frame), the CPU's share
+/// of it before the swap, and when the last swap returned.
+#[derive(Default)]
+pub(super) struct Timing {
+    last_present: Option<Instant>,
+    /// Smoothed over about ten frames, so the number can be read.
+    frame_ms: Option<f64>,
+    cpu_ms: f64,
+}
+
+impl Timing {
+    fn presented(&mut self, at: Instant, cpu: Duration) {
+        self.cpu_ms = cpu.as_secs_f64() * 1e3;
+        if let Some(last) = self.last_present {
+            let ms = at.duration_since(last).as_secs_f64() * 1e3;
+            // A pause (the scene waiting for input) is not a frame time.
+            if ms < 1000.0 {
+                self.frame_ms = Some(self.frame_ms.map_or(ms, |avg| 0.9 * avg + 0.1 * ms));
+            }
+        }
+        self.last_present = Some(at);
+    }
+}
 
 impl App {
     pub(super) fn draw(&mut self, event_loop: &ActiveEventLoop) {
@@ -43,20 +68,30 @@ impl App {
             log::warn!("{e}");
         }
         if let (Some(overlay), Some(live)) = (&mut self.overlay, &self.live) {
-            let names = self
-                .session
-                .canvas()
+            let canvas = self.session.canvas();
+            let names = canvas
                 .map(|c| c.renderer.texture_names())
                 .unwrap_or_default();
+            if overlay.hud {
+                // GPU counters from the first F1 on: non-blocking queries, read late.
+                if let Some(c) = canvas {
+                    c.renderer.enable_stats(&c.gpu);
+                }
+            }
             let workspace = self.workspace.describe();
             let figures = Figures {
                 status: &live.status,
-                frame_ms: self.frame_ms,
+                frame_ms: self.timing.frame_ms,
+                cpu_ms: self.timing.cpu_ms,
+                gpu: canvas.and_then(|c| c.renderer.stats()),
                 texture_names: &names,
                 workspace: &workspace,
             };
             let painted =
                 overlay.paint(gl.window(), (width, height), &self.session.scene, &figures);
+            if let Some(c) = canvas {
+                c.renderer.stamp_overlay();
+            }
             if painted.repaint || !painted.changes.is_empty() {
                 gl.window().request_redraw();
             }
@@ -67,11 +102,11 @@ impl App {
                 }
             }
         }
-        // The frame time the HUD shows: drawing, before the wait for the swap.
-        self.frame_ms = now.elapsed().as_secs_f64() * 1e3;
+        let cpu = now.elapsed();
         if let Err(e) = gl.present() {
             log::warn!("{e}");
         }
+        self.timing.presented(Instant::now(), cpu);
         let timeline = self.session.playing() && self.session.running();
         if !self.session.scene.paused || timeline || self.recording.is_some() {
             gl.window().request_redraw();

@@ -58,7 +58,8 @@ struct App {
     shots: u32,
     /// Decoded textures, handed to the session's canvas once the context exists.
     textures: Vec<TextureImage>,
-    frame_ms: f64,
+    /// What the HUD shows of time (app/frame.rs).
+    timing: frame::Timing,
     /// The errors last printed to stderr, so each is printed once.
     reported: Vec<String>,
     /// F9: the window's frames going to a folder, through the recording pipeline.
@@ -98,7 +99,7 @@ pub fn run(
         last_frame: Instant::now(),
         shots: 0,
         textures,
-        frame_ms: 0.0,
+        timing: frame::Timing::default(),
         reported: Vec::new(),
         recording: None,
         recordings: 0,
