@@ -76,6 +76,10 @@ enum Verb {
         /// Print the scene state (name=value lines) after the keys and sets.
         #[arg(long)]
         print_state: bool,
+        /// Print the frame's GPU counters: primitives=, gpu_surface_ms=, gpu_deco_ms=,
+        /// gpu_frame_ms= (renders even without -o).
+        #[arg(long)]
+        stats: bool,
         #[command(flatten)]
         scene: SceneArgs,
     },
@@ -197,6 +201,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             size,
             aov,
             print_state,
+            stats,
             scene,
         }) => verbs::shot(
             &verbs::ShotOptions {
@@ -206,6 +211,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 size,
                 aov: aov.into(),
                 print_state,
+                stats,
                 scene: scene.options(),
             },
             out,

@@ -582,3 +582,29 @@ fn test_shards_run_every_script_exactly_once_and_name_themselves() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn shot_stats_print_the_triangles_and_gpu_times() {
+    let o = relief(&[
+        "shot",
+        "--stats",
+        "--set",
+        "tess_inner=9",
+        "--set",
+        "tess_outer=9",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{out}{}", stderr(&o));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "primitives=162", "2 x 9^2: {out}");
+    for (line, name) in lines[1..]
+        .iter()
+        .zip(["gpu_surface_ms", "gpu_deco_ms", "gpu_frame_ms"])
+    {
+        let value = line
+            .strip_prefix(&format!("{name}="))
+            .unwrap_or_else(|| panic!("{out}"));
+        assert!(value.parse::<f64>().is_ok_and(|v| v >= 0.0), "{line}");
+    }
+    assert_eq!(lines.len(), 4, "{out}");
+}

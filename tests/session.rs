@@ -41,6 +41,7 @@ fn shot_writes_the_sessions_frame_with_its_captions_and_prints_the_state_to_out(
         size: (320, 200),
         aov: relief::render::Output::Color,
         print_state: true,
+        stats: false,
         scene: SceneOptions {
             time: Some(2.0),
             ..SceneOptions::default()

@@ -5,8 +5,8 @@
 use super::{shots, App};
 use crate::gpu::Target;
 use crate::overlay::Figures;
-use std::time::Duration;
 use crate::script::player::Cue;
+use std::time::Duration;
 use std::time::Instant;
 use winit::event_loop::ActiveEventLoop;
 

@@ -8,6 +8,7 @@ use crate::gpu::Gpu;
 use crate::render::{Output, Renderer};
 use crate::scene::Scene;
 use crate::script::api::{Host, Probe};
+use crate::script::bridge::COUNTERS;
 use crate::script::ScriptSet;
 use crate::textures::TextureImage;
 use image::{Rgba32FImage, RgbaImage};
@@ -64,6 +65,17 @@ impl<'a> RenderHost<'a> {
 }
 
 impl Host for RenderHost<'_> {
+    fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, String> {
+        self.renderer.enable_stats(self.gpu);
+        render_frame(self.gpu, self.renderer, scene, Output::Color).map_err(|e| e.to_string())?;
+        let s = self
+            .renderer
+            .wait_stats()
+            .ok_or("get(): the driver gave no counters for the frame")?;
+        let values = [s.primitives as f64, s.surface_ms, s.deco_ms, s.frame_ms];
+        Ok(COUNTERS.into_iter().zip(values).collect())
+    }
+
     fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String> {
         // Logical pixels, as the mouse counts them (the same as device pixels headless).
         let (w, h) = scene.logical_size(scene.viewport.0, scene.viewport.1);

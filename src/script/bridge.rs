@@ -31,11 +31,24 @@ pub trait Host {
     fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String>;
     /// The CPU evaluation of the displayed height z at world (x, y).
     fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, String>;
+    /// The GPU's counters for a frame of `scene`, by the names `get()` reads them
+    /// ([`COUNTERS`]).
+    fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, String>;
 }
+
+/// What `get(name)` reads from the renderer instead of the scene: the counters of a frame
+/// drawn for the closure's scene (the same names `relief shot --stats` prints).
+pub const COUNTERS: [&str; 4] = [
+    "primitives",
+    "gpu_surface_ms",
+    "gpu_deco_ms",
+    "gpu_frame_ms",
+];
 
 pub(crate) enum Request {
     Probe(Scene, f64, f64),
     Height(Scene, f64, f64),
+    Counters(Scene),
     /// The closure returned.
     Done,
 }
@@ -43,6 +56,7 @@ pub(crate) enum Request {
 pub(crate) enum Reply {
     Probe(Result<Probe, String>),
     Height(Result<f64, String>),
+    Counters(Result<Vec<(&'static str, f64)>, String>),
 }
 
 /// The channel pair a closure thread talks to the host through.
@@ -105,6 +119,7 @@ impl Script {
                             Request::Height(scene, x, y) => {
                                 Reply::Height(host.height(&scene, x, y))
                             }
+                            Request::Counters(scene) => Reply::Counters(host.counters(&scene)),
                             Request::Done => break,
                         };
                         if answer.send(reply).is_err() {

@@ -22,6 +22,8 @@ pub struct ShotOptions {
     pub aov: Output,
     /// Print every property as `name=value` after the options.
     pub print_state: bool,
+    /// Print the frame's GPU counters as `name=value` (primitives, gpu_*_ms).
+    pub stats: bool,
     pub scene: SceneOptions,
 }
 
@@ -86,7 +88,8 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
             let _ = writeln!(out, "{line}");
         }
     };
-    let Some(output) = &options.output else {
+    let output = options.output.as_ref();
+    if output.is_none() && !options.stats {
         if options.print_state {
             if timeline {
                 // No renderer: probe() in the timeline reports that it needs one.
@@ -95,9 +98,11 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
             print(&session.scene);
             return Ok(());
         }
-        return Err(usage("shot: give -o OUT.png (or --print-state)"));
-    };
-    check_extension(output, options.aov)?;
+        return Err(usage("shot: give -o OUT.png (or --print-state, --stats)"));
+    }
+    if let Some(output) = output {
+        check_extension(output, options.aov)?;
+    }
     let (canvas, refused) = Canvas::headless(&workspace, images).map_err(usage)?;
     since("context, programs and textures ready");
     for e in &refused {
@@ -107,6 +112,9 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
         // Fewer textures made it to the GPU: re-apply the options against the real cycle.
         let count = canvas.renderer.texture_count();
         session.scene = scene_from(args, options.size, count, &surfaces)?;
+    }
+    if options.stats {
+        canvas.renderer.enable_stats(&canvas.gpu);
     }
     session.attach(canvas);
     if timeline {
@@ -120,10 +128,33 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
     }
     .map_err(usage)?;
     since("frame read back");
-    frame.save(output).map_err(usage)?;
-    since("image written");
+    if let Some(output) = output {
+        frame.save(output).map_err(usage)?;
+        since("image written");
+    }
     if options.print_state {
         print(&session.scene);
     }
+    if options.stats {
+        let stats = session.canvas().and_then(|c| c.renderer.wait_stats());
+        for line in stat_lines(stats) {
+            let _ = writeln!(out, "{line}");
+        }
+    }
     Ok(())
+}
+
+/// `--stats`: the counters of the frame just drawn, one `name=value` a line; the times are
+/// `n/a` when the driver gave none.
+pub fn stat_lines(stats: Option<crate::gpu::query::FrameStats>) -> Vec<String> {
+    let ms = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{v:.3}"));
+    vec![
+        format!(
+            "primitives={}",
+            stats.map_or("n/a".to_string(), |s| s.primitives.to_string())
+        ),
+        format!("gpu_surface_ms={}", ms(stats.map(|s| s.surface_ms))),
+        format!("gpu_deco_ms={}", ms(stats.map(|s| s.deco_ms))),
+        format!("gpu_frame_ms={}", ms(stats.map(|s| s.frame_ms))),
+    ]
 }

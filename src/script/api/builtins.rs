@@ -7,6 +7,7 @@ use super::convert::{
 use super::{Calls, Recorder, Reply, Request, Res, Session, Slot};
 use crate::scene::props::Value;
 use crate::scene::{Command, Key};
+use crate::script::bridge::COUNTERS;
 use crate::script::number;
 use crate::script::timeline::{within_limit, Action, CameraPath, Easing};
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
@@ -139,6 +140,21 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
     );
     let c = calls.clone();
     engine.register_fn("get", move |name: &str| -> Res<Dynamic> {
+        if COUNTERS.contains(&name) {
+            let Reply::Counters(result) = c.ask("get", Request::Counters)? else {
+                return Err("get(): the renderer answered something else".into());
+            };
+            let value = result?
+                .into_iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, v)| v)
+                .ok_or_else(|| format!("get({name:?}): this driver gives no such counter"))?;
+            return Ok(if name == "primitives" {
+                Dynamic::from_int(value as i64)
+            } else {
+                Dynamic::from_float(value)
+            });
+        }
         c.session(|s| s.scene.get(name).map(from_value).map_err(|e| e.to_string()))?
             .ok_or_else(|| {
                 "get() works inside at() and bind() closures (the scene exists once it plays)"
