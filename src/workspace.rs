@@ -76,12 +76,12 @@ impl Workspace {
         self
     }
 
-    /// The SCRIPT argument, if any.
     /// Sets or clears the SCRIPT argument (as [`Workspace::with_script`]).
     pub fn set_script(&mut self, script: Option<PathBuf>) {
         self.script = script;
     }
 
+    /// The SCRIPT argument, if any.
     pub fn script(&self) -> Option<&Path> {
         self.script.as_deref()
     }
@@ -137,6 +137,25 @@ impl Workspace {
         self.generated = Some(set.glsl.clone());
         self.scripts = Some(set.clone());
         Ok(set)
+    }
+
+    /// The embedded default scripts, for a window whose own scripts fail at start-up: it
+    /// opens on these, and the first good save of the workspace's scripts replaces them.
+    pub fn load_default_scripts(&mut self) -> Result<Arc<ScriptSet>, ScriptError> {
+        let sources: Vec<(String, String)> = SCRIPTS
+            .iter()
+            .map(|(n, t)| (format!("<embedded>/scripts/{n}"), t.to_string()))
+            .collect();
+        let set = Arc::new(ScriptSet::load(&sources)?);
+        self.generated = Some(set.glsl.clone());
+        self.scripts = Some(set.clone());
+        Ok(set)
+    }
+
+    /// The embedded default shaders with this workspace's generated surfaces: what a window
+    /// whose own shaders fail at start-up draws with until their first good save.
+    pub fn default_shaders(&self) -> DefaultShaders<'_> {
+        DefaultShaders(self)
     }
 
     /// The scripts of the last successful load.
@@ -215,6 +234,25 @@ impl Workspace {
     }
 }
 
+/// See [`Workspace::default_shaders`].
+pub struct DefaultShaders<'a>(&'a Workspace);
+
+impl Loader for DefaultShaders<'_> {
+    fn load(&self, name: &str) -> Result<(String, String), PpError> {
+        if name == GENERATED_SURFACES {
+            return self.0.load(name);
+        }
+        SHADERS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, text)| (text.to_string(), format!("<embedded>/shaders/{n}")))
+            .ok_or_else(|| PpError::Read {
+                file: format!("<embedded>/shaders/{name}"),
+                reason: "no such embedded shader".to_string(),
+            })
+    }
+}
+
 impl Loader for Workspace {
     fn load(&self, name: &str) -> Result<(String, String), PpError> {
         if name == GENERATED_SURFACES {
@@ -250,14 +288,7 @@ impl Loader for Workspace {
                         }
                     })
             }
-            None => SHADERS
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|(n, text)| (text.to_string(), format!("<embedded>/shaders/{n}")))
-                .ok_or_else(|| PpError::Read {
-                    file: format!("<embedded>/shaders/{name}"),
-                    reason: "no such embedded shader".to_string(),
-                }),
+            None => self.default_shaders().load(name),
         }
     }
 }

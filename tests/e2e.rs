@@ -19,7 +19,8 @@ mod xvfb;
 
 use image::RgbImage;
 use std::time::{Duration, Instant};
-use x11::{differing, TempWorkspace, Window, STEP_TIMEOUT};
+use std::process::Command;
+use x11::{differing, relief_bin, TempWorkspace, Window, STEP_TIMEOUT};
 use xvfb::{require_tools, Xvfb};
 
 const W: u32 = 900;
@@ -787,4 +788,71 @@ fn a_timeline_script_plays_pauses_and_records_in_the_window() {
 
     let status = win.quit("q");
     assert_eq!(status.code(), Some(0), "q: relief exits with 0");
+}
+
+/// A workspace broken before the window opens: the window still opens, on the embedded
+/// defaults under the error panel, and goes live on the first good save. The headless verbs
+/// keep exit 2.
+#[test]
+fn a_workspace_broken_at_start_up_opens_the_window_and_goes_live_on_the_first_good_save() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("broken-start");
+    let frag = ws.0.join("shaders/surface.frag");
+    let surfaces = ws.0.join("scripts/surfaces.rhai");
+    let (frag_src, script_src) = (
+        std::fs::read_to_string(&frag).unwrap(),
+        std::fs::read_to_string(&surfaces).unwrap(),
+    );
+    std::fs::write(&frag, format!("{frag_src}\nthis is not GLSL\n")).unwrap();
+    std::fs::write(
+        &surfaces,
+        format!("{script_src}\nsurface(\"bad\", |x, y| x +* y);\n"),
+    )
+    .unwrap();
+    // Headless: exit 2 with the first error, as CI wants.
+    let o = Command::new(relief_bin())
+        .args(["shot", "--root"])
+        .arg(&ws.0)
+        .args(["-o", "/dev/null"])
+        .env_remove("DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+
+    let mut win = Window::open(&x, &ws.0, "broken-start");
+    let broken = win.settle(None, "broken-at-start");
+    assert_eq!(broken.dimensions(), (W, H), "the window opened");
+    let title = win.title();
+    assert!(
+        title.contains("error") && title.contains("surfaces.rhai:"),
+        "title: {title:?}"
+    );
+    win.wait_stderr("the script error", |l| {
+        l.contains("surfaces.rhai:") && l.contains("error")
+    });
+    win.wait_stderr("the shader error", |l| {
+        l.contains("surface.frag:") && l.contains("error")
+    });
+
+    // The first good saves: the script, then a shader that tints the surface red.
+    std::fs::write(&surfaces, &script_src).unwrap();
+    let red = frag_src.replace(
+        "fragColor = vec4(blinnPhong(",
+        "fragColor = vec4(vec3(1.0, 0.3, 0.3) * blinnPhong(",
+    );
+    assert_ne!(red, frag_src, "the tint applies to surface.frag");
+    std::fs::write(&frag, &red).unwrap();
+    let live = win.settle(Some(&broken), "live");
+    let expected = win.shot("live", &[]).image();
+    win.assert_same(&live, &expected, "the workspace's own shader is live");
+    win.wait_stderr("saying all is good", |l| l.contains("all good again"));
+    assert_eq!(win.title(), "relief", "the title is clean again");
+    let status = win.quit("q");
+    assert_eq!(status.code(), Some(0));
 }

@@ -18,7 +18,7 @@ use crate::capture::record::Recorder;
 use crate::gpu::window::WindowGl;
 use crate::live::Live;
 use crate::overlay::Overlay;
-use crate::render::Renderer;
+use crate::render::{RenderError, Renderer};
 use crate::scene::{Command, Effect};
 use crate::script::player::Cue;
 use crate::session::{Canvas, Session};
@@ -44,6 +44,8 @@ pub enum UserEvent {
 }
 
 struct App {
+    /// The scripts' errors at start-up, reported once the window is up.
+    startup_script_errors: Vec<String>,
     workspace: Workspace,
     /// The scene, its timeline and (once the context exists) the canvas.
     session: Session,
@@ -69,10 +71,13 @@ struct App {
 
 /// Opens the window on `session` and runs until it is closed. Returns an error line on
 /// failure.
+/// Opens the window on `session`. `script_errors` are the workspace's script errors at
+/// start-up (the session then plays the embedded defaults): shown like a failed save's.
 pub fn run(
     workspace: Workspace,
     session: Session,
     textures: Vec<TextureImage>,
+    script_errors: Vec<String>,
 ) -> Result<(), String> {
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
@@ -103,6 +108,7 @@ pub fn run(
         reported: Vec::new(),
         recording: None,
         recordings: 0,
+        startup_script_errors: script_errors,
     };
     event_loop
         .run_app(&mut app)
@@ -168,13 +174,25 @@ impl App {
             .with_title(TITLE)
             .with_inner_size(LogicalSize::new(900.0, 600.0));
         let gl = WindowGl::new(event_loop, attributes).map_err(|e| e.to_string())?;
-        let mut r = Renderer::new(&gl.gpu, &self.workspace).map_err(|e| e.to_string())?;
+        // Shaders that fail at start-up: the embedded defaults draw under the error until the
+        // first good save (the watcher follows the workspace's files all the same).
+        let (mut r, shader_errors) = match Renderer::new(&gl.gpu, &self.workspace) {
+            Ok(r) => (r, Vec::new()),
+            Err(e @ (RenderError::Source(_) | RenderError::Program(_))) => {
+                let fallback = self.workspace.default_shaders();
+                let r = Renderer::new(&gl.gpu, &fallback).map_err(|e| e.to_string())?;
+                (r, e.to_string().lines().map(str::to_string).collect())
+            }
+            Err(e) => return Err(e.to_string()),
+        };
         for e in r.set_textures(&gl.gpu, &self.textures) {
             eprintln!("relief: {e} (skipped)");
         }
         let scene = &mut self.session.scene;
         scene.apply(Command::TextureCount(r.texture_count()));
-        let live = Live::new(&self.workspace, &r);
+        let mut live = Live::new(&self.workspace, &r);
+        live.status.shader_errors = shader_errors;
+        live.status.script_errors = std::mem::take(&mut self.startup_script_errors);
         let proxy = self.proxy.clone();
         match live.watch(move |batch| {
             let _ = proxy.send_event(UserEvent::Files(batch));
@@ -195,6 +213,8 @@ impl App {
         scene.apply(Command::Scale(gl.window().scale_factor() as f32));
         self.gl = Some(gl);
         self.last_frame = Instant::now();
+        // Start-up errors go to stderr, the title and the overlay like a failed save's.
+        self.after_reload(crate::live::Outcome::default());
         self.redraw();
         Ok(())
     }

@@ -31,7 +31,7 @@ impl App {
     }
 
     /// Reports the reload on stderr (each error once) and in the title, and redraws.
-    fn after_reload(&mut self, outcome: Outcome) {
+    pub(super) fn after_reload(&mut self, outcome: Outcome) {
         // A good script reload: the timeline follows it (bound keys press the new scripts).
         if let Some(set) = self.workspace.scripts() {
             self.session.follow(set);

@@ -116,11 +116,24 @@ pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> R
             )));
         }
     }
-    let (workspace, surfaces) = open_workspace(root, script)?;
+    // A student who left a script broken still gets the window: it opens on the embedded
+    // default scripts under the error, and the first good save goes live (ARCHITECTURE.md,
+    // "One session"). The headless verbs keep exit 2.
+    let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
+    let (surfaces, script_errors) = match workspace.load_scripts() {
+        Ok(set) => (set, Vec::new()),
+        Err(e) => {
+            let set = workspace.load_default_scripts().map_err(usage)?;
+            (set, vec![e.to_string()])
+        }
+    };
+    for w in surfaces.warnings() {
+        eprintln!("{w}");
+    }
     let images = textures(&workspace);
     let scene = scene_from(options, (900, 600), images.len(), &surfaces)?;
     let session = Session::new(surfaces, scene);
-    crate::app::run(workspace, session, images).map_err(usage)
+    crate::app::run(workspace, session, images, script_errors).map_err(usage)
 }
 
 /// `relief transpile SCRIPT`: the GLSL of the script's surfaces.
