@@ -28,8 +28,9 @@ struct Cli {
 #[derive(Args, Clone)]
 struct Common {
     /// The workspace folder (shaders/, scripts/, textures/); default: the current directory.
-    #[arg(long, global = true, value_name = "DIR", default_value = ".")]
-    root: PathBuf,
+    /// `relief test` takes several, to run the same tests against each (grading).
+    #[arg(long, global = true, value_name = "DIR", action = clap::ArgAction::Append)]
+    root: Vec<PathBuf>,
 }
 
 #[derive(Args)]
@@ -191,7 +192,14 @@ struct RecordArgs {
 }
 
 fn run(cli: Cli) -> Result<(), Failure> {
-    let root = cli.common.root;
+    let roots = cli.common.root;
+    let testing = matches!(cli.verb, Some(Verb::Test { .. }));
+    if roots.len() > 1 && !testing {
+        return Err(verbs::usage(
+            "--root given more than once: only relief test takes several workspaces",
+        ));
+    }
+    let root = roots.first().cloned().unwrap_or_else(|| PathBuf::from("."));
     let out = &mut std::io::stdout();
     match cli.verb {
         None => verbs::window(&root, cli.script, &cli.scene.options()),
@@ -234,7 +242,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             report,
         }) => verbs::test(
             &verbs::TestOptions {
-                root,
+                roots: if roots.is_empty() { vec![root] } else { roots },
                 paths,
                 bless,
                 junit,

@@ -18,8 +18,8 @@ mod x11;
 mod xvfb;
 
 use image::RgbImage;
-use std::time::{Duration, Instant};
 use std::process::Command;
+use std::time::{Duration, Instant};
 use x11::{differing, relief_bin, TempWorkspace, Window, STEP_TIMEOUT};
 use xvfb::{require_tools, Xvfb};
 

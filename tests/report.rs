@@ -155,3 +155,77 @@ fn every_image_of_the_report_loads_in_a_browser() {
         "an image did not load: {widths:?}"
     );
 }
+
+#[test]
+fn grading_runs_the_same_tests_against_each_workspace_into_one_grid() {
+    let dir = temp("grading");
+    let relief = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_relief"))
+            .args(args)
+            .current_dir(&dir)
+            .env_remove("DISPLAY")
+            .output()
+            .expect("run relief")
+    };
+    for ws in ["alice", "bob"] {
+        assert!(relief(&["init", ws]).status.success());
+    }
+    // Bob left his shader broken: his cells fail with his file:line, Alice's pass.
+    let frag = dir.join("bob/shaders/surface.frag");
+    let text = std::fs::read_to_string(&frag).unwrap();
+    std::fs::write(&frag, format!("{text}oops\n")).unwrap();
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+    let (a, b) = (
+        scenes.join("e01_default.rhai"),
+        scenes.join("e11_z_scale.rhai"),
+    );
+    let o = relief(&[
+        "test",
+        "--root",
+        "alice",
+        "--root",
+        "bob",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--junit",
+        "grades.xml",
+        "--report",
+        "grades",
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(out.ends_with("2 passed, 2 failed\n"), "{out}");
+    assert!(
+        out.contains("bob/shaders/surface.frag:"),
+        "bob's own file:line: {out}"
+    );
+    for (ws, failures) in [("alice", "0"), ("bob", "2")] {
+        let xml = std::fs::read_to_string(dir.join(format!("grades-{ws}.xml"))).unwrap();
+        assert!(
+            xml.contains(&format!("tests=\"2\" failures=\"{failures}\"")),
+            "{ws}: {xml}"
+        );
+    }
+    let html = std::fs::read_to_string(dir.join("grades/index.html")).unwrap();
+    let rows: Vec<&str> = html.split("<tr><th><a href=\"#w").skip(1).collect();
+    assert_eq!(rows.len(), 2, "{html}");
+    assert!(
+        rows[0].starts_with("0\">alice") && rows[0].matches(">pass<").count() == 2,
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[1].starts_with("1\">bob") && rows[1].matches(">FAIL<").count() == 2,
+        "{}",
+        rows[1]
+    );
+    assert!(rows[1].contains("bob/shaders/surface.frag:"), "{}", rows[1]);
+    // Other verbs take one workspace.
+    let o = relief(&["--root", "alice", "--root", "bob", "shot", "-o", "x.png"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -114,7 +114,7 @@ fn test_prints_a_line_per_script_and_the_summary_and_fails_with_code_1() {
     let options = TestOptions {
         shard: None,
         report: None,
-        root: dir.clone(),
+        roots: vec![dir.clone()],
         paths: vec![script.clone()],
         bless: false,
         junit: Some(dir.join("junit.xml")),

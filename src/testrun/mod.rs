@@ -10,7 +10,7 @@ mod junit;
 mod report;
 mod shard;
 pub use junit::junit;
-pub use report::write_report;
+pub use report::{write_grades, write_report};
 pub use shard::Shard;
 
 use crate::capture::golden;

@@ -22,7 +22,7 @@ pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
         n: 0,
     };
     let mut html = String::new();
-    head(&mut html, report);
+    head(&mut html, report, &report.summary(), report.failed() > 0);
     let (failed, passed): (Vec<&Case>, Vec<&Case>) =
         report.cases.iter().partition(|c| !c.failures.is_empty());
     if !failed.is_empty() {
@@ -40,6 +40,96 @@ pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
     html.push_str("</body>\n</html>\n");
     let index = dir.join("index.html");
     std::fs::write(&index, html).map_err(|e| fail(&index, e))
+}
+
+/// Several workspaces against the same tests (grading): one row per workspace, one column
+/// per test script, each cell pass or fail (with its first error line) and linking to the
+/// details below, which are laid out as in [`write_report`].
+pub fn write_grades(dir: &Path, graded: &[(String, Report)]) -> Result<(), String> {
+    let fail = |p: &Path, e: std::io::Error| format!("--report {}: {e}", p.display());
+    let images = dir.join("img");
+    let _ = std::fs::remove_dir_all(&images);
+    std::fs::create_dir_all(&images).map_err(|e| fail(&images, e))?;
+    let mut copier = Copier {
+        dir: dir.to_path_buf(),
+        n: 0,
+    };
+    let all = Report {
+        cases: Vec::new(),
+        renderer: graded
+            .iter()
+            .map(|(_, r)| r.renderer.clone())
+            .find(|r| !r.is_empty())
+            .unwrap_or_default(),
+        shard: graded.first().and_then(|(_, r)| r.shard),
+    };
+    let (passed, failed) = graded
+        .iter()
+        .fold((0, 0), |(p, f), (_, r)| (p + r.passed(), f + r.failed()));
+    let mut html = String::new();
+    let summary = format!("{passed} passed, {failed} failed");
+    head(&mut html, &all, &summary, failed > 0);
+    let columns: Vec<String> = graded
+        .first()
+        .map(|(_, r)| r.cases.iter().map(|c| stem(&c.file)).collect())
+        .unwrap_or_default();
+    html.push_str("<table class=\"grades\">\n<tr><th>workspace</th>");
+    for c in &columns {
+        let _ = write!(html, "<th>{}</th>", esc(c));
+    }
+    html.push_str("<th>passed</th></tr>\n");
+    for (w, (name, report)) in graded.iter().enumerate() {
+        let _ = write!(html, "<tr><th><a href=\"#w{w}\">{}</a></th>", esc(name));
+        for (i, case) in report.cases.iter().enumerate() {
+            match case.failures.first() {
+                None => {
+                    let _ = write!(
+                        html,
+                        "<td class=\"pass\"><a href=\"#w{w}c{i}\">pass</a></td>"
+                    );
+                }
+                Some(first) => {
+                    let _ = write!(
+                        html,
+                        "<td class=\"fail\"><a href=\"#w{w}c{i}\">FAIL</a><br><small>{}</small></td>",
+                        esc(first)
+                    );
+                }
+            }
+        }
+        let _ = writeln!(
+            html,
+            "<td>{} of {}</td></tr>",
+            report.passed(),
+            report.cases.len()
+        );
+    }
+    html.push_str("</table>\n");
+    for (w, (name, report)) in graded.iter().enumerate() {
+        let _ = writeln!(
+            html,
+            "<h2 id=\"w{w}\">{}: {}</h2>",
+            esc(name),
+            esc(&report.summary())
+        );
+        for (i, case) in report.cases.iter().enumerate() {
+            let _ = writeln!(html, "<div id=\"w{w}c{i}\"></div>");
+            if case.failures.is_empty() {
+                passed_case(&mut html, case, &mut copier)?;
+            } else {
+                failed_case(&mut html, case, &mut copier)?;
+            }
+        }
+    }
+    html.push_str("</body>\n</html>\n");
+    let index = dir.join("index.html");
+    std::fs::write(&index, html).map_err(|e| fail(&index, e))
+}
+
+fn stem(file: &str) -> String {
+    Path::new(file)
+        .file_stem()
+        .map_or(file.to_string(), |s| s.to_string_lossy().into_owned())
 }
 
 /// Copies images into `img/` under short unique names and returns their relative paths.
@@ -82,7 +172,7 @@ fn esc(s: &str) -> String {
     out
 }
 
-fn head(html: &mut String, report: &Report) {
+fn head(html: &mut String, report: &Report, summary: &str, bad: bool) {
     let shard = report
         .shard
         .map(|s| format!(", shard {s}"))
@@ -93,8 +183,8 @@ fn head(html: &mut String, report: &Report) {
          <title>relief test: {summary}{shard}</title>\n<style>\n{CSS}</style>\n</head>\n<body>\n\
          <h1>relief test</h1>\n<p class=\"summary {class}\">{summary}{shard}</p>\n\
          <p class=\"meta\">Rendered with {renderer}, on {date}.</p>\n",
-        summary = esc(&report.summary()),
-        class = if report.failed() > 0 { "bad" } else { "good" },
+        summary = esc(summary),
+        class = if bad { "bad" } else { "good" },
         renderer = esc(if report.renderer.is_empty() {
             "no renderer (nothing was drawn)"
         } else {
@@ -114,6 +204,9 @@ pre { background: #f5f5f5; padding: .6em; white-space: pre-wrap; }
 .triple { display: flex; gap: 1em; flex-wrap: wrap; }
 figure { margin: 0; } figcaption { color: #555; font-size: .9em; }
 .triple img { max-width: 300px; border: 1px solid #999; }
+.grades { border-collapse: collapse; margin: 1em 0; }
+.grades th, .grades td { border: 1px solid #ccc; padding: .3em .6em; text-align: left; vertical-align: top; }
+.grades td.pass { background: #e6f4e6; } .grades td.fail { background: #fbe3e3; }
 .thumbs img { width: 150px; border: 1px solid #ccc; margin: .2em; }
 details { margin: .4em 0; } summary { cursor: pointer; }
 ";

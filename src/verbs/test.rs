@@ -1,19 +1,23 @@
 //! `relief test`: runs test scripts through the [`crate::testrun`] runner, prints a line per
-//! script and the summary, and writes JUnit XML when asked.
+//! script and the summary, and writes JUnit XML and an HTML report when asked. Given several
+//! workspaces (`--root A --root B`), it runs the same tests against each: the shaders,
+//! scripts and textures come from the workspace, the goldens from beside the tests
+//! (grading, README "Grading").
 
 use super::{failed, usage, Failure};
 use crate::testrun;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub struct TestOptions {
-    /// The workspace folder.
-    pub root: PathBuf,
-    /// Test scripts or folders of them; none: the workspace's tests/scenes.
+    /// The workspace folders; one, or several to grade.
+    pub roots: Vec<PathBuf>,
+    /// Test scripts or folders of them; none: the (first) workspace's tests/scenes.
     pub paths: Vec<PathBuf>,
     /// Write missing or differing goldens instead of failing.
     pub bless: bool,
-    /// Also write the results as JUnit XML to this file.
+    /// Also write the results as JUnit XML to this file (one per workspace when several:
+    /// FILE's stem gets `-<workspace>`).
     pub junit: Option<PathBuf>,
     /// Run only this slice of the scripts (`--shard K/N`).
     pub shard: Option<testrun::Shard>,
@@ -21,10 +25,21 @@ pub struct TestOptions {
     pub report: Option<PathBuf>,
 }
 
+/// A workspace's short name: its folder's name (for output lines, files and the report).
+fn name_of(root: &Path) -> String {
+    root.canonicalize()
+        .ok()
+        .and_then(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .unwrap_or_else(|| crate::paths::shown(root))
+}
+
 pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
-    let root = &options.root;
+    let first = options
+        .roots
+        .first()
+        .ok_or_else(|| usage("test: no workspace"))?;
     let paths = if options.paths.is_empty() {
-        let default = root.join("tests").join("scenes");
+        let default = first.join("tests").join("scenes");
         if !default.is_dir() {
             return Err(usage(format!(
                 "test: give test scripts or folders (there is no {})",
@@ -41,11 +56,62 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         scripts = shard.pick(&scripts);
         let _ = writeln!(out, "shard {shard}: {} of {all} script(s)", scripts.len());
     }
-    let opts = testrun::Options {
-        bless: options.bless,
-        ..testrun::Options::new(root)
+    let grading = options.roots.len() > 1;
+    let mut graded = Vec::new();
+    for root in &options.roots {
+        let name = name_of(root);
+        if grading {
+            let _ = writeln!(out, "workspace {}", crate::paths::shown(root));
+        }
+        let mut opts = testrun::Options {
+            bless: options.bless,
+            ..testrun::Options::new(root)
+        };
+        if grading {
+            // Each workspace's failure images apart from the others'.
+            opts.out_dir = opts.out_dir.join(&name);
+        }
+        let report = run(&scripts, &opts, out).map_err(usage)?;
+        let report = testrun::Report {
+            shard: options.shard,
+            ..report
+        };
+        if let Some(path) = &options.junit {
+            let path = if grading {
+                suffixed(path, &name)
+            } else {
+                path.clone()
+            };
+            std::fs::write(&path, testrun::junit(&report))
+                .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;
+        }
+        graded.push((name, report));
+    }
+    if let Some(dir) = &options.report {
+        match graded.as_slice() {
+            [(_, one)] => testrun::write_report(dir, one),
+            many => testrun::write_grades(dir, many),
+        }
+        .map_err(usage)?;
+    }
+    let all = testrun::Report {
+        cases: graded.into_iter().flat_map(|(_, r)| r.cases).collect(),
+        ..testrun::Report::default()
     };
-    let report = testrun::run(&scripts, &opts, &mut |case| {
+    let _ = writeln!(out, "{}", all.summary());
+    if all.failed() > 0 {
+        return Err(failed(""));
+    }
+    Ok(())
+}
+
+/// The scripts against one workspace, a line per script as it finishes.
+fn run(
+    scripts: &[PathBuf],
+    opts: &testrun::Options,
+    out: &mut dyn Write,
+) -> Result<testrun::Report, String> {
+    testrun::run(scripts, opts, &mut |case| {
         if case.failures.is_empty() {
             let blessed = if case.blessed > 0 {
                 format!(", {} blessed", case.blessed)
@@ -64,21 +130,15 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
             }
         }
     })
-    .map_err(usage)?;
-    let report = testrun::Report {
-        shard: options.shard,
-        ..report
-    };
-    if let Some(dir) = &options.report {
-        testrun::write_report(dir, &report).map_err(usage)?;
-    }
-    if let Some(path) = &options.junit {
-        std::fs::write(path, testrun::junit(&report))
-            .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;
-    }
-    let _ = writeln!(out, "{}", report.summary());
-    if report.failed() > 0 {
-        return Err(failed(""));
-    }
-    Ok(())
+}
+
+/// `junit.xml` + `alice` -> `junit-alice.xml`.
+fn suffixed(path: &Path, name: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or("junit".into(), |s| s.to_string_lossy());
+    let ext = path
+        .extension()
+        .map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
+    path.with_file_name(format!("{stem}-{name}{ext}"))
 }
