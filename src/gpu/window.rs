@@ -114,9 +114,8 @@ fn display_and_window(
 
 /// A window, its surface and the context current on it.
 pub struct WindowContext {
-    // The surface and the context go before the window they were made on.
-    surface: Surface<WindowSurface>,
-    context: PossiblyCurrentContext,
+    /// The surface and the context, freed in `Drop` before the window they were made on.
+    gl: Option<(Surface<WindowSurface>, PossiblyCurrentContext)>,
     pub window: Window,
     /// The window-system API that made the context, e.g. "GLX 1.4" or "WGL".
     pub api: String,
@@ -131,6 +130,13 @@ pub struct WindowGl {
 
 fn err(what: &str, e: impl std::fmt::Display) -> GpuError {
     GpuError::Context(format!("{what}: {e}"))
+}
+
+impl Drop for WindowContext {
+    fn drop(&mut self) {
+        // The surface and the context go first: they were made on the window.
+        self.gl = None;
+    }
 }
 
 impl WindowContext {
@@ -175,8 +181,7 @@ impl WindowContext {
         Ok((
             gl,
             WindowContext {
-                surface,
-                context,
+                gl: Some((surface, context)),
                 window,
                 api,
             },
@@ -196,11 +201,11 @@ impl WindowGl {
                 )),
                 other => other,
             })?;
-        if let Err(e) = parts
-            .surface
-            .set_swap_interval(&parts.context, SwapInterval::Wait(NonZeroU32::MIN))
-        {
-            log::warn!("vsync unavailable: {e}");
+        if let Some((surface, context)) = &parts.gl {
+            if let Err(e) = surface.set_swap_interval(context, SwapInterval::Wait(NonZeroU32::MIN))
+            {
+                log::warn!("vsync unavailable: {e}");
+            }
         }
         let parts = Rc::new(parts);
         let gpu = Gpu::new(gl, parts.clone())?;
@@ -219,14 +224,18 @@ impl WindowGl {
 
     pub fn resize(&self, width: u32, height: u32) {
         if let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) {
-            self.parts.surface.resize(&self.parts.context, w, h);
+            if let Some((surface, context)) = &self.parts.gl {
+                surface.resize(context, w, h);
+            }
         }
     }
 
     pub fn present(&self) -> Result<(), GpuError> {
-        self.parts
-            .surface
-            .swap_buffers(&self.parts.context)
-            .map_err(|e| err("swap failed", e))
+        match &self.parts.gl {
+            Some((surface, context)) => surface
+                .swap_buffers(context)
+                .map_err(|e| err("swap failed", e)),
+            None => Ok(()),
+        }
     }
 }
