@@ -142,10 +142,14 @@ fn parse_fps(text: &str) -> Result<f64, String> {
     }
 }
 
+/// `--duration`: within the timeline's one-hour limit (README, Timelines).
 fn parse_duration(text: &str) -> Result<f64, String> {
+    let max = relief::script::timeline::MAX_SECONDS;
     match text.trim().parse::<f64>() {
-        Ok(d) if (0.0..=86_400.0).contains(&d) => Ok(d),
-        _ => Err(format!("expected seconds in [0, 86400], got {text:?}")),
+        Ok(d) if (0.0..=max).contains(&d) => Ok(d),
+        _ => Err(format!(
+            "expected seconds in [0, {max}] (a timeline lasts at most an hour), got {text:?}"
+        )),
     }
 }
 
