@@ -6,6 +6,8 @@ use rhai::{Dynamic, Engine, EvalAltResult, OptimizationLevel, Position};
 
 /// Per-call operation budget: an infinite loop stops long before 100 ms.
 pub const MAX_OPERATIONS: u64 = 200_000;
+/// How deep script calls may nest (also what stops endless recursion).
+pub const MAX_CALL_LEVELS: usize = 32;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}: error: {message}", place(file, *line, *col))]
@@ -38,6 +40,11 @@ pub(super) fn message(e: &EvalAltResult) -> String {
     if let EvalAltResult::ErrorTooManyOperations(_) = e {
         return format!(
             "too many operations (more than {MAX_OPERATIONS} in one call): an endless loop?"
+        );
+    }
+    if let EvalAltResult::ErrorStackOverflow(_) = e {
+        return format!(
+            "calls nest deeper than {MAX_CALL_LEVELS}: a function that calls itself without end?"
         );
     }
     // Rhai appends " (line L, position C)"; the position is reported separately.
@@ -76,7 +83,7 @@ pub fn engine(values: Values) -> Engine {
     let mut e = Engine::new();
     e.set_optimization_level(OptimizationLevel::None);
     e.set_max_operations(MAX_OPERATIONS);
-    e.set_max_call_levels(32);
+    e.set_max_call_levels(MAX_CALL_LEVELS);
     e.set_max_expr_depths(64, 32);
     e.set_max_string_size(10_000);
     e.set_max_array_size(10_000);
