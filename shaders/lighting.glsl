@@ -1,7 +1,9 @@
 // Blinn-Phong with two lights, positional (w = 1) or directional (w = 0), and a local or
-// infinite viewer (E5, E6). Everything is in eye space: uView takes the lights there.
+// infinite viewer (E5, E6). Everything is in eye space: the evaluation stage takes the
+// lights there with uView, once per vertex, and hands them on unchanged (flat) rather than
+// every fragment transforming them again.
 uniform mat4 uView;
-uniform vec4 uLightWorld[2];  // world space; w = 0: the light shines from this direction
+flat in vec4 vLightEye[2];  // eye space; w = 0: the light shines from this direction
 uniform vec3 uLightAmbient[2];
 uniform vec3 uLightDiffuse[2];
 uniform vec3 uLightSpecular[2];
@@ -11,16 +13,17 @@ uniform vec3 uMatSpecular;
 uniform float uMatShininess;
 uniform bool uLocalViewer;
 
+// normalEye has unit length (the caller normalises it).
 vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {
     vec3 toEye = normalize(-posEye);
-    vec3 N = normalize(normalEye);
+    vec3 N = normalEye;
     if (dot(N, toEye) < 0.0) N = -N;  // two-sided: face the side being viewed
     vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);
 
     vec3 color = uGlobalAmbient * uMatAmbient;
     for (int i = 0; i < 2; ++i) {
-        vec4 light = uView * uLightWorld[i];
-        vec3 L = light.w == 0.0 ? normalize(light.xyz) : normalize(light.xyz - posEye);
+        vec4 light = vLightEye[i];
+        vec3 L = normalize(light.w == 0.0 ? light.xyz : light.xyz - posEye);
         float NdotL = max(dot(N, L), 0.0);
         color += uLightAmbient[i] * uMatAmbient + uLightDiffuse[i] * matDiffuse * NdotL;
         if (NdotL > 0.0) {

@@ -6,6 +6,7 @@
 in vec3 vWorldPos;
 in vec3 vNormal;
 in vec2 vParam;
+in vec3 vPosEye;
 
 // uView comes from lighting.glsl
 uniform vec3 uMatDiffuse;
@@ -35,7 +36,7 @@ void main() {
         fragColor = vec4(0.5 + 0.5 * n, 1.0);
         return;
     }
-    vec3 posEye = (uView * vec4(vWorldPos, 1.0)).xyz;
+    vec3 posEye = vPosEye;
     vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;
     fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);
 #endif

@@ -12,6 +12,11 @@ uniform mat4 uProj;
 out vec3 vWorldPos;
 out vec3 vNormal;   // world space, as SPEC §1 computes it (z component negative)
 out vec2 vParam;    // (x, y) before displacement
+out vec3 vPosEye;   // eye space, for the lighting (interpolates like vWorldPos: uView is affine)
+
+// The lights, in world space; lighting.glsl reads them in eye space, from here.
+uniform vec4 uLightWorld[2];
+flat out vec4 vLightEye[2];
 
 out gl_PerVertex {
     vec4 gl_Position;
@@ -30,6 +35,10 @@ void main() {
     vWorldPos = world;
     vNormal = surfaceNormal(xy);
     vParam = xy;
+    vPosEye = (uView * vec4(world, 1.0)).xyz;
+    for (int i = 0; i < 2; ++i) {
+        vLightEye[i] = uView * uLightWorld[i];
+    }
 
     gl_ClipDistance[0] = dot(CLIP_TOP, vec4(world, 1.0));
     gl_ClipDistance[1] = dot(CLIP_BOTTOM, vec4(world, 1.0));
