@@ -94,6 +94,42 @@ impl Texture {
         }
     }
 
+    /// A 1x1 texture with nearest filtering and no mipmaps, for the units whose sampler a
+    /// frame does not use. Without a texture a unit samples the driver's default one with the
+    /// default filters, and llvmpipe then runs the whole mipmapped sampling path (derivatives,
+    /// level of detail) for a value the shader throws away: about 1.3 ms a frame at 900x600.
+    pub fn placeholder(gpu: &Gpu) -> Result<Texture, String> {
+        let gl = gpu.gl.clone();
+        // SAFETY: uploading one RGBA8 texel into a texture we own.
+        unsafe {
+            let raw = gl.create_texture()?;
+            HIGHEST_NAME.fetch_max(raw.0.get(), Ordering::Relaxed);
+            gl.bind_texture(glow::TEXTURE_2D, Some(raw));
+            gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+            gl.tex_image_2d(
+                glow::TEXTURE_2D,
+                0,
+                glow::RGBA8 as i32,
+                1,
+                1,
+                0,
+                glow::RGBA,
+                glow::UNSIGNED_BYTE,
+                glow::PixelUnpackData::Slice(Some(&[0, 0, 0, 255])),
+            );
+            for (name, value) in [
+                (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
+                (glow::TEXTURE_MAG_FILTER, glow::NEAREST),
+                (glow::TEXTURE_MAX_LEVEL, 0),
+            ] {
+                gl.tex_parameter_i32(glow::TEXTURE_2D, name, value as i32);
+            }
+            gl.bind_texture(glow::TEXTURE_2D, None);
+            LIVE_TEXTURES.fetch_add(1, Ordering::Relaxed);
+            Ok(Texture { gl, raw })
+        }
+    }
+
     /// Binds to texture unit `unit` (0-based).
     pub fn bind(&self, unit: u32) {
         // SAFETY: binding our own texture.

@@ -44,6 +44,8 @@ pub enum RenderError {
     Program(#[from] ProgramError),
     #[error("cannot upload geometry: {0}")]
     Mesh(String),
+    #[error("cannot create a texture: {0}")]
+    Texture(String),
 }
 
 /// What a shader refresh did.
@@ -66,6 +68,8 @@ pub struct Renderer {
     sphere: Mesh,
     ray: Mesh,
     textures: Vec<LiveTexture>,
+    /// Bound to the texture units a frame does not sample (see [`Texture::placeholder`]).
+    placeholder: Texture,
     /// GPU counters per frame, once [`Renderer::enable_stats`] asked for them.
     queries: RefCell<Option<FrameQueries>>,
 }
@@ -114,6 +118,7 @@ impl Renderer {
             sphere: mesh(Primitive::Triangles, &sphere_v, &[3, 3], Some(&sphere_i))?,
             ray: mesh(Primitive::Lines, &geometry::unit_ray(), &[3, 3], None)?,
             textures: Vec::new(),
+            placeholder: Texture::placeholder(gpu).map_err(RenderError::Texture)?,
             queries: RefCell::new(None),
         })
     }
@@ -389,15 +394,13 @@ impl Renderer {
         p.set_bool("uShowNormals", scene.show_normals);
         p.set_i32("uDisplaceMap", 0);
         p.set_i32("uColorMap", 1);
+        // A unit the frame does not use gets the cheap placeholder, never the texture of an
+        // earlier frame: the shaders sample both units whatever the flags say.
         let displace_map = self.texture(scene.displace_texture);
-        if let Some(t) = displace_map {
-            t.bind(0);
-        }
+        displace_map.unwrap_or(&self.placeholder).bind(0);
         p.set_bool("uUseDisplaceMap", displace_map.is_some());
         let color_map = self.texture(scene.color_texture);
-        if let Some(t) = color_map {
-            t.bind(1);
-        }
+        color_map.unwrap_or(&self.placeholder).bind(1);
         p.set_bool("uUseColorMap", color_map.is_some());
         p.set_bool("uLocalViewer", scene.local_viewer);
         p.set_i32(
