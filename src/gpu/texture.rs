@@ -95,9 +95,9 @@ impl Texture {
     }
 
     /// A 1x1 texture with nearest filtering and no mipmaps, for the units whose sampler a
-    /// frame does not use. Without a texture a unit samples the driver's default one with the
-    /// default filters, and llvmpipe then runs the whole mipmapped sampling path (derivatives,
-    /// level of detail) for a value the shader throws away: about 1.3 ms a frame at 900x600.
+    /// frame does not use (the shaders sample them whatever their flags say). Left with a
+    /// real texture bound, llvmpipe runs its whole mipmapped sampling path (derivatives,
+    /// level of detail) for a value the shader throws away: +18% raster work a frame.
     pub fn placeholder(gpu: &Gpu) -> Result<Texture, String> {
         let gl = gpu.gl.clone();
         // SAFETY: uploading one RGBA8 texel into a texture we own.
