@@ -11,13 +11,17 @@ uniform vec3 uGlobalAmbient;
 uniform vec3 uMatAmbient;
 uniform vec3 uMatSpecular;
 uniform float uMatShininess;
+#if RELIEF_FIXED
+const bool uLocalViewer = RELIEF_LOCAL_VIEWER == 1;  // built in (a window holding one state)
+#else
 uniform bool uLocalViewer;
+#endif
 
 // normalEye has unit length (the caller normalises it).
 vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {
-    vec3 toEye = normalize(-posEye);
     vec3 N = normalEye;
-    if (dot(N, toEye) < 0.0) N = -N;  // two-sided: face the side being viewed
+    if (dot(N, posEye) > 0.0) N = -N;  // two-sided: face the side being viewed
+    vec3 toEye = normalize(-posEye);
     vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);
 
     vec3 color = uGlobalAmbient * uMatAmbient;

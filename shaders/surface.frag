@@ -10,9 +10,15 @@ in vec3 vPosEye;
 
 // uView comes from lighting.glsl
 uniform vec3 uMatDiffuse;
+#if RELIEF_FIXED
+// Built in as constants when a window holds one state (see the renderer).
+const bool uUseColorMap = RELIEF_COLOR_MAP == 1;
+const bool uShowNormals = RELIEF_SHOW_NORMALS == 1;
+#else
 uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
-uniform sampler2D uColorMap;
 uniform bool uShowNormals;  // key n
+#endif
+uniform sampler2D uColorMap;
 uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's
 
 out vec4 fragColor;

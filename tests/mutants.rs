@@ -164,7 +164,7 @@ const MUTANTS: &[Mutant] = &[
     Mutant {
         name: "one-sided lighting",
         file: "lighting.glsl",
-        from: "if (dot(N, toEye) < 0.0) N = -N;",
+        from: "if (dot(N, posEye) > 0.0) N = -N;",
         to: "",
         suspects: &["e01_default"],
     },

@@ -6,14 +6,18 @@ pub mod programs;
 
 use crate::gpu::query::{FrameQueries, FrameStats, Pass};
 use crate::gpu::texture::Texture;
-use crate::gpu::{Gpu, Mesh, Primitive, ProgramError, Target};
+use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Target};
 use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
-pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES};
+use programs::FixedPrograms;
+pub use programs::{
+    Fixed, Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
+};
 use std::cell::RefCell;
+use std::rc::Rc;
 use std::time::Instant;
 
 /// What a frame writes into its target.
@@ -72,6 +76,8 @@ pub struct Renderer {
     placeholder: Texture,
     /// GPU counters per frame, once [`Renderer::enable_stats`] asked for them.
     queries: RefCell<Option<FrameQueries>>,
+    /// Window frames' colour surface programs with the scene's flags built in.
+    fixed: RefCell<FixedPrograms>,
 }
 
 /// An uploaded texture and the file it came from.
@@ -120,6 +126,7 @@ impl Renderer {
             textures: Vec::new(),
             placeholder: Texture::placeholder(gpu).map_err(RenderError::Texture)?,
             queries: RefCell::new(None),
+            fixed: RefCell::default(),
         })
     }
 
@@ -248,9 +255,12 @@ impl Renderer {
                     program,
                     hash: source.hash,
                     files: source.files(),
+                    sources: source,
                 };
             }
         }
+        // Variants of the old sources are stale; they are made again once a state holds.
+        *self.fixed.borrow_mut() = FixedPrograms::default();
         Ok(Refresh::Rebuilt { compile_ms })
     }
 
@@ -323,6 +333,10 @@ impl Renderer {
         });
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
+        let fixed = match (target, output) {
+            (Target::Window { .. }, Output::Color) => self.fixed_program(gpu, scene),
+            _ => None,
+        };
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
             // The eye's viewport size in pixels.
             let mut viewport = (w, h);
@@ -350,7 +364,7 @@ impl Renderer {
             if let Some(q) = self.queries.borrow_mut().as_mut() {
                 q.begin_primitives();
             }
-            self.draw_surface(gpu, scene, view, proj, output);
+            self.draw_surface(gpu, scene, view, proj, output, fixed.as_deref());
             if let Some(q) = self.queries.borrow_mut().as_mut() {
                 q.end_primitives();
                 q.stamp(Some(Pass::Surface));
@@ -368,13 +382,33 @@ impl Renderer {
         gpu.color_mask(true, true, true);
     }
 
-    fn draw_surface(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4, output: Output) {
+    /// The colour surface program with this scene's flags built in, once they have held
+    /// (see [`FixedPrograms`]).
+    fn fixed_program(&self, gpu: &Gpu, scene: &Scene) -> Option<Rc<Program>> {
+        let key = Fixed {
+            show_normals: scene.show_normals,
+            color_map: self.texture(scene.color_texture).is_some(),
+            local_viewer: scene.local_viewer,
+        };
+        let general = &self.programs[Kind::Surface as usize].sources;
+        self.fixed.borrow_mut().get(gpu, key, general)
+    }
+
+    fn draw_surface(
+        &self,
+        gpu: &Gpu,
+        scene: &Scene,
+        view: Mat4,
+        proj: Mat4,
+        output: Output,
+        fixed: Option<&Program>,
+    ) {
         let kind = if output == Output::Color {
             Kind::Surface
         } else {
             Kind::SurfaceAov
         };
-        let p = &self.programs[kind as usize].program;
+        let p = fixed.unwrap_or(&self.programs[kind as usize].program);
         p.bind();
         p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
         p.set_mat4("uView", &view);

@@ -5,7 +5,9 @@ use super::RenderError;
 use crate::gpu::program::StageSource;
 use crate::gpu::{Gpu, Program, Stage};
 use crate::shader_pp::{self, Assembled, Loader};
+use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
+use std::rc::Rc;
 
 pub const SURFACE_STAGES: [(Stage, &str); 4] = [
     (Stage::Vertex, "surface.vert"),
@@ -48,12 +50,75 @@ impl Kind {
     /// Lines the preprocessor adds after `#version` (their origin is `<defines>`).
     pub fn defines(self) -> Vec<(String, String)> {
         let aov = if self == Kind::SurfaceAov { "1" } else { "0" };
-        vec![
+        let mut defines = vec![
             ("RELIEF".to_string(), "1".to_string()),
             // The finite-difference step of the normals, in world units (SPEC §1).
             ("RELIEF_EPSILON".to_string(), "0.01".to_string()),
             ("RELIEF_AOV".to_string(), aov.to_string()),
+        ];
+        defines.extend(Fixed::lines(None));
+        defines
+    }
+}
+
+/// Scene flags a colour surface program can have built in as constants (`RELIEF_FIXED 1`)
+/// instead of reading uniforms. llvmpipe runs both sides of a branch on a uniform for every
+/// pixel, so a program without the branches the frame does not take is cheaper (about 10% of
+/// a frame's raster work); the window uses one once a state has held (see the renderer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Fixed {
+    pub show_normals: bool,
+    pub color_map: bool,
+    pub local_viewer: bool,
+}
+
+impl Fixed {
+    /// The define lines; every program has all of them (`RELIEF_FIXED 0` for the general
+    /// one), so that a fixed variant has the same line numbers.
+    fn lines(fixed: Option<Fixed>) -> Vec<(String, String)> {
+        let f = fixed.unwrap_or(Fixed {
+            show_normals: false,
+            color_map: false,
+            local_viewer: false,
+        });
+        let bit = |b: bool| if b { "1" } else { "0" }.to_string();
+        vec![
+            ("RELIEF_FIXED".to_string(), bit(fixed.is_some())),
+            ("RELIEF_SHOW_NORMALS".to_string(), bit(f.show_normals)),
+            ("RELIEF_COLOR_MAP".to_string(), bit(f.color_map)),
+            ("RELIEF_LOCAL_VIEWER".to_string(), bit(f.local_viewer)),
         ]
+    }
+
+    /// `sources` (the general colour surface program's) with these flags built in.
+    pub fn apply(self, sources: &Sources) -> Sources {
+        let general = Fixed::lines(None);
+        let fixed = Fixed::lines(Some(self));
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        let stages = sources
+            .stages
+            .iter()
+            .map(|(stage, assembled, file)| {
+                let mut text = assembled.source.clone();
+                for ((name, from), (_, to)) in general.iter().zip(&fixed) {
+                    text = text.replacen(
+                        &format!("#define {name} {from}\n"),
+                        &format!("#define {name} {to}\n"),
+                        1,
+                    );
+                }
+                text.hash(&mut hasher);
+                let assembled = Assembled {
+                    source: text,
+                    origins: assembled.origins.clone(),
+                };
+                (*stage, assembled, file.clone())
+            })
+            .collect();
+        Sources {
+            stages,
+            hash: hasher.finish(),
+        }
     }
 }
 
@@ -110,11 +175,58 @@ impl Sources {
     }
 }
 
+/// Window frames draw with a colour surface program that has the scene's flags built in
+/// ([`Fixed`]) once the same flags have held for [`FIXED_AFTER`] frames: a key press or a
+/// reload keeps the general program meanwhile, so neither waits for a compile, and off-screen
+/// frames (shot, record, test) always use the general one. None: that variant failed to link.
+#[derive(Default)]
+pub(super) struct FixedPrograms {
+    last: Option<Fixed>,
+    held: u32,
+    built: HashMap<Fixed, Option<Rc<Program>>>,
+}
+
+const FIXED_AFTER: u32 = 30;
+
+impl FixedPrograms {
+    /// The variant for `key` (made from `general`, the general program's sources), once
+    /// `key` has been asked for on [`FIXED_AFTER`] frames in a row; None before, or if it
+    /// failed to link (the general program draws the same picture, only slower).
+    pub(super) fn get(&mut self, gpu: &Gpu, key: Fixed, general: &Sources) -> Option<Rc<Program>> {
+        if self.last == Some(key) {
+            self.held = self.held.saturating_add(1);
+        } else {
+            self.last = Some(key);
+            self.held = 1;
+        }
+        if let Some(program) = self.built.get(&key) {
+            return program.clone();
+        }
+        if self.held < FIXED_AFTER {
+            return None;
+        }
+        let program = match key.apply(general).link(gpu) {
+            Ok(p) => {
+                log::debug!("fixed variant {key:?} linked");
+                Some(Rc::new(p))
+            }
+            Err(e) => {
+                log::info!("no fixed variant for {key:?}: {e}");
+                None
+            }
+        };
+        self.built.insert(key, program.clone());
+        program
+    }
+}
+
 /// A linked program and the hash of the source it was linked from.
 pub struct LiveProgram {
     pub program: Program,
     pub hash: u64,
     pub files: Vec<String>,
+    /// What it was linked from (fixed variants are made from it).
+    pub sources: Sources,
 }
 
 impl LiveProgram {
@@ -124,6 +236,46 @@ impl LiveProgram {
             program: sources.link(gpu)?,
             hash: sources.hash,
             files: sources.files(),
+            sources,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Fixed, Kind, Sources};
+
+    #[test]
+    fn a_fixed_variant_changes_only_its_define_lines() {
+        let mut ws = crate::workspace::Workspace::open(env!("CARGO_MANIFEST_DIR")).unwrap();
+        ws.load_scripts().unwrap();
+        let general = Sources::assemble(&ws, Kind::Surface).unwrap();
+        let fixed = Fixed {
+            show_normals: true,
+            color_map: false,
+            local_viewer: true,
+        }
+        .apply(&general);
+        assert_ne!(fixed.hash, general.hash);
+        for ((_, g, _), (_, f, _)) in general.stages.iter().zip(&fixed.stages) {
+            let (g, f): (Vec<&str>, Vec<&str>) =
+                (g.source.lines().collect(), f.source.lines().collect());
+            // Same line numbers, so diagnostics map the same way.
+            assert_eq!(g.len(), f.len());
+            let changed: Vec<&str> = g
+                .iter()
+                .zip(&f)
+                .filter(|(a, b)| a != b)
+                .map(|(_, b)| *b)
+                .collect();
+            assert_eq!(
+                changed,
+                [
+                    "#define RELIEF_FIXED 1",
+                    "#define RELIEF_SHOW_NORMALS 1",
+                    "#define RELIEF_LOCAL_VIEWER 1"
+                ]
+            );
+        }
     }
 }
