@@ -1,7 +1,5 @@
 // Blinn-Phong with two lights, positional (w = 1) or directional (w = 0), and a local or
-// infinite viewer (E5, E6). Everything is in eye space: the evaluation stage takes the
-// lights there with uView, once per vertex, and hands them on unchanged (flat) rather than
-// every fragment transforming them again.
+// infinite viewer (E5, E6). Everything is in eye space (the lights: from the evaluation stage).
 uniform mat4 uView;
 flat in vec4 vLightEye[2];  // eye space; w = 0: the light shines from this direction
 uniform vec3 uLightAmbient[2];
@@ -11,14 +9,9 @@ uniform vec3 uGlobalAmbient;
 uniform vec3 uMatAmbient;
 uniform vec3 uMatSpecular;
 uniform float uMatShininess;
-#if RELIEF_FIXED
-const bool uLocalViewer = RELIEF_LOCAL_VIEWER == 1;  // built in (a window holding one state)
-#else
-uniform bool uLocalViewer;
-#endif
+// uLocalViewer comes from surface_common.glsl
 
-// normalEye has unit length (the caller normalises it).
-vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {
+vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {  // normalEye: unit length
     vec3 N = normalEye;
     if (dot(N, posEye) > 0.0) N = -N;  // two-sided: face the side being viewed
     vec3 toEye = normalize(-posEye);

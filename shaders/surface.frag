@@ -10,14 +10,7 @@ in vec3 vPosEye;
 
 // uView comes from lighting.glsl
 uniform vec3 uMatDiffuse;
-#if RELIEF_FIXED
-// Built in as constants when a window holds one state (see the renderer).
-const bool uUseColorMap = RELIEF_COLOR_MAP == 1;
-const bool uShowNormals = RELIEF_SHOW_NORMALS == 1;
-#else
-uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
-uniform bool uShowNormals;  // key n
-#endif
+// uUseColorMap (key c: the texture replaces the diffuse colour, E9), uShowNormals: surface_common
 uniform sampler2D uColorMap;
 uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's
 

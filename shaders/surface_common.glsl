@@ -8,6 +8,19 @@ uniform bool uDisplace;  // key z: apply the displacement or keep the square fla
 uniform bool uUseDisplaceMap;     // key t: displace by a texture instead of Fct
 uniform sampler2D uDisplaceMap;
 
+// The fragment stage's flags (surface.frag, lighting.glsl). A window that holds one state
+// draws with them built in as constants (RELIEF_FIXED 1, see the renderer): llvmpipe runs
+// both sides of a branch on a uniform for every pixel.
+#if RELIEF_FIXED
+const bool uShowNormals = RELIEF_SHOW_NORMALS == 1;
+const bool uUseColorMap = RELIEF_COLOR_MAP == 1;
+const bool uLocalViewer = RELIEF_LOCAL_VIEWER == 1;
+#else
+uniform bool uShowNormals;  // key n
+uniform bool uUseColorMap;  // key c
+uniform bool uLocalViewer;  // key w
+#endif
+
 // The texture covers the square once: (x, y) in [-2, 2]^2 -> ((x + 2)/4, (y + 2)/4).
 vec2 textureCoord(vec2 p) {
     return (p + 2.0) / 4.0;
