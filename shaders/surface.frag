@@ -6,12 +6,12 @@
 in vec3 vWorldPos;
 in vec3 vNormal;
 in vec2 vParam;
+in vec3 vPosEye;
 
 // uView comes from lighting.glsl
 uniform vec3 uMatDiffuse;
-uniform bool uUseColorMap;  // key c: the texture replaces the diffuse colour (E9)
+// uUseColorMap (key c: the texture replaces the diffuse colour, E9), uShowNormals: surface_common
 uniform sampler2D uColorMap;
-uniform bool uShowNormals;  // key n
 uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's
 
 out vec4 fragColor;
@@ -35,7 +35,7 @@ void main() {
         fragColor = vec4(0.5 + 0.5 * n, 1.0);
         return;
     }
-    vec3 posEye = (uView * vec4(vWorldPos, 1.0)).xyz;
+    vec3 posEye = vPosEye;
     vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;
     fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);
 #endif

@@ -92,15 +92,15 @@ const MUTANTS: &[Mutant] = &[
     },
     Mutant {
         name: "lights not moved into eye space",
-        file: "lighting.glsl",
-        from: "vec4 light = uView * uLightWorld[i];",
-        to: "vec4 light = uLightWorld[i];",
+        file: "surface.tese",
+        from: "vLightEye[i] = uView * uLightWorld[i];",
+        to: "vLightEye[i] = uLightWorld[i];",
         suspects: &["e05_lights_positional", "e05_light_keys", "e01_default"],
     },
     Mutant {
         name: "directional lights treated as positional",
         file: "lighting.glsl",
-        from: "vec3 L = light.w == 0.0 ? normalize(light.xyz) : normalize(light.xyz - posEye);",
+        from: "vec3 L = normalize(light.w == 0.0 ? light.xyz : light.xyz - posEye);",
         to: "vec3 L = normalize(light.xyz - posEye);",
         suspects: &["e05_lights_positional", "e05_light_keys"],
     },
@@ -164,7 +164,7 @@ const MUTANTS: &[Mutant] = &[
     Mutant {
         name: "one-sided lighting",
         file: "lighting.glsl",
-        from: "if (dot(N, toEye) < 0.0) N = -N;",
+        from: "if (dot(N, posEye) > 0.0) N = -N;",
         to: "",
         suspects: &["e01_default"],
     },

@@ -3,18 +3,23 @@
 
 pub mod geometry;
 pub mod programs;
+mod texture_cycle;
 
 use crate::gpu::query::{FrameQueries, FrameStats, Pass};
 use crate::gpu::texture::Texture;
-use crate::gpu::{Gpu, Mesh, Primitive, ProgramError, Target};
+use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Target};
 use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo};
 use crate::shader_pp::{Loader, PpError};
-use crate::textures::{self, TextureImage};
 use glam::{Mat4, Vec3, Vec4};
-pub use programs::{Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES};
+use programs::FixedPrograms;
+pub use programs::{
+    Fixed, Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
+};
 use std::cell::RefCell;
+use std::rc::Rc;
 use std::time::Instant;
+use texture_cycle::LiveTexture;
 
 /// What a frame writes into its target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -44,6 +49,8 @@ pub enum RenderError {
     Program(#[from] ProgramError),
     #[error("cannot upload geometry: {0}")]
     Mesh(String),
+    #[error("cannot create a texture: {0}")]
+    Texture(String),
 }
 
 /// What a shader refresh did.
@@ -66,15 +73,12 @@ pub struct Renderer {
     sphere: Mesh,
     ray: Mesh,
     textures: Vec<LiveTexture>,
+    /// Bound to the texture units a frame does not sample (see [`Texture::placeholder`]).
+    placeholder: Texture,
     /// GPU counters per frame, once [`Renderer::enable_stats`] asked for them.
     queries: RefCell<Option<FrameQueries>>,
-}
-
-/// An uploaded texture and the file it came from.
-struct LiveTexture {
-    name: String,
-    hash: u64,
-    texture: Texture,
+    /// Window frames' colour surface programs with the scene's flags built in.
+    fixed: RefCell<FixedPrograms>,
 }
 
 /// The axes' width in logical pixels (twice as many device pixels on a scale-2 screen).
@@ -114,95 +118,10 @@ impl Renderer {
             sphere: mesh(Primitive::Triangles, &sphere_v, &[3, 3], Some(&sphere_i))?,
             ray: mesh(Primitive::Lines, &geometry::unit_ray(), &[3, 3], None)?,
             textures: Vec::new(),
+            placeholder: Texture::placeholder(gpu).map_err(RenderError::Texture)?,
             queries: RefCell::new(None),
+            fixed: RefCell::default(),
         })
-    }
-
-    /// Uploads the texture cycle (1-based in the scene). Returns one error line per texture
-    /// the driver refused; those are left out and the others keep their order.
-    pub fn set_textures(&mut self, gpu: &Gpu, images: &[TextureImage]) -> Vec<String> {
-        let mut errors = Vec::new();
-        let mut textures = Vec::new();
-        for image in images {
-            match Texture::new(gpu, image) {
-                Ok(texture) => textures.push(LiveTexture {
-                    name: image.name.clone(),
-                    hash: image.hash,
-                    texture,
-                }),
-                Err(e) => errors.push(e),
-            }
-        }
-        self.textures = textures;
-        errors
-    }
-
-    /// Re-reads a textures/ folder: unchanged files keep their texture, changed ones are
-    /// decoded and uploaded, and a file that fails keeps its previous texture. Returns
-    /// whether the cycle changed and one line per problem.
-    pub fn refresh_textures(&mut self, gpu: &Gpu, dir: &std::path::Path) -> (bool, Vec<String>) {
-        let files = match textures::list_dir(dir) {
-            Ok(f) => f,
-            Err(e) => return (false, vec![e.to_string()]),
-        };
-        let mut old: std::collections::HashMap<String, LiveTexture> = self
-            .textures
-            .drain(..)
-            .map(|t| (t.name.clone(), t))
-            .collect();
-        let (mut changed, mut errors, mut next) = (false, Vec::new(), Vec::new());
-        for path in files {
-            let name = textures::shown(&path);
-            let previous = old.remove(&name);
-            let loaded = std::fs::read(&path)
-                .map_err(|e| format!("{name}: {e}"))
-                .and_then(|bytes| {
-                    let hash = textures::hash_bytes(&bytes);
-                    if previous.as_ref().is_some_and(|p| p.hash == hash) {
-                        return Ok(None);
-                    }
-                    let image = textures::load_bytes(&name, &bytes).map_err(|e| e.to_string())?;
-                    let texture = Texture::new(gpu, &image)?;
-                    Ok(Some(LiveTexture {
-                        name: name.clone(),
-                        hash,
-                        texture,
-                    }))
-                });
-            match (loaded, previous) {
-                (Ok(None), Some(prev)) => next.push(prev),
-                (Ok(Some(fresh)), _) => {
-                    changed = true;
-                    next.push(fresh);
-                }
-                (Err(e), Some(prev)) => {
-                    errors.push(format!("{e} (the previous version stays)"));
-                    next.push(prev);
-                }
-                (Err(e), None) => errors.push(format!("{e} (skipped)")),
-                (Ok(None), None) => {}
-            }
-        }
-        changed |= !old.is_empty();
-        self.textures = next;
-        (changed, errors)
-    }
-
-    pub fn texture_count(&self) -> usize {
-        self.textures.len()
-    }
-
-    /// The texture files in cycle order (for the HUD).
-    pub fn texture_names(&self) -> Vec<String> {
-        self.textures.iter().map(|t| t.name.clone()).collect()
-    }
-
-    /// The texture for a 1-based scene index, if it exists.
-    fn texture(&self, index: usize) -> Option<&Texture> {
-        index
-            .checked_sub(1)
-            .and_then(|i| self.textures.get(i))
-            .map(|t| &t.texture)
     }
 
     /// Re-reads the shader files and rebuilds the programs whose assembled source changed
@@ -243,9 +162,12 @@ impl Renderer {
                     program,
                     hash: source.hash,
                     files: source.files(),
+                    sources: source,
                 };
             }
         }
+        // Variants of the old sources are stale; they are made again once a state holds.
+        *self.fixed.borrow_mut() = FixedPrograms::default();
         Ok(Refresh::Rebuilt { compile_ms })
     }
 
@@ -318,6 +240,10 @@ impl Renderer {
         });
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
+        let fixed = match (target, output) {
+            (Target::Window { .. }, Output::Color) => self.fixed_program(gpu, scene),
+            _ => None,
+        };
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
             // The eye's viewport size in pixels.
             let mut viewport = (w, h);
@@ -345,7 +271,7 @@ impl Renderer {
             if let Some(q) = self.queries.borrow_mut().as_mut() {
                 q.begin_primitives();
             }
-            self.draw_surface(gpu, scene, view, proj, output);
+            self.draw_surface(gpu, scene, view, proj, output, fixed.as_deref());
             if let Some(q) = self.queries.borrow_mut().as_mut() {
                 q.end_primitives();
                 q.stamp(Some(Pass::Surface));
@@ -363,13 +289,33 @@ impl Renderer {
         gpu.color_mask(true, true, true);
     }
 
-    fn draw_surface(&self, gpu: &Gpu, scene: &Scene, view: Mat4, proj: Mat4, output: Output) {
+    /// The colour surface program with this scene's flags built in, once they have held
+    /// (see [`FixedPrograms`]).
+    fn fixed_program(&self, gpu: &Gpu, scene: &Scene) -> Option<Rc<Program>> {
+        let key = Fixed {
+            show_normals: scene.show_normals,
+            color_map: self.texture(scene.color_texture).is_some(),
+            local_viewer: scene.local_viewer,
+        };
+        let general = &self.programs[Kind::Surface as usize].sources;
+        self.fixed.borrow_mut().get(gpu, key, general)
+    }
+
+    fn draw_surface(
+        &self,
+        gpu: &Gpu,
+        scene: &Scene,
+        view: Mat4,
+        proj: Mat4,
+        output: Output,
+        fixed: Option<&Program>,
+    ) {
         let kind = if output == Output::Color {
             Kind::Surface
         } else {
             Kind::SurfaceAov
         };
-        let p = &self.programs[kind as usize].program;
+        let p = fixed.unwrap_or(&self.programs[kind as usize].program);
         p.bind();
         p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
         p.set_mat4("uView", &view);
@@ -389,15 +335,13 @@ impl Renderer {
         p.set_bool("uShowNormals", scene.show_normals);
         p.set_i32("uDisplaceMap", 0);
         p.set_i32("uColorMap", 1);
+        // A unit the frame does not use gets the cheap placeholder, never the texture of an
+        // earlier frame: the shaders sample both units whatever the flags say.
         let displace_map = self.texture(scene.displace_texture);
-        if let Some(t) = displace_map {
-            t.bind(0);
-        }
+        displace_map.unwrap_or(&self.placeholder).bind(0);
         p.set_bool("uUseDisplaceMap", displace_map.is_some());
         let color_map = self.texture(scene.color_texture);
-        if let Some(t) = color_map {
-            t.bind(1);
-        }
+        color_map.unwrap_or(&self.placeholder).bind(1);
         p.set_bool("uUseColorMap", color_map.is_some());
         p.set_bool("uLocalViewer", scene.local_viewer);
         p.set_i32(
