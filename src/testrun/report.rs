@@ -13,14 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// Writes `report` into `dir` (created if needed; an earlier report's images are replaced).
 pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
-    let fail = |p: &Path, e: std::io::Error| format!("--report {}: {e}", p.display());
-    let images = dir.join("img");
-    let _ = std::fs::remove_dir_all(&images);
-    std::fs::create_dir_all(&images).map_err(|e| fail(&images, e))?;
-    let mut copier = Copier {
-        dir: dir.to_path_buf(),
-        n: 0,
-    };
+    let mut copier = Copier::start(dir)?;
     let mut html = String::new();
     head(&mut html, report, &report.summary(), report.failed() > 0);
     let (failed, passed): (Vec<&Case>, Vec<&Case>) =
@@ -38,22 +31,14 @@ pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
         passed_case(&mut html, case, &mut copier)?;
     }
     html.push_str("</body>\n</html>\n");
-    let index = dir.join("index.html");
-    std::fs::write(&index, html).map_err(|e| fail(&index, e))
+    write_index(dir, &html)
 }
 
 /// Several workspaces against the same tests (grading): one row per workspace, one column
 /// per test script, each cell pass or fail (with its first error line) and linking to the
 /// details below, which are laid out as in [`write_report`].
 pub fn write_grades(dir: &Path, graded: &[(String, Report)]) -> Result<(), String> {
-    let fail = |p: &Path, e: std::io::Error| format!("--report {}: {e}", p.display());
-    let images = dir.join("img");
-    let _ = std::fs::remove_dir_all(&images);
-    std::fs::create_dir_all(&images).map_err(|e| fail(&images, e))?;
-    let mut copier = Copier {
-        dir: dir.to_path_buf(),
-        n: 0,
-    };
+    let mut copier = Copier::start(dir)?;
     let all = Report {
         cases: Vec::new(),
         renderer: graded
@@ -122,8 +107,7 @@ pub fn write_grades(dir: &Path, graded: &[(String, Report)]) -> Result<(), Strin
         }
     }
     html.push_str("</body>\n</html>\n");
-    let index = dir.join("index.html");
-    std::fs::write(&index, html).map_err(|e| fail(&index, e))
+    write_index(dir, &html)
 }
 
 fn stem(file: &str) -> String {
@@ -138,7 +122,27 @@ struct Copier {
     n: usize,
 }
 
+fn io_error(p: &Path, e: std::io::Error) -> String {
+    format!("--report {}: {e}", p.display())
+}
+
+fn write_index(dir: &Path, html: &str) -> Result<(), String> {
+    let index = dir.join("index.html");
+    std::fs::write(&index, html).map_err(|e| io_error(&index, e))
+}
+
 impl Copier {
+    /// An empty `dir/img/` (an earlier report's images go) to copy into.
+    fn start(dir: &Path) -> Result<Copier, String> {
+        let images = dir.join("img");
+        let _ = std::fs::remove_dir_all(&images);
+        std::fs::create_dir_all(&images).map_err(|e| io_error(&images, e))?;
+        Ok(Copier {
+            dir: dir.to_path_buf(),
+            n: 0,
+        })
+    }
+
     fn copy(&mut self, from: &Path) -> Result<String, String> {
         self.n += 1;
         let stem = from
