@@ -1,18 +1,59 @@
 #version 410 core
-// Passes the four corners through and sets the tessellation levels (E1).
+// Passes the four corners through and sets the tessellation levels (E1): the fixed levels
+// of the keys, or adaptive ones from each edge's length on screen (README, Tessellation you
+// can see).
 layout(vertices = 4) out;
+
+#include "surface_common.glsl"
 
 uniform float uTessInner;
 uniform float uTessOuter;
 
+uniform bool uAdaptive;
+uniform float uTessPixels;      // adaptive: the target edge length in logical pixels
+uniform mat4 uModel;
+uniform mat4 uLevelViewProj;    // the centre eye's, so both stereo eyes get the same levels
+uniform vec2 uLevelViewport;    // the full target, in logical pixels
+
+// A patch corner on screen, in pixels: displaced like the evaluation stage displaces it.
+vec2 onScreen(vec4 corner) {
+    vec4 clip = uLevelViewProj * vec4(surfacePoint((uModel * corner).xy), 1.0);
+    return clip.xy / max(clip.w, 1e-3) * 0.5 * uLevelViewport;
+}
+
+// An edge's level from its two endpoints only, so the two patches that share it agree.
+float edgeLevel(vec2 a, vec2 b) {
+    return clamp(length(b - a) / uTessPixels, 1.0, 64.0);
+}
+
 void main() {
     gl_out[gl_InvocationID].gl_Position = gl_in[gl_InvocationID].gl_Position;
     if (gl_InvocationID == 0) {
-        gl_TessLevelInner[0] = uTessInner;
-        gl_TessLevelInner[1] = uTessInner;
-        gl_TessLevelOuter[0] = uTessOuter;
-        gl_TessLevelOuter[1] = uTessOuter;
-        gl_TessLevelOuter[2] = uTessOuter;
-        gl_TessLevelOuter[3] = uTessOuter;
+        if (uAdaptive) {
+            vec2 c0 = onScreen(gl_in[0].gl_Position);
+            vec2 c1 = onScreen(gl_in[1].gl_Position);
+            vec2 c2 = onScreen(gl_in[2].gl_Position);
+            vec2 c3 = onScreen(gl_in[3].gl_Position);
+            // Outer level i is the edge u = 0, v = 0, u = 1, v = 1; each runs left to right
+            // or bottom to top, as the neighbour's same edge does.
+            float left = edgeLevel(c0, c3);
+            float bottom = edgeLevel(c0, c1);
+            float right = edgeLevel(c1, c2);
+            float top = edgeLevel(c3, c2);
+            gl_TessLevelOuter[0] = left;
+            gl_TessLevelOuter[1] = bottom;
+            gl_TessLevelOuter[2] = right;
+            gl_TessLevelOuter[3] = top;
+            float inner = max(max(left, right), max(bottom, top));
+            gl_TessLevelInner[0] = inner;
+            gl_TessLevelInner[1] = inner;
+        } else {
+            gl_TessLevelInner[0] = uTessInner;
+            gl_TessLevelInner[1] = uTessInner;
+            gl_TessLevelOuter[0] = uTessOuter;
+            gl_TessLevelOuter[1] = uTessOuter;
+            gl_TessLevelOuter[2] = uTessOuter;
+            gl_TessLevelOuter[3] = uTessOuter;
+        }
     }
 }

@@ -5,7 +5,7 @@
 
 use crate::gpu::Gpu;
 use crate::live::Status;
-use crate::scene::Scene;
+use crate::scene::{tess, Scene, TessMode, View};
 use egui::{Align2, Color32, RichText};
 use winit::event::WindowEvent;
 use winit::window::Window;
@@ -139,10 +139,7 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                         if scene.displace { "" } else { " (z off)" }
                     ),
                     format!("colour      {}", texture(scene.color_texture)),
-                    format!(
-                        "tessellation inner {} outer {}",
-                        scene.tess_inner, scene.tess_outer
-                    ),
+                    tessellation_line(scene),
                     format!("facteurZ    {:.2}", scene.z_scale),
                     format!(
                         "lights      {}, light {} selected, local viewer {}",
@@ -155,6 +152,7 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                         if scene.local_viewer { "on" } else { "off" }
                     ),
                     format!("stereo      {}", scene.stereo.name()),
+                    format!("view        {}", View::NAMES[scene.view as usize]),
                     format!(
                         "frame       {} swap to swap, cpu {:.1} ms",
                         f.frame_ms.map_or("-".into(), |ms| format!("{ms:.1} ms")),
@@ -191,6 +189,9 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                 for line in lines {
                     ui.label(RichText::new(line).monospace());
                 }
+                if scene.view == View::Heat {
+                    heat_legend(ui);
+                }
                 for p in &scene.params {
                     let mut v = p.value;
                     if ui
@@ -203,6 +204,74 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                 ui.label(RichText::new("F1 hides this").small());
             });
         });
+}
+
+/// The levels as the key table sets them: fixed inner/outer, or adaptive with its target edge
+/// length; and the patch grid.
+fn tessellation_line(scene: &Scene) -> String {
+    let n = scene.patches;
+    let grid = if n == 1 {
+        "1 patch".to_string()
+    } else {
+        format!("{n}×{n} patches")
+    };
+    match scene.tess_mode {
+        TessMode::Fixed => format!(
+            "tessellation fixed, inner {} outer {}, {grid}",
+            scene.tess_inner, scene.tess_outer
+        ),
+        TessMode::Adaptive => format!(
+            "tessellation adaptive, {} px per edge, {grid}",
+            scene.tess_pixels
+        ),
+    }
+}
+
+/// The heat view's legend: the ramp that heat.frag paints, with the areas at its ends and
+/// middle (the same numbers, from scene::tess).
+fn heat_legend(ui: &mut egui::Ui) {
+    let (lo, hi) = tess::HEAT_RANGE_LOG2;
+    ui.label(RichText::new("heat        triangle area on screen").monospace());
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(240.0, 14.0), egui::Sense::hover());
+    let steps = 48;
+    for i in 0..steps {
+        let t = (i as f32 + 0.5) / steps as f32;
+        let [r, g, b] = tess::heat_color(t);
+        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
+        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
+        let cell = egui::Rect::from_x_y_ranges(x0..=x1 + 0.5, rect.y_range());
+        let rgb = |c: f32| (c * 255.0).round() as u8;
+        ui.painter()
+            .rect_filled(cell, 0.0, Color32::from_rgb(rgb(r), rgb(g), rgb(b)));
+    }
+    let px2 = |l: f32| {
+        let a = 2f32.powf(l);
+        if a < 1.0 {
+            format!("{a}")
+        } else {
+            format!("{a:.0}")
+        }
+    };
+    let (labels, _) = ui.allocate_exact_size(egui::vec2(240.0, 14.0), egui::Sense::hover());
+    let font = egui::FontId::monospace(11.0);
+    let color = ui.visuals().text_color();
+    for (x, align, text) in [
+        (labels.left(), Align2::LEFT_TOP, format!("≥{} px²", px2(hi))),
+        (labels.center().x, Align2::CENTER_TOP, px2((lo + hi) / 2.0)),
+        (
+            labels.right(),
+            Align2::RIGHT_TOP,
+            format!("≤{} px²", px2(lo)),
+        ),
+    ] {
+        ui.painter().text(
+            egui::pos2(x, labels.top()),
+            align,
+            text,
+            font.clone(),
+            color,
+        );
+    }
 }
 
 fn errors_window(ctx: &egui::Context, status: &Status) {

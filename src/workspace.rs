@@ -24,6 +24,8 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("deco.vert", include_str!("../shaders/deco.vert")),
     ("deco.frag", include_str!("../shaders/deco.frag")),
     ("deco_wide.geom", include_str!("../shaders/deco_wide.geom")),
+    ("heat.geom", include_str!("../shaders/heat.geom")),
+    ("heat.frag", include_str!("../shaders/heat.frag")),
 ];
 
 /// The default scripts, embedded like the shaders.

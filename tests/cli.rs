@@ -343,7 +343,7 @@ fn check_lints_every_program_and_sets_the_exit_code() {
     assert!(out.lines().any(|l| l == tese_line), "{tese_line} in\n{out}");
     assert!(out.lines().any(|l| l == deco_line), "{deco_line} in\n{out}");
     assert!(
-        stderr(&o).contains("4 program(s), 2 error(s)"),
+        stderr(&o).contains("5 program(s), 2 error(s)"),
         "{}",
         stderr(&o)
     );

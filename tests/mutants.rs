@@ -175,6 +175,42 @@ const MUTANTS: &[Mutant] = &[
         to: "texture(uColorMap, vParam)",
         suspects: &["e09_color_texture", "e07_textures"],
     },
+    // Tessellation you can see (README): patches, adaptive levels, the heat view.
+    Mutant {
+        name: "every patch drawn at the first patch's place",
+        file: "surface.vert",
+        from: "ivec2 cell = ivec2(gl_InstanceID % uPatches, gl_InstanceID / uPatches);",
+        to: "ivec2 cell = ivec2(0);",
+        suspects: &["tess_patches"],
+    },
+    Mutant {
+        name: "adaptive: a seam's two sides get different levels",
+        file: "surface.tesc",
+        from: "float right = edgeLevel(c1, c2);",
+        to: "float right = edgeLevel(c1, c2) + 1.0;",
+        suspects: &["tess_adaptive"],
+    },
+    Mutant {
+        name: "adaptive: tess_pixels ignored",
+        file: "surface.tesc",
+        from: "return clamp(length(b - a) / uTessPixels, 1.0, 64.0);",
+        to: "return clamp(length(b - a) / 8.0, 1.0, 64.0);",
+        suspects: &["tess_adaptive"],
+    },
+    Mutant {
+        name: "heat: the area measured in clip space, not pixels",
+        file: "heat.geom",
+        from: "return clip.xy / max(clip.w, 1e-6) * 0.5 * uViewport;",
+        to: "return clip.xy / max(clip.w, 1e-6);",
+        suspects: &["tess_heat"],
+    },
+    Mutant {
+        name: "heat: the parallelogram's area, not the triangle's",
+        file: "heat.geom",
+        from: "float area = 0.5 * abs(u.x * v.y - u.y * v.x);",
+        to: "float area = abs(u.x * v.y - u.y * v.x);",
+        suspects: &["tess_heat"],
+    },
     Mutant {
         name: "the light spheres drawn at the origin",
         file: "deco.vert",

@@ -84,6 +84,13 @@ impl Mesh {
 
     /// Draws the whole mesh with the bound program.
     pub fn draw(&self) {
+        self.draw_instanced(1);
+    }
+
+    /// Draws the whole mesh `instances` times (the shaders tell them apart by
+    /// `gl_InstanceID`).
+    pub fn draw_instanced(&self, instances: u32) {
+        let instances = instances.max(1) as i32;
         // SAFETY: drawing our own VAO; counts match what was uploaded.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
@@ -95,11 +102,16 @@ impl Mesh {
                     glow::PATCHES
                 }
             };
-            match self.ebo {
-                Some(_) => self
+            match (self.ebo, instances) {
+                (Some(_), 1) => self
                     .gl
                     .draw_elements(mode, self.count, glow::UNSIGNED_INT, 0),
-                None => self.gl.draw_arrays(mode, 0, self.count),
+                (Some(_), n) => {
+                    self.gl
+                        .draw_elements_instanced(mode, self.count, glow::UNSIGNED_INT, 0, n)
+                }
+                (None, 1) => self.gl.draw_arrays(mode, 0, self.count),
+                (None, n) => self.gl.draw_arrays_instanced(mode, 0, self.count, n),
             }
         }
     }

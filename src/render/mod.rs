@@ -273,7 +273,13 @@ impl Renderer {
             if let Some(q) = self.queries.borrow_mut().as_mut() {
                 q.begin_primitives();
             }
-            self.draw_surface(gpu, scene, view, proj, output, fixed.as_deref());
+            let frame = surface::EyeFrame {
+                view,
+                proj,
+                viewport,
+                target: (w, h),
+            };
+            self.draw_surface(gpu, scene, &frame, output, fixed.as_deref());
             if let Some(q) = self.queries.borrow_mut().as_mut() {
                 q.end_primitives();
                 q.stamp(Some(Pass::Surface));

@@ -25,6 +25,16 @@ pub const DECO_WIDE_STAGES: [(Stage, &str); 3] = [
     (Stage::Fragment, "deco.frag"),
 ];
 
+/// The heat view: the surface's vertex and tessellation stages, then a geometry stage that
+/// measures each triangle on screen and a fragment stage that colours it by that area.
+pub const HEAT_STAGES: [(Stage, &str); 5] = [
+    (Stage::Vertex, "surface.vert"),
+    (Stage::TessControl, "surface.tesc"),
+    (Stage::TessEval, "surface.tese"),
+    (Stage::Geometry, "heat.geom"),
+    (Stage::Fragment, "heat.frag"),
+];
+
 /// The renderer's programs. The numeric outputs are a variant of the surface program
 /// (`RELIEF_AOV 1`), so the colour program carries none of their per-pixel evaluation.
 /// The wide-line decorations are the decoration program with a geometry stage.
@@ -34,16 +44,25 @@ pub enum Kind {
     SurfaceAov,
     Deco,
     DecoWide,
+    /// The heat view's surface (`view=heat`).
+    SurfaceHeat,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 4] = [Kind::Surface, Kind::SurfaceAov, Kind::Deco, Kind::DecoWide];
+    pub const ALL: [Kind; 5] = [
+        Kind::Surface,
+        Kind::SurfaceAov,
+        Kind::Deco,
+        Kind::DecoWide,
+        Kind::SurfaceHeat,
+    ];
 
     pub fn stages(self) -> &'static [(Stage, &'static str)] {
         match self {
             Kind::Surface | Kind::SurfaceAov => &SURFACE_STAGES,
             Kind::Deco => &DECO_STAGES,
             Kind::DecoWide => &DECO_WIDE_STAGES,
+            Kind::SurfaceHeat => &HEAT_STAGES,
         }
     }
 

@@ -2,31 +2,59 @@
 
 use super::{Kind, Output, Renderer};
 use crate::gpu::{Gpu, Program};
-use crate::scene::{self, Scene};
+use crate::scene::camera::{self, Eye};
+use crate::scene::{self, tess, Scene, TessMode, View};
 use glam::{Mat4, Vec3, Vec4};
+
+/// Where one eye draws: its matrices, its viewport and the whole target, in device pixels.
+pub(super) struct EyeFrame {
+    pub view: Mat4,
+    pub proj: Mat4,
+    pub viewport: (u32, u32),
+    pub target: (u32, u32),
+}
 
 impl Renderer {
     pub(super) fn draw_surface(
         &self,
         gpu: &Gpu,
         scene: &Scene,
-        view: Mat4,
-        proj: Mat4,
+        eye: &EyeFrame,
         output: Output,
         fixed: Option<&Program>,
     ) {
-        let kind = if output == Output::Color {
-            Kind::Surface
-        } else {
-            Kind::SurfaceAov
+        let (view, proj) = (eye.view, eye.proj);
+        let heat = output == Output::Color && scene.view == View::Heat;
+        let kind = match output {
+            Output::Color if heat => Kind::SurfaceHeat,
+            Output::Color => Kind::Surface,
+            _ => Kind::SurfaceAov,
         };
-        let p = fixed.unwrap_or(&self.programs[kind as usize].program);
+        let p = match fixed {
+            Some(f) if !heat => f,
+            _ => &self.programs[kind as usize].program,
+        };
         p.bind();
+        self.set_tessellation(p, scene, eye);
+        if heat {
+            let (lw, lh) = scene.logical_size(eye.viewport.0, eye.viewport.1);
+            p.set_vec2("uViewport", lw, lh);
+            let (lo, hi) = tess::HEAT_RANGE_LOG2;
+            p.set_vec2("uHeatRange", lo, hi);
+            const STOPS: [&str; 5] = [
+                "uHeatStops[0]",
+                "uHeatStops[1]",
+                "uHeatStops[2]",
+                "uHeatStops[3]",
+                "uHeatStops[4]",
+            ];
+            for (name, c) in STOPS.iter().zip(tess::HEAT_STOPS) {
+                p.set_vec3(name, Vec3::from(c));
+            }
+        }
         p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
         p.set_mat4("uView", &view);
         p.set_mat4("uProj", &proj);
-        p.set_f32("uTessInner", scene.tess_inner as f32);
-        p.set_f32("uTessOuter", scene.tess_outer as f32);
         p.set_i32("uFunction", scene.active_function() as i32);
         p.set_f32("uZScale", scene.z_scale);
         p.set_f32(crate::uniforms::TIME, scene.time as f32);
@@ -82,8 +110,23 @@ impl Renderer {
         p.set_f32("uMatShininess", scene::MATERIAL_SHININESS);
         gpu.clip_planes(true);
         gpu.wireframe(scene.wireframe);
-        self.patch.draw();
+        self.patch.draw_instanced(scene.patches * scene.patches);
         gpu.wireframe(false);
         gpu.clip_planes(false);
+    }
+
+    /// The levels' uniforms (surface.vert, surface.tesc): the patch grid, and fixed or
+    /// adaptive levels. Adaptive levels come from the centre eye over the whole target, so
+    /// both stereo eyes draw the same triangles.
+    fn set_tessellation(&self, p: &Program, scene: &Scene, eye: &EyeFrame) {
+        p.set_i32("uPatches", scene.patches.max(1) as i32);
+        p.set_f32("uTessInner", scene.tess_inner as f32);
+        p.set_f32("uTessOuter", scene.tess_outer as f32);
+        p.set_bool("uAdaptive", scene.tess_mode == TessMode::Adaptive);
+        p.set_f32("uTessPixels", scene.tess_pixels);
+        let (lw, lh) = scene.logical_size(eye.target.0, eye.target.1);
+        let centre = camera::projection(lw, lh, Eye::Mono) * eye.view;
+        p.set_mat4("uLevelViewProj", &centre);
+        p.set_vec2("uLevelViewport", lw, lh);
     }
 }

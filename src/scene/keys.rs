@@ -49,10 +49,10 @@ const NAMED: &[(&str, Key)] = &[
 ];
 
 /// The single-character keys that mean something (README, Keys and mouse).
-pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnz";
+pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnzham";
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnz\" or {named}")]
+#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnzham\" or {named}")]
 pub struct UnknownKey {
     pub name: String,
     named: String,

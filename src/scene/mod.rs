@@ -10,11 +10,13 @@ pub mod keys;
 pub mod props;
 mod screen;
 mod setup;
+pub mod tess;
 
 use camera::{Camera, Eye};
 use glam::Vec3;
 pub use keys::Key;
 pub use setup::SetupError;
+pub use tess::{TessMode, View};
 
 pub const TESS_MIN: u32 = 1;
 pub const TESS_MAX: u32 = 64;
@@ -150,6 +152,13 @@ pub enum Effect {
 pub struct Scene {
     pub tess_inner: u32,
     pub tess_outer: u32,
+    /// The square is cut into `patches` × `patches` patches (1, the lab's single patch, to
+    /// [`tess::PATCHES_MAX`]).
+    pub patches: u32,
+    pub tess_mode: TessMode,
+    /// Adaptive mode's target edge length in logical pixels.
+    pub tess_pixels: f32,
+    pub view: View,
     /// facteurZ.
     pub z_scale: f32,
     pub function: usize,
@@ -191,6 +200,10 @@ impl Default for Scene {
         Scene {
             tess_inner: TESS_DEFAULT,
             tess_outer: TESS_DEFAULT,
+            patches: 1,
+            tess_mode: TessMode::Fixed,
+            tess_pixels: tess::TESS_PIXELS_DEFAULT,
+            view: View::Shaded,
             z_scale: 1.0,
             function: 1,
             function_names: functions::NAMES.iter().map(|n| n.to_string()).collect(),
@@ -363,6 +376,19 @@ impl Scene {
             Key::Char('g') => self.wireframe = !self.wireframe,
             Key::Char('n') => self.show_normals = !self.show_normals,
             Key::Char('z') => self.displace = !self.displace,
+            Key::Char('h') => {
+                self.view = match self.view {
+                    View::Shaded => View::Heat,
+                    View::Heat => View::Shaded,
+                }
+            }
+            Key::Char('a') => {
+                self.tess_mode = match self.tess_mode {
+                    TessMode::Fixed => TessMode::Adaptive,
+                    TessMode::Adaptive => TessMode::Fixed,
+                }
+            }
+            Key::Char('m') => self.patches = tess::next_patches(self.patches),
             Key::Space => self.paused = !self.paused,
             Key::Char(_) => {}
         }

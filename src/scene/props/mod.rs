@@ -5,7 +5,7 @@
 
 mod table;
 
-use super::{Scene, Stereo};
+use super::Scene;
 use std::fmt;
 pub use table::NAMES;
 use table::{Access, PROPS};
@@ -109,7 +109,7 @@ impl Scene {
             Resolved::Prop(Access::Bool { .. }) => {
                 Value::Bool(parse_bool(text).ok_or_else(|| type_error("true or false"))?)
             }
-            Resolved::Prop(Access::Stereo { .. }) => Value::Str(text.to_string()),
+            Resolved::Prop(Access::Choice { .. }) => Value::Str(text.to_string()),
         };
         self.set(name, value)
     }
@@ -191,15 +191,20 @@ impl Scene {
                 };
                 set(self, b);
             }
-            Resolved::Prop(Access::Stereo { set, .. }) => {
+            Resolved::Prop(Access::Choice {
+                names,
+                expected,
+                set,
+                ..
+            }) => {
                 let found = match &value {
-                    Value::Str(s) => Stereo::NAMES.iter().position(|n| n.eq_ignore_ascii_case(s)),
+                    Value::Str(s) => names.iter().position(|n| n.eq_ignore_ascii_case(s)),
                     _ => None,
                 };
                 let Some(index) = found else {
-                    return Err(type_error("mono, anaglyph or double (or left, right)"));
+                    return Err(type_error(expected));
                 };
-                set(self, Stereo::ALL[index]);
+                set(self, index);
             }
         }
         Ok(())
@@ -213,7 +218,9 @@ impl Scene {
             }
             Resolved::Prop(Access::Float { get, .. }) => Value::Float(get(self)),
             Resolved::Prop(Access::Bool { get, .. }) => Value::Bool(get(self)),
-            Resolved::Prop(Access::Stereo { get, .. }) => Value::Str(get(self).name().to_string()),
+            Resolved::Prop(Access::Choice { names, get, .. }) => {
+                Value::Str(names[get(self)].to_string())
+            }
             Resolved::Param(i) => Value::Float(self.params[i].value),
         })
     }

@@ -1,5 +1,6 @@
 //! The property table: one row per property with its name, kind, range, reader and writer.
 
+use crate::scene::tess::{self, TessMode, View};
 use crate::scene::{camera, Scene, Stereo, TESS_MAX, TESS_MIN, Z_SCALE_LIMIT};
 
 /// How one property is typed, bounded, read and written.
@@ -25,9 +26,13 @@ pub(super) enum Access {
         get: fn(&Scene) -> bool,
         set: fn(&mut Scene, bool),
     },
-    Stereo {
-        get: fn(&Scene) -> Stereo,
-        set: fn(&mut Scene, Stereo),
+    /// One of a few names (case-insensitive), read and written as the name's index.
+    Choice {
+        names: &'static [&'static str],
+        /// How the error message lists them.
+        expected: &'static str,
+        get: fn(&Scene) -> usize,
+        set: fn(&mut Scene, usize),
     },
 }
 
@@ -58,6 +63,43 @@ pub(super) const PROPS: &[Prop] = &[
             range: TESS,
             get: |s| s.tess_outer as i64,
             set: |s, v| s.tess_outer = v as u32,
+        },
+    },
+    Prop {
+        name: "patches",
+        access: Access::Int {
+            range: |_| (1, tess::PATCHES_MAX as i64),
+            get: |s| s.patches as i64,
+            set: |s, v| s.patches = v as u32,
+        },
+    },
+    Prop {
+        name: "tess_mode",
+        access: Access::Choice {
+            names: TessMode::NAMES,
+            expected: "fixed or adaptive",
+            get: |s| s.tess_mode as usize,
+            set: |s, i| s.tess_mode = TessMode::ALL[i],
+        },
+    },
+    Prop {
+        name: "tess_pixels",
+        access: Access::Float {
+            range: (
+                tess::TESS_PIXELS_RANGE.0 as f64,
+                tess::TESS_PIXELS_RANGE.1 as f64,
+            ),
+            get: |s| s.tess_pixels as f64,
+            set: |s, v| s.tess_pixels = v as f32,
+        },
+    },
+    Prop {
+        name: "view",
+        access: Access::Choice {
+            names: View::NAMES,
+            expected: "shaded or heat",
+            get: |s| s.view as usize,
+            set: |s, i| s.view = View::ALL[i],
         },
     },
     Prop {
@@ -131,9 +173,11 @@ pub(super) const PROPS: &[Prop] = &[
     },
     Prop {
         name: "stereo",
-        access: Access::Stereo {
-            get: |s| s.stereo,
-            set: |s, v| s.stereo = v,
+        access: Access::Choice {
+            names: &Stereo::NAMES,
+            expected: "mono, anaglyph or double (or left, right)",
+            get: |s| s.stereo as usize,
+            set: |s, i| s.stereo = Stereo::ALL[i],
         },
     },
     Prop {

@@ -74,6 +74,10 @@ fn each_property_reads_back_what_was_set_and_changes_only_itself() {
     let values = [
         ("tess_inner", "7"),
         ("tess_outer", "9"),
+        ("patches", "5"),
+        ("tess_mode", "adaptive"),
+        ("tess_pixels", "3.5"),
+        ("view", "heat"),
         ("z_scale", "2.5"),
         ("function", "3"),
         ("displace_texture", "2"),
