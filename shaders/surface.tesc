@@ -21,19 +21,34 @@ vec2 onScreen(vec4 corner) {
     return clip.xy / max(clip.w, 1e-3) * 0.5 * uLevelViewport;
 }
 
+// An edge's length on screen: the displaced curve between corners a and b, followed in
+// EDGE_STEPS straight pieces, so an edge that bends over a bump counts what it shows.
+const int EDGE_STEPS = 8;
+
+float screenLength(vec4 a, vec4 b) {
+    float len = 0.0;
+    vec2 prev = onScreen(a);
+    for (int k = 1; k <= EDGE_STEPS; ++k) {
+        vec2 next = onScreen(mix(a, b, float(k) / float(EDGE_STEPS)));
+        len += length(next - prev);
+        prev = next;
+    }
+    return len;
+}
+
 // An edge's level from its two endpoints only, so the two patches that share it agree.
-float edgeLevel(vec2 a, vec2 b) {
-    return clamp(length(b - a) / uTessPixels, 1.0, 64.0);
+float edgeLevel(vec4 a, vec4 b) {
+    return clamp(screenLength(a, b) / uTessPixels, 1.0, 64.0);
 }
 
 void main() {
     gl_out[gl_InvocationID].gl_Position = gl_in[gl_InvocationID].gl_Position;
     if (gl_InvocationID == 0) {
         if (uAdaptive) {
-            vec2 c0 = onScreen(gl_in[0].gl_Position);
-            vec2 c1 = onScreen(gl_in[1].gl_Position);
-            vec2 c2 = onScreen(gl_in[2].gl_Position);
-            vec2 c3 = onScreen(gl_in[3].gl_Position);
+            vec4 c0 = gl_in[0].gl_Position;
+            vec4 c1 = gl_in[1].gl_Position;
+            vec4 c2 = gl_in[2].gl_Position;
+            vec4 c3 = gl_in[3].gl_Position;
             // Outer level i is the edge u = 0, v = 0, u = 1, v = 1; each runs left to right
             // or bottom to top, as the neighbour's same edge does.
             float left = edgeLevel(c0, c3);

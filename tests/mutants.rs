@@ -193,8 +193,8 @@ const MUTANTS: &[Mutant] = &[
     Mutant {
         name: "adaptive: tess_pixels ignored",
         file: "surface.tesc",
-        from: "return clamp(length(b - a) / uTessPixels, 1.0, 64.0);",
-        to: "return clamp(length(b - a) / 8.0, 1.0, 64.0);",
+        from: "return clamp(screenLength(a, b) / uTessPixels, 1.0, 64.0);",
+        to: "return clamp(screenLength(a, b) / 8.0, 1.0, 64.0);",
         suspects: &["tess_adaptive"],
     },
     Mutant {
