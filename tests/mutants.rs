@@ -8,8 +8,8 @@
 //! text is no longer in its shader fails this test, so mutants cannot rot silently.
 //!
 //! Two bugs of the kind are Rust-side and cannot be a shader line: the anaglyph colour masks
-//! swapped and the double-stereo halves swapped (GL state that src/render/mod.rs sets). See
-//! the README's "The tests" for how they were checked by hand.
+//! swapped and the double-stereo halves swapped (GL state that src/render/mod.rs sets).
+//! tests/mutants_rust.rs mutates, builds and runs a copy of the crate for those.
 
 use relief::testrun::{self, Options, Runner};
 use std::path::{Path, PathBuf};
