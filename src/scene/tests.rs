@@ -57,7 +57,9 @@ fn quit_reload_and_added_keys_are_effects() {
 #[test]
 fn toggles_flip_and_flip_back() {
     type Field = fn(&Scene) -> bool;
-    let cases: [(&str, Field); 7] = [
+    let cases: [(&str, Field); 9] = [
+        ("h", |s| s.view == View::Heat),
+        ("a", |s| s.tess_mode == TessMode::Adaptive),
         ("x", |s| s.axes),
         ("p", |s| s.light_positional),
         ("w", |s| s.local_viewer),
@@ -75,6 +77,20 @@ fn toggles_flip_and_flip_back() {
             "{key} twice"
         );
     }
+}
+
+#[test]
+fn m_doubles_the_patches_and_wraps_after_64() {
+    assert_eq!(Scene::default().patches, 1, "the lab's single patch");
+    assert_eq!(pressed("m").patches, 2);
+    assert_eq!(pressed("m m m m m m").patches, 64);
+    assert_eq!(pressed("m m m m m m m").patches, 1);
+    // h, a and m touch nothing else.
+    let mut s = pressed("h a m");
+    s.view = View::Shaded;
+    s.tess_mode = TessMode::Fixed;
+    s.patches = 1;
+    assert_eq!(s, Scene::default());
 }
 
 #[test]
