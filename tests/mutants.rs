@@ -12,19 +12,11 @@
 //! tests/mutants_rust.rs mutates, builds and runs a copy of the crate for those.
 
 use relief::testrun::{self, Options, Runner};
+mod mutation;
+
+use mutation::Mutant;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-struct Mutant {
-    name: &'static str,
-    /// The shader file in shaders/.
-    file: &'static str,
-    /// The exact text replaced (it must occur once in the file) and its replacement.
-    from: &'static str,
-    to: &'static str,
-    /// Script stems in tests/scenes/ to run first.
-    suspects: &'static [&'static str],
-}
 
 const MUTANTS: &[Mutant] = &[
     Mutant {

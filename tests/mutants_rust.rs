@@ -18,20 +18,12 @@
 //!
 //! The shader mutants are tests/mutants.rs; the README's "The tests" lists both.
 
+mod mutation;
+
+use mutation::Mutant;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
-
-struct Mutant {
-    name: &'static str,
-    /// A file of the crate, relative to its root.
-    file: &'static str,
-    /// The exact text replaced (it must occur once in the file) and its replacement.
-    from: &'static str,
-    to: &'static str,
-    /// Script stems in tests/scenes/ to run first.
-    suspects: &'static [&'static str],
-}
 
 const MUTANTS: &[Mutant] = &[
     Mutant {
