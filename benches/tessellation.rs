@@ -5,8 +5,9 @@
 //! evaluation stage's displaced points, interpolated over the rasterised triangles) against
 //! the CPU surface at the same (x, y), in world units and as the distance between the two
 //! points on screen in pixels. Fixed is one patch at level 64 (the lab's finest); adaptive is
-//! 8×8 patches at the largest tess_pixels whose worst on-screen error is no larger than
-//! fixed's. Both drawn side by side in one run, on one context.
+//! 8×8, 16×16 or 32×32 patches, each at the largest tess_pixels whose worst on-screen error
+//! is no larger than fixed's, and the grid with the fewest triangles is compared. All drawn
+//! side by side in one run, on one context.
 
 use relief::capture::Offscreen;
 use relief::render::Output;
@@ -98,30 +99,32 @@ fn main() {
             &scene(&view, &[("tess_inner", "64"), ("tess_outer", "64")]),
         );
         row("fixed 64, 1 patch", &fixed);
-        let mut best: Option<(f32, Measure)> = None;
-        for p in [
-            48.0f32, 32.0, 24.0, 16.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0,
-        ] {
-            let pixels = p.to_string();
-            let m = measure(
-                &o,
-                &scene(
-                    &view,
-                    &[
-                        ("patches", "8"),
-                        ("tess_mode", "adaptive"),
-                        ("tess_pixels", &pixels),
-                    ],
-                ),
-            );
-            if m.err_px <= fixed.err_px {
-                best = Some((p, m));
-                break;
+        // For each grid, the largest tess_pixels that meets fixed's worst error; the grid
+        // that needs the fewest triangles is the comparison.
+        let mut best: Option<(u32, f32, Measure)> = None;
+        for n in [8u32, 16, 32] {
+            for p in [
+                48.0f32, 32.0, 24.0, 16.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0,
+            ] {
+                let (pixels, patches) = (p.to_string(), n.to_string());
+                let sets = [
+                    ("patches", patches.as_str()),
+                    ("tess_mode", "adaptive"),
+                    ("tess_pixels", pixels.as_str()),
+                ];
+                let m = measure(&o, &scene(&view, &sets));
+                if m.err_px <= fixed.err_px {
+                    row(&format!("adaptive {n}x{n}, tess_pixels {p}"), &m);
+                    if best.as_ref().is_none_or(|b| m.primitives < b.2.primitives) {
+                        best = Some((n, p, m));
+                    }
+                    break;
+                }
             }
         }
         match best {
-            Some((p, m)) => {
-                row(&format!("adaptive 8x8, tess_pixels {p}"), &m);
+            Some((n, p, m)) => {
+                println!("  best: {n}x{n} patches at tess_pixels {p}");
                 println!(
                     "  adaptive / fixed at equal worst error: {:.2} of the triangles, {:.2} of the gpu time",
                     m.primitives as f64 / fixed.primitives as f64,
