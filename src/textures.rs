@@ -5,6 +5,7 @@
 //! that names it; the caller skips it and keeps the others.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Largest side accepted, in pixels; a larger image is refused before it is decoded.
 pub const MAX_SIDE: u32 = 8192;
@@ -55,7 +56,9 @@ pub struct TextureImage {
     pub hash: u64,
     pub width: u32,
     pub height: u32,
-    pub texels: Vec<u16>,
+    /// Shared: a clone (the renderer's copy until its lazy upload, the session's for
+    /// `height()`) costs no copy of the texels.
+    pub texels: Arc<Vec<u16>>,
 }
 
 fn error(file: &str, reason: impl ToString) -> TextureError {
@@ -112,7 +115,7 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
         hash: 0,
         width: rgba.width(),
         height: rgba.height(),
-        texels: rgba.into_raw(),
+        texels: Arc::new(rgba.into_raw()),
     })
 }
 
@@ -208,7 +211,7 @@ impl TextureImage {
             hash: self.hash,
             width: w,
             height: h,
-            texels,
+            texels: Arc::new(texels),
         }
     }
 
@@ -259,7 +262,7 @@ mod tests {
             hash: 0,
             width: 2,
             height: 1,
-            texels: vec![0, 0, 0, 65535, 65535, 65535, 65535, 65535],
+            texels: Arc::new(vec![0, 0, 0, 65535, 65535, 65535, 65535, 65535]),
         }
     }
 
@@ -291,7 +294,7 @@ mod tests {
             hash: 0,
             width: 3,
             height: 1,
-            texels: vec![0; 12],
+            texels: Arc::new(vec![0; 12]),
         }
         .half();
         assert_eq!((odd.width, odd.height), (1, 1));

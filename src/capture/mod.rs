@@ -119,6 +119,17 @@ impl Offscreen {
         let t = std::time::Instant::now();
         let headless = Headless::new()?;
         log::debug!("context in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
+        Offscreen::on(headless, loader, textures)
+    }
+
+    /// [`Offscreen::new`] on a context made beforehand (`relief shot` makes it while its
+    /// scripts and textures load).
+    pub fn on(
+        headless: Headless,
+        loader: &dyn Loader,
+        textures: &[TextureImage],
+    ) -> Result<(Offscreen, Vec<String>), OffscreenError> {
+        let t = std::time::Instant::now();
         let mut renderer = Renderer::new(&headless.gpu, loader)?;
         log::debug!("+ programs at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let errors = renderer.set_textures(&headless.gpu, textures);

@@ -30,17 +30,25 @@ pub struct Texture {
 }
 
 impl Texture {
+    /// Whether the driver takes `image` (its size), without uploading anything: the
+    /// renderer checks this when it is given a texture and uploads on first use.
+    pub fn fits(gpu: &Gpu, image: &TextureImage) -> Result<(), String> {
+        // SAFETY: a plain query.
+        let max = unsafe { gpu.gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE) }.max(0) as u32;
+        if image.width > max || image.height > max {
+            return Err(format!(
+                "{}: larger than this driver's {max} pixels a side",
+                image.name
+            ));
+        }
+        Ok(())
+    }
+
     pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, String> {
+        Texture::fits(gpu, image)?;
         let gl = gpu.gl.clone();
         // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
         unsafe {
-            let max = gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE).max(0) as u32;
-            if image.width > max || image.height > max {
-                return Err(format!(
-                    "{}: larger than this driver's {max} pixels a side",
-                    image.name
-                ));
-            }
             let raw = gl.create_texture()?;
             HIGHEST_NAME.fetch_max(raw.0.get(), Ordering::Relaxed);
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
@@ -59,7 +67,7 @@ impl Texture {
                     glow::RGBA,
                     glow::UNSIGNED_SHORT,
                     glow::PixelUnpackData::Slice(Some(bytemuck::cast_slice::<u16, u8>(
-                        &level_image.texels,
+                        &level_image.texels[..],
                     ))),
                 );
                 if level_image.width == 1 && level_image.height == 1 {

@@ -1,32 +1,68 @@
-//! The renderer's textures: the cycle the scene's 1-based indices pick from, uploaded once and
-//! refreshed from the workspace's textures/ folder when a file changes (a file that no longer
-//! decodes keeps its last good version).
+//! The renderer's textures: the cycle the scene's 1-based indices pick from, checked when
+//! given and uploaded on the first frame that samples them, refreshed from the workspace's
+//! textures/ folder when a file changes (a file that no longer decodes keeps its last good
+//! version).
+//!
+//! The upload waits for a frame that samples the texture because most frames sample none:
+//! the default scene draws without textures, and uploading the nine defaults (every mipmap
+//! level made on the CPU) was a large part of `relief shot`'s start-up (README,
+//! "Performance").
 
 use super::Renderer;
 use crate::gpu::texture::Texture;
 use crate::gpu::Gpu;
 use crate::textures::{self, TextureImage};
+use std::cell::OnceCell;
 
-/// An uploaded texture and the file it came from.
+/// A texture of the cycle: the decoded file, checked against the driver's limits, and its GL
+/// texture once a frame has sampled it.
 pub(super) struct LiveTexture {
     pub name: String,
     pub hash: u64,
-    pub texture: Texture,
+    /// The texels to upload (shared with the session's CPU copy, see [`TextureImage`]).
+    image: TextureImage,
+    gpu: Gpu,
+    /// None inside: the upload failed (logged; the frame draws as without the texture).
+    texture: OnceCell<Option<Texture>>,
+}
+
+impl LiveTexture {
+    /// Checks `image` against the driver (its size); uploads nothing yet.
+    fn new(gpu: &Gpu, image: &TextureImage) -> Result<LiveTexture, String> {
+        Texture::fits(gpu, image)?;
+        Ok(LiveTexture {
+            name: image.name.clone(),
+            hash: image.hash,
+            image: image.clone(),
+            gpu: gpu.clone(),
+            texture: OnceCell::new(),
+        })
+    }
+
+    /// The GL texture, uploaded now if this is the first frame that samples it.
+    fn texture(&self) -> Option<&Texture> {
+        self.texture
+            .get_or_init(|| match Texture::new(&self.gpu, &self.image) {
+                Ok(t) => Some(t),
+                Err(e) => {
+                    log::warn!("{e}");
+                    None
+                }
+            })
+            .as_ref()
+    }
 }
 
 impl Renderer {
-    /// Uploads the texture cycle (1-based in the scene). Returns one error line per texture
-    /// the driver refused; those are left out and the others keep their order.
+    /// Sets the texture cycle (1-based in the scene); each texture is uploaded on the first
+    /// frame that samples it. Returns one error line per texture the driver refuses (too
+    /// large); those are left out and the others keep their order.
     pub fn set_textures(&mut self, gpu: &Gpu, images: &[TextureImage]) -> Vec<String> {
         let mut errors = Vec::new();
         let mut textures = Vec::new();
         for image in images {
-            match Texture::new(gpu, image) {
-                Ok(texture) => textures.push(LiveTexture {
-                    name: image.name.clone(),
-                    hash: image.hash,
-                    texture,
-                }),
+            match LiveTexture::new(gpu, image) {
+                Ok(texture) => textures.push(texture),
                 Err(e) => errors.push(e),
             }
         }
@@ -58,13 +94,10 @@ impl Renderer {
                     if previous.as_ref().is_some_and(|p| p.hash == hash) {
                         return Ok(None);
                     }
-                    let image = textures::load_bytes(&name, &bytes).map_err(|e| e.to_string())?;
-                    let texture = Texture::new(gpu, &image)?;
-                    Ok(Some(LiveTexture {
-                        name: name.clone(),
-                        hash,
-                        texture,
-                    }))
+                    let mut image =
+                        textures::load_bytes(&name, &bytes).map_err(|e| e.to_string())?;
+                    image.hash = hash;
+                    LiveTexture::new(gpu, &image).map(Some)
                 });
             match (loaded, previous) {
                 (Ok(None), Some(prev)) => next.push(prev),
@@ -99,6 +132,6 @@ impl Renderer {
         index
             .checked_sub(1)
             .and_then(|i| self.textures.get(i))
-            .map(|t| &t.texture)
+            .and_then(LiveTexture::texture)
     }
 }

@@ -7,6 +7,7 @@
 use crate::caption::CaptionPainter;
 use crate::capture::host::RenderHost;
 use crate::capture::{render_captioned, render_frame, Frame, Offscreen, OffscreenError};
+use crate::gpu::headless::Headless;
 use crate::gpu::{Gpu, Target};
 use crate::render::{Output, Renderer};
 use crate::scene::Scene;
@@ -42,9 +43,27 @@ impl Canvas {
         textures: Vec<TextureImage>,
     ) -> Result<(Canvas, Vec<String>), OffscreenError> {
         let (offscreen, refused) = Offscreen::new(loader, &textures)?;
+        Ok(Canvas::from_offscreen(offscreen, textures, refused))
+    }
+
+    /// [`Canvas::headless`] on a context made beforehand.
+    pub fn on(
+        headless: Headless,
+        loader: &dyn Loader,
+        textures: Vec<TextureImage>,
+    ) -> Result<(Canvas, Vec<String>), OffscreenError> {
+        let (offscreen, refused) = Offscreen::on(headless, loader, &textures)?;
+        Ok(Canvas::from_offscreen(offscreen, textures, refused))
+    }
+
+    fn from_offscreen(
+        offscreen: Offscreen,
+        textures: Vec<TextureImage>,
+        refused: Vec<String>,
+    ) -> (Canvas, Vec<String>) {
         let Offscreen { renderer, headless } = offscreen;
         // The context lives as long as the Gpu (and every GL object made with it).
-        Ok((Canvas::new(&headless.gpu, renderer, textures), refused))
+        (Canvas::new(&headless.gpu, renderer, textures), refused)
     }
 
     /// Draws `scene` into `target` with `captions` over it (what the window shows).

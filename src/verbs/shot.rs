@@ -3,6 +3,7 @@
 //! frame the window and `relief record` show then, captions included.
 
 use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
+use crate::gpu::headless::Headless;
 use crate::render::Output;
 use crate::scene::Scene;
 use crate::script::player::Cue;
@@ -71,9 +72,26 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
             started.elapsed().as_secs_f64() * 1e3
         )
     };
-    let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
-    let images = textures(&workspace);
-    since("scripts and textures loaded");
+    let output = options.output.as_ref();
+    let draws = options.stats || output.is_some_and(|o| check_extension(o, options.aov).is_ok());
+    // The context is made on this thread (it is current where it was made) while a helper
+    // loads the scripts and decodes the textures: the driver's start-up and that work
+    // overlap (README, "Performance").
+    let (loaded, headless) = std::thread::scope(|s| {
+        let loading = s.spawn(|| {
+            let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
+            let images = textures(&workspace);
+            since("scripts and textures loaded");
+            Ok::<_, Failure>((workspace, surfaces, images))
+        });
+        let headless = draws.then(Headless::new);
+        since("context made");
+        let loaded = loading
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (loaded, headless)
+    });
+    let (workspace, surfaces, images) = loaded?;
     let mut session = Session::new(surfaces.clone(), Scene::default());
     // A script's timeline plays to --time (timeline seconds) instead of the clock jumping.
     let timeline = session.player().has_timeline();
@@ -88,7 +106,6 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
             let _ = writeln!(out, "{line}");
         }
     };
-    let output = options.output.as_ref();
     if output.is_none() && !options.stats {
         if options.print_state {
             if timeline {
@@ -103,7 +120,10 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
     if let Some(output) = output {
         check_extension(output, options.aov)?;
     }
-    let (canvas, refused) = Canvas::headless(&workspace, images).map_err(usage)?;
+    let headless = headless
+        .expect("a context is made whenever a frame is drawn")
+        .map_err(usage)?;
+    let (canvas, refused) = Canvas::on(headless, &workspace, images).map_err(usage)?;
     since("context, programs and textures ready");
     for e in &refused {
         eprintln!("relief: {e} (skipped)");
