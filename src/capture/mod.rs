@@ -35,7 +35,13 @@ impl Frame {
     /// Writes a colour frame as PNG (or any format the extension names) and a float frame as
     /// OpenEXR (float32 RGBA).
     pub fn save(&self, path: &Path) -> Result<(), CaptureError> {
+        let png = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         let result = match self {
+            // The recorder's encoder (fast deflate, one filter): the same bytes as a recorded
+            // frame's, in about half the time of the adaptive filter (README, "Performance").
+            Frame::Color(img) if png => return write_png(img, path),
             Frame::Color(img) => img.save(path),
             Frame::Float(img) => img.save_with_format(path, image::ImageFormat::OpenExr),
         };
@@ -44,6 +50,17 @@ impl Frame {
             reason: e.to_string(),
         })
     }
+}
+
+fn write_png(img: &RgbaImage, path: &Path) -> Result<(), CaptureError> {
+    let error = |reason: String| CaptureError::Write {
+        path: path.display().to_string(),
+        reason,
+    };
+    let file = std::fs::File::create(path).map_err(|e| error(e.to_string()))?;
+    let mut out = std::io::BufWriter::new(file);
+    record::encode_png(img.as_raw(), img.width(), img.height(), &mut out).map_err(error)?;
+    std::io::Write::flush(&mut out).map_err(|e| error(e.to_string()))
 }
 
 /// Draws `scene` off-screen at its viewport size and reads the result back.
