@@ -184,9 +184,16 @@ impl Gpu {
         }
     }
 
+    /// Starts another depth pass over the same target (anaglyph's second eye). What was drawn
+    /// so far is flushed first: llvmpipe's raster threads then draw it while this thread
+    /// tessellates the next pass, instead of both passes waiting for the swap (README,
+    /// "Performance"). The picture is the same; only when the work starts changes.
     pub fn clear_depth(&self) {
-        // SAFETY: state call.
-        unsafe { self.gl.clear(glow::DEPTH_BUFFER_BIT) }
+        // SAFETY: a flush and a state call.
+        unsafe {
+            self.gl.flush();
+            self.gl.clear(glow::DEPTH_BUFFER_BIT)
+        }
     }
 
     pub fn color_mask(&self, r: bool, g: bool, b: bool) {
