@@ -184,16 +184,19 @@ impl Gpu {
         }
     }
 
-    /// Starts another depth pass over the same target (anaglyph's second eye). What was drawn
-    /// so far is flushed first: llvmpipe's raster threads then draw it while this thread
-    /// tessellates the next pass, instead of both passes waiting for the swap (README,
-    /// "Performance"). The picture is the same; only when the work starts changes.
     pub fn clear_depth(&self) {
-        // SAFETY: a flush and a state call.
-        unsafe {
-            self.gl.flush();
-            self.gl.clear(glow::DEPTH_BUFFER_BIT)
-        }
+        // SAFETY: state call.
+        unsafe { self.gl.clear(glow::DEPTH_BUFFER_BIT) }
+    }
+
+    /// Hands the draws so far to the rasteriser now. llvmpipe rasterises only what has been
+    /// flushed, and otherwise the swap or the readback is a frame's only flush: after the
+    /// surface pass, its raster threads draw the surface while this thread goes on with the
+    /// decorations and the next eye (README, "Performance"). Changes when work starts, not
+    /// the picture.
+    pub fn flush(&self) {
+        // SAFETY: a flush.
+        unsafe { self.gl.flush() }
     }
 
     pub fn color_mask(&self, r: bool, g: bool, b: bool) {

@@ -283,6 +283,7 @@ impl Renderer {
                 format_args!("the surface pass ({eye:?} eye, {output:?})"),
             );
             if output == Output::Color {
+                gpu.flush();
                 self.draw_decorations(scene, view, proj, viewport);
                 self.stamp(Some(Pass::Deco));
                 check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
