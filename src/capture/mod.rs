@@ -8,7 +8,7 @@ pub mod record;
 use crate::caption::CaptionPainter;
 use crate::gpu::headless::Headless;
 use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
-use crate::render::{Output, RenderError, Renderer};
+use crate::render::{Kind, Output, RenderError, Renderer};
 use crate::scene::Command;
 use crate::scene::Scene;
 use crate::shader_pp::Loader;
@@ -136,18 +136,20 @@ impl Offscreen {
         let t = std::time::Instant::now();
         let headless = Headless::new()?;
         log::debug!("context in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-        Offscreen::on(headless, loader, textures)
+        Offscreen::on(headless, loader, textures, &Kind::ALL)
     }
 
     /// [`Offscreen::new`] on a context made beforehand (`relief shot` makes it while its
-    /// scripts and textures load).
+    /// scripts and textures load), linking the programs of `kinds` now and the others on
+    /// first use (see [`Renderer::new_for`]).
     pub fn on(
         headless: Headless,
         loader: &dyn Loader,
         textures: &[TextureImage],
+        kinds: &[Kind],
     ) -> Result<(Offscreen, Vec<String>), OffscreenError> {
         let t = std::time::Instant::now();
-        let mut renderer = Renderer::new(&headless.gpu, loader)?;
+        let mut renderer = Renderer::new_for(&headless.gpu, loader, kinds)?;
         log::debug!("+ programs at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let errors = renderer.set_textures(&headless.gpu, textures);
         log::debug!("+ textures at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);

@@ -201,6 +201,21 @@ impl Program {
         }
     }
 
+    /// A program object with no stages, for a program whose link failed where no error can
+    /// be returned (a program linked on first use): drawing with it draws nothing.
+    pub fn empty(gpu: &Gpu) -> Result<Program, String> {
+        let gl = gpu.gl.clone();
+        // SAFETY: creating a program object we own.
+        let raw = unsafe { gl.create_program()? };
+        LIVE_PROGRAMS.fetch_add(1, Ordering::Relaxed);
+        Ok(Program {
+            gl,
+            raw,
+            locations: RefCell::new(HashMap::new()),
+            named: RefCell::new(HashMap::new()),
+        })
+    }
+
     pub fn bind(&self) {
         // SAFETY: binding a program we own.
         unsafe { self.gl.use_program(Some(self.raw)) }

@@ -101,10 +101,20 @@ fn check_pass(gpu: &Gpu, pass: std::fmt::Arguments) {
 
 impl Renderer {
     pub fn new(gpu: &Gpu, loader: &dyn Loader) -> Result<Renderer, RenderError> {
+        Renderer::new_for(gpu, loader, &Kind::ALL)
+    }
+
+    /// [`Renderer::new`] linking only the programs of `kinds` now (their errors come back
+    /// here); the others are linked on the first frame that draws with them.
+    pub fn new_for(
+        gpu: &Gpu,
+        loader: &dyn Loader,
+        kinds: &[Kind],
+    ) -> Result<Renderer, RenderError> {
         let started = Instant::now();
         let programs = Kind::ALL
             .iter()
-            .map(|&kind| LiveProgram::build(gpu, loader, kind))
+            .map(|&kind| LiveProgram::build(gpu, loader, kind, kinds.contains(&kind)))
             .collect::<Result<Vec<_>, _>>()?;
         let compile_ms = started.elapsed().as_secs_f64() * 1e3;
         let (sphere_v, sphere_i) = geometry::sphere(12, 24);
@@ -161,10 +171,10 @@ impl Renderer {
         for ((slot, source), program) in self.programs.iter_mut().zip(sources).zip(linked) {
             if let Some(program) = program {
                 *slot = LiveProgram {
-                    program,
+                    program: programs::Linked::now(program),
                     hash: source.hash,
                     files: source.files(),
-                    sources: source,
+                    sources: Rc::new(source),
                 };
             }
         }

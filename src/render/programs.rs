@@ -5,6 +5,7 @@ use super::RenderError;
 use crate::gpu::program::StageSource;
 use crate::gpu::{Gpu, Program, Stage};
 use crate::shader_pp::{self, Assembled, Loader};
+use std::cell::OnceCell;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 use std::rc::Rc;
@@ -220,20 +221,69 @@ impl FixedPrograms {
     }
 }
 
+/// A program linked when it was made, or on the first frame that draws with it (the
+/// programs a renderer was not asked to link up front, see `Renderer::new_for`): a shot
+/// links only the programs it draws with (README, "Performance"). A link that fails on
+/// first use is logged, and the pass draws nothing.
+pub struct Linked {
+    program: OnceCell<Program>,
+    later: Option<(Gpu, Rc<Sources>)>,
+}
+
+impl Linked {
+    pub fn now(program: Program) -> Linked {
+        Linked {
+            program: OnceCell::from(program),
+            later: None,
+        }
+    }
+}
+
+impl std::ops::Deref for Linked {
+    type Target = Program;
+
+    fn deref(&self) -> &Program {
+        self.program.get_or_init(|| {
+            let (gpu, sources) = self
+                .later
+                .as_ref()
+                .expect("a program is linked or has sources");
+            sources.link(gpu).unwrap_or_else(|e| {
+                log::error!("{e}");
+                Program::empty(gpu).unwrap_or_else(|e| panic!("no GL program object: {e}"))
+            })
+        })
+    }
+}
+
 /// A linked program and the hash of the source it was linked from.
 pub struct LiveProgram {
-    pub program: Program,
+    pub program: Linked,
     pub hash: u64,
     pub files: Vec<String>,
     /// What it was linked from (fixed variants are made from it).
-    pub sources: Sources,
+    pub sources: Rc<Sources>,
 }
 
 impl LiveProgram {
-    pub fn build(gpu: &Gpu, loader: &dyn Loader, kind: Kind) -> Result<LiveProgram, RenderError> {
-        let sources = Sources::assemble(loader, kind)?;
+    /// Assembles `kind`'s sources and links them now (`now`), or on first use.
+    pub fn build(
+        gpu: &Gpu,
+        loader: &dyn Loader,
+        kind: Kind,
+        now: bool,
+    ) -> Result<LiveProgram, RenderError> {
+        let sources = Rc::new(Sources::assemble(loader, kind)?);
+        let program = if now {
+            Linked::now(sources.link(gpu)?)
+        } else {
+            Linked {
+                program: OnceCell::new(),
+                later: Some((gpu.clone(), sources.clone())),
+            }
+        };
         Ok(LiveProgram {
-            program: sources.link(gpu)?,
+            program,
             hash: sources.hash,
             files: sources.files(),
             sources,

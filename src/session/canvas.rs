@@ -9,7 +9,7 @@ use crate::capture::host::RenderHost;
 use crate::capture::{render_captioned, render_frame, Frame, Offscreen, OffscreenError};
 use crate::gpu::headless::Headless;
 use crate::gpu::{Gpu, Target};
-use crate::render::{Output, Renderer};
+use crate::render::{Kind, Output, Renderer};
 use crate::scene::Scene;
 use crate::script::ScriptSet;
 use crate::shader_pp::Loader;
@@ -46,13 +46,15 @@ impl Canvas {
         Ok(Canvas::from_offscreen(offscreen, textures, refused))
     }
 
-    /// [`Canvas::headless`] on a context made beforehand.
+    /// [`Canvas::headless`] on a context made beforehand, linking the programs of `kinds`
+    /// now and the others on first use.
     pub fn on(
         headless: Headless,
         loader: &dyn Loader,
         textures: Vec<TextureImage>,
+        kinds: &[Kind],
     ) -> Result<(Canvas, Vec<String>), OffscreenError> {
-        let (offscreen, refused) = Offscreen::on(headless, loader, &textures)?;
+        let (offscreen, refused) = Offscreen::on(headless, loader, &textures, kinds)?;
         Ok(Canvas::from_offscreen(offscreen, textures, refused))
     }
 

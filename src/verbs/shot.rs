@@ -4,7 +4,7 @@
 
 use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
 use crate::gpu::headless::Headless;
-use crate::render::Output;
+use crate::render::{Kind, Output};
 use crate::scene::Scene;
 use crate::script::player::Cue;
 use crate::session::{Canvas, Session};
@@ -123,7 +123,14 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
     let headless = headless
         .expect("a context is made whenever a frame is drawn")
         .map_err(usage)?;
-    let (canvas, refused) = Canvas::on(headless, &workspace, images).map_err(usage)?;
+    // The programs this shot draws with are linked now, so their errors fail it as before;
+    // the others only if a timeline's frame needs them (README, "Performance").
+    let kinds: &[Kind] = match (options.aov, session.scene.axes) {
+        (Output::Color, true) => &[Kind::Surface, Kind::Deco, Kind::DecoWide],
+        (Output::Color, false) => &[Kind::Surface, Kind::Deco],
+        _ => &[Kind::SurfaceAov],
+    };
+    let (canvas, refused) = Canvas::on(headless, &workspace, images, kinds).map_err(usage)?;
     since("context, programs and textures ready");
     for e in &refused {
         eprintln!("relief: {e} (skipped)");
