@@ -49,6 +49,9 @@ impl Texture {
         let gl = gpu.gl.clone();
         // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
         unsafe {
+            // The renderer uploads a texture on the first frame that samples it, after it may
+            // have bound another one to the active unit: the upload leaves that binding alone.
+            let bound = gl.get_parameter_texture(glow::TEXTURE_BINDING_2D);
             let raw = gl.create_texture()?;
             HIGHEST_NAME.fetch_max(raw.0.get(), Ordering::Relaxed);
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
@@ -96,7 +99,7 @@ impl Texture {
                 glow::TEXTURE_WRAP_T,
                 glow::CLAMP_TO_EDGE as i32,
             );
-            gl.bind_texture(glow::TEXTURE_2D, None);
+            gl.bind_texture(glow::TEXTURE_2D, bound);
             LIVE_TEXTURES.fetch_add(1, Ordering::Relaxed);
             Ok(Texture { gl, raw })
         }
