@@ -37,6 +37,7 @@ const IRREGULAR: &[(&str, &[&str])] = &[
     ("delete_texture", &["glDeleteTextures"]),
     ("delete_vertex_array", &["glDeleteVertexArrays"]),
     ("get_parameter_i32", &["glGetIntegerv"]),
+    ("get_parameter_texture", &["glGetIntegerv"]),
     ("get_parameter_string", &["glGetString"]),
     (
         "get_program_info_log",

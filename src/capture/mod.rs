@@ -41,7 +41,12 @@ impl Frame {
         let result = match self {
             // The recorder's encoder (fast deflate, one filter): the same bytes as a recorded
             // frame's, in about half the time of the adaptive filter (README, "Performance").
-            Frame::Color(img) if png => return write_png(img, path),
+            Frame::Color(img) if png => {
+                return write_png(img, path).map_err(|reason| CaptureError::Write {
+                    path: path.display().to_string(),
+                    reason,
+                })
+            }
             Frame::Color(img) => img.save(path),
             Frame::Float(img) => img.save_with_format(path, image::ImageFormat::OpenExr),
         };
@@ -52,15 +57,14 @@ impl Frame {
     }
 }
 
-fn write_png(img: &RgbaImage, path: &Path) -> Result<(), CaptureError> {
-    let error = |reason: String| CaptureError::Write {
-        path: path.display().to_string(),
-        reason,
-    };
-    let file = std::fs::File::create(path).map_err(|e| error(e.to_string()))?;
+/// Writes `img` as PNG with the recorder's encoder, so every PNG relief writes (shot, F12,
+/// a timeline's stills, recorded frames) has the same bytes for the same pixels. The error
+/// is the reason alone; callers name the file.
+pub fn write_png(img: &RgbaImage, path: &Path) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
     let mut out = std::io::BufWriter::new(file);
-    record::encode_png(img.as_raw(), img.width(), img.height(), &mut out).map_err(error)?;
-    std::io::Write::flush(&mut out).map_err(|e| error(e.to_string()))
+    record::encode_png(img.as_raw(), img.width(), img.height(), &mut out)?;
+    std::io::Write::flush(&mut out).map_err(|e| e.to_string())
 }
 
 /// Draws `scene` off-screen at its viewport size and reads the result back.

@@ -74,7 +74,7 @@ impl Session {
                         std::fs::create_dir_all(&take.stills)
                             .map_err(|e| format!("{}: {e}", take.stills.display()))?;
                         let path = take.stills.join(format!("{name}.png"));
-                        img.save(&path)
+                        crate::capture::write_png(&img, &path)
                             .map_err(|e| format!("{}: {e}", path.display()))
                     });
                     if let Err(e) = saved {
