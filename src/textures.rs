@@ -5,7 +5,7 @@
 //! that names it; the caller skips it and keeps the others.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Largest side accepted, in pixels; a larger image is refused before it is decoded.
 pub const MAX_SIDE: u32 = 8192;
@@ -58,7 +58,41 @@ pub struct TextureImage {
     pub height: u32,
     /// Shared: a clone (the renderer's copy until its lazy upload, the session's for
     /// `height()`) costs no copy of the texels.
-    pub texels: Arc<Vec<u16>>,
+    pub texels: Texels,
+}
+
+/// RGBA16 texels, bottom row first: decoded already, or (the embedded defaults, which are
+/// known to decode) on first use, so a run that samples no texture never decodes one
+/// (README, "Performance").
+#[derive(Clone, Debug)]
+pub struct Texels(Arc<TexelCell>);
+
+#[derive(Debug)]
+struct TexelCell {
+    texels: OnceLock<Vec<u16>>,
+    /// The PNG to decode on first use.
+    png: Option<&'static [u8]>,
+}
+
+impl Texels {
+    pub fn new(texels: Vec<u16>) -> Texels {
+        Texels(Arc::new(TexelCell {
+            texels: OnceLock::from(texels),
+            png: None,
+        }))
+    }
+}
+
+impl std::ops::Deref for Texels {
+    type Target = [u16];
+
+    fn deref(&self) -> &[u16] {
+        self.0.texels.get_or_init(|| {
+            let png = self.0.png.expect("texels are decoded or have their file");
+            let image = load_bytes("<embedded>", png).expect("the embedded textures decode");
+            image.texels.to_vec()
+        })
+    }
 }
 
 fn error(file: &str, reason: impl ToString) -> TextureError {
@@ -115,7 +149,7 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
         hash: 0,
         width: rgba.width(),
         height: rgba.height(),
-        texels: Arc::new(rgba.into_raw()),
+        texels: Texels::new(rgba.into_raw()),
     })
 }
 
@@ -145,6 +179,24 @@ pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<TextureImage, TextureError
     )
 }
 
+/// An embedded texture: its size from the PNG header, its texels decoded on first use.
+fn embedded(name: &str, png: &'static [u8]) -> Result<TextureImage, TextureError> {
+    let reader = image::ImageReader::new(std::io::Cursor::new(png))
+        .with_guessed_format()
+        .map_err(|e| error(name, e))?;
+    let (width, height) = reader.into_dimensions().map_err(|e| error(name, e))?;
+    Ok(TextureImage {
+        name: name.to_string(),
+        hash: 0,
+        width,
+        height,
+        texels: Texels(Arc::new(TexelCell {
+            texels: OnceLock::new(),
+            png: Some(png),
+        })),
+    })
+}
+
 /// The files of a textures/ folder in cycle order (sorted names; hidden files skipped).
 pub fn list_dir(dir: &Path) -> Result<Vec<PathBuf>, TextureError> {
     let shown = dir.display().to_string();
@@ -165,7 +217,7 @@ pub fn load_all(dir: Option<&Path>) -> (Vec<TextureImage>, Vec<TextureError>) {
     let results: Vec<Result<TextureImage, TextureError>> = match dir {
         None => EMBEDDED
             .iter()
-            .map(|(name, bytes)| load_bytes(&format!("<embedded>/textures/{name}"), bytes))
+            .map(|(name, bytes)| embedded(&format!("<embedded>/textures/{name}"), bytes))
             .collect(),
         Some(dir) => match list_dir(dir) {
             Ok(files) => files.iter().map(|f| load_file(f)).collect(),
@@ -211,7 +263,7 @@ impl TextureImage {
             hash: self.hash,
             width: w,
             height: h,
-            texels: Arc::new(texels),
+            texels: Texels::new(texels),
         }
     }
 
@@ -262,7 +314,7 @@ mod tests {
             hash: 0,
             width: 2,
             height: 1,
-            texels: Arc::new(vec![0, 0, 0, 65535, 65535, 65535, 65535, 65535]),
+            texels: Texels::new(vec![0, 0, 0, 65535, 65535, 65535, 65535, 65535]),
         }
     }
 
@@ -294,7 +346,7 @@ mod tests {
             hash: 0,
             width: 3,
             height: 1,
-            texels: Arc::new(vec![0; 12]),
+            texels: Texels::new(vec![0; 12]),
         }
         .half();
         assert_eq!((odd.width, odd.height), (1, 1));
@@ -306,6 +358,12 @@ mod tests {
         assert!(bad.is_empty(), "{bad:?}");
         assert_eq!(good.len(), 9);
         assert!(good.iter().all(|t| t.width >= 256 && t.height >= 256));
+        // Decoded on first use: the same texels as decoding the file now.
+        for (t, (_, png)) in good.iter().zip(EMBEDDED) {
+            let now = load_bytes("now", png).unwrap();
+            assert_eq!((t.width, t.height), (now.width, now.height));
+            assert!(t.texels[..] == now.texels[..], "{}", t.name);
+        }
     }
 
     #[test]
