@@ -8,7 +8,7 @@ pub mod record;
 use crate::caption::CaptionPainter;
 use crate::gpu::headless::Headless;
 use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
-use crate::render::{Output, RenderError, Renderer};
+use crate::render::{Kind, Output, RenderError, Renderer};
 use crate::scene::Command;
 use crate::scene::Scene;
 use crate::shader_pp::Loader;
@@ -35,7 +35,18 @@ impl Frame {
     /// Writes a colour frame as PNG (or any format the extension names) and a float frame as
     /// OpenEXR (float32 RGBA).
     pub fn save(&self, path: &Path) -> Result<(), CaptureError> {
+        let png = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         let result = match self {
+            // The recorder's encoder (fast deflate, one filter): the same bytes as a recorded
+            // frame's, in about half the time of the adaptive filter (README, "Performance").
+            Frame::Color(img) if png => {
+                return write_png(img, path).map_err(|reason| CaptureError::Write {
+                    path: path.display().to_string(),
+                    reason,
+                })
+            }
             Frame::Color(img) => img.save(path),
             Frame::Float(img) => img.save_with_format(path, image::ImageFormat::OpenExr),
         };
@@ -44,6 +55,16 @@ impl Frame {
             reason: e.to_string(),
         })
     }
+}
+
+/// Writes `img` as PNG with the recorder's encoder, so every PNG relief writes (shot, F12,
+/// a timeline's stills, recorded frames) has the same bytes for the same pixels. The error
+/// is the reason alone; callers name the file.
+pub fn write_png(img: &RgbaImage, path: &Path) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut out = std::io::BufWriter::new(file);
+    record::encode_png(img.as_raw(), img.width(), img.height(), &mut out)?;
+    std::io::Write::flush(&mut out).map_err(|e| e.to_string())
 }
 
 /// Draws `scene` off-screen at its viewport size and reads the result back.
@@ -119,7 +140,20 @@ impl Offscreen {
         let t = std::time::Instant::now();
         let headless = Headless::new()?;
         log::debug!("context in {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-        let mut renderer = Renderer::new(&headless.gpu, loader)?;
+        Offscreen::on(headless, loader, textures, &Kind::ALL)
+    }
+
+    /// [`Offscreen::new`] on a context made beforehand (`relief shot` makes it while its
+    /// scripts and textures load), linking the programs of `kinds` now and the others on
+    /// first use (see [`Renderer::new_for`]).
+    pub fn on(
+        headless: Headless,
+        loader: &dyn Loader,
+        textures: &[TextureImage],
+        kinds: &[Kind],
+    ) -> Result<(Offscreen, Vec<String>), OffscreenError> {
+        let t = std::time::Instant::now();
+        let mut renderer = Renderer::new_for(&headless.gpu, loader, kinds)?;
         log::debug!("+ programs at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let errors = renderer.set_textures(&headless.gpu, textures);
         log::debug!("+ textures at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);

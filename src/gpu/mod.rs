@@ -189,6 +189,16 @@ impl Gpu {
         unsafe { self.gl.clear(glow::DEPTH_BUFFER_BIT) }
     }
 
+    /// Hands the draws so far to the rasteriser now. llvmpipe rasterises only what has been
+    /// flushed, and otherwise the swap or the readback is a frame's only flush: after the
+    /// surface pass, its raster threads draw the surface while this thread goes on with the
+    /// decorations and the next eye (README, "Performance"). Changes when work starts, not
+    /// the picture.
+    pub fn flush(&self) {
+        // SAFETY: a flush.
+        unsafe { self.gl.flush() }
+    }
+
     pub fn color_mask(&self, r: bool, g: bool, b: bool) {
         // SAFETY: state call.
         unsafe { self.gl.color_mask(r, g, b, true) }
