@@ -608,3 +608,31 @@ fn shot_stats_print_the_triangles_and_gpu_times() {
     }
     assert_eq!(lines.len(), 4, "{out}");
 }
+
+/// A shot links only the programs it draws with (README, Performance), so a broken heat
+/// shader fails a heat-view shot with its file:line, and leaves a shaded shot alone.
+#[test]
+fn a_shot_fails_on_the_broken_program_it_draws_with() {
+    let ws = temp("heat");
+    let root = ws.to_str().unwrap();
+    assert!(relief(&["init", root]).status.success());
+    let heat = ws.join("shaders/heat.frag");
+    let mut text = std::fs::read_to_string(&heat).unwrap();
+    let line = text.lines().count() + 1;
+    text.push_str("oops\n");
+    std::fs::write(&heat, text).unwrap();
+    let png = ws.join("x.png");
+    let out = png.to_str().unwrap();
+    let o = relief(&["--root", root, "shot", "-o", out, "--set", "view=heat"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let want = format!("{}:{line}:1: error:", heat.display());
+    assert!(stderr(&o).contains(&want), "{want} in {}", stderr(&o));
+    assert!(
+        !png.exists(),
+        "no picture from a program that did not build"
+    );
+    let o = relief(&["--root", root, "shot", "-o", out]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(png.exists());
+    let _ = std::fs::remove_dir_all(&ws);
+}

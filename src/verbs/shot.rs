@@ -5,7 +5,7 @@
 use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
 use crate::gpu::headless::Headless;
 use crate::render::{Kind, Output};
-use crate::scene::Scene;
+use crate::scene::{Scene, View};
 use crate::script::player::Cue;
 use crate::session::{Canvas, Session};
 use std::io::Write;
@@ -125,12 +125,21 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
         .map_err(usage)?;
     // The programs this shot draws with are linked now, so their errors fail it as before;
     // the others only if a timeline's frame needs them (README, "Performance").
-    let kinds: &[Kind] = match (options.aov, session.scene.axes) {
-        (Output::Color, true) => &[Kind::Surface, Kind::Deco, Kind::DecoWide],
-        (Output::Color, false) => &[Kind::Surface, Kind::Deco],
-        _ => &[Kind::SurfaceAov],
+    let kinds = match options.aov {
+        Output::Color => {
+            let mut kinds = vec![Kind::Deco];
+            kinds.push(match session.scene.view {
+                View::Shaded => Kind::Surface,
+                View::Heat => Kind::SurfaceHeat,
+            });
+            if session.scene.axes {
+                kinds.push(Kind::DecoWide);
+            }
+            kinds
+        }
+        _ => vec![Kind::SurfaceAov],
     };
-    let (canvas, refused) = Canvas::on(headless, &workspace, images, kinds).map_err(usage)?;
+    let (canvas, refused) = Canvas::on(headless, &workspace, images, &kinds).map_err(usage)?;
     since("context, programs and textures ready");
     for e in &refused {
         eprintln!("relief: {e} (skipped)");
