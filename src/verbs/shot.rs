@@ -125,7 +125,10 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
         .map_err(usage)?;
     // The programs this shot draws with are linked now, so their errors fail it as before;
     // the others only if a timeline's frame needs them (README, "Performance").
+    // A timeline may change the view, the axes or the output on the way to --time: it gets
+    // every program up front, so a broken one fails the shot rather than a frame.
     let kinds = match options.aov {
+        _ if timeline => Kind::ALL.to_vec(),
         Output::Color => {
             let mut kinds = vec![Kind::Deco];
             kinds.push(match session.scene.view {
