@@ -28,6 +28,12 @@ pub const SHADERS: &[(&str, &str)] = &[
     ("heat.frag", include_str!("../shaders/heat.frag")),
 ];
 
+/// Shader files that relief added after workspaces were first made: a workspace from an
+/// older `relief init` lacks them, and the embedded default stands in (with one warning), so
+/// upgrading relief never breaks a student's workspace. A missing file of the lab's own set is
+/// an error (README, Bad inputs).
+pub const ADDED_SHADERS: &[&str] = &["deco_wide.geom", "heat.geom", "heat.frag"];
+
 /// The default scripts, embedded like the shaders.
 pub const SCRIPTS: &[(&str, &str)] = &[("surfaces.rhai", include_str!("../scripts/surfaces.rhai"))];
 
@@ -271,6 +277,11 @@ impl Loader for Workspace {
             Some(dir) => {
                 let path = dir.join(name);
                 let shown = display(&path);
+                let missing = !path.exists() && ADDED_SHADERS.contains(&name);
+                if missing {
+                    warn_once(&shown);
+                    return self.default_shaders().load(name);
+                }
                 std::fs::read_to_string(&path)
                     .map(|text| (text, shown.clone()))
                     .map_err(|e| {
@@ -292,6 +303,20 @@ impl Loader for Workspace {
             }
             None => self.default_shaders().load(name),
         }
+    }
+}
+
+/// Says once per process that `shown` (an added shader the workspace lacks) comes from the
+/// embedded defaults.
+fn warn_once(shown: &str) {
+    static WARNED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    let mut warned = WARNED.lock().unwrap_or_else(|e| e.into_inner());
+    if !warned.iter().any(|w| w == shown) {
+        warned.push(shown.to_string());
+        log::warn!(
+            "{shown}: not in this workspace (made by an older relief), using relief's own; \
+             relief init on the workspace writes it and keeps your files"
+        );
     }
 }
 
@@ -337,6 +362,24 @@ mod tests {
             err.contains("shaders/surface.tesc") && err.contains("No such file"),
             "{err}"
         );
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    #[test]
+    fn an_older_workspace_gets_the_added_shaders_from_the_binary() {
+        let d = temp_dir("older");
+        Workspace::init(&d).unwrap();
+        let ws = Workspace::open(&d).unwrap();
+        for name in ADDED_SHADERS {
+            std::fs::remove_file(d.join("shaders").join(name)).unwrap();
+            let (text, shown) = ws.load(name).unwrap();
+            assert_eq!(shown, format!("<embedded>/shaders/{name}"));
+            let embedded = SHADERS.iter().find(|(n, _)| n == name).unwrap().1;
+            assert_eq!(text, embedded);
+        }
+        // The lab's own files stay the workspace's: missing is an error.
+        std::fs::remove_file(d.join("shaders/deco.frag")).unwrap();
+        assert!(ws.load("deco.frag").is_err());
         let _ = std::fs::remove_dir_all(&d);
     }
 
