@@ -102,5 +102,5 @@ fn main() {
         "record (+ PBO readback, PNG encode and write): {w:.1} frames/s, {:.0} KiB/frame",
         bytes as f64 / frames as f64 / 1024.0
     );
-    println!("ratio record/render-only: {:.3} (goal >= 0.8)", w / r);
+    println!("ratio record/render-only: {:.3} (goal >= 0.9)", w / r);
 }
