@@ -83,6 +83,22 @@ impl Texels {
     }
 }
 
+impl Texels {
+    /// The texels, moved out when nothing else shares them (a fresh decode), else copied.
+    fn into_vec(self) -> Vec<u16> {
+        match Arc::try_unwrap(self.0) {
+            Ok(TexelCell { texels, png }) => texels.into_inner().unwrap_or_else(|| {
+                let undecoded = TexelCell {
+                    texels: OnceLock::new(),
+                    png,
+                };
+                Texels(Arc::new(undecoded)).to_vec()
+            }),
+            Err(shared) => Texels(shared).to_vec(),
+        }
+    }
+}
+
 impl std::ops::Deref for Texels {
     type Target = [u16];
 
@@ -90,7 +106,7 @@ impl std::ops::Deref for Texels {
         self.0.texels.get_or_init(|| {
             let png = self.0.png.expect("texels are decoded or have their file");
             let image = load_bytes("<embedded>", png).expect("the embedded textures decode");
-            image.texels.to_vec()
+            image.texels.into_vec()
         })
     }
 }

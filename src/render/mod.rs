@@ -11,7 +11,7 @@ use crate::gpu::query::{FrameQueries, FrameStats, Pass};
 use crate::gpu::texture::Texture;
 use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Target};
 use crate::scene::camera::{self, Eye};
-use crate::scene::{self, Scene, Stereo};
+use crate::scene::{self, Scene, Stereo, View};
 use crate::shader_pp::{Loader, PpError};
 
 use programs::FixedPrograms;
@@ -252,8 +252,9 @@ impl Renderer {
         });
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
-        let fixed = match (target, output) {
-            (Target::Window { .. }, Output::Color) => self.fixed_program(gpu, scene),
+        // The heat view has a program of its own: no shaded variant is held or built for it.
+        let fixed = match (target, output, scene.view) {
+            (Target::Window { .. }, Output::Color, View::Shaded) => self.fixed_program(gpu, scene),
             _ => None,
         };
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {

@@ -30,10 +30,7 @@ impl Renderer {
             Output::Color => Kind::Surface,
             _ => Kind::SurfaceAov,
         };
-        let p = match fixed {
-            Some(f) if !heat => f,
-            _ => &self.programs[kind as usize].program,
-        };
+        let p = fixed.unwrap_or(&self.programs[kind as usize].program);
         p.bind();
         self.set_tessellation(p, scene, eye);
         if heat {
