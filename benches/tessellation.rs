@@ -4,10 +4,10 @@
 //! The error is measured on what was drawn: every covered pixel of the position output (the
 //! evaluation stage's displaced points, interpolated over the rasterised triangles) against
 //! the CPU surface at the same (x, y), in world units and as the distance between the two
-//! points on screen in pixels. Fixed is one patch at level 64 (the lab's finest); adaptive is
-//! 8×8, 16×16 or 32×32 patches, each at the largest tess_pixels whose worst on-screen error
-//! is no larger than fixed's, and the grid with the fewest triangles is compared. All drawn
-//! side by side in one run, on one context.
+//! points on screen in pixels. Fixed is one patch at level 64 (the lab's finest); adaptive and
+//! deviation are 4×4 to 32×32 patches, each at the loosest tess_pixels or tess_deviation
+//! whose worst on-screen error is no larger than fixed's, and the grid with the fewest
+//! triangles is compared. All drawn side by side in one run, on one context.
 
 use relief::capture::Offscreen;
 use relief::render::Output;
@@ -99,39 +99,54 @@ fn main() {
             &scene(&view, &[("tess_inner", "64"), ("tess_outer", "64")]),
         );
         row("fixed 64, 1 patch", &fixed);
-        // For each grid, the largest tess_pixels that meets fixed's worst error; the grid
-        // that needs the fewest triangles is the comparison.
-        let mut best: Option<(u32, f32, Measure)> = None;
-        for n in [8u32, 16, 32] {
-            for p in [
-                48.0f32, 32.0, 24.0, 16.0, 12.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0,
-            ] {
-                let (pixels, patches) = (p.to_string(), n.to_string());
-                let sets = [
-                    ("patches", patches.as_str()),
-                    ("tess_mode", "adaptive"),
-                    ("tess_pixels", pixels.as_str()),
-                ];
-                let m = measure(&o, &scene(&view, &sets));
-                if m.err_px <= fixed.err_px {
-                    row(&format!("adaptive {n}x{n}, tess_pixels {p}"), &m);
-                    if best.as_ref().is_none_or(|b| m.primitives < b.2.primitives) {
-                        best = Some((n, p, m));
+        let modes: [(&str, &str, &[f32]); 2] = [
+            (
+                "adaptive",
+                "tess_pixels",
+                &[
+                    48.0, 32.0, 24.0, 16.0, 12.0, 10.0, 8.0, 7.0, 6.0, 5.0, 4.5, 4.0, 3.5, 3.0,
+                    2.5, 2.0, 1.5, 1.0,
+                ],
+            ),
+            (
+                "deviation",
+                "tess_deviation",
+                &[
+                    2.0, 1.5, 1.0, 0.75, 0.6, 0.5, 0.4, 0.35, 0.3, 0.25, 0.22, 0.2, 0.18, 0.15,
+                    0.12, 0.1, 0.08, 0.06, 0.05, 0.04, 0.03, 0.02, 0.01,
+                ],
+            ),
+        ];
+        for (mode, knob, values) in modes {
+            // For each grid, the loosest knob value that meets fixed's worst error; the grid
+            // that needs the fewest triangles is the comparison.
+            let mut best: Option<(u32, f32, Measure)> = None;
+            for n in [4u32, 8, 16, 32] {
+                for &v in values {
+                    let (value, patches) = (v.to_string(), n.to_string());
+                    let sets = [
+                        ("patches", patches.as_str()),
+                        ("tess_mode", mode),
+                        (knob, value.as_str()),
+                    ];
+                    let m = measure(&o, &scene(&view, &sets));
+                    if m.err_px <= fixed.err_px {
+                        row(&format!("{mode} {n}x{n}, {knob} {v}"), &m);
+                        if best.as_ref().is_none_or(|b| m.primitives < b.2.primitives) {
+                            best = Some((n, v, m));
+                        }
+                        break;
                     }
-                    break;
                 }
             }
-        }
-        match best {
-            Some((n, p, m)) => {
-                println!("  best: {n}x{n} patches at tess_pixels {p}");
-                println!(
-                    "  adaptive / fixed at equal worst error: {:.2} of the triangles, {:.2} of the gpu time",
+            match best {
+                Some((n, v, m)) => println!(
+                    "  {mode} / fixed at equal worst error: {:.2} of the triangles, {:.2} of the gpu time ({n}x{n} patches, {knob} {v})",
                     m.primitives as f64 / fixed.primitives as f64,
                     m.gpu_ms / fixed.gpu_ms
-                );
+                ),
+                None => println!("  {mode}: no {knob} in the list reaches fixed 64's worst error"),
             }
-            None => println!("  no tess_pixels down to 1 reaches fixed 64's worst error"),
         }
     }
 }

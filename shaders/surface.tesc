@@ -1,7 +1,8 @@
 #version 410 core
 // Passes the four corners through and sets the tessellation levels (E1): the fixed levels
-// of the keys, or adaptive ones from each edge's length on screen (README, Tessellation you
-// can see).
+// of the keys, adaptive ones from each edge's length on screen, or deviation ones from how
+// far each edge's chords would leave the displaced curve on screen (README, Tessellation
+// you can see).
 layout(vertices = 4) out;
 
 #include "surface_common.glsl"
@@ -9,8 +10,9 @@ layout(vertices = 4) out;
 uniform float uTessInner;
 uniform float uTessOuter;
 
-uniform bool uAdaptive;
+uniform int uTessMode;          // 0 fixed, 1 adaptive, 2 deviation (scene::TessMode)
 uniform float uTessPixels;      // adaptive: the target edge length in logical pixels
+uniform float uTessDeviation;   // deviation: the most a chord may leave the curve, in pixels
 uniform mat4 uModel;
 uniform mat4 uLevelViewProj;    // the centre eye's, so both stereo eyes get the same levels
 uniform vec2 uLevelViewport;    // the full target, in logical pixels
@@ -41,16 +43,46 @@ float edgeLevel(vec4 a, vec4 b) {
     return clamp(screenLength(a, b) / uTessPixels, 1.0, 64.0);
 }
 
+// A patch corner in clip space, displaced like the evaluation stage displaces it.
+vec4 toClip(vec4 corner) {
+    return uLevelViewProj * vec4(surfacePoint((uModel * corner).xy), 1.0);
+}
+
+// The fewest segments whose chords stay within uTessDeviation pixels of the displaced curve
+// between corners a and b, on screen. Over EDGE_STEPS samples (step s = 1/EDGE_STEPS of the
+// edge) the curve's second difference d is its second derivative times s², and a chord over
+// 1/n of the edge leaves the curve by at most |c''| / (8 n²) at the same (x, y), so
+// n = sqrt(d / (8 s² · uTessDeviation)). d is taken in clip space and projected at the
+// middle sample, so a flat surface, whose clip-space samples lie evenly on a line, gets no
+// levels from perspective alone. Like edgeLevel, from the two endpoints only.
+float deviationLevel(vec4 a, vec4 b) {
+    vec4 p0 = toClip(a);
+    vec4 p1 = toClip(mix(a, b, 1.0 / float(EDGE_STEPS)));
+    float d = 0.0;
+    for (int k = 2; k <= EDGE_STEPS; ++k) {
+        vec4 p2 = toClip(mix(a, b, float(k) / float(EDGE_STEPS)));
+        vec4 dd = p0 - 2.0 * p1 + p2;
+        float w = max(p1.w, 1e-3);
+        // The world-space difference's image on screen, to first order: (dd.xy - ndc·dd.w) / w.
+        vec2 onScreenDiff = (dd.xy - p1.xy / w * dd.w) / w * 0.5 * uLevelViewport;
+        d = max(d, length(onScreenDiff));
+        p0 = p1;
+        p1 = p2;
+    }
+    float s2 = 1.0 / float(EDGE_STEPS * EDGE_STEPS);
+    return clamp(ceil(sqrt(d / (8.0 * s2 * uTessDeviation))), 1.0, 64.0);
+}
+
 void main() {
     gl_out[gl_InvocationID].gl_Position = gl_in[gl_InvocationID].gl_Position;
     if (gl_InvocationID == 0) {
-        if (uAdaptive) {
-            vec4 c0 = gl_in[0].gl_Position;
-            vec4 c1 = gl_in[1].gl_Position;
-            vec4 c2 = gl_in[2].gl_Position;
-            vec4 c3 = gl_in[3].gl_Position;
-            // Outer level i is the edge u = 0, v = 0, u = 1, v = 1; each runs left to right
-            // or bottom to top, as the neighbour's same edge does.
+        vec4 c0 = gl_in[0].gl_Position;
+        vec4 c1 = gl_in[1].gl_Position;
+        vec4 c2 = gl_in[2].gl_Position;
+        vec4 c3 = gl_in[3].gl_Position;
+        // Outer level i is the edge u = 0, v = 0, u = 1, v = 1; each runs left to right or
+        // bottom to top, as the neighbour's same edge does.
+        if (uTessMode == 1) {
             float left = edgeLevel(c0, c3);
             float bottom = edgeLevel(c0, c1);
             float right = edgeLevel(c1, c2);
@@ -62,6 +94,19 @@ void main() {
             float inner = max(max(left, right), max(bottom, top));
             gl_TessLevelInner[0] = inner;
             gl_TessLevelInner[1] = inner;
+        } else if (uTessMode == 2) {
+            float left = deviationLevel(c0, c3);
+            float bottom = deviationLevel(c0, c1);
+            float right = deviationLevel(c1, c2);
+            float top = deviationLevel(c3, c2);
+            gl_TessLevelOuter[0] = left;
+            gl_TessLevelOuter[1] = bottom;
+            gl_TessLevelOuter[2] = right;
+            gl_TessLevelOuter[3] = top;
+            // Each direction as fine as its own edges need: inner 0 cuts along u (the bottom
+            // and top edges), inner 1 along v, so a surface curved one way is cut one way.
+            gl_TessLevelInner[0] = max(bottom, top);
+            gl_TessLevelInner[1] = max(left, right);
         } else {
             gl_TessLevelInner[0] = uTessInner;
             gl_TessLevelInner[1] = uTessInner;

@@ -224,6 +224,10 @@ fn tessellation_line(scene: &Scene) -> String {
             "tessellation adaptive, {} px per edge, {grid}",
             scene.tess_pixels
         ),
+        TessMode::Deviation => format!(
+            "tessellation deviation, chords within {} px, {grid}",
+            scene.tess_deviation
+        ),
     }
 }
 

@@ -1,6 +1,6 @@
 //! Tessellation you can see (README): the heat view's colours against the CPU's triangle areas,
-//! and adaptive levels over a grid of patches without a crack at the seams, with a control
-//! that breaks the shared-edge rule and must show cracks.
+//! and adaptive and deviation levels over a grid of patches without a crack at the seams,
+//! with a control that breaks the shared-edge rule and must show cracks.
 
 mod common;
 
@@ -194,14 +194,21 @@ const VIEWS: [[&str; 3]; 5] = [
     ["camera_dist=16", "camera_phi=55", "camera_theta=200"],
 ];
 
-fn adaptive_scene(view: &[&str], pixels: &str) -> Scene {
+/// The sombrero on 8×8 patches from `view`, in the mode that `knob` (tess_pixels=P or
+/// tess_deviation=D) belongs to.
+fn adaptive_scene(view: &[&str], knob: &str) -> Scene {
+    let mode = if knob.starts_with("tess_deviation") {
+        "tess_mode=deviation"
+    } else {
+        "tess_mode=adaptive"
+    };
     let mut sets = vec![
         "function=sombrero",
         "z_scale=1",
         "patches=8",
-        "tess_mode=adaptive",
+        mode,
         "axes=false",
-        pixels,
+        knob,
     ];
     sets.extend_from_slice(view);
     scene(600, 400, "", &sets)
@@ -232,11 +239,16 @@ impl Loader for Mutated {
 }
 
 #[test]
-fn adaptive_patches_leave_no_crack_at_the_seams() {
+fn adaptive_and_deviation_patches_leave_no_crack_at_the_seams() {
     let mut o = offscreen();
     let mut total = 0usize;
     for view in VIEWS {
-        for pixels in ["tess_pixels=8", "tess_pixels=32"] {
+        for pixels in [
+            "tess_pixels=8",
+            "tess_pixels=32",
+            "tess_deviation=0.25",
+            "tess_deviation=2",
+        ] {
             let s = adaptive_scene(&view, pixels);
             let pos = floats(&o, &s, Output::Position);
             let covered = pos.pixels().filter(|p| p[3] > 0.0).count();

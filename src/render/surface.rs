@@ -3,7 +3,7 @@
 use super::{Kind, Output, Renderer};
 use crate::gpu::{Gpu, Program};
 use crate::scene::camera::{self, Eye};
-use crate::scene::{self, tess, Scene, TessMode, View};
+use crate::scene::{self, tess, Scene, View};
 use glam::{Mat4, Vec3, Vec4};
 
 /// Where one eye draws: its matrices, its viewport and the whole target, in device pixels.
@@ -112,15 +112,17 @@ impl Renderer {
         gpu.clip_planes(false);
     }
 
-    /// The levels' uniforms (surface.vert, surface.tesc): the patch grid, and fixed or
-    /// adaptive levels. Adaptive levels come from the centre eye over the whole target, so
-    /// both stereo eyes draw the same triangles.
+    /// The levels' uniforms (surface.vert, surface.tesc): the patch grid, and fixed, adaptive
+    /// or deviation levels (surface.tesc reads uTessMode as the TessMode's index). Adaptive
+    /// and deviation levels come from the centre eye over the whole target, so both stereo
+    /// eyes draw the same triangles.
     fn set_tessellation(&self, p: &Program, scene: &Scene, eye: &EyeFrame) {
         p.set_i32("uPatches", scene.patches.max(1) as i32);
         p.set_f32("uTessInner", scene.tess_inner as f32);
         p.set_f32("uTessOuter", scene.tess_outer as f32);
-        p.set_bool("uAdaptive", scene.tess_mode == TessMode::Adaptive);
+        p.set_i32("uTessMode", scene.tess_mode as i32);
         p.set_f32("uTessPixels", scene.tess_pixels);
+        p.set_f32("uTessDeviation", scene.tess_deviation);
         let (lw, lh) = scene.logical_size(eye.target.0, eye.target.1);
         let centre = camera::projection(lw, lh, Eye::Mono) * eye.view;
         p.set_mat4("uLevelViewProj", &centre);

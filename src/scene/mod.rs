@@ -158,6 +158,8 @@ pub struct Scene {
     pub tess_mode: TessMode,
     /// Adaptive mode's target edge length in logical pixels.
     pub tess_pixels: f32,
+    /// Deviation mode's most a chord may leave the curve, in logical pixels.
+    pub tess_deviation: f32,
     pub view: View,
     /// facteurZ.
     pub z_scale: f32,
@@ -203,6 +205,7 @@ impl Default for Scene {
             patches: 1,
             tess_mode: TessMode::Fixed,
             tess_pixels: tess::TESS_PIXELS_DEFAULT,
+            tess_deviation: tess::TESS_DEVIATION_DEFAULT,
             view: View::Shaded,
             z_scale: 1.0,
             function: 1,
@@ -382,12 +385,7 @@ impl Scene {
                     View::Heat => View::Shaded,
                 }
             }
-            Key::Char('a') => {
-                self.tess_mode = match self.tess_mode {
-                    TessMode::Fixed => TessMode::Adaptive,
-                    TessMode::Adaptive => TessMode::Fixed,
-                }
-            }
+            Key::Char('a') => self.tess_mode = self.tess_mode.next(),
             Key::Char('m') => self.patches = tess::next_patches(self.patches),
             Key::Space => self.paused = !self.paused,
             Key::Char(_) => {}

@@ -5,7 +5,11 @@
 pub const PATCHES_MAX: u32 = 64;
 /// `tess_pixels`: the adaptive target edge length in pixels, its default and range.
 pub const TESS_PIXELS_DEFAULT: f32 = 8.0;
-pub const TESS_PIXELS_RANGE: (f32, f32) = (1.0, 64.0);
+pub const TESS_PIXELS_RANGE: (f64, f64) = (1.0, 64.0);
+/// `tess_deviation`: the most a deviation-mode chord may leave the displaced curve, in
+/// logical pixels on screen; its default and range.
+pub const TESS_DEVIATION_DEFAULT: f32 = 0.25;
+pub const TESS_DEVIATION_RANGE: (f64, f64) = (0.01, 16.0);
 
 /// How the tessellation levels are chosen (`tess_mode`, key a).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -16,11 +20,20 @@ pub enum TessMode {
     /// Each patch edge's outer level is its projected length in pixels divided by
     /// `tess_pixels`, in 1..64; the inner levels are the largest of the patch's edges.
     Adaptive,
+    /// Each patch edge's outer level is the fewest segments whose chords stay within
+    /// `tess_deviation` pixels of the displaced curve on screen, in 1..64; each inner level
+    /// is the larger of the two edges that run its way. Levels follow curvature, not length.
+    Deviation,
 }
 
 impl TessMode {
-    pub const NAMES: &'static [&'static str] = &["fixed", "adaptive"];
-    pub const ALL: [TessMode; 2] = [TessMode::Fixed, TessMode::Adaptive];
+    pub const NAMES: &'static [&'static str] = &["fixed", "adaptive", "deviation"];
+    pub const ALL: [TessMode; 3] = [TessMode::Fixed, TessMode::Adaptive, TessMode::Deviation];
+
+    /// The key a's cycle: fixed → adaptive → deviation → fixed.
+    pub fn next(self) -> TessMode {
+        TessMode::ALL[(self as usize + 1) % TessMode::ALL.len()]
+    }
 }
 
 /// What the colour image shows (`view`, key h).

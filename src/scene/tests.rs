@@ -57,9 +57,8 @@ fn quit_reload_and_added_keys_are_effects() {
 #[test]
 fn toggles_flip_and_flip_back() {
     type Field = fn(&Scene) -> bool;
-    let cases: [(&str, Field); 9] = [
+    let cases: [(&str, Field); 8] = [
         ("h", |s| s.view == View::Heat),
-        ("a", |s| s.tess_mode == TessMode::Adaptive),
         ("x", |s| s.axes),
         ("p", |s| s.light_positional),
         ("w", |s| s.local_viewer),
@@ -76,6 +75,18 @@ fn toggles_flip_and_flip_back() {
             before,
             "{key} twice"
         );
+    }
+}
+
+#[test]
+fn a_cycles_fixed_adaptive_deviation() {
+    assert_eq!(Scene::default().tess_mode, TessMode::Fixed);
+    assert_eq!(pressed("a").tess_mode, TessMode::Adaptive);
+    assert_eq!(pressed("a a").tess_mode, TessMode::Deviation);
+    assert_eq!(pressed("a a a").tess_mode, TessMode::Fixed);
+    // The uniform surface.tesc reads is the mode's index in NAMES.
+    for (i, m) in TessMode::ALL.iter().enumerate() {
+        assert_eq!(*m as usize, i);
     }
 }
 

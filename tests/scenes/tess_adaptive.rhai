@@ -1,6 +1,6 @@
 // Adaptive tessellation (README, Tessellation you can see): each patch edge's level is its
 // length on screen divided by tess_pixels, so the triangle count falls as the camera moves
-// away, and rises as tess_pixels shrinks. Key a toggles fixed ↔ adaptive.
+// away, and rises as tess_pixels shrinks. Key a: fixed → adaptive → deviation → fixed.
 set("function", "sombrero");
 set("patches", 8);
 press("a");
@@ -52,5 +52,6 @@ set("view", "heat");
 screenshot("adaptive-heat-near");
 wait(0.1);
 press("a");
-at(0, || assert(get("tess_mode") == "fixed", "a again: fixed"));
+press("a");
+at(0, || assert(get("tess_mode") == "fixed", "a twice more: deviation, then fixed"));
 screenshot("fixed-heat-near");

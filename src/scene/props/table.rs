@@ -77,7 +77,7 @@ pub(super) const PROPS: &[Prop] = &[
         name: "tess_mode",
         access: Access::Choice {
             names: TessMode::NAMES,
-            expected: "fixed or adaptive",
+            expected: "fixed, adaptive or deviation",
             get: |s| s.tess_mode as usize,
             set: |s, i| s.tess_mode = TessMode::ALL[i],
         },
@@ -85,12 +85,17 @@ pub(super) const PROPS: &[Prop] = &[
     Prop {
         name: "tess_pixels",
         access: Access::Float {
-            range: (
-                tess::TESS_PIXELS_RANGE.0 as f64,
-                tess::TESS_PIXELS_RANGE.1 as f64,
-            ),
+            range: tess::TESS_PIXELS_RANGE,
             get: |s| s.tess_pixels as f64,
             set: |s, v| s.tess_pixels = v as f32,
+        },
+    },
+    Prop {
+        name: "tess_deviation",
+        access: Access::Float {
+            range: tess::TESS_DEVIATION_RANGE,
+            get: |s| s.tess_deviation as f64,
+            set: |s, v| s.tess_deviation = v as f32,
         },
     },
     Prop {
