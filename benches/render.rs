@@ -73,9 +73,11 @@ fn main() {
     baseline.draw(gpu, &target);
     let b = fb.read_rgba8();
     let differ = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
-    println!(
-        "same image from both: {} ({differ} pixels differ)",
-        if differ == 0 { "yes" } else { "NO" }
+    println!("same image from both: {differ} pixels differ");
+    // A baseline that draws something else prices nothing: stop rather than print a ratio.
+    assert_eq!(
+        differ, 0,
+        "the baseline no longer draws the renderer's frame"
     );
     baseline.destroy(gpu);
     let (o, b) = (median(ours), median(bare));

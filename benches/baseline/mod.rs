@@ -36,6 +36,9 @@ pub fn setup(loader: &dyn Loader, scene: &Scene) -> Result<Setup, String> {
     set(Surface, "uProj", Uniform::Mat4(proj));
     set(Surface, "uTessInner", Uniform::F32(scene.tess_inner as f32));
     set(Surface, "uTessOuter", Uniform::F32(scene.tess_outer as f32));
+    // One patch at the fixed levels (scene::TessMode::Fixed is 0), as the default scene has.
+    set(Surface, "uPatches", Uniform::I32(scene.patches as i32));
+    set(Surface, "uTessMode", Uniform::I32(scene.tess_mode as i32));
     set(
         Surface,
         "uFunction",
