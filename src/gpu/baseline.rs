@@ -71,7 +71,10 @@ pub struct Baseline {
     lights: [Vec3; 2],
 }
 
-fn compile(gl: &glow::Context, stages: &[(Stage, String)]) -> Result<glow::Program, String> {
+pub(super) fn compile(
+    gl: &glow::Context,
+    stages: &[(Stage, String)],
+) -> Result<glow::Program, String> {
     // SAFETY: object creation on the current context; failures return before use.
     unsafe {
         let program = gl.create_program()?;

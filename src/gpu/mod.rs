@@ -10,6 +10,8 @@ pub mod framebuffer;
 pub mod headless;
 pub mod mesh;
 pub mod program;
+#[cfg(feature = "bench")]
+pub mod prototype;
 pub mod query;
 pub mod readback;
 pub mod texture;
