@@ -92,9 +92,11 @@ t=$(now)
 # exe first.
 x86_64-w64-mingw32-gcc -shared -O2 -Wall -o "$OUT/bcryptprimitives.dll" \
     scripts/windows/bcryptprimitives.c -ladvapi32
-# The Linux relief renders the reference frames the Windows shot is compared with (after
-# `cargo test` in .ci/run this is already built).
-cargo build --quiet --bin relief
+# The Linux relief renders the reference frames the Windows shot is compared with. Built as
+# an integration test's binary, with the features `cargo test` unifies, so after `cargo test`
+# in .ci/run it is already there (a plain `cargo build --bin relief` rebuilt dependencies
+# with other features and relinked it: 40 s).
+cargo test --quiet --no-run --test cli
 LINUX_RELIEF=$TARGET_DIR/debug/relief
 timed_phase "build stub DLL + Linux relief" "$(secs "$t")"
 
