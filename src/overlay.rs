@@ -206,8 +206,8 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
         });
 }
 
-/// The levels as the key table sets them: fixed inner/outer, or adaptive with its target edge
-/// length; and the patch grid.
+/// The levels as the key table sets them: fixed inner/outer, adaptive with its target edge
+/// length, or deviation with its chord tolerance; and the patch grid.
 fn tessellation_line(scene: &Scene) -> String {
     let n = scene.patches;
     let grid = if n == 1 {
