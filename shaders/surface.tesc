@@ -103,10 +103,15 @@ void main() {
             gl_TessLevelOuter[1] = bottom;
             gl_TessLevelOuter[2] = right;
             gl_TessLevelOuter[3] = top;
-            // Each direction as fine as its own edges need: inner 0 cuts along u (the bottom
-            // and top edges), inner 1 along v, so a surface curved one way is cut one way.
-            gl_TessLevelInner[0] = max(bottom, top);
-            gl_TessLevelInner[1] = max(left, right);
+            // Each direction as fine as its own edges and its middle line need: inner 0 cuts
+            // along u (the bottom and top edges, and the line v = ½ between them), inner 1
+            // along v, so a surface curved one way is cut one way, and a bump inside the
+            // patch that its edges miss is seen by a middle line through it. The inner
+            // levels need no neighbour's agreement, so they may look inside.
+            float alongU = deviationLevel(mix(c0, c3, 0.5), mix(c1, c2, 0.5));
+            float alongV = deviationLevel(mix(c0, c1, 0.5), mix(c3, c2, 0.5));
+            gl_TessLevelInner[0] = max(max(bottom, top), alongU);
+            gl_TessLevelInner[1] = max(max(left, right), alongV);
         } else {
             gl_TessLevelInner[0] = uTessInner;
             gl_TessLevelInner[1] = uTessInner;

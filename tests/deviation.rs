@@ -52,9 +52,10 @@ fn quad_triangles(outer: [u32; 4], inner: [u32; 2]) -> u64 {
     2 * a * b + sum + 2 * a + 2 * b
 }
 
-/// The triangles deviation mode should draw for `s`, from the CPU's levels: the lowest and
-/// highest counts, where a level within 1e-4 of a whole number may round either way on the
-/// GPU's floats.
+/// The triangles deviation mode should draw for `s`, from the CPU's levels (each inner level
+/// the largest of its two edges and the patch's middle line that runs its way): the lowest
+/// and highest counts, where a level within 1e-4 of a whole number may round either way on
+/// the GPU's floats.
 fn expected_triangles(s: &Scene) -> (u64, u64) {
     let (w, h) = s.viewport;
     let size = DVec2::new(w as f64, h as f64);
@@ -82,9 +83,13 @@ fn expected_triangles(s: &Scene) -> (u64, u64) {
                 deviation_level(s, vp, size, c1, c2), // right, u = 1
                 deviation_level(s, vp, size, c3, c2), // top, v = 1
             ];
+            // The middle lines v = ½ (along u) and u = ½ (along v), for the inner levels.
+            let along_u = deviation_level(s, vp, size, (c0 + c3) / 2.0, (c1 + c2) / 2.0);
+            let along_v = deviation_level(s, vp, size, (c0 + c1) / 2.0, (c3 + c2) / 2.0);
             for (slack, total) in [(-1e-4, &mut lo), (1e-4, &mut hi)] {
                 let o = levels.map(|l| round(l, slack));
-                *total += quad_triangles(o, [o[1].max(o[3]), o[0].max(o[2])]);
+                let (mu, mv) = (round(along_u, slack), round(along_v, slack));
+                *total += quad_triangles(o, [o[1].max(o[3]).max(mu), o[0].max(o[2]).max(mv)]);
             }
         }
     }
@@ -188,10 +193,10 @@ fn far_away_deviation_needs_half_the_triangles_of_fixed_64_for_its_error() {
     let fixed_err = worst_error_px(&o, &fixed);
     let fixed_n = drawn_triangles(&o, &fixed);
     assert_eq!(fixed_n, 2 * 64 * 64, "E1 at level 64");
-    let dev = deviation_scene("sombrero", &view, &["patches=8", "tess_deviation=0.2"]);
+    let dev = deviation_scene("sombrero", &view, &["patches=16", "tess_deviation=0.2"]);
     let dev_err = worst_error_px(&o, &dev);
     let dev_n = drawn_triangles(&o, &dev);
-    eprintln!("fixed 64: {fixed_n} triangles, {fixed_err:.3} px; deviation 0.2 on 8×8: {dev_n}, {dev_err:.3} px");
+    eprintln!("fixed 64: {fixed_n} triangles, {fixed_err:.3} px; deviation 0.2 on 16×16: {dev_n}, {dev_err:.3} px");
     assert!(
         dev_err <= fixed_err,
         "deviation's worst error {dev_err} px is above fixed 64's {fixed_err} px"

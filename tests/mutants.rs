@@ -199,15 +199,22 @@ const MUTANTS: &[Mutant] = &[
     Mutant {
         name: "deviation: an inner level from all four edges (a surface bent one way cut both ways)",
         file: "surface.tesc",
-        from: "gl_TessLevelInner[1] = max(left, right);",
-        to: "gl_TessLevelInner[1] = max(max(left, right), max(bottom, top));",
+        from: "gl_TessLevelInner[1] = max(max(left, right), alongV);",
+        to: "gl_TessLevelInner[1] = max(max(max(left, right), max(bottom, top)), alongV);",
         suspects: &["tess_deviation"],
     },
     Mutant {
         name: "deviation: the inner levels' directions swapped",
         file: "surface.tesc",
-        from: "gl_TessLevelInner[0] = max(bottom, top);",
-        to: "gl_TessLevelInner[0] = max(left, right);",
+        from: "gl_TessLevelInner[0] = max(max(bottom, top), alongU);",
+        to: "gl_TessLevelInner[0] = max(max(left, right), alongV);",
+        suspects: &["tess_deviation"],
+    },
+    Mutant {
+        name: "deviation: the patch's middle lines ignored (a bump inside a patch missed)",
+        file: "surface.tesc",
+        from: "gl_TessLevelInner[1] = max(max(left, right), alongV);",
+        to: "gl_TessLevelInner[1] = max(left, right);",
         suspects: &["tess_deviation"],
     },
     Mutant {

@@ -22,7 +22,8 @@ pub enum TessMode {
     Adaptive,
     /// Each patch edge's outer level is the fewest segments whose chords stay within
     /// `tess_deviation` pixels of the displaced curve on screen, in 1..64; each inner level
-    /// is the larger of the two edges that run its way. Levels follow curvature, not length.
+    /// is the largest of the two edges and the patch's middle line that run its way. Levels
+    /// follow curvature, not length.
     Deviation,
 }
 

@@ -1,7 +1,8 @@
 // Deviation tessellation (README, Tessellation you can see): each patch edge gets the fewest
 // segments whose chords stay within tess_deviation pixels of the displaced curve on screen,
-// and each inner level follows the two edges that run its way. Key a: fixed → adaptive →
-// deviation. tests/deviation.rs checks the counts against the CPU's levels.
+// and each inner level follows the two edges and the middle line that run its way.
+// Key a: fixed → adaptive → deviation. tests/deviation.rs checks the counts against the
+// CPU's levels.
 fn wave(x, y) { 0.4 * sin(3.0 * x) }
 fn egg_box(x, y) { 0.4 * sin(3.0 * x) + 0.4 * sin(3.0 * y) }
 surface("wave", wave);
@@ -32,6 +33,16 @@ at(0, || {
     let egg = get("primitives");
     assert(wave > 2 * 64, `the wave is not flat: ${wave} triangles`);
     assert(2 * wave < egg, `wave ${wave}, egg box ${egg} triangles`);
+});
+at(0, || {
+    // One patch: its edges run along the sombrero's brim, nearly straight, but the patch's
+    // middle lines cross the peak, which needs the top level 64: the inner grid alone has
+    // 2 (64 - 2)² triangles.
+    set("function", "sombrero");
+    set("patches", 1);
+    let one = get("primitives");
+    assert(one >= 2 * 62 * 62, `one patch: ${one} triangles, the peak inside was missed`);
+    set("patches", 8);
 });
 at(0, || {
     set("function", "sombrero");
