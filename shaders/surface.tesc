@@ -73,52 +73,68 @@ float deviationLevel(vec4 a, vec4 b) {
     return clamp(ceil(sqrt(d / (8.0 * s2 * uTessDeviation))), 1.0, 64.0);
 }
 
+// Each invocation follows one line of the patch, the four run side by side: invocation i
+// levels outer edge i, and in deviation mode invocations 0 and 1 also a middle line.
+// Invocation 0 gathers them after the barrier.
+out float tcsEdge[];
+out float tcsMiddle[];
+
 void main() {
     gl_out[gl_InvocationID].gl_Position = gl_in[gl_InvocationID].gl_Position;
+    vec4 c0 = gl_in[0].gl_Position;
+    vec4 c1 = gl_in[1].gl_Position;
+    vec4 c2 = gl_in[2].gl_Position;
+    vec4 c3 = gl_in[3].gl_Position;
+    // Outer level i is the edge u = 0, v = 0, u = 1, v = 1; each runs left to right or
+    // bottom to top, as the neighbour's same edge does, so both compute it alike.
+    int i = gl_InvocationID;
+    vec4 a = i == 2 ? c1 : (i == 3 ? c3 : c0);
+    vec4 b = i == 0 ? c3 : (i == 1 ? c1 : c2);
+    float level = 1.0;
+    float middle = 1.0;
+    if (uTessMode == 1) {
+        level = edgeLevel(a, b);
+    } else if (uTessMode == 2) {
+        level = deviationLevel(a, b);
+        // Invocation 0: the line v = ½, which runs along u; invocation 1: u = ½, along v.
+        if (i == 0) middle = deviationLevel(mix(c0, c3, 0.5), mix(c1, c2, 0.5));
+        if (i == 1) middle = deviationLevel(mix(c0, c1, 0.5), mix(c3, c2, 0.5));
+    }
+    tcsEdge[gl_InvocationID] = level;
+    tcsMiddle[gl_InvocationID] = middle;
+    barrier();
     if (gl_InvocationID == 0) {
-        vec4 c0 = gl_in[0].gl_Position;
-        vec4 c1 = gl_in[1].gl_Position;
-        vec4 c2 = gl_in[2].gl_Position;
-        vec4 c3 = gl_in[3].gl_Position;
-        // Outer level i is the edge u = 0, v = 0, u = 1, v = 1; each runs left to right or
-        // bottom to top, as the neighbour's same edge does.
-        if (uTessMode == 1) {
-            float left = edgeLevel(c0, c3);
-            float bottom = edgeLevel(c0, c1);
-            float right = edgeLevel(c1, c2);
-            float top = edgeLevel(c3, c2);
-            gl_TessLevelOuter[0] = left;
-            gl_TessLevelOuter[1] = bottom;
-            gl_TessLevelOuter[2] = right;
-            gl_TessLevelOuter[3] = top;
-            float inner = max(max(left, right), max(bottom, top));
-            gl_TessLevelInner[0] = inner;
-            gl_TessLevelInner[1] = inner;
-        } else if (uTessMode == 2) {
-            float left = deviationLevel(c0, c3);
-            float bottom = deviationLevel(c0, c1);
-            float right = deviationLevel(c1, c2);
-            float top = deviationLevel(c3, c2);
-            gl_TessLevelOuter[0] = left;
-            gl_TessLevelOuter[1] = bottom;
-            gl_TessLevelOuter[2] = right;
-            gl_TessLevelOuter[3] = top;
-            // Each direction as fine as its own edges and its middle line need: inner 0 cuts
-            // along u (the bottom and top edges, and the line v = ½ between them), inner 1
-            // along v, so a surface curved one way is cut one way, and a bump inside the
-            // patch that its edges miss is seen by a middle line through it. The inner
-            // levels need no neighbour's agreement, so they may look inside.
-            float alongU = deviationLevel(mix(c0, c3, 0.5), mix(c1, c2, 0.5));
-            float alongV = deviationLevel(mix(c0, c1, 0.5), mix(c3, c2, 0.5));
-            gl_TessLevelInner[0] = max(max(bottom, top), alongU);
-            gl_TessLevelInner[1] = max(max(left, right), alongV);
-        } else {
+        if (uTessMode == 0) {
             gl_TessLevelInner[0] = uTessInner;
             gl_TessLevelInner[1] = uTessInner;
             gl_TessLevelOuter[0] = uTessOuter;
             gl_TessLevelOuter[1] = uTessOuter;
             gl_TessLevelOuter[2] = uTessOuter;
             gl_TessLevelOuter[3] = uTessOuter;
+        } else {
+            float left = tcsEdge[0];
+            float bottom = tcsEdge[1];
+            float right = tcsEdge[2];
+            float top = tcsEdge[3];
+            gl_TessLevelOuter[0] = left;
+            gl_TessLevelOuter[1] = bottom;
+            gl_TessLevelOuter[2] = right;
+            gl_TessLevelOuter[3] = top;
+            if (uTessMode == 1) {
+                float inner = max(max(left, right), max(bottom, top));
+                gl_TessLevelInner[0] = inner;
+                gl_TessLevelInner[1] = inner;
+            } else {
+                // Each direction as fine as its own edges and its middle line need: inner 0
+                // cuts along u (the bottom and top edges, and the line v = ½ between them),
+                // inner 1 along v, so a surface curved one way is cut one way, and a bump
+                // inside the patch that its edges miss is seen by a middle line through it.
+                // The inner levels need no neighbour's agreement, so they may look inside.
+                float alongU = tcsMiddle[0];
+                float alongV = tcsMiddle[1];
+                gl_TessLevelInner[0] = max(max(bottom, top), alongU);
+                gl_TessLevelInner[1] = max(max(left, right), alongV);
+            }
         }
     }
 }

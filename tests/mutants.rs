@@ -178,8 +178,8 @@ const MUTANTS: &[Mutant] = &[
     Mutant {
         name: "adaptive: a seam's two sides get different levels",
         file: "surface.tesc",
-        from: "float right = edgeLevel(c1, c2);",
-        to: "float right = edgeLevel(c1, c2) + 1.0;",
+        from: "float right = tcsEdge[2];",
+        to: "float right = tcsEdge[2] + 1.0;",
         suspects: &["tess_adaptive"],
     },
     Mutant {

@@ -279,8 +279,8 @@ fn adaptive_and_deviation_patches_leave_no_crack_at_the_seams() {
     let mutated = Mutated {
         ws,
         file: "surface.tesc",
-        from: "float right = edgeLevel(c1, c2);",
-        to: "float right = edgeLevel(c1, c2) + 1.0;",
+        from: "float right = tcsEdge[2];",
+        to: "float right = tcsEdge[2] + 1.0;",
     };
     o.renderer
         .refresh_shaders(&o.headless.gpu, &mutated, false)
