@@ -10,6 +10,7 @@
 //! - `--bare OUT` is the least a tessellated screenshot takes: four small stages
 //!   (benches/shot/), one patch at level 40 at 900×600, one draw (src/gpu/prototype.rs).
 //!
+//! All three end alike, with `relief::gpu::exit_now` and their context alive.
 //! All three are timed from spawn to exit, alternating in rounds so that a busy moment hits
 //! them alike; prints medians and ratios. RELIEF_BENCH_ROUNDS sets the rounds (default 20).
 
@@ -36,7 +37,10 @@ fn bare(out: &Path) -> Result<(), String> {
     ]
     .map(|(stage, text)| (stage, text.to_string()));
     let image = prototype::frame(&headless.gpu, &sources, SIZE)?;
-    relief::capture::write_png(&image, out)
+    relief::capture::write_png(&image, out)?;
+    // Ends as `relief shot` does: the process goes with its context (main: exit_now).
+    std::mem::forget(headless);
+    Ok(())
 }
 
 /// The bare process drawing relief's default frame.
@@ -51,7 +55,9 @@ fn bare_frame(out: &Path) -> Result<(), String> {
     let fb =
         Framebuffer::new(gpu, SIZE.0, SIZE.1, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
     bare.draw(gpu, &Target::Offscreen(&fb));
-    relief::capture::write_png(&fb.read_rgba8(), out)
+    relief::capture::write_png(&fb.read_rgba8(), out)?;
+    std::mem::forget((bare, fb, headless));
+    Ok(())
 }
 
 fn run(cmd: &mut Command, out: &Path) -> Duration {
@@ -80,7 +86,7 @@ fn main() {
                 eprintln!("shot {flag}: {e}");
                 std::process::exit(1);
             }
-            return;
+            relief::gpu::exit_now(0);
         }
     }
     let rounds: usize = std::env::var("RELIEF_BENCH_ROUNDS")

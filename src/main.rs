@@ -227,7 +227,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 scene: scene.options(),
             },
             out,
-        ),
+        )
+        // The process ends right after (exit_now in main), context and all.
+        .map(std::mem::forget),
         Some(Verb::Check { paths }) => verbs::check(&root, &paths, out),
         Some(Verb::Record(args)) => verbs::record(&verbs::RecordOptions {
             root,
@@ -295,8 +297,8 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+    let code = match run(cli) {
+        Ok(()) => 0,
         Err(Failure { message, code }) => {
             for line in message.lines() {
                 if line.starts_with("relief") {
@@ -305,7 +307,9 @@ fn main() -> ExitCode {
                     eprintln!("relief: {line}");
                 }
             }
-            ExitCode::from(code)
+            code
         }
-    }
+    };
+    // Every verb has closed its files; the driver's exit handlers would only cost time.
+    relief::gpu::exit_now(code)
 }

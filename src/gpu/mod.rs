@@ -40,6 +40,26 @@ pub enum GpuError {
     },
 }
 
+/// Ends the process with `code` once a verb is done, skipping the C exit handlers.
+///
+/// A headless verb's last ~8 ms were the driver's exit handlers: LLVM's and Mesa's static
+/// destructors, registered when the GL driver was loaded, tearing down what the kernel frees
+/// with the process anyway (README, "Performance"). Everything relief writes is closed by
+/// then (each verb drops its files and children before it returns); Rust's stdout buffer is
+/// flushed here, stderr is unbuffered.
+pub fn exit_now(code: u8) -> ! {
+    use std::io::Write;
+    let _ = std::io::stdout().flush();
+    let _ = std::io::stderr().flush();
+    extern "C" {
+        // POSIX, and the Windows C runtime's as well.
+        fn _exit(status: std::ffi::c_int) -> !;
+    }
+    // SAFETY: _exit only ends the process; nothing of Rust runs after it, so no invariant
+    // can be observed broken.
+    unsafe { _exit(code.into()) }
+}
+
 /// What the driver says about itself (for logs and failure messages).
 #[derive(Clone, Debug)]
 pub struct GlInfo {

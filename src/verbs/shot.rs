@@ -64,7 +64,21 @@ fn play_to(session: &mut Session, t: f64) {
     });
 }
 
-pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
+/// What a shot drew with, handed back so that the caller decides when the GL context goes:
+/// dropping it releases the context (a test that takes many shots in one process), while
+/// `relief shot` ends the process with it alive ([`crate::gpu::exit_now`]): tearing down
+/// the context and the driver cost ~8 ms that the kernel does anyway (README, "Performance").
+#[must_use = "dropping it releases the GL context"]
+pub struct Drawn(Option<Session>);
+
+impl Drawn {
+    /// Whether a frame was drawn (false for `--print-state` alone).
+    pub fn drew(&self) -> bool {
+        self.0.is_some()
+    }
+}
+
+pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure> {
     let started = std::time::Instant::now();
     let since = |what: &str| {
         log::info!(
@@ -113,7 +127,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
                 play_to(&mut session, time);
             }
             print(&session.scene);
-            return Ok(());
+            return Ok(Drawn(None));
         }
         return Err(usage("shot: give -o OUT.png (or --print-state, --stats)"));
     }
@@ -180,7 +194,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<(), Failure> {
             let _ = writeln!(out, "{line}");
         }
     }
-    Ok(())
+    Ok(Drawn(Some(session)))
 }
 
 /// `--stats`: the counters of the frame just drawn, one `name=value` a line; the times are
