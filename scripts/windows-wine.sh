@@ -117,7 +117,7 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# A free display from :200 up (tests/e2e.rs uses :90 and up); -displayfd says when it is ready.
+# A free display from :200 up (tests/e2e/ uses :90 and up); -displayfd says when it is ready.
 for n in $(seq 200 299); do
     [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] && continue
     : > "$WORK/xvfb.ready"

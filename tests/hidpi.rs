@@ -1,6 +1,6 @@
 //! HiDPI: a window at scale factor 2 (a Retina screen, 200 % Windows scaling) shows the
 //! picture of a scale-1 window, only sharper. The real window runs under Xvfb with
-//! `WINIT_X11_SCALE_FACTOR` forced to 1 and to 2 (the harness of tests/e2e.rs, in
+//! `WINIT_X11_SCALE_FACTOR` forced to 1 and to 2 (the harness of tests/e2e/, in
 //! tests/common/x11.rs and xvfb.rs); its 1800x1200 frames, averaged 2x2 down to 900x600, must match the
 //! 900x600 ones after the same steps in logical pixels (a left-drag orbit, a right-click light
 //! move, double stereo). A headless pair checks the renderer and the captions alone.

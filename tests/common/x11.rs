@@ -1,6 +1,6 @@
 //! The window harness of the end-to-end tests: `relief` under an own Xvfb (xvfb.rs beside
 //! this file, which the including test declares as `mod xvfb`), xdotool for real X events
-//! and ImageMagick's `import` for screenshots; used by tests/e2e.rs and tests/hidpi.rs.
+//! and ImageMagick's `import` for screenshots; used by tests/e2e/ and tests/hidpi.rs.
 #![allow(dead_code)]
 
 use crate::xvfb::{stop, wait_timeout, Xvfb};

@@ -1,5 +1,5 @@
 //! An Xvfb server of a test's own, and the process helpers around it, for the suites that
-//! drive real windows (tests/e2e.rs) or need a display (tests/headless.rs).
+//! drive real windows (tests/e2e/) or need a display (tests/headless.rs).
 
 use std::io::Read;
 use std::path::Path;

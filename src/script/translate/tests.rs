@@ -1,4 +1,4 @@
-//! Unit tests of the translator's limits, each found by tests/fuzz.rs.
+//! Unit tests of the translator's limits, each found by tests/fuzz/.
 
 use super::*;
 
@@ -24,7 +24,7 @@ fn loop_error(range: &str) -> TranslateError {
 
 #[test]
 fn extreme_loop_bounds_are_an_error_not_an_overflow() {
-    // Found by tests/fuzz.rs: `hi - lo` overflowed (a panic in debug builds; in release
+    // Found by tests/fuzz/: `hi - lo` overflowed (a panic in debug builds; in release
     // it wrapped, and this loop passed the 4096 check).
     for range in [
         "-9223372036854775807..1",
@@ -38,7 +38,7 @@ fn extreme_loop_bounds_are_an_error_not_an_overflow() {
             "{range}: {e}"
         );
     }
-    // Found by tests/fuzz.rs too: GLSL ints are 32-bit, and f32 stops near 3.4e38.
+    // Found by tests/fuzz/ too: GLSL ints are 32-bit, and f32 stops near 3.4e38.
     let e = loop_error("5000000000..5000000004");
     assert!(e.message.contains("must fit a 32-bit GLSL int"), "{e}");
     let e = crate::script::Script::load("t.rhai", "surface(\"s\", |x, y| x * 1e308);").unwrap_err();
@@ -80,7 +80,7 @@ fn exponential_inlining_is_an_error_and_real_surfaces_are_far_below() {
 
 #[test]
 fn nested_loops_are_bounded_in_all_helpers_included() {
-    // Found by tests/fuzz.rs: 18 nested `for i in 0..2` (in a closure) translated, each
+    // Found by tests/fuzz/: 18 nested `for i in 0..2` (in a closure) translated, each
     // loop being short, and then the driver, unrolling them, took minutes to compile.
     let nest = |depth: usize| {
         format!(
@@ -116,7 +116,7 @@ fn nested_loops_are_bounded_in_all_helpers_included() {
 
 #[test]
 fn a_long_chain_of_calls_is_an_error_not_a_stack_overflow() {
-    // Found by tests/fuzz.rs: the translator recursed once per call, so 200 helpers
+    // Found by tests/fuzz/: the translator recursed once per call, so 200 helpers
     // overflowed a test thread's stack (an abort, not an error), and longer chains any.
     let ast = crate::script::engine(Default::default())
         .compile(chain(200))
