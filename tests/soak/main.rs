@@ -15,9 +15,17 @@
 //!
 //! `cargo test --test soak -- --nocapture` prints the timings, memory and object counts.
 //! `RELIEF_SOAK_CYCLES=N` runs another number of cycles (for a quick look; CI runs 1,000).
+//! This file holds the test; what each cycle saves, the rig and the memory counters are its
+//! modules.
 
+#[path = "../common/mod.rs"]
 mod common;
+mod harness;
+mod memory;
+mod saves;
 
+use harness::*;
+use memory::*;
 use relief::capture::Offscreen;
 use relief::gpu::{program, texture};
 use relief::live::{Live, Outcome};
@@ -26,41 +34,11 @@ use relief::scene::Scene;
 use relief::textures::shown;
 use relief::watch::{Batch, Watcher};
 use relief::workspace::Workspace;
+use saves::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
-
-type Rgb = [u8; 3];
-
-/// Counts the bytes live on the Rust heap (relief, Rhai, notify; not the driver's C heap), so
-/// the report can tell a growth of VmRSS in relief from one in Mesa.
-struct Counting;
-
-static RUST_HEAP: std::sync::atomic::AtomicIsize = std::sync::atomic::AtomicIsize::new(0);
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts sizes.
-unsafe impl std::alloc::GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        RUST_HEAP.fetch_add(layout.size() as isize, Ordering::Relaxed);
-        std::alloc::System.alloc(layout)
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        RUST_HEAP.fetch_sub(layout.size() as isize, Ordering::Relaxed);
-        std::alloc::System.dealloc(ptr, layout)
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, size: usize) -> *mut u8 {
-        RUST_HEAP.fetch_add(size as isize - layout.size() as isize, Ordering::Relaxed);
-        std::alloc::System.realloc(ptr, layout, size)
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
-fn rust_heap_kib() -> isize {
-    RUST_HEAP.load(Ordering::Relaxed) / 1024
-}
 
 const CYCLES: usize = 1000;
 /// The cycle after which resident memory is taken as the warm reference.
@@ -74,224 +52,6 @@ const PIXEL: (u32, u32) = (32, 48);
 const HEAP_GROWTH_KIB: isize = 64;
 /// How long one save may take to be delivered and handled before the test fails.
 const TIMEOUT: Duration = Duration::from_secs(10);
-
-/// A good fragment shader: the surface in one flat colour `c`, through an include.
-fn frag(c: Rgb) -> String {
-    format!(
-        "#version 410 core\n#include \"soak_tint.glsl\"\nout vec4 fragColor;\nvoid main() {{\n    fragColor = vec4(vec3({}, {}, {}) / 255.0 * tint(), 1.0);\n}}\n",
-        c[0], c[1], c[2]
-    )
-}
-
-const TINT: &str = "vec3 tint() {\n    return vec3(1.0);\n}\n";
-
-/// A distinct colour per cycle (distinct from the starting one too).
-fn colour(cycle: usize) -> Rgb {
-    [(cycle % 256) as u8, 40 + (cycle / 256) as u8 * 50, 201]
-}
-
-/// The three ways a shader save breaks, in turn.
-#[derive(Clone, Copy, Debug)]
-enum Broken {
-    /// An undeclared identifier: a compile error at line 5, column 22 of surface.frag.
-    Compile,
-    /// An include of a file that does not exist: a preprocessor error at line 2.
-    Include,
-    /// A function declared but never defined: every stage compiles, the link fails.
-    Link,
-}
-
-fn broken_frag(kind: Broken, c: Rgb) -> String {
-    let good = frag(c);
-    match kind {
-        Broken::Compile => good.replace("fragColor = vec4(", "fragColor = vec4(oops + "),
-        Broken::Include => good.replace("soak_tint.glsl", "soak_tnit.glsl"),
-        Broken::Link => good
-            .replace("out vec4", "vec3 soakUndefined();\nout vec4")
-            .replace("* tint()", "* tint() * soakUndefined()"),
-    }
-}
-
-/// Good script save `k`: one extra surface after the course's six (so the displayed one,
-/// and the frame, stay), whose formula, and so the generated GLSL, changes every time.
-fn good_script(k: usize) -> String {
-    format!("// soak save {k}\nsurface(\"soak\", |x, y| {k}.0 * 0.001 * x * y);\n")
-}
-
-/// Broken script saves, in turn: (source, line, col, part of the message).
-fn broken_script(k: usize) -> (String, usize, usize, &'static str) {
-    match k % 3 {
-        0 => (
-            format!("// soak save {k}\nsurface(\"soak\", |x, y| {{\n    let s = x;\n    s.len()\n}});\n"),
-            4,
-            6,
-            "can't be translated to GLSL",
-        ),
-        1 => (
-            format!("// soak save {k}\nsurface(\"soak\", |x, y| x +* y);\n"),
-            2,
-            0,
-            "",
-        ),
-        _ => (
-            format!("// soak save {k}\nsurface(\"soak\", |x, y| x);\nthrow \"soak {k}\";\n"),
-            3,
-            1,
-            "error: soak",
-        ),
-    }
-}
-
-/// A 16×16 texture in one colour, PNG-encoded.
-fn png(c: Rgb) -> Vec<u8> {
-    let img = image::RgbImage::from_pixel(16, 16, image::Rgb(c));
-    let mut bytes = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut bytes, image::ImageFormat::Png).unwrap();
-    bytes.into_inner()
-}
-
-/// How a file is saved: in place, or written beside the workspace and renamed over (the
-/// two families of editor saves; tests/reload.rs covers each editor's exact steps).
-fn save(dir: &Path, target: &Path, bytes: &[u8], cycle: usize) {
-    if cycle % 2 == 0 {
-        std::fs::write(target, bytes).unwrap();
-    } else {
-        let tmp = dir.join(".soak-save.tmp");
-        std::fs::write(&tmp, bytes).unwrap();
-        std::fs::rename(&tmp, target).unwrap();
-    }
-}
-
-/// VmRSS of this process, in KiB.
-fn rss_kib() -> u64 {
-    let status = std::fs::read_to_string("/proc/self/status").unwrap();
-    status
-        .lines()
-        .find_map(|l| l.strip_prefix("VmRSS:"))
-        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-        .expect("VmRSS in /proc/self/status")
-}
-
-/// GL objects as relief counts them and as the driver reports them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Objects {
-    programs: usize,
-    shaders: usize,
-    textures: usize,
-    driver_programs: usize,
-    driver_shaders: usize,
-    driver_textures: usize,
-}
-
-struct Harness {
-    dir: PathBuf,
-    ws: Workspace,
-    o: Offscreen,
-    live: Live,
-    rx: mpsc::Receiver<Batch>,
-    scene: Scene,
-    /// Per batch: first event → batch received (the debounce), and `on_batch` (reads,
-    /// compiles, links, uploads); per frame: draw and readback.
-    debounce: Vec<Duration>,
-    handle: Vec<Duration>,
-    frames: std::cell::RefCell<Vec<Duration>>,
-    _watcher: Watcher,
-}
-
-impl Harness {
-    fn new(cycles: usize) -> Harness {
-        let dir = std::env::temp_dir().join(format!("relief-soak-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        Workspace::init(&dir).unwrap();
-        std::fs::write(dir.join("shaders/soak_tint.glsl"), TINT).unwrap();
-        std::fs::write(dir.join("shaders/surface.frag"), frag([10, 20, 30])).unwrap();
-        let common::live::Rig {
-            ws,
-            o,
-            live,
-            rx,
-            scene,
-            watcher,
-        } = common::live::start(&dir, SIZE);
-        let h = Harness {
-            dir,
-            ws,
-            o,
-            live,
-            rx,
-            scene,
-            // Room for every cycle up front: the Rust heap then holds only what relief holds.
-            debounce: Vec::with_capacity(2 * cycles),
-            handle: Vec::with_capacity(2 * cycles),
-            frames: std::cell::RefCell::new(Vec::with_capacity(2 * cycles)),
-            _watcher: watcher,
-        };
-        assert_eq!(h.pixel(), [10, 20, 30], "the starting shader is live");
-        h
-    }
-
-    fn pixel(&self) -> Rgb {
-        let t = Instant::now();
-        let img = self.o.color(&self.scene).unwrap();
-        self.frames.borrow_mut().push(t.elapsed());
-        let p = img.get_pixel(PIXEL.0, PIXEL.1);
-        [p[0], p[1], p[2]]
-    }
-
-    /// Handles watcher batches, as the window's event loop does, until `done` says the save
-    /// has been handled. Returns how many batches that took.
-    fn handle_until(&mut self, what: &str, done: impl Fn(&Outcome, &Live) -> bool) -> usize {
-        let end = Instant::now() + TIMEOUT;
-        let mut batches = 0;
-        loop {
-            let left = end
-                .checked_duration_since(Instant::now())
-                .unwrap_or_else(|| {
-                    panic!(
-                        "timed out waiting for {what}; status {:?}",
-                        self.live.status
-                    )
-                });
-            let Ok(batch) = self.rx.recv_timeout(left) else {
-                continue;
-            };
-            batches += 1;
-            let received = Instant::now();
-            self.debounce.push(received - batch.first_event);
-            let gpu = &self.o.headless.gpu;
-            let outcome = self
-                .live
-                .on_batch(&batch, gpu, &mut self.o.renderer, &mut self.ws);
-            self.handle.push(received.elapsed());
-            if done(&outcome, &self.live) {
-                return batches;
-            }
-        }
-    }
-
-    fn objects(&self) -> Objects {
-        let gpu = self.o.gpu();
-        let (driver_programs, driver_shaders) = program::driver_counts(gpu);
-        Objects {
-            programs: program::LIVE_PROGRAMS.load(Ordering::Relaxed),
-            shaders: program::LIVE_SHADERS.load(Ordering::Relaxed),
-            textures: texture::LIVE_TEXTURES.load(Ordering::Relaxed),
-            driver_programs,
-            driver_shaders,
-            driver_textures: texture::driver_count(gpu),
-        }
-    }
-
-    fn surface_hash_on_disk(&self) -> u64 {
-        Sources::assemble(&self.ws, Kind::Surface).unwrap().hash
-    }
-}
-
-impl Drop for Harness {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
 
 fn rebuilt(o: &Outcome) -> bool {
     matches!(o.shaders, Some(Refresh::Rebuilt { .. }))
