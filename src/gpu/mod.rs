@@ -42,11 +42,12 @@ pub enum GpuError {
 
 /// Ends the process with `code` once a verb is done, skipping the C exit handlers.
 ///
-/// A headless verb's last ~8 ms were the driver's exit handlers: LLVM's and Mesa's static
-/// destructors, registered when the GL driver was loaded, tearing down what the kernel frees
-/// with the process anyway (README, "Performance"). Everything relief writes is closed by
-/// then (each verb drops its files and children before it returns); Rust's stdout buffer is
-/// flushed here, stderr is unbuffered.
+/// The driver's exit handlers (LLVM's and Mesa's static destructors, registered when the
+/// GL driver was loaded) and its teardown free what the kernel frees with the process
+/// anyway; skipping both took a shot's end, PNG written to process gone, from 9.7 to 7.2 ms
+/// (README, "Performance"). Everything relief writes is closed by then (each verb drops its
+/// files and children before it returns); Rust's stdout buffer is flushed here, stderr is
+/// unbuffered.
 pub fn exit_now(code: u8) -> ! {
     use std::io::Write;
     let _ = std::io::stdout().flush();
