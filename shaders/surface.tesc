@@ -17,9 +17,14 @@ uniform mat4 uModel;
 uniform mat4 uLevelViewProj;    // the centre eye's, so both stereo eyes get the same levels
 uniform vec2 uLevelViewport;    // the full target, in logical pixels
 
-// A patch corner on screen, in pixels: displaced like the evaluation stage displaces it.
+// A patch corner in clip space, displaced like the evaluation stage displaces it.
+vec4 toClip(vec4 corner) {
+    return uLevelViewProj * vec4(surfacePoint((uModel * corner).xy), 1.0);
+}
+
+// A patch corner on screen, in pixels.
 vec2 onScreen(vec4 corner) {
-    vec4 clip = uLevelViewProj * vec4(surfacePoint((uModel * corner).xy), 1.0);
+    vec4 clip = toClip(corner);
     return clip.xy / max(clip.w, 1e-3) * 0.5 * uLevelViewport;
 }
 
@@ -41,11 +46,6 @@ float screenLength(vec4 a, vec4 b) {
 // An edge's level from its two endpoints only, so the two patches that share it agree.
 float edgeLevel(vec4 a, vec4 b) {
     return clamp(screenLength(a, b) / uTessPixels, 1.0, 64.0);
-}
-
-// A patch corner in clip space, displaced like the evaluation stage displaces it.
-vec4 toClip(vec4 corner) {
-    return uLevelViewProj * vec4(surfacePoint((uModel * corner).xy), 1.0);
 }
 
 // The fewest segments whose chords stay within uTessDeviation pixels of the displaced curve
