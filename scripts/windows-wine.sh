@@ -86,12 +86,25 @@ profile_flag=()
 [ "$PROFILE" = debug ] || profile_flag=(--profile "$PROFILE")
 cargo build --quiet "${profile_flag[@]}" --target "$TRIPLE" --bin relief
 timed_phase "build relief.exe ($PROFILE)" "$(secs "$t")"
+# Test binaries that make WGL contexts in-process, on libtest's threads, several at once:
+# the hidden-window backend per thread (tests/contexts.rs makes and drops a hundred), and
+# the renderer through it. Always the debug profile (that of cargo test).
+t=$(now)
+GL_TESTS=(contexts render stats)
+test_flags=()
+for name in "${GL_TESTS[@]}"; do test_flags+=(--test "$name"); done
+mapfile -t TEST_EXES < <(cargo test --quiet --target "$TRIPLE" --no-run "${test_flags[@]}" \
+    --message-format=json | sed -n 's/.*"executable":"\([^"]*\/deps\/[^"]*\)".*/\1/p')
+timed_phase "build test binaries (${GL_TESTS[*]})" "$(secs "$t")"
 t=$(now)
 # Rust's std imports ProcessPrng from bcryptprimitives.dll, which Wine 8 lacks; our stub
 # forwards it to RtlGenRandom (see the comment in the C file). The loader looks beside the
 # exe first.
 x86_64-w64-mingw32-gcc -shared -O2 -Wall -o "$OUT/bcryptprimitives.dll" \
     scripts/windows/bcryptprimitives.c -ladvapi32
+# The test binaries live in deps/ of the debug profile.
+mkdir -p "$TARGET_DIR/$TRIPLE/debug/deps"
+cp "$OUT/bcryptprimitives.dll" "$TARGET_DIR/$TRIPLE/debug/deps/"
 # The Linux relief renders the reference frames the Windows shot is compared with. Built as
 # an integration test's binary, with the features `cargo test` unifies, so after `cargo test`
 # in .ci/run it is already there (a plain `cargo build --bin relief` rebuilt dependencies
@@ -182,7 +195,7 @@ golden_case() {
 check_shot() {
     local dir=$WORK/shot
     rm -rf "$dir" && mkdir -p "$dir" || return 1
-    # Without an EGL device (as under Wine) relief falls back to a hidden window by itself.
+    # Without an EGL device (as under Wine) relief falls back to WGL on a hidden window by itself.
     wrelief shot -o "$dir/win.png" || return 1
     golden_case "$dir" default '// the default scene' "$dir/win.png"
     # The control: a different scene against the same PNG must fail, or the comparison
@@ -287,6 +300,24 @@ window_steps() {
     [ "$rc" -eq 0 ]
 }
 
+# Each GL test binary in-process under Wine: libtest runs its tests on threads of their own,
+# side by side, each making its own WGL context(s). No EGL under Wine, so relief takes the
+# hidden-window backend by itself.
+check_gl_tests() {
+    local exe out rc ok=0
+    [ ${#TEST_EXES[@]} -eq ${#GL_TESTS[@]} ] || { echo "    expected ${#GL_TESTS[@]} test binaries, got ${#TEST_EXES[@]}"; return 1; }
+    for exe in "${TEST_EXES[@]}"; do
+        rc=0
+        out=$(timeout 600 "$WINE" "$exe" --test-threads 4 2>&1) || rc=$?
+        echo "    $(basename "$exe"): $(grep '^test result' <<<"$out" || echo "exit $rc")"
+        if [ "$rc" -ne 0 ] || ! grep -q '^test result: ok' <<<"$out"; then
+            echo "$out" | tail -40 | sed 's/^/      /'
+            ok=1
+        fi
+    done
+    return $ok
+}
+
 # The window from start to q; on failure, what relief said.
 check_window() {
     window_steps && return 0
@@ -299,6 +330,7 @@ check "relief.exe shot = Linux render" check_shot
 check "relief.exe check (Windows paths)" check_check
 check "relief.exe test (${#SCENES[@]} scenes)" check_test
 check "relief.exe window + q" check_window
+check "GL test binaries in-process (${GL_TESTS[*]})" check_gl_tests
 
 if [ ${#FAILED[@]} -gt 0 ]; then
     say "${#FAILED[@]} check(s) failed: ${FAILED[*]} (files in $WORK)"

@@ -1,6 +1,7 @@
 //! The headless fallback: where no EGL device exists, `shot`, `record`, `test` and `check`
-//! make their context on a hidden window (GLX here, WGL on Windows, CGL on macOS) and render
-//! through the same framebuffer path, so the picture is the same.
+//! make their context through the window system (GLX with no drawable here, WGL on a hidden
+//! window on Windows, CGL on macOS) and render through the same framebuffer path, so the
+//! picture is the same.
 //!
 //! EGL is made unavailable as on a machine without it: `__EGL_VENDOR_LIBRARY_FILENAMES` pointing
 //! at nothing leaves glvnd's libEGL with no vendor. Needs Xvfb (`apt-get install xvfb`); without
@@ -50,7 +51,7 @@ fn stderr(o: &Output) -> String {
 /// Which context the run was drawn with, from relief's own log line.
 fn backend(o: &Output) -> &'static str {
     let err = stderr(o);
-    if err.contains("through a hidden window (GLX") {
+    if err.contains("through the window system (GLX") {
         "window"
     } else if err.contains("through an EGL device") {
         "egl"
@@ -143,7 +144,7 @@ fn relief_headless_forces_the_backend() {
         last.starts_with("relief: ") && last.contains("EGL"),
         "{err}"
     );
-    assert!(!last.contains("hidden window"), "{err}");
+    assert!(!last.contains("window system"), "{err}");
     assert!(!d.join("e.png").exists());
     // A value that is neither.
     let o = relief(
@@ -218,7 +219,7 @@ fn a_display_without_opengl_configs_is_one_line_and_exit_2_for_the_window_too() 
     let x = Xvfb::start_screen("900x700x8");
     let out = dir("eight-bit").join("x.png");
     let out = out.to_str().unwrap();
-    // The window, then shot through the hidden window.
+    // The window, then shot through the window-system backend.
     for args in [&[][..], &["shot", "-o", out][..]] {
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_relief"));
         cmd.args(args)

@@ -79,6 +79,7 @@ pub fn run(
     textures: Vec<TextureImage>,
     script_errors: Vec<String>,
 ) -> Result<(), String> {
+    crate::gpu::window::require_main_thread().map_err(|e| e.to_string())?;
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .map_err(|e| {

@@ -4,10 +4,12 @@
 //! glutin-winit), programs, meshes, framebuffers and readback. Everything above it speaks in
 //! the safe types defined here.
 
+mod ask;
 #[cfg(feature = "bench")]
 pub mod baseline;
 pub mod framebuffer;
 pub mod headless;
+mod loader;
 pub mod mesh;
 pub mod program;
 #[cfg(feature = "bench")]

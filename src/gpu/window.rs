@@ -1,14 +1,13 @@
 //! A window with an OpenGL 4.1+ core context, through glutin and winit (GLX, else EGL, on
-//! X11; WGL, else EGL, on Windows; CGL on macOS). Only creation, resize and present live here; drawing goes through [`Gpu`].
-//!
-//! [`WindowContext::create`] also serves the headless fallback (`super::headless`): the same
-//! context on a window that is never shown, for machines without an EGL device.
+//! X11; WGL, else EGL, on Windows; CGL on macOS). Only creation, resize and present live
+//! here; drawing goes through [`Gpu`]. The window runs on the thread of winit's event loop,
+//! the main thread (macOS requires it); headless contexts (`super::headless`) do without
+//! winit and work on any thread.
 
 use super::{Gpu, GpuError};
-use glutin::config::{Config, ConfigTemplateBuilder, GlConfig};
-use glutin::context::{
-    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
-};
+use crate::gpu::ask::FewestSamples;
+use glutin::config::{Config, ConfigTemplateBuilder};
+use glutin::context::PossiblyCurrentContext;
 use glutin::display::{Display, DisplayApiPreference, GetGlDisplay};
 use glutin::prelude::*;
 use glutin::surface::{Surface, SwapInterval, WindowSurface};
@@ -16,61 +15,58 @@ use glutin_winit::GlWindow;
 use raw_window_handle::HasWindowHandle;
 use std::num::NonZeroU32;
 use std::rc::Rc;
-use winit::event_loop::{ActiveEventLoop, EventLoop};
+use winit::event_loop::ActiveEventLoop;
 use winit::window::{Window, WindowAttributes};
 
-/// The event loop a window is made on: the running one (the app) or one that never runs
-/// (the headless fallback).
-#[derive(Clone, Copy)]
-pub enum Loop<'a> {
-    Active(&'a ActiveEventLoop),
-    Idle(&'a EventLoop<()>),
+/// winit's window for `attributes`, made before the display: WGL loads its extensions
+/// through a window.
+#[cfg(windows)]
+fn create_window(
+    event_loop: &ActiveEventLoop,
+    attributes: WindowAttributes,
+) -> Result<Window, GpuError> {
+    event_loop
+        .create_window(attributes)
+        .map_err(|e| err("cannot open a window", e))
 }
 
-impl Loop<'_> {
-    /// WGL loads its extensions through a window, so Windows makes it before the display.
-    #[cfg(windows)]
-    #[allow(deprecated)] // EventLoop::create_window: the idle loop never runs, so it has no ActiveEventLoop
-    fn create_window(self, attributes: WindowAttributes) -> Result<Window, GpuError> {
-        match self {
-            Loop::Active(l) => l.create_window(attributes),
-            Loop::Idle(l) => l.create_window(attributes),
-        }
-        .map_err(|e| err("cannot open a window", e))
-    }
-
-    fn display(self) -> Result<raw_window_handle::RawDisplayHandle, GpuError> {
-        use raw_window_handle::HasDisplayHandle;
-        match self {
-            Loop::Active(l) => l.display_handle(),
-            Loop::Idle(l) => l.display_handle(),
-        }
+fn display_handle(
+    event_loop: &ActiveEventLoop,
+) -> Result<raw_window_handle::RawDisplayHandle, GpuError> {
+    use raw_window_handle::HasDisplayHandle;
+    event_loop
+        .display_handle()
         .map(|h| h.as_raw())
         .map_err(|e| err("no display handle", e))
-    }
+}
 
-    /// The window for a chosen config (X11 picks the visual from it).
-    #[cfg(not(windows))]
-    fn finalize(self, attributes: WindowAttributes, config: &Config) -> Result<Window, GpuError> {
-        match self {
-            Loop::Active(l) => glutin_winit::finalize_window(l, attributes, config),
-            Loop::Idle(l) => glutin_winit::finalize_window(l, attributes, config),
+/// macOS runs the window (AppKit, and glutin's NSOpenGLContext) on the main thread only:
+/// winit panics and glutin waits forever elsewhere, so anywhere else this is an error.
+/// Other platforms can open the window on any thread.
+pub fn require_main_thread() -> Result<(), GpuError> {
+    #[cfg(target_os = "macos")]
+    {
+        // SAFETY: pthread_main_np only reads the calling thread's identity.
+        if unsafe { libc::pthread_main_np() } == 0 {
+            return Err(GpuError::Context(
+                "on macOS the window can only be opened on the main thread".into(),
+            ));
         }
-        .map_err(|e| err("cannot open a window", e))
     }
+    Ok(())
 }
 
 /// The display and the window for it. glutin-winit's DisplayBuilder does the same, but its
 /// config picker must return a config, so an empty list could only panic; here it is an
 /// error. WGL needs the window first, to load its extensions; X11 needs the config first.
 fn display_and_window(
-    event_loop: Loop,
+    event_loop: &ActiveEventLoop,
     attributes: WindowAttributes,
 ) -> Result<(Config, Window), GpuError> {
     let template = ConfigTemplateBuilder::new().with_depth_size(24);
     #[cfg(windows)]
     let (window, preference, template) = {
-        let window = event_loop.create_window(attributes)?;
+        let window = create_window(event_loop, attributes)?;
         let handle = window
             .window_handle()
             .map_err(|e| err("no window handle", e))?
@@ -87,20 +83,14 @@ fn display_and_window(
     let preference =
         DisplayApiPreference::GlxThenEgl(Box::new(winit::platform::x11::register_xlib_error_hook));
     // SAFETY: the display handle comes from the live event loop.
-    let display = unsafe { Display::new(event_loop.display()?, preference) }
+    let display = unsafe { Display::new(display_handle(event_loop)?, preference) }
         .map_err(|e| err("cannot open a window", e))?;
     // SAFETY: plain config queries on a valid display.
     let config = unsafe { display.find_configs(template.build()) }
         .map_err(|e| err("no OpenGL config", e))?
         // Prefer a config without multisampling: the lab's images are aliased, and the
         // window should match headless shots.
-        .reduce(|a, b| {
-            if b.num_samples() < a.num_samples() {
-                b
-            } else {
-                a
-            }
-        })
+        .fewest_samples()
         .ok_or_else(|| {
             GpuError::Context(format!(
                 "{} offers no OpenGL config with a depth buffer (is an OpenGL driver installed?)",
@@ -108,7 +98,8 @@ fn display_and_window(
             ))
         })?;
     #[cfg(not(windows))]
-    let window = event_loop.finalize(attributes, &config)?;
+    let window = glutin_winit::finalize_window(event_loop, attributes, &config)
+        .map_err(|e| err("cannot open a window", e))?;
     Ok((config, window))
 }
 
@@ -143,7 +134,7 @@ impl WindowContext {
     /// Opens a window with `attributes` and makes a 4.1 core context current on it. Returns
     /// the loaded GL functions beside the window (the caller wraps them in a [`Gpu`]).
     pub fn create(
-        event_loop: Loop,
+        event_loop: &ActiveEventLoop,
         attributes: WindowAttributes,
     ) -> Result<(glow::Context, WindowContext), GpuError> {
         let (config, window) = display_and_window(event_loop, attributes)?;
@@ -153,10 +144,7 @@ impl WindowContext {
             .as_raw();
         let display = config.display();
         let api = display.version_string();
-        let attributes = ContextAttributesBuilder::new()
-            .with_profile(GlProfile::Core)
-            .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 1))))
-            .build(Some(handle));
+        let attributes = crate::gpu::ask::core_41(Some(handle));
         // SAFETY: the config, display and window handle belong together.
         let not_current = match unsafe { display.create_context(&config, &attributes) } {
             Ok(c) => c,
@@ -176,8 +164,11 @@ impl WindowContext {
             .make_current(&surface)
             .map_err(|e| err("cannot make the context current", e))?;
         // SAFETY: the context is current on this thread.
-        let gl =
-            unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
+        let gl = unsafe {
+            glow::Context::from_loader_function_cstr(super::loader::with_fallback(|s| {
+                display.get_proc_address(s)
+            }))
+        };
         Ok((
             gl,
             WindowContext {
@@ -194,13 +185,12 @@ impl WindowGl {
         event_loop: &ActiveEventLoop,
         attributes: WindowAttributes,
     ) -> Result<WindowGl, GpuError> {
-        let (gl, parts) =
-            WindowContext::create(Loop::Active(event_loop), attributes).map_err(|e| match e {
-                GpuError::Context(why) => GpuError::Context(format!(
-                    "{why} (is DISPLAY set? `relief shot` renders without a window)"
-                )),
-                other => other,
-            })?;
+        let (gl, parts) = WindowContext::create(event_loop, attributes).map_err(|e| match e {
+            GpuError::Context(why) => GpuError::Context(format!(
+                "{why} (is DISPLAY set? `relief shot` renders without a window)"
+            )),
+            other => other,
+        })?;
         if let Some((surface, context)) = &parts.gl {
             if let Err(e) = surface.set_swap_interval(context, SwapInterval::Wait(NonZeroU32::MIN))
             {
@@ -237,5 +227,15 @@ impl WindowGl {
                 .map_err(|e| err("swap failed", e)),
             None => Ok(()),
         }
+    }
+}
+
+#[cfg(all(test, target_os = "macos"))]
+mod tests {
+    #[test]
+    fn off_the_main_thread_the_window_is_refused_not_hung() {
+        // libtest runs each test on a thread of its own, never the main one.
+        let e = super::require_main_thread().unwrap_err().to_string();
+        assert!(e.contains("main thread"), "{e}");
     }
 }

@@ -50,7 +50,7 @@ fn no_gl_driver_at_all_is_one_clear_line() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(
         err.starts_with("relief: no OpenGL context: EGL device: cannot list EGL devices")
-            && err.contains("; hidden window: DISPLAY is not set"),
+            && err.contains("; window system: DISPLAY is not set"),
         "{err}"
     );
     assert!(!out.exists());

@@ -5,12 +5,13 @@
 //! llvmpipe). That device is preferred so that images match the goldens; set
 //! `RELIEF_EGL_DEVICE=hardware` to prefer a GPU instead.
 
+use crate::gpu::ask::FewestSamples;
 use crate::gpu::GpuError;
 use glutin::api::egl::context::PossiblyCurrentContext;
 use glutin::api::egl::device::Device;
 use glutin::api::egl::display::Display;
-use glutin::config::{ConfigSurfaceTypes, ConfigTemplateBuilder, GlConfig};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
+use glutin::config::{ConfigSurfaceTypes, ConfigTemplateBuilder};
+use glutin::context::ContextAttributesBuilder;
 use glutin::display::GlDisplay;
 
 const SOFTWARE: &str = "EGL_MESA_device_software";
@@ -51,21 +52,12 @@ pub fn create() -> Result<(glow::Context, EglContext), GpuError> {
     // SAFETY: plain EGL queries on a valid display.
     let config = unsafe { display.find_configs(template) }
         .map_err(|e| context_error("no EGL config", e))?
-        .reduce(|a, b| {
-            if b.num_samples() < a.num_samples() {
-                b
-            } else {
-                a
-            }
-        })
+        .fewest_samples()
         .ok_or_else(|| {
             GpuError::Context("the EGL device offers no config without a surface".into())
         })?;
 
-    let attributes = ContextAttributesBuilder::new()
-        .with_profile(GlProfile::Core)
-        .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 1))))
-        .build(None);
+    let attributes = crate::gpu::ask::core_41(None);
     // SAFETY: config and display belong together.
     let context = match unsafe { display.create_context(&config, &attributes) } {
         Ok(c) => c,

@@ -5,16 +5,34 @@
 //! Two backends, chosen automatically (README, "Running headless in CI"):
 //! - **egl**: an EGL device, surfaceless (Linux, and Windows where a libEGL exists). Needs no
 //!   X server: Mesa's software device renders on a machine without GPU or display.
-//! - **window**: the platform's window-system context. On X11 and Windows it lives on a
-//!   window that is never shown (GLX, else EGL, on X11; WGL on Windows); on macOS it is a CGL
-//!   context with no drawable at all, so it needs no window and no main thread.
+//! - **window**: the platform's window system, without winit: GLX with no drawable on an X
+//!   connection of the context's own ([`glx`]), WGL on a hidden Win32 window of its own
+//!   ([`wgl`]), raw CGL with no drawable on macOS ([`cgl`]).
 //!
-//! `RELIEF_HEADLESS=egl|window` forces one; otherwise egl is tried first (except on macOS,
-//! which has no EGL) and window takes over when it fails.
+//! Every backend makes its context on the calling thread, on any thread, as many times as
+//! asked, and frees all it made when the context is dropped (ARCHITECTURE.md, "Contexts and
+//! threads"). `RELIEF_HEADLESS=egl|window` forces one; otherwise egl is tried first (except
+//! on macOS, which has no EGL) and window takes over when it fails.
 
+/// The attribute list is built and tested on every platform; the context only on macOS.
+mod cgl;
 #[cfg(not(target_os = "macos"))]
 mod egl;
-mod native;
+#[cfg(all(unix, not(target_os = "macos")))]
+mod glx;
+#[cfg(windows)]
+mod wgl;
+
+#[cfg(target_os = "macos")]
+use cgl as native;
+#[cfg(all(unix, not(target_os = "macos")))]
+use glx as native;
+#[cfg(windows)]
+use wgl as native;
+
+/// How many windows the calling thread has (the leak test).
+#[cfg(windows)]
+pub use wgl::thread_windows;
 
 use super::{Gpu, GpuError};
 
@@ -85,7 +103,7 @@ impl Headless {
                         let name = match b {
                             #[cfg(not(target_os = "macos"))]
                             Backend::Egl => "EGL device",
-                            Backend::Window => "hidden window",
+                            Backend::Window => "window system",
                         };
                         let why = match e {
                             GpuError::Context(why) => why.clone(),
@@ -108,7 +126,7 @@ impl Headless {
             }
             Backend::Window => {
                 let (gl, owner) = native::create()?;
-                let describe = format!("a hidden window ({})", owner.api());
+                let describe = format!("the window system ({})", owner.api());
                 (Gpu::new(gl, owner)?, describe)
             }
         };
@@ -124,7 +142,7 @@ impl Headless {
         self.backend
     }
 
-    /// "an EGL device" or "a hidden window (GLX 1.4)": for logs and failure messages.
+    /// "an EGL device" or "the window system (GLX 1.4)": for logs and failure messages.
     pub fn describe(&self) -> &str {
         &self.describe
     }
