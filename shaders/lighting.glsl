@@ -15,8 +15,14 @@ vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {  // normalEye: u
     vec3 N = normalEye;
     if (dot(N, posEye) > 0.0) N = -N;  // two-sided: face the side being viewed
     vec3 toEye = normalize(-posEye);
+    //@lab E6 The direction to the viewer: toEye with a local viewer (uLocalViewer, key w),
+    //@lab E6 else the constant (0, 0, 1).
     vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);
+    //@stub vec3 V = vec3(0.0, 0.0, 1.0);
+    //@end
 
+    //@lab E5 Blinn-Phong with both lights vLightEye[0..1] (w = 1 positional: from the light
+    //@lab E5 to posEye; w = 0 directional), ambient + diffuse + specular with the half vector.
     vec3 color = uGlobalAmbient * uMatAmbient;
     for (int i = 0; i < 2; ++i) {
         vec4 light = vLightEye[i];
@@ -29,4 +35,6 @@ vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {  // normalEye: u
         }
     }
     return color;
+    //@stub return uGlobalAmbient * uMatAmbient + 0.6 * matDiffuse;
+    //@end
 }

@@ -36,7 +36,11 @@ void main() {
         return;
     }
     vec3 posEye = vPosEye;
+    //@lab E9 Colour by the texture uColorMap at textureCoord(vParam) when uUseColorMap is on
+    //@lab E9 (key c); else the material's diffuse colour.
     vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;
+    //@stub vec3 diffuse = uMatDiffuse;
+    //@end
     fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);
 #endif
 }

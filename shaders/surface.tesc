@@ -105,12 +105,21 @@ void main() {
     barrier();
     if (gl_InvocationID == 0) {
         if (uTessMode == 0) {
+            //@lab E1 Subdivide the square: both inner levels from uTessInner, the four outer
+            //@lab E1 levels from uTessOuter (keys i/k, o/l, u/j).
             gl_TessLevelInner[0] = uTessInner;
             gl_TessLevelInner[1] = uTessInner;
             gl_TessLevelOuter[0] = uTessOuter;
             gl_TessLevelOuter[1] = uTessOuter;
             gl_TessLevelOuter[2] = uTessOuter;
             gl_TessLevelOuter[3] = uTessOuter;
+            //@stub gl_TessLevelInner[0] = 1.0;
+            //@stub gl_TessLevelInner[1] = 1.0;
+            //@stub gl_TessLevelOuter[0] = 1.0;
+            //@stub gl_TessLevelOuter[1] = 1.0;
+            //@stub gl_TessLevelOuter[2] = 1.0;
+            //@stub gl_TessLevelOuter[3] = 1.0;
+            //@end
         } else {
             float left = tcsEdge[0];
             float bottom = tcsEdge[1];

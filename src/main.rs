@@ -119,6 +119,10 @@ enum Verb {
     Init {
         /// The folder to create or fill (existing files are kept).
         dir: PathBuf,
+        /// A student's starter instead of the finished lab: the parts the lab asks for are
+        /// cut out, each left as a `// TODO E3: …` stub that compiles (labs: tp6).
+        #[arg(long, value_name = "LAB")]
+        lab: Option<String>,
     },
 }
 
@@ -258,7 +262,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             out,
         ),
         Some(Verb::Transpile { script }) => verbs::transpile(&script, out),
-        Some(Verb::Init { dir }) => verbs::init(&dir, out),
+        Some(Verb::Init { dir, lab }) => verbs::init(&dir, lab.as_deref(), out),
     }
 }
 

@@ -213,9 +213,10 @@ impl Workspace {
         format!("{root}: {}", parts.join(" "))
     }
 
-    /// Writes the embedded defaults into `dir` (created if needed). Existing files are kept
-    /// and reported, never overwritten. Returns (written, kept) paths.
-    pub fn init(dir: &Path) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
+    /// Writes the embedded defaults into `dir` (created if needed): the reference shaders,
+    /// or with `starter` the lab's starter made from them ([`crate::lab`]). Existing files
+    /// are kept and reported, never overwritten. Returns (written, kept) paths.
+    pub fn init(dir: &Path, starter: bool) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
         let mut written = Vec::new();
         let mut kept = Vec::new();
         let werr = |p: &Path, e: std::io::Error| WorkspaceError::Write {
@@ -226,10 +227,33 @@ impl Workspace {
             let d = dir.join(sub);
             std::fs::create_dir_all(&d).map_err(|e| werr(&d, e))?;
         }
-        let shaders = SHADERS.iter().map(|(n, t)| ("shaders", *n, t.as_bytes()));
-        let scripts = SCRIPTS.iter().map(|(n, t)| ("scripts", *n, t.as_bytes()));
-        let images = textures::EMBEDDED.iter().map(|(n, b)| ("textures", *n, *b));
-        for (sub, name, bytes) in shaders.chain(scripts).chain(images) {
+        let shader_text = |name: &str, text: &'static str| -> Result<Vec<u8>, WorkspaceError> {
+            if !starter {
+                return Ok(text.as_bytes().to_vec());
+            }
+            // The marks are checked by a unit test of crate::lab; this is for completeness.
+            crate::lab::starter(text)
+                .map(|(text, _)| text.into_bytes())
+                .map_err(|e| WorkspaceError::Write {
+                    path: format!("<embedded>/shaders/{name}"),
+                    reason: e.to_string(),
+                })
+        };
+        let mut files: Vec<(&str, &str, std::borrow::Cow<[u8]>)> = Vec::new();
+        for (name, text) in SHADERS {
+            files.push(("shaders", name, shader_text(name, text)?.into()));
+        }
+        files.extend(
+            SCRIPTS
+                .iter()
+                .map(|(n, t)| ("scripts", *n, t.as_bytes().into())),
+        );
+        files.extend(
+            textures::EMBEDDED
+                .iter()
+                .map(|(n, b)| ("textures", *n, (*b).into())),
+        );
+        for (sub, name, bytes) in files {
             let path = dir.join(sub).join(name);
             if path.exists() {
                 kept.push(display(&path));
@@ -337,7 +361,7 @@ mod tests {
         let ws = Workspace::open(&d).unwrap();
         let (text, shown) = ws.load("surface.tese").unwrap();
         assert!(shown.starts_with("<embedded>"));
-        let (written, kept) = Workspace::init(&d).unwrap();
+        let (written, kept) = Workspace::init(&d, false).unwrap();
         assert_eq!(
             written.len(),
             SHADERS.len() + SCRIPTS.len() + textures::EMBEDDED.len()
@@ -347,7 +371,7 @@ mod tests {
         assert_eq!(text, text2);
         assert!(shown2.ends_with("shaders/surface.tese"), "{shown2}");
         std::fs::write(d.join("shaders/surface.frag"), "edited").unwrap();
-        let (_, kept) = Workspace::init(&d).unwrap();
+        let (_, kept) = Workspace::init(&d, false).unwrap();
         assert_eq!(
             kept.len(),
             SHADERS.len() + SCRIPTS.len() + textures::EMBEDDED.len()
@@ -368,7 +392,7 @@ mod tests {
     #[test]
     fn an_older_workspace_gets_the_added_shaders_from_the_binary() {
         let d = temp_dir("older");
-        Workspace::init(&d).unwrap();
+        Workspace::init(&d, false).unwrap();
         let ws = Workspace::open(&d).unwrap();
         for name in ADDED_SHADERS {
             std::fs::remove_file(d.join("shaders").join(name)).unwrap();

@@ -14,7 +14,7 @@ use std::sync::Arc;
 fn workspace(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("relief-session-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    Workspace::init(&dir).unwrap();
+    Workspace::init(&dir, false).unwrap();
     dir
 }
 

@@ -152,16 +152,29 @@ pub fn transpile(script: &Path, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
-/// `relief init DIR`: the default shaders, scripts and textures, to edit.
-pub fn init(dir: &Path, out: &mut dyn Write) -> Result<(), Failure> {
-    let (written, kept) = Workspace::init(dir).map_err(usage)?;
+/// `relief init [--lab LAB] DIR`: the default shaders, scripts and textures to edit, or a
+/// lab's starter. Existing files are kept, and named.
+pub fn init(dir: &Path, lab: Option<&str>, out: &mut dyn Write) -> Result<(), Failure> {
+    if let Some(lab) = lab {
+        if !crate::lab::LABS.contains(&lab) {
+            return Err(usage(format!(
+                "--lab {lab}: no such lab; the labs are: {}",
+                crate::lab::LABS.join(", ")
+            )));
+        }
+    }
+    let (written, kept) = Workspace::init(dir, lab.is_some()).map_err(usage)?;
+    let what = lab.map_or(String::new(), |lab| format!("the {lab} starter: "));
     let _ = writeln!(
         out,
-        "relief: wrote {} files into {} ({} existing kept); run `relief --root {}` to edit them live",
+        "relief: wrote {what}{} files into {} ({} existing kept); run `relief --root {}` to edit them live",
         written.len(),
         dir.display(),
         kept.len(),
         dir.display()
     );
+    for path in &kept {
+        let _ = writeln!(out, "relief: kept {path} (not overwritten)");
+    }
     Ok(())
 }

@@ -1,0 +1,227 @@
+//! The lab kit's starter: the reference shaders with the parts a student writes cut out
+//! (README, "The lab kit"; ARCHITECTURE.md, "The lab kit").
+//!
+//! The reference shaders mark each such part in place, as GLSL comments, so they compile
+//! and run as they are:
+//!
+//! ```text
+//!     //@lab E3 Displace by the function (key f): z = facteurZ (uZScale) times Fct(uFunction, p).
+//!     return uZScale * Fct(uFunction, p);
+//!     //@stub return 0.0;
+//!     //@end
+//! ```
+//!
+//! The starter keeps everything outside the marks. Inside, the `//@lab` lines become
+//! `// TODO E3: …`, the reference lines go, and each `//@stub` line becomes code. So starter
+//! and reference come from the same file and cannot drift; a stub must compile on its own.
+
+/// The labs `relief init --lab` knows.
+pub const LABS: &[&str] = &["tp6"];
+
+/// A mark that does not make a block, at its 1-based line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{line}: {what}")]
+pub struct MarkError {
+    pub line: usize,
+    pub what: String,
+}
+
+/// One cut part: its requirement and where its reference lines were (1-based, inclusive).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Part {
+    pub requirement: String,
+    pub first: usize,
+    pub last: usize,
+}
+
+enum State {
+    Outside,
+    /// In a block: its id, the `//@lab` line, whether reference lines have started.
+    Lab {
+        id: String,
+        opened: usize,
+        reference: Option<(usize, usize)>,
+        stubs: usize,
+    },
+}
+
+fn mark(line: &str) -> Option<(&str, &str)> {
+    let rest = line.trim_start().strip_prefix("//@")?;
+    let (word, text) = rest.split_once(' ').unwrap_or((rest, ""));
+    Some((word, text))
+}
+
+/// The starter's text of `source`, and the parts it cut. The marks' indentation is kept.
+pub fn starter(source: &str) -> Result<(String, Vec<Part>), MarkError> {
+    let mut out = String::with_capacity(source.len());
+    let mut parts = Vec::new();
+    let mut state = State::Outside;
+    let fail = |line, what: String| Err(MarkError { line, what });
+    for (i, line) in source.lines().enumerate() {
+        let n = i + 1;
+        let indent = &line[..line.len() - line.trim_start().len()];
+        match (mark(line), &mut state) {
+            (None, State::Outside) => {
+                out.push_str(line);
+                out.push('\n');
+            }
+            (
+                None,
+                State::Lab {
+                    reference, stubs, ..
+                },
+            ) => {
+                if *stubs > 0 {
+                    return fail(n, "a reference line after the //@stub lines".into());
+                }
+                *reference = Some(reference.map_or((n, n), |(first, _)| (first, n)));
+            }
+            (Some(("lab", text)), State::Outside) => {
+                let Some((id, say)) = text.split_once(' ').filter(|(id, _)| is_id(id)) else {
+                    return fail(
+                        n,
+                        "//@lab needs a requirement (E1…E12) and what to write".into(),
+                    );
+                };
+                out.push_str(&format!("{indent}// TODO {id}: {say}\n"));
+                state = State::Lab {
+                    id: id.to_string(),
+                    opened: n,
+                    reference: None,
+                    stubs: 0,
+                };
+            }
+            (Some(("lab", text)), State::Lab { id, reference, .. }) => match text.split_once(' ') {
+                Some((more, say)) if more == id && reference.is_none() => {
+                    out.push_str(&format!("{indent}//   {say}\n"));
+                }
+                _ => {
+                    return fail(
+                        n,
+                        format!("//@lab inside the {id} block (close it with //@end)"),
+                    )
+                }
+            },
+            (Some(("stub", code)), State::Lab { stubs, .. }) => {
+                *stubs += 1;
+                out.push_str(&format!("{indent}{code}\n"));
+            }
+            (
+                Some(("end", _)),
+                State::Lab {
+                    id,
+                    opened,
+                    reference,
+                    stubs,
+                },
+            ) => {
+                let Some((first, last)) = *reference else {
+                    return fail(
+                        n,
+                        format!("the {id} block opened at line {opened} has no reference lines"),
+                    );
+                };
+                if *stubs == 0 {
+                    return fail(
+                        n,
+                        format!("the {id} block opened at line {opened} has no //@stub"),
+                    );
+                }
+                parts.push(Part {
+                    requirement: id.clone(),
+                    first,
+                    last,
+                });
+                state = State::Outside;
+            }
+            (Some((word, _)), State::Outside) if word == "stub" || word == "end" => {
+                return fail(n, format!("//@{word} outside a //@lab block"));
+            }
+            (Some((word, _)), _) => {
+                return fail(n, format!("//@{word}: expected //@lab, //@stub or //@end"))
+            }
+        }
+    }
+    if let State::Lab { id, opened, .. } = state {
+        return fail(
+            opened,
+            format!("the {id} block is never closed with //@end"),
+        );
+    }
+    Ok((out, parts))
+}
+
+/// E1 … E12.
+fn is_id(id: &str) -> bool {
+    id.strip_prefix('E')
+        .and_then(|n| n.parse::<u32>().ok())
+        .is_some_and(|n| (1..=12).contains(&n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SAMPLE: &str = "a\n  //@lab E3 Displace it:\n  //@lab E3 by Fct.\n  real();\n  more();\n  //@stub fake();\n  //@end\nb\n";
+
+    #[test]
+    fn a_block_becomes_its_todo_and_its_stub() {
+        let (text, parts) = starter(SAMPLE).unwrap();
+        assert_eq!(
+            text,
+            "a\n  // TODO E3: Displace it:\n  //   by Fct.\n  fake();\nb\n"
+        );
+        assert_eq!(
+            parts,
+            [Part {
+                requirement: "E3".into(),
+                first: 4,
+                last: 5
+            }]
+        );
+        // Outside the marks nothing changes.
+        assert_eq!(starter("x\ny\n").unwrap(), ("x\ny\n".to_string(), vec![]));
+    }
+
+    #[test]
+    fn broken_marks_are_errors_at_their_line() {
+        let cases = [
+            ("//@lab E3 x\nreal();\n//@stub s;\n", 1, "never closed"),
+            ("//@stub s;\n", 1, "outside"),
+            ("//@end\n", 1, "outside"),
+            ("//@lab E13 x\n", 1, "requirement"),
+            ("//@lab x\n", 1, "requirement"),
+            ("//@lab E3 x\n//@stub s;\n//@end\n", 3, "no reference"),
+            ("//@lab E3 x\nreal();\n//@end\n", 3, "no //@stub"),
+            (
+                "//@lab E3 x\nreal();\n//@stub s;\nreal();\n//@end\n",
+                4,
+                "after the //@stub",
+            ),
+            (
+                "//@lab E3 x\nreal();\n//@lab E4 y\n",
+                3,
+                "inside the E3 block",
+            ),
+            ("//@todo x\n", 1, "expected"),
+        ];
+        for (source, line, what) in cases {
+            let e = starter(source).unwrap_err();
+            assert_eq!(e.line, line, "{source:?}: {e}");
+            assert!(e.to_string().contains(what), "{source:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_embedded_shaders_cut_e1_to_e9_and_nothing_else() {
+        let mut cut: Vec<String> = Vec::new();
+        for (name, text) in crate::workspace::SHADERS {
+            let (starter, parts) = starter(text).unwrap_or_else(|e| panic!("{name}:{e}"));
+            assert!(!starter.contains("//@"), "{name}: a mark is left");
+            cut.extend(parts.into_iter().map(|p| p.requirement));
+        }
+        cut.sort_by_key(|id| id[1..].parse::<u32>().unwrap());
+        cut.dedup();
+        assert_eq!(cut, ["E1", "E2", "E3", "E4", "E5", "E6", "E7", "E8", "E9"]);
+    }
+}
