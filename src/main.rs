@@ -104,6 +104,10 @@ enum Verb {
         /// Also write a self-contained HTML report (index.html and its images) into DIR.
         #[arg(long, value_name = "DIR")]
         report: Option<PathBuf>,
+        /// Also write the points per workspace and requirement: FILE.csv (a gradebook's
+        /// import) or FILE.json (Gradescope's results.json, one per workspace); repeatable.
+        #[arg(long, value_name = "FILE")]
+        grades: Vec<PathBuf>,
     },
     /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
@@ -250,6 +254,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             junit,
             shard,
             report,
+            grades,
         }) => verbs::test(
             &verbs::TestOptions {
                 roots: if roots.is_empty() { vec![root] } else { roots },
@@ -258,6 +263,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 junit,
                 shard,
                 report,
+                grades,
             },
             out,
         ),

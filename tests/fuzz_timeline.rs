@@ -187,6 +187,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
                 junit: None,
                 shard: None,
                 report: None,
+                grades: Vec::new(),
             },
             &mut out,
         );

@@ -134,3 +134,153 @@ fn init_lab_keeps_existing_files_and_refuses_an_unknown_lab() {
     );
     assert!(!fresh("tp7").exists());
 }
+
+/// A numeric E3 check: what was drawn against facteurZ·Fct on the CPU, where it is displaced.
+const E3_CHECK: &str = r#"requirement("E3", "Displacement by Fct(x, y)", 10);
+set("function", 3);
+at(0, || {
+    let seen = 0.0;
+    for py in [200, 300, 400] {
+        for px in [300, 450, 600] {
+            let p = probe(px, py);
+            if p.hit && abs(p.z) < 1.9 {
+                let want = height(p.x, p.y);
+                seen = max(seen, abs(want));
+                assert(abs(p.z - want) < 0.05, `E3: at (${p.x}, ${p.y}) z = ${p.z}, facteurZ·Fct gives ${want}`);
+            }
+        }
+    }
+    assert(seen > 0.1, "E3: no probe reached a displaced point");
+});
+"#;
+
+/// Two workspaces, the reference and the starter, graded by checks of two requirements.
+fn class(name: &str, checks: &[(&str, &str)]) -> PathBuf {
+    let dir = fresh(name);
+    std::fs::create_dir_all(dir.join("checks")).unwrap();
+    for (file, text) in checks {
+        std::fs::write(dir.join("checks").join(file), text).unwrap();
+    }
+    let d = |w: &str| dir.join(w).to_str().unwrap().to_string();
+    assert!(relief(&["init", &d("ref")]).status.success());
+    assert!(relief(&["init", "--lab", "tp6", &d("stu")])
+        .status
+        .success());
+    dir
+}
+
+fn grade(dir: &Path, extra: &[&str]) -> Run {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_relief"));
+    cmd.args(["test", "--root", "ref", "--root", "stu", "checks"])
+        .args(extra)
+        .current_dir(dir)
+        .env_remove("RELIEF_HEADLESS")
+        .env("GITHUB_STEP_SUMMARY", dir.join("summary.md"));
+    cmd.output().expect("run relief test")
+}
+
+#[test]
+fn grades_give_a_requirements_points_when_all_its_scripts_pass() {
+    let dir = class(
+        "grades",
+        &[
+            ("e03.rhai", E3_CHECK),
+            // E11 twice: its points once, when both pass.
+            (
+                "e11.rhai",
+                "requirement(\"E11\", \"facteurZ\", 2.5);\nassert(true);\n",
+            ),
+            (
+                "e11b.rhai",
+                "requirement(\"E11\", \"facteurZ\", 2.5);\nassert(get(\"z_scale\") != 0.0);\n",
+            ),
+        ],
+    );
+    let o = grade(&dir, &["--grades", "g.csv", "--grades", "results.json"]);
+    // The starter fails E3: exit 1, and the grades are written all the same.
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("points stu: 2.5 of 12.5"), "{}", text(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("g.csv")).unwrap(),
+        "workspace,E3,E11,total\nref,10,2.5,12.5\nstu,0,2.5,2.5\n"
+    );
+    for (who, score, e3) in [("ref", 12.5, 10.0), ("stu", 2.5, 0.0)] {
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("results-{who}.json"))).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(json["score"], score, "{who}: {json}");
+        let tests = json["tests"].as_array().unwrap();
+        assert_eq!(tests.len(), 2);
+        assert_eq!(tests[0]["name"], "E3 Displacement by Fct(x, y)");
+        assert_eq!(tests[0]["score"], e3);
+        assert_eq!(tests[0]["max_score"], 10.0);
+        assert_eq!(tests[0]["visibility"], "visible");
+        let output = tests[0]["output"].as_str().unwrap();
+        if who == "stu" {
+            assert!(
+                output.contains("checks/e03.rhai:") && output.contains("E3: "),
+                "{output}"
+            );
+        } else {
+            assert_eq!(output, "passed");
+        }
+    }
+    let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert!(
+        summary.contains("| workspace | E3 (10) | E11 (2.5) | total (12.5) |"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("| stu | ✗ 0 | ✓ 2.5 | **2.5** |"),
+        "{summary}"
+    );
+}
+
+#[test]
+fn bad_declarations_and_bad_grade_files_are_one_line_each() {
+    let dir = class(
+        "declarations",
+        &[
+            (
+                "a.rhai",
+                "requirement(\"E3\", \"Displacement\", 10);\nassert(true);\n",
+            ),
+            (
+                "b.rhai",
+                "assert(true);\nrequirement(\"E3\", \"Displacement\", 5);\n",
+            ),
+            ("c.rhai", "requirement(\"E4\", \"\", 5);\n"),
+            ("d.rhai", "requirement(\"E5\", \"Lights\", -1);\n"),
+        ],
+    );
+    let o = grade(&dir, &["--grades", "g.csv"]);
+    let out = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    // The same id with other points: an error at the later declaration, and no points for
+    // anyone until they agree.
+    assert!(
+        out.contains("checks/b.rhai:2:1: error: requirement E3: declared as (\"Displacement\", 5) here but as (\"Displacement\", 10) at checks/a.rhai:1"),
+        "{out}"
+    );
+    assert!(
+        out.contains(
+            "checks/c.rhai:1:1: error: requirement(\"E4\", \"\", 5): the requirement needs a title"
+        ),
+        "{out}"
+    );
+    assert!(out.contains("checks/d.rhai:1:1: error: requirement(\"E5\", \"Lights\", -1): points are a number ≥ 0"), "{out}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("g.csv")).unwrap(),
+        "workspace,E3,total\nref,0,0\nstu,0,0\n"
+    );
+    // Files that cannot be written are refused before anything runs.
+    for (arg, line) in [
+        ("g.txt", "relief: --grades g.txt: expected a .csv file (a gradebook's import) or a .json file (Gradescope's results.json)"),
+        ("no/g.csv", "relief: --grades no/g.csv: no such folder no"),
+    ] {
+        let o = grade(&dir, &["--grades", arg]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert_eq!(text(&o).trim(), line);
+    }
+}

@@ -15,6 +15,7 @@ pub mod bridge;
 mod eval;
 mod load;
 pub mod player;
+pub mod requirement;
 pub mod sandbox;
 mod set;
 pub mod timeline;

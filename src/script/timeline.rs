@@ -221,6 +221,8 @@ pub struct Timeline {
     pub size: Option<(u32, u32)>,
     /// Top-level asserts that held when the script loaded (they count as checks).
     pub passed: usize,
+    /// `requirement(id, title, points)`: what the script checks, for grading.
+    pub requirements: Vec<super::requirement::Requirement>,
 }
 
 impl Timeline {

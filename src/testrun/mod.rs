@@ -6,6 +6,7 @@
 //! that ask the program act as in the window: `v` re-reads the workspace, F12 saves the frame.
 //! Each script plays on a [`Session`] of its own, drawn by the one [`Canvas`] of the run.
 
+pub mod grades;
 mod junit;
 mod report;
 mod shard;
@@ -62,6 +63,8 @@ pub struct Case {
     pub saved: Vec<PathBuf>,
     /// Every screenshot compared, passed or not (for `--report`).
     pub shots: Vec<Shot>,
+    /// What the script declared it checks (`requirement()`), for grading.
+    pub requirements: Vec<crate::script::requirement::Requirement>,
 }
 
 /// One screenshot's comparison with its golden.
@@ -127,6 +130,17 @@ pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
         }
     }
     Ok(scripts)
+}
+
+/// `junit.xml` + `alice` -> `junit-alice.xml`: one file per workspace.
+pub fn suffixed(path: &Path, name: &str) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or("junit".into(), |s| s.to_string_lossy());
+    let ext = path
+        .extension()
+        .map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
+    path.with_file_name(format!("{stem}-{name}{ext}"))
 }
 
 /// Where a script's goldens live: `golden/<stem>/` in its own folder.
@@ -219,6 +233,10 @@ impl Runner {
             .clone()
             .with_script(Some(script.to_path_buf()));
         let set = workspace.load_scripts().map_err(|e| e.to_string())?;
+        // The test script loads last, after the workspace's scripts/.
+        if let Some(own) = set.scripts.last() {
+            case.requirements = own.timeline.requirements.clone();
+        }
         // One context for the whole run: each script only rebuilds what its surfaces change.
         match &mut self.canvas {
             Some(c) => {

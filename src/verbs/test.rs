@@ -23,6 +23,8 @@ pub struct TestOptions {
     pub shard: Option<testrun::Shard>,
     /// Also write an HTML report into this folder.
     pub report: Option<PathBuf>,
+    /// Also write the grades to these files (`.csv`, `.json`).
+    pub grades: Vec<PathBuf>,
 }
 
 /// A workspace's short name: its folder's name (for output lines, files and the report).
@@ -50,6 +52,18 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
     } else {
         options.paths.clone()
     };
+    // Bad --grades files fail before anything runs.
+    for path in &options.grades {
+        testrun::grades::Format::of(path).map_err(usage)?;
+        let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+        if parent.is_some_and(|p| !p.is_dir()) {
+            return Err(usage(format!(
+                "--grades {}: no such folder {}",
+                crate::paths::shown(path),
+                crate::paths::shown(parent.unwrap_or(Path::new(".")))
+            )));
+        }
+    }
     let mut scripts = testrun::collect(&paths).map_err(usage)?;
     if let Some(shard) = options.shard {
         let all = scripts.len();
@@ -78,7 +92,7 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         };
         if let Some(path) = &options.junit {
             let path = if grading {
-                suffixed(path, &name)
+                testrun::suffixed(path, &name)
             } else {
                 path.clone()
             };
@@ -94,12 +108,44 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         }
         .map_err(usage)?;
     }
+    let grades = testrun::grades::grade(&graded);
+    for conflict in &grades.conflicts {
+        let _ = writeln!(out, "{conflict}");
+    }
+    if !grades.requirements.is_empty() {
+        for row in &grades.rows {
+            let _ = writeln!(
+                out,
+                "points {}: {} of {}",
+                row.workspace, row.total, grades.max
+            );
+        }
+    }
+    for path in &options.grades {
+        testrun::grades::write(path, &grades, grading).map_err(usage)?;
+    }
+    if let Some(summary) =
+        std::env::var_os("GITHUB_STEP_SUMMARY").filter(|_| !grades.requirements.is_empty())
+    {
+        use std::io::Write as _;
+        let appended = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&summary)
+            .and_then(|mut f| f.write_all(grades.markdown().as_bytes()));
+        appended.map_err(|e| {
+            usage(format!(
+                "GITHUB_STEP_SUMMARY={}: {e}",
+                Path::new(&summary).display()
+            ))
+        })?;
+    }
     let all = testrun::Report {
         cases: graded.into_iter().flat_map(|(_, r)| r.cases).collect(),
         ..testrun::Report::default()
     };
     let _ = writeln!(out, "{}", all.summary());
-    if all.failed() > 0 {
+    if all.failed() > 0 || !grades.conflicts.is_empty() {
         return Err(failed(""));
     }
     Ok(())
@@ -130,15 +176,4 @@ fn run(
             }
         }
     })
-}
-
-/// `junit.xml` + `alice` -> `junit-alice.xml`.
-fn suffixed(path: &Path, name: &str) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map_or("junit".into(), |s| s.to_string_lossy());
-    let ext = path
-        .extension()
-        .map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
-    path.with_file_name(format!("{stem}-{name}{ext}"))
 }

@@ -9,6 +9,7 @@ use crate::scene::props::Value;
 use crate::scene::{Command, Key};
 use crate::script::bridge::COUNTERS;
 use crate::script::number;
+use crate::script::requirement::Requirement;
 use crate::script::timeline::{within_limit, Action, CameraPath, Easing};
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
@@ -306,6 +307,30 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
             Ok(())
         })
     });
+    let c = calls.clone();
+    engine.register_fn(
+        "requirement",
+        move |ctx: NativeCallContext, id: &str, title: &str, points: Dynamic| -> Res<()> {
+            if c.in_closure()? {
+                return Err("requirement() belongs at the top level of the script".into());
+            }
+            let line = ctx.call_position().line().unwrap_or(0);
+            let declared = Requirement::new(id, title, number(&points)?, line)?;
+            c.timeline(|tl| {
+                if let Some(e) = tl
+                    .requirements
+                    .iter()
+                    .find_map(|r| declared.conflict(r, &format!("line {}", r.line)))
+                {
+                    return Err(e);
+                }
+                if !tl.requirements.iter().any(|r| r.id == declared.id) {
+                    tl.requirements.push(declared);
+                }
+                Ok(())
+            })
+        },
+    );
     let c = calls.clone();
     engine.register_fn("camera_path", move |keys: rhai::Array| {
         c.camera_path(keys, None)
