@@ -18,6 +18,80 @@
 /// The labs `relief init --lab` knows.
 pub const LABS: &[&str] = &["tp6"];
 
+/// The tp6 kit's checks, one script per requirement E1–E12 with the goldens they compare
+/// with (`checks/tp6/` in the repository), written into a starter's `checks/`. A unit test
+/// keeps this list equal to the folder.
+pub const TP6_CHECKS: &[(&str, &[u8])] = &[
+    ("e01.rhai", include_bytes!("../checks/tp6/e01.rhai")),
+    ("e02.rhai", include_bytes!("../checks/tp6/e02.rhai")),
+    ("e03.rhai", include_bytes!("../checks/tp6/e03.rhai")),
+    ("e04.rhai", include_bytes!("../checks/tp6/e04.rhai")),
+    ("e05.rhai", include_bytes!("../checks/tp6/e05.rhai")),
+    ("e06.rhai", include_bytes!("../checks/tp6/e06.rhai")),
+    ("e07.rhai", include_bytes!("../checks/tp6/e07.rhai")),
+    ("e08.rhai", include_bytes!("../checks/tp6/e08.rhai")),
+    ("e09.rhai", include_bytes!("../checks/tp6/e09.rhai")),
+    ("e10.rhai", include_bytes!("../checks/tp6/e10.rhai")),
+    ("e11.rhai", include_bytes!("../checks/tp6/e11.rhai")),
+    ("e12.rhai", include_bytes!("../checks/tp6/e12.rhai")),
+    (
+        "golden/e05/directional.png",
+        include_bytes!("../checks/tp6/golden/e05/directional.png"),
+    ),
+    (
+        "golden/e05/positional.png",
+        include_bytes!("../checks/tp6/golden/e05/positional.png"),
+    ),
+    (
+        "golden/e06/infinite-viewer.png",
+        include_bytes!("../checks/tp6/golden/e06/infinite-viewer.png"),
+    ),
+    (
+        "golden/e06/local-viewer.png",
+        include_bytes!("../checks/tp6/golden/e06/local-viewer.png"),
+    ),
+    (
+        "golden/e07/texture-1.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-1.png"),
+    ),
+    (
+        "golden/e07/texture-2.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-2.png"),
+    ),
+    (
+        "golden/e07/texture-3.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-3.png"),
+    ),
+    (
+        "golden/e07/texture-4.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-4.png"),
+    ),
+    (
+        "golden/e07/texture-5.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-5.png"),
+    ),
+    (
+        "golden/e07/texture-6.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-6.png"),
+    ),
+    (
+        "golden/e07/texture-7.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-7.png"),
+    ),
+    (
+        "golden/e07/texture-8.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-8.png"),
+    ),
+    (
+        "golden/e07/texture-9.png",
+        include_bytes!("../checks/tp6/golden/e07/texture-9.png"),
+    ),
+    (
+        "golden/e09/colour-9.png",
+        include_bytes!("../checks/tp6/golden/e09/colour-9.png"),
+    ),
+];
+
 /// A mark that does not make a block, at its 1-based line.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{line}: {what}")]
@@ -210,6 +284,31 @@ mod tests {
             assert_eq!(e.line, line, "{source:?}: {e}");
             assert!(e.to_string().contains(what), "{source:?}: {e}");
         }
+    }
+
+    #[test]
+    fn the_embedded_checks_are_the_folders_files() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("checks/tp6");
+        let mut on_disk = Vec::new();
+        let mut dirs = vec![root.clone()];
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    dirs.push(path);
+                } else {
+                    let rel = path.strip_prefix(&root).unwrap();
+                    on_disk.push(rel.to_string_lossy().replace('\\', "/"));
+                }
+            }
+        }
+        on_disk.sort();
+        let mut embedded: Vec<String> = TP6_CHECKS.iter().map(|(p, _)| p.to_string()).collect();
+        embedded.sort();
+        assert_eq!(
+            embedded, on_disk,
+            "src/lab.rs's TP6_CHECKS must list checks/tp6/"
+        );
     }
 
     #[test]

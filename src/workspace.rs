@@ -253,8 +253,16 @@ impl Workspace {
                 .iter()
                 .map(|(n, b)| ("textures", *n, (*b).into())),
         );
+        if starter {
+            // The requirement checks, with their goldens in checks/golden/.
+            let checks = crate::lab::TP6_CHECKS.iter();
+            files.extend(checks.map(|(n, b)| ("checks", *n, (*b).into())));
+        }
         for (sub, name, bytes) in files {
             let path = dir.join(sub).join(name);
+            if let Some(parent) = path.parent() {
+                std::fs::create_dir_all(parent).map_err(|e| werr(parent, e))?;
+            }
             if path.exists() {
                 kept.push(display(&path));
                 continue;

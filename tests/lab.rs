@@ -284,3 +284,55 @@ fn bad_declarations_and_bad_grade_files_are_one_line_each() {
         assert_eq!(text(&o).trim(), line);
     }
 }
+
+/// The kit's own checks (checks/tp6/, written into the starter's checks/): the reference
+/// earns every point, and the starter fails exactly the requirements whose parts it cut.
+#[test]
+fn the_reference_passes_every_check_and_the_starter_fails_exactly_what_it_cut() {
+    let dir = class("kit", &[]);
+    let checks = dir.join("stu/checks");
+    assert!(checks.join("e01.rhai").is_file() && checks.join("golden").is_dir());
+    let o = Command::new(env!("CARGO_BIN_EXE_relief"))
+        .args([
+            "test",
+            "--root",
+            "ref",
+            "--root",
+            "stu",
+            "stu/checks",
+            "--grades",
+            "g.csv",
+        ])
+        .current_dir(&dir)
+        .env_remove("RELIEF_HEADLESS")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let csv = std::fs::read_to_string(dir.join("g.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    let ids: Vec<String> = (1..=12).map(|i| format!("E{i}")).collect();
+    assert_eq!(rows[0][1..13], ids, "{csv}");
+    assert_eq!(rows[1][0], "ref");
+    assert_eq!(
+        rows[1][13],
+        "100",
+        "the reference earns every point:\n{csv}\n{}",
+        text(&o)
+    );
+    // What the starter fails, against what it cut.
+    let mut cut: Vec<String> = relief::workspace::SHADERS
+        .iter()
+        .flat_map(|(_, source)| relief::lab::starter(source).unwrap().1)
+        .map(|part| part.requirement)
+        .collect();
+    cut.sort_by(|a, b| relief::script::requirement::id_order(a, b));
+    cut.dedup();
+    let failed: Vec<String> = ids
+        .iter()
+        .zip(&rows[2][1..13])
+        .filter(|(_, points)| **points == "0")
+        .map(|(id, _)| id.clone())
+        .collect();
+    assert_eq!(rows[2][0], "stu");
+    assert_eq!(failed, cut, "{csv}\n{}", text(&o));
+}

@@ -46,9 +46,11 @@ const MUTANTS: &[Mutant] = &[
 const CONTROL: &str = "e01_default";
 
 /// What the crate's build reads besides Cargo.toml and Cargo.lock: src/, the shaders,
-/// scripts and textures it embeds (`include_str!`/`include_bytes!`), the benches its
+/// scripts, textures and lab checks it embeds (`include_str!`/`include_bytes!`), the benches its
 /// manifest names, and the cargo config beside it.
-const TREES: &[&str] = &["src", "shaders", "scripts", "textures", "benches", ".cargo"];
+const TREES: &[&str] = &[
+    "src", "shaders", "scripts", "textures", "checks", "benches", ".cargo",
+];
 
 /// The empty integration test built beside the binary (see the module comment).
 const UNIFY: &str = "unify_dev_features";
