@@ -81,21 +81,23 @@ WINESERVER=$(command -v wineserver || true)
 timed_phase install "$(secs "$t")"
 
 # --- 2. build --------------------------------------------------------------------------------
-t=$(now)
-profile_flag=()
-[ "$PROFILE" = debug ] || profile_flag=(--profile "$PROFILE")
-cargo build --quiet "${profile_flag[@]}" --target "$TRIPLE" --bin relief
-timed_phase "build relief.exe ($PROFILE)" "$(secs "$t")"
 # Test binaries that make WGL contexts in-process, on libtest's threads, several at once:
 # the hidden-window backend per thread (tests/contexts.rs makes and drops a hundred), and
-# the renderer through it. Always the debug profile (that of cargo test).
+# the renderer through it. Always the debug profile (that of cargo test). Integration tests
+# build relief.exe too, into the same place `cargo build` would, so in the debug profile
+# this one build gives both (a separate `cargo build` would compile the dependencies again
+# with other features).
 t=$(now)
 GL_TESTS=(contexts render stats)
 test_flags=()
 for name in "${GL_TESTS[@]}"; do test_flags+=(--test "$name"); done
 mapfile -t TEST_EXES < <(cargo test --quiet --target "$TRIPLE" --no-run "${test_flags[@]}" \
     --message-format=json | sed -n 's/.*"executable":"\([^"]*\/deps\/[^"]*\)".*/\1/p')
-timed_phase "build test binaries (${GL_TESTS[*]})" "$(secs "$t")"
+if [ "$PROFILE" != debug ]; then
+    cargo build --quiet --profile "$PROFILE" --target "$TRIPLE" --bin relief
+fi
+[ -x "$EXE" ] || [ -f "$EXE" ] || { say "no $EXE after the build"; exit 2; }
+timed_phase "build relief.exe ($PROFILE) + GL test binaries" "$(secs "$t")"
 t=$(now)
 # Rust's std imports ProcessPrng from bcryptprimitives.dll, which Wine 8 lacks; our stub
 # forwards it to RtlGenRandom (see the comment in the C file). The loader looks beside the

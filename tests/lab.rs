@@ -196,7 +196,17 @@ fn grades_give_a_requirements_points_when_all_its_scripts_pass() {
             ),
         ],
     );
-    let o = grade(&dir, &["--grades", "g.csv", "--grades", "results.json"]);
+    let o = grade(
+        &dir,
+        &[
+            "--grades",
+            "g.csv",
+            "--grades",
+            "results.json",
+            "--report",
+            "report",
+        ],
+    );
     // The starter fails E3: exit 1, and the grades are written all the same.
     assert_eq!(o.status.code(), Some(1), "{}", text(&o));
     assert!(text(&o).contains("points stu: 2.5 of 12.5"), "{}", text(&o));
@@ -226,6 +236,28 @@ fn grades_give_a_requirements_points_when_all_its_scripts_pass() {
             assert_eq!(output, "passed");
         }
     }
+    // The HTML grid: a column per requirement and the total, rows by total, highest first,
+    // a failure's lines folded in its cell.
+    let html = std::fs::read_to_string(dir.join("report/index.html")).unwrap();
+    assert!(
+        html.contains("<th title=\"Displacement by Fct(x, y)\">E3 <small>(10)</small></th><th title=\"facteurZ\">E11 <small>(2.5)</small></th><th>total <small>(of 12.5)</small></th>"),
+        "{html}"
+    );
+    let (ref_row, stu_row) = (
+        html.find(">ref</a></th>").unwrap(),
+        html.find(">stu</a></th>").unwrap(),
+    );
+    assert!(ref_row < stu_row, "the higher total first");
+    assert!(
+        html.contains(
+            "<td class=\"pass\">✓ 10</td><td class=\"pass\">✓ 2.5</td><td><b>12.5</b></td>"
+        ),
+        "{html}"
+    );
+    assert!(
+        html.contains("<td class=\"fail\"><details><summary>✗ 0</summary><small>checks/e03.rhai:"),
+        "{html}"
+    );
     let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     assert!(
         summary.contains("| workspace | E3 (10) | E11 (2.5) | total (12.5) |"),

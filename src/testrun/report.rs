@@ -7,6 +7,7 @@
 //! click) with its score against the tolerance; assert and load errors as their
 //! `file:line:col` lines; passing scripts folded away, with thumbnails of their goldens.
 
+use super::grades::Grades;
 use super::{Case, Report, Shot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,10 +35,16 @@ pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
     write_index(dir, &html)
 }
 
-/// Several workspaces against the same tests (grading): one row per workspace, one column
-/// per test script, each cell pass or fail (with its first error line) and linking to the
-/// details below, which are laid out as in [`write_report`].
-pub fn write_grades(dir: &Path, graded: &[(String, Report)]) -> Result<(), String> {
+/// Several workspaces against the same tests (grading): one row per workspace, each cell
+/// linking to the details below, which are laid out as in [`write_report`]. When the
+/// scripts declare requirements, a column per requirement (✓ or ✗ with its points, the
+/// failure lines folded in the cell) and the total, the rows ordered by total, highest
+/// first; otherwise a column per test script, pass or fail with its first error line.
+pub fn write_grades(
+    dir: &Path,
+    graded: &[(String, Report)],
+    grades: &Grades,
+) -> Result<(), String> {
     let mut copier = Copier::start(dir)?;
     let all = Report {
         cases: Vec::new(),
@@ -54,6 +61,80 @@ pub fn write_grades(dir: &Path, graded: &[(String, Report)]) -> Result<(), Strin
     let mut html = String::new();
     let summary = format!("{passed} passed, {failed} failed");
     head(&mut html, &all, &summary, failed > 0);
+    if grades.requirements.is_empty() {
+        grid_by_script(&mut html, graded);
+    } else {
+        grid_by_requirement(&mut html, grades);
+    }
+    for (w, (name, report)) in graded.iter().enumerate() {
+        let _ = writeln!(
+            html,
+            "<h2 id=\"w{w}\">{}: {}</h2>",
+            esc(name),
+            esc(&report.summary())
+        );
+        for (i, case) in report.cases.iter().enumerate() {
+            let _ = writeln!(html, "<div id=\"w{w}c{i}\"></div>");
+            if case.failures.is_empty() {
+                passed_case(&mut html, case, &mut copier)?;
+            } else {
+                failed_case(&mut html, case, &mut copier)?;
+            }
+        }
+    }
+    html.push_str("</body>\n</html>\n");
+    write_index(dir, &html)
+}
+
+/// A row per workspace, ordered by total; a column per requirement and the total.
+fn grid_by_requirement(html: &mut String, grades: &Grades) {
+    html.push_str("<table class=\"grades\">\n<tr><th>workspace</th>");
+    for r in &grades.requirements {
+        let _ = write!(
+            html,
+            "<th title=\"{}\">{} <small>({})</small></th>",
+            esc(&r.title),
+            esc(&r.id),
+            r.points
+        );
+    }
+    let _ = writeln!(
+        html,
+        "<th>total <small>(of {})</small></th></tr>",
+        grades.max
+    );
+    let mut order: Vec<usize> = (0..grades.rows.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (a, b) = (&grades.rows[a], &grades.rows[b]);
+        b.total
+            .total_cmp(&a.total)
+            .then_with(|| a.workspace.cmp(&b.workspace))
+    });
+    for w in order {
+        let row = &grades.rows[w];
+        let _ = write!(
+            html,
+            "<tr><th><a href=\"#w{w}\">{}</a></th>",
+            esc(&row.workspace)
+        );
+        for (earned, output) in row.earned.iter().zip(&row.outputs) {
+            if output.is_empty() {
+                let _ = write!(html, "<td class=\"pass\">✓ {earned}</td>");
+            } else {
+                let _ = write!(
+                    html,
+                    "<td class=\"fail\"><details><summary>✗ {earned}</summary><small>{}</small></details></td>",
+                    esc(output).replace('\n', "<br>")
+                );
+            }
+        }
+        let _ = writeln!(html, "<td><b>{}</b></td></tr>", row.total);
+    }
+    html.push_str("</table>\n");
+}
+
+/// A row per workspace, a column per test script.
+fn grid_by_script(html: &mut String, graded: &[(String, Report)]) {
     let columns: Vec<String> = graded
         .first()
         .map(|(_, r)| r.cases.iter().map(|c| stem(&c.file)).collect())
@@ -90,24 +171,6 @@ pub fn write_grades(dir: &Path, graded: &[(String, Report)]) -> Result<(), Strin
         );
     }
     html.push_str("</table>\n");
-    for (w, (name, report)) in graded.iter().enumerate() {
-        let _ = writeln!(
-            html,
-            "<h2 id=\"w{w}\">{}: {}</h2>",
-            esc(name),
-            esc(&report.summary())
-        );
-        for (i, case) in report.cases.iter().enumerate() {
-            let _ = writeln!(html, "<div id=\"w{w}c{i}\"></div>");
-            if case.failures.is_empty() {
-                passed_case(&mut html, case, &mut copier)?;
-            } else {
-                failed_case(&mut html, case, &mut copier)?;
-            }
-        }
-    }
-    html.push_str("</body>\n</html>\n");
-    write_index(dir, &html)
 }
 
 fn stem(file: &str) -> String {

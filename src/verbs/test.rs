@@ -101,14 +101,14 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         }
         graded.push((name, report));
     }
+    let grades = testrun::grades::grade(&graded);
     if let Some(dir) = &options.report {
         match graded.as_slice() {
             [(_, one)] => testrun::write_report(dir, one),
-            many => testrun::write_grades(dir, many),
+            many => testrun::write_grades(dir, many, &grades),
         }
         .map_err(usage)?;
     }
-    let grades = testrun::grades::grade(&graded);
     for conflict in &grades.conflicts {
         let _ = writeln!(out, "{conflict}");
     }
