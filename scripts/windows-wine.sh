@@ -5,8 +5,13 @@
 # scene scripts, and the real window (drawn, quits on q). Every check prints PASS or FAIL;
 # the exit code is 1 if one failed. See the README, "Running the Windows build under Wine".
 #
-#   bash scripts/windows-wine.sh                             # .ci/run calls it like this
+#   bash scripts/windows-wine.sh                             # build, then the checks
 #   RELIEF_WINE_PROFILE=release bash scripts/windows-wine.sh # the exe users get
+#   RELIEF_WINE_BUILD_ONLY=1 bash scripts/windows-wine.sh    # install and build, no checks
+#   RELIEF_LINUX=target/debug/relief bash scripts/windows-wine.sh   # that Linux relief, as built
+#
+# .ci/run builds first, in its own CARGO_TARGET_DIR while the Linux tests run, then runs the
+# checks with RELIEF_LINUX set to the relief `cargo test` built.
 #
 # The default is a debug build: from clean on two cores it takes 110 s against 256 s for
 # release (the host's build scripts and proc macros are shared with cargo test's build), and
@@ -111,9 +116,22 @@ cp "$OUT/bcryptprimitives.dll" "$TARGET_DIR/$TRIPLE/debug/deps/"
 # an integration test's binary, with the features `cargo test` unifies, so after `cargo test`
 # in .ci/run it is already there (a plain `cargo build --bin relief` rebuilt dependencies
 # with other features and relinked it: 40 s).
-cargo test --quiet --no-run --test cli
-LINUX_RELIEF=$TARGET_DIR/debug/relief
+if [ -n "${RELIEF_LINUX:-}" ]; then
+    LINUX_RELIEF=$(realpath "$RELIEF_LINUX")
+else
+    cargo test --quiet --no-run --test cli
+    LINUX_RELIEF=$TARGET_DIR/debug/relief
+fi
+[ -x "$LINUX_RELIEF" ] || { say "no Linux relief at $LINUX_RELIEF"; exit 2; }
 timed_phase "build stub DLL + Linux relief" "$(secs "$t")"
+if [ -n "${RELIEF_WINE_BUILD_ONLY:-}" ]; then
+    say "built (RELIEF_WINE_BUILD_ONLY): $EXE and ${#TEST_EXES[@]} test binaries"
+    exit 0
+fi
+
+# Nothing below builds; relief itself reads CARGO_TARGET_DIR (where `relief test` writes its
+# failure images), and the checks expect its default, target/ in the working directory.
+unset CARGO_TARGET_DIR
 
 # --- 3. Xvfb and the Wine prefix ---------------------------------------------------------------
 t=$(now)

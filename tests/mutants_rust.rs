@@ -169,6 +169,9 @@ fn build(m: &Mutant, krate: &Path, target: &Path, profile: &[String]) -> (f64, V
         .arg(target)
         .args(profile)
         .env_remove("CARGO_TARGET_DIR")
+        // Each mutant rebuilds relief alone: incremental compilation pays there, even when
+        // the outer build (a CI clone) turned it off.
+        .env_remove("CARGO_INCREMENTAL")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
