@@ -247,3 +247,30 @@ fn a_display_without_opengl_configs_is_one_line_and_exit_2_for_the_window_too() 
         );
     }
 }
+
+#[test]
+fn a_gl_version_the_server_refuses_is_one_line_not_xlibs_exit() {
+    xvfb::require_tools();
+    let x = Xvfb::start();
+    // GLX answers the 4.1 core request with an X error (GLXBadFBConfig). relief's Xlib error
+    // handler gives it to glutin, which makes it this context's error; Xlib's default handler
+    // would print it and end the process with exit 1.
+    let out = dir("version").join("x.png");
+    let o = relief(
+        &["shot", "-o", out.to_str().unwrap()],
+        Some(&x.display),
+        &[
+            ("RELIEF_HEADLESS", "window"),
+            ("MESA_GL_VERSION_OVERRIDE", "3.3"),
+        ],
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let ours: Vec<&str> = err.lines().filter(|l| l.starts_with("relief: ")).collect();
+    assert_eq!(
+        ours,
+        ["relief: OpenGL 4.1 core with tessellation is required, but this context is not offered by GLX 1.4 ([a7] GLXBadFBConfig)"],
+        "{err}"
+    );
+    assert!(!err.contains("X Error of failed request"), "{err}");
+}
