@@ -7,6 +7,7 @@
 use crate::script::{ScriptError, ScriptSet};
 use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureError, TextureImage};
+use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -223,25 +224,19 @@ impl Workspace {
             path: display(p),
             reason: e.to_string(),
         };
-        for sub in ["shaders", "scripts", "textures"] {
-            let d = dir.join(sub);
-            std::fs::create_dir_all(&d).map_err(|e| werr(&d, e))?;
-        }
-        let shader_text = |name: &str, text: &'static str| -> Result<Vec<u8>, WorkspaceError> {
-            if !starter {
-                return Ok(text.as_bytes().to_vec());
-            }
-            // The marks are checked by a unit test of crate::lab; this is for completeness.
-            crate::lab::starter(text)
-                .map(|(text, _)| text.into_bytes())
-                .map_err(|e| WorkspaceError::Write {
+        let mut files: Vec<(&str, &str, Cow<[u8]>)> = Vec::new();
+        for (name, text) in SHADERS {
+            let text: Cow<[u8]> = if starter {
+                // A unit test of crate::lab keeps the embedded marks well formed.
+                let (cut, _) = crate::lab::starter(text).map_err(|e| WorkspaceError::Write {
                     path: format!("<embedded>/shaders/{name}"),
                     reason: e.to_string(),
-                })
-        };
-        let mut files: Vec<(&str, &str, std::borrow::Cow<[u8]>)> = Vec::new();
-        for (name, text) in SHADERS {
-            files.push(("shaders", name, shader_text(name, text)?.into()));
+                })?;
+                cut.into_bytes().into()
+            } else {
+                text.as_bytes().into()
+            };
+            files.push(("shaders", name, text));
         }
         files.extend(
             SCRIPTS
@@ -260,6 +255,7 @@ impl Workspace {
         }
         for (sub, name, bytes) in files {
             let path = dir.join(sub).join(name);
+            // checks/ has a golden/ folder of its own.
             if let Some(parent) = path.parent() {
                 std::fs::create_dir_all(parent).map_err(|e| werr(parent, e))?;
             }

@@ -8,6 +8,9 @@
 //! Each solution or mistake is a few exact edits of the reference shaders in a copy of the
 //! workspace, run through one in-process runner (the way tests/mutants.rs runs its mutants).
 
+#[allow(dead_code)] // its Mutant is the mutation suites'; the copying is shared
+mod mutation;
+
 use relief::testrun::{self, Options, Runner};
 use std::path::{Path, PathBuf};
 
@@ -183,14 +186,7 @@ fn workspace(name: &str) -> (PathBuf, Runner) {
         .join(name);
     let _ = std::fs::remove_dir_all(&ws);
     for dir in ["shaders", "scripts", "textures"] {
-        let to = ws.join(dir);
-        std::fs::create_dir_all(&to).unwrap();
-        for entry in std::fs::read_dir(repo().join(dir)).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_file() {
-                std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
-            }
-        }
+        mutation::copy_files(&repo().join(dir), &ws.join(dir));
     }
     let runner = Runner::new(Options {
         out_dir: ws.join("out"),
@@ -215,10 +211,7 @@ fn apply(ws: &Path, what: &str, edits: &[Edit]) {
 }
 
 fn restore(ws: &Path) {
-    for entry in std::fs::read_dir(repo().join("shaders")).unwrap() {
-        let path = entry.unwrap().path();
-        std::fs::copy(&path, ws.join("shaders").join(path.file_name().unwrap())).unwrap();
-    }
+    mutation::copy_files(&repo().join("shaders"), &ws.join("shaders"));
 }
 
 #[test]

@@ -251,16 +251,6 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_file() {
-            std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
-        }
-    }
-}
-
 fn stem(p: &Path) -> String {
     p.file_stem().unwrap().to_string_lossy().to_string()
 }
@@ -271,7 +261,7 @@ fn every_shader_mutant_fails_a_scene_test() {
     let ws = std::env::temp_dir().join(format!("relief-mutants-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&ws);
     for dir in ["shaders", "scripts", "textures"] {
-        copy_dir(&repo().join(dir), &ws.join(dir));
+        mutation::copy_files(&repo().join(dir), &ws.join(dir));
     }
     let scripts = testrun::collect(&[repo().join("tests/scenes")]).unwrap();
     let stems: Vec<String> = scripts.iter().map(|s| stem(s)).collect();

@@ -6,7 +6,7 @@
 
 use super::Report;
 use crate::script::requirement::{id_order, Requirement};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// One workspace's points, in the order of [`Grades::requirements`].
@@ -37,6 +37,7 @@ pub fn grade(graded: &[(String, Report)]) -> Grades {
     let mut declared: BTreeMap<String, (Requirement, String)> = BTreeMap::new();
     let mut scripts: BTreeMap<String, Vec<String>> = BTreeMap::new();
     let mut conflicts = Vec::new();
+    let mut conflicted: BTreeSet<String> = BTreeSet::new();
     for (_, report) in graded {
         for case in &report.cases {
             for r in &case.requirements {
@@ -48,6 +49,7 @@ pub fn grade(graded: &[(String, Report)]) -> Grades {
                             if !conflicts.contains(&line) {
                                 conflicts.push(line);
                             }
+                            conflicted.insert(r.id.clone());
                         }
                     }
                     None => {
@@ -63,11 +65,6 @@ pub fn grade(graded: &[(String, Report)]) -> Grades {
     }
     let mut requirements: Vec<Requirement> = declared.into_values().map(|(r, _)| r).collect();
     requirements.sort_by(|a, b| id_order(&a.id, &b.id));
-    let conflicted = |id: &str| {
-        conflicts
-            .iter()
-            .any(|c| c.contains(&format!("requirement {id}:")))
-    };
     let rows = graded
         .iter()
         .map(|(workspace, report)| {
@@ -82,7 +79,7 @@ pub fn grade(graded: &[(String, Report)]) -> Grades {
                         None => why.push(format!("{file}: not run")),
                     }
                 }
-                if conflicted(&r.id) {
+                if conflicted.contains(&r.id) {
                     why.push(format!(
                         "{}: declared with different titles or points",
                         r.id
@@ -109,15 +106,6 @@ pub fn grade(graded: &[(String, Report)]) -> Grades {
     }
 }
 
-/// 10 rather than 10.0; 2.5 stays.
-fn points(p: f64) -> String {
-    if p.fract() == 0.0 {
-        format!("{}", p as i64)
-    } else {
-        format!("{p}")
-    }
-}
-
 /// A CSV field, quoted when it must be (RFC 4180).
 fn field(text: &str) -> String {
     if text.contains([',', '"', '\n', '\r']) {
@@ -140,10 +128,10 @@ impl Grades {
             out.push_str(&field(&row.workspace));
             for e in &row.earned {
                 out.push(',');
-                out.push_str(&points(*e));
+                out.push_str(&e.to_string());
             }
             out.push(',');
-            out.push_str(&points(row.total));
+            out.push_str(&row.total.to_string());
             out.push('\n');
         }
         out
@@ -174,18 +162,18 @@ impl Grades {
     pub fn markdown(&self) -> String {
         let mut out = String::from("| workspace |");
         for r in &self.requirements {
-            out.push_str(&format!(" {} ({}) |", r.id, points(r.points)));
+            out.push_str(&format!(" {} ({}) |", r.id, r.points));
         }
-        out.push_str(&format!(" total ({}) |\n|---|", points(self.max)));
+        out.push_str(&format!(" total ({}) |\n|---|", self.max));
         out.push_str(&"---:|".repeat(self.requirements.len() + 1));
         out.push('\n');
         for row in &self.rows {
             out.push_str(&format!("| {} |", row.workspace.replace('|', "\\|")));
             for (e, output) in row.earned.iter().zip(&row.outputs) {
                 let mark = if output.is_empty() { "✓" } else { "✗" };
-                out.push_str(&format!(" {mark} {} |", points(*e)));
+                out.push_str(&format!(" {mark} {e} |"));
             }
-            out.push_str(&format!(" **{}** |\n", points(row.total)));
+            out.push_str(&format!(" **{}** |\n", row.total));
         }
         out
     }

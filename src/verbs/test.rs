@@ -55,12 +55,14 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
     // Bad --grades files fail before anything runs.
     for path in &options.grades {
         testrun::grades::Format::of(path).map_err(usage)?;
-        let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-        if parent.is_some_and(|p| !p.is_dir()) {
+        let missing = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty() && !p.is_dir());
+        if let Some(parent) = missing {
             return Err(usage(format!(
                 "--grades {}: no such folder {}",
                 crate::paths::shown(path),
-                crate::paths::shown(parent.unwrap_or(Path::new(".")))
+                crate::paths::shown(parent)
             )));
         }
     }

@@ -1,5 +1,21 @@
 //! What a mutant is, for both mutation suites (tests/mutants.rs: shader lines in a copy of the
-//! workspace; tests/mutants_rust.rs: source lines in a copy of the crate).
+//! workspace; tests/mutants_rust.rs: source lines in a copy of the crate), and the copying
+//! that tests/mutants.rs and tests/lab_solutions.rs share.
+
+use std::path::Path;
+
+/// Copies the files of `from` (not its folders: the repo's scripts/ also holds CI scripts)
+/// into `to`, created if needed.
+#[allow(dead_code)] // tests/mutants_rust.rs copies a whole crate its own way
+pub fn copy_files(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_file() {
+            std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
+        }
+    }
+}
 
 /// One plausible bug: one exact text in one file, replaced.
 pub struct Mutant {

@@ -16,7 +16,7 @@ use glutin::api::glx::display::Display;
 use glutin::config::ConfigTemplateBuilder;
 use glutin::prelude::*;
 use raw_window_handle::{RawDisplayHandle, XlibDisplayHandle};
-use std::collections::HashSet;
+use std::collections::BTreeSet;
 use std::ffi::{c_int, c_void};
 use std::ptr::NonNull;
 use std::sync::{Mutex, OnceLock};
@@ -32,7 +32,7 @@ static GLUTIN_HOOK: OnceLock<Hook> = OnceLock::new();
 /// The handler relief's replaced, for errors on other connections.
 static PREVIOUS: OnceLock<Option<ErrorHandler>> = OnceLock::new();
 /// relief's own connections, as addresses.
-static OURS: Mutex<Option<HashSet<usize>>> = Mutex::new(None);
+static OURS: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
 
 fn xlib() -> Result<&'static xlib::Xlib, GpuError> {
     XLIB.get_or_init(|| {
@@ -44,10 +44,7 @@ fn xlib() -> Result<&'static xlib::Xlib, GpuError> {
 
 fn ours(display: *mut xlib::Display) -> bool {
     OURS.lock()
-        .map(|set| {
-            set.as_ref()
-                .is_some_and(|s| s.contains(&(display as usize)))
-        })
+        .map(|set| set.contains(&(display as usize)))
         .unwrap_or(false)
 }
 
@@ -108,8 +105,7 @@ impl Connection {
                 ))
             })?;
         if let Ok(mut set) = OURS.lock() {
-            set.get_or_insert_with(HashSet::new)
-                .insert(display.as_ptr() as usize);
+            set.insert(display.as_ptr() as usize);
         }
         Ok(Connection { xlib, display })
     }
@@ -120,9 +116,7 @@ impl Drop for Connection {
         // SAFETY: the display was opened by XOpenDisplay and nothing uses it any more.
         unsafe { (self.xlib.XCloseDisplay)(self.display.as_ptr()) };
         if let Ok(mut set) = OURS.lock() {
-            if let Some(s) = set.as_mut() {
-                s.remove(&(self.display.as_ptr() as usize));
-            }
+            set.remove(&(self.display.as_ptr() as usize));
         }
     }
 }
