@@ -8,8 +8,12 @@
 //! repo), alternating the two programs, 3 pairs per state, drives its state with xdotool keys
 //! (its key table: u raises both tessellation levels, f the function, s the stereo mode), saves a
 //! screenshot of each program per state, and prints the ratios relief/anchor.
+//! `cargo bench --bench window -- --checklist` measures the live checklist instead
+//! ([`checklist`]).
 //! Needs Xvfb, xdotool and ImageMagick's `import`, like the e2e tests.
 
+#[path = "window/checklist.rs"]
+mod checklist;
 #[path = "../tests/common/xvfb.rs"]
 #[allow(dead_code)] // start(): this bench needs the 900x600 screen
 mod xvfb;
@@ -252,6 +256,9 @@ fn main() {
     let anchor = anchor_arg();
     xvfb::require_tools();
     let x = Xvfb::start_screen("900x600");
+    if std::env::args().any(|a| a == "--checklist") {
+        return checklist::run(&x);
+    }
     let shots = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("target")
         .join("window-bench");

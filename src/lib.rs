@@ -9,6 +9,7 @@ pub mod app;
 pub mod caption;
 pub mod capture;
 pub mod check;
+pub mod checklist;
 pub mod gpu;
 pub mod lab;
 pub mod live;

@@ -59,6 +59,17 @@ enum Aov {
     SurfaceNormal,
 }
 
+/// `relief shot --view`: key r's three views.
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+enum ViewArg {
+    /// The workspace's shaders.
+    Yours,
+    /// The built-in reference solution, on the same scene.
+    Reference,
+    /// Yours against the reference: a heat image with its legend.
+    Difference,
+}
+
 #[derive(Subcommand)]
 enum Verb {
     /// Render one frame headless to a PNG (or, with --aov position|normal, a float32 EXR).
@@ -74,6 +85,9 @@ enum Verb {
         /// What to write: the lit colour image, or world position/normal per pixel.
         #[arg(long, value_enum, default_value = "color")]
         aov: Aov,
+        /// Which of key r's views to draw (the same as --set compare=VIEW).
+        #[arg(long, value_enum, value_name = "VIEW")]
+        view: Option<ViewArg>,
         /// Print the scene state (name=value lines) after the keys and sets.
         #[arg(long)]
         print_state: bool,
@@ -171,6 +185,30 @@ impl SceneArgs {
     }
 }
 
+/// `--view VIEW` is `--set compare=VIEW`, after the other sets; the numeric outputs are your
+/// shaders' only.
+fn view_options(
+    mut scene: SceneOptions,
+    view: Option<ViewArg>,
+    aov: Aov,
+) -> Result<SceneOptions, Failure> {
+    let Some(view) = view else {
+        return Ok(scene);
+    };
+    let name = match view {
+        ViewArg::Yours => "yours",
+        ViewArg::Reference => "reference",
+        ViewArg::Difference => "difference",
+    };
+    if aov != Aov::Color && view != ViewArg::Yours {
+        return Err(verbs::usage(format!(
+            "--view {name}: the views draw the colour image; --aov writes your shaders' numbers only"
+        )));
+    }
+    scene.sets.push(format!("compare={name}"));
+    Ok(scene)
+}
+
 impl From<Aov> for Output {
     fn from(aov: Aov) -> Output {
         match aov {
@@ -220,6 +258,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             output,
             size,
             aov,
+            view,
             print_state,
             stats,
             scene,
@@ -232,7 +271,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 aov: aov.into(),
                 print_state,
                 stats,
-                scene: scene.options(),
+                scene: view_options(scene.options(), view, aov)?,
             },
             out,
         )

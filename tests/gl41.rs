@@ -35,6 +35,7 @@ const IRREGULAR: &[(&str, &[&str])] = &[
     ),
     ("delete_renderbuffer", &["glDeleteRenderbuffers"]),
     ("delete_texture", &["glDeleteTextures"]),
+    ("framebuffer_texture_2d", &["glFramebufferTexture2D"]),
     ("delete_vertex_array", &["glDeleteVertexArrays"]),
     ("get_parameter_i32", &["glGetIntegerv"]),
     ("get_parameter_texture", &["glGetIntegerv"]),

@@ -86,6 +86,7 @@ impl App {
                 gpu: canvas.and_then(|c| c.renderer.stats()),
                 texture_names: &names,
                 workspace: &workspace,
+                checklist: self.checklist.as_ref().map(|c| &c.state),
             };
             let painted =
                 overlay.paint(gl.window(), (width, height), &self.session.scene, &figures);

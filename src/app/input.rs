@@ -30,6 +30,7 @@ pub fn map_key(event: &KeyEvent) -> Option<Key> {
             NamedKey::Space => Key::Space,
             NamedKey::Escape => Key::Escape,
             NamedKey::F1 => Key::F1,
+            NamedKey::F2 => Key::F2,
             NamedKey::F9 => Key::F9,
             NamedKey::F12 => Key::F12,
             _ => return None,

@@ -6,6 +6,7 @@
 //! are the session's, as in `relief shot`, `record` and `test` (ARCHITECTURE.md, "One
 //! session").
 
+mod checks;
 mod frame;
 mod input;
 mod recording;
@@ -41,6 +42,8 @@ pub const TITLE: &str = "relief";
 pub enum UserEvent {
     /// The watcher saw files change.
     Files(Batch),
+    /// The checklist's worker has news.
+    Checklist,
 }
 
 struct App {
@@ -67,6 +70,10 @@ struct App {
     /// F9: the window's frames going to a folder, through the recording pipeline.
     recording: Option<(Recorder, PathBuf)>,
     recordings: u32,
+    /// F2's checks, from the first F2 on.
+    checklist: Option<crate::checklist::Checklist>,
+    /// A good reload the checks have not run on yet: `Some(true)` if it changed textures.
+    checks_stale: Option<bool>,
 }
 
 /// Opens the window on `session` and runs until it is closed. Returns an error line on
@@ -110,6 +117,8 @@ pub fn run(
         recording: None,
         recordings: 0,
         startup_script_errors: script_errors,
+        checklist: None,
+        checks_stale: None,
     };
     event_loop
         .run_app(&mut app)
@@ -147,6 +156,7 @@ impl App {
                     o.hud = !o.hud;
                 }
             }
+            Effect::ToggleChecklist => self.toggle_checklist(),
             Effect::Screenshot => self.screenshot(),
             Effect::Record => self.toggle_recording(),
         }
@@ -203,7 +213,8 @@ impl App {
         }
         self.live = Some(live);
         let textures = std::mem::take(&mut self.textures);
-        self.session.attach(Canvas::new(&gl.gpu, r, textures));
+        self.session
+            .attach(Canvas::new(&gl.gpu, r, textures, &self.workspace));
         match Overlay::new(&gl.gpu, gl.window()) {
             Ok(o) => self.overlay = Some(o),
             Err(e) => eprintln!("relief: {e} (running without the overlay)"),
@@ -235,6 +246,7 @@ impl ApplicationHandler<UserEvent> for App {
     fn user_event(&mut self, _event_loop: &ActiveEventLoop, event: UserEvent) {
         match event {
             UserEvent::Files(batch) => self.on_files(batch),
+            UserEvent::Checklist => self.on_checklist(),
         }
     }
 
@@ -280,6 +292,7 @@ impl ApplicationHandler<UserEvent> for App {
         // A recording in progress is finished (its frames flushed); GL objects free themselves
         // whenever they drop, since each keeps the context alive.
         self.watcher = None;
+        self.checklist = None;
         if self.recording.is_some() {
             self.toggle_recording();
         }

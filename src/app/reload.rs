@@ -32,6 +32,7 @@ impl App {
 
     /// Reports the reload on stderr (each error once) and in the title, and redraws.
     pub(super) fn after_reload(&mut self, outcome: Outcome) {
+        self.checks_after_reload(&outcome);
         // A good script reload: the timeline follows it (bound keys press the new scripts).
         if let Some(set) = self.workspace.scripts() {
             self.session.follow(set);

@@ -3,15 +3,14 @@
 //! surface, so scene tests can hold the GPU to the CPU.
 
 use super::render_frame;
-use super::Frame;
-use crate::gpu::Gpu;
+use crate::gpu::framebuffer::{Framebuffer, PixelFormat};
+use crate::gpu::{Gpu, Target};
 use crate::render::{Output, Renderer};
 use crate::scene::Scene;
 use crate::script::api::{Host, Probe};
 use crate::script::bridge::COUNTERS;
 use crate::script::ScriptSet;
 use crate::textures::TextureImage;
-use image::{Rgba32FImage, RgbaImage};
 
 pub struct RenderHost<'a> {
     pub gpu: &'a Gpu,
@@ -19,10 +18,17 @@ pub struct RenderHost<'a> {
     pub scripts: &'a ScriptSet,
     /// The decoded textures, in the renderer's order (for texture displacement).
     pub textures: &'a [TextureImage],
-    /// The frames of the last probed scene: probing many pixels renders once.
-    /// Position, normal, surface position and surface normal, then colour.
-    cache: Option<(Scene, [Rgba32FImage; 4], RgbaImage)>,
+    /// The frames of the last two probed scenes, the newest first, left on the GPU: probing
+    /// many pixels renders once and reads back only those pixels, and going back and forth
+    /// between two states (a key pressed and pressed again) renders each once. Position,
+    /// normal, surface position and surface normal, then colour.
+    cache: Vec<Probed>,
 }
+
+type Probed = (Scene, [Framebuffer; 5]);
+
+/// How many probed scenes [`RenderHost`] keeps.
+const KEPT: usize = 2;
 
 impl<'a> RenderHost<'a> {
     pub fn new(
@@ -36,31 +42,37 @@ impl<'a> RenderHost<'a> {
             renderer,
             scripts,
             textures,
-            cache: None,
+            cache: Vec::new(),
         }
     }
 
-    fn frames(&mut self, scene: &Scene) -> Result<&(Scene, [Rgba32FImage; 4], RgbaImage), String> {
-        if self.cache.as_ref().is_none_or(|(s, ..)| s != scene) {
-            let render = |output| {
-                render_frame(self.gpu, self.renderer, scene, output).map_err(|e| e.to_string())
+    fn frames(&mut self, scene: &Scene) -> Result<&Probed, String> {
+        if let Some(at) = self.cache.iter().position(|(s, _)| s == scene) {
+            let hit = self.cache.remove(at);
+            self.cache.insert(0, hit);
+        } else {
+            let (w, h) = scene.viewport;
+            let render = |output| -> Result<Framebuffer, String> {
+                let format = match output {
+                    Output::Color => PixelFormat::Rgba8,
+                    _ => PixelFormat::Rgba32F,
+                };
+                let fb = Framebuffer::new(self.gpu, w, h, format).map_err(|e| e.to_string())?;
+                self.renderer
+                    .draw(self.gpu, scene, &Target::Offscreen(&fb), output);
+                Ok(fb)
             };
-            let float = |output| match render(output)? {
-                Frame::Float(img) => Ok(img),
-                Frame::Color(_) => Err("probe: unexpected frame format".to_string()),
-            };
-            let floats = [
-                float(Output::Position)?,
-                float(Output::Normal)?,
-                float(Output::SurfacePosition)?,
-                float(Output::SurfaceNormal)?,
+            let frames = [
+                render(Output::Position)?,
+                render(Output::Normal)?,
+                render(Output::SurfacePosition)?,
+                render(Output::SurfaceNormal)?,
+                render(Output::Color)?,
             ];
-            let Frame::Color(color) = render(Output::Color)? else {
-                return Err("probe: unexpected frame format".into());
-            };
-            self.cache = Some((scene.clone(), floats, color));
+            self.cache.insert(0, (scene.clone(), frames));
+            self.cache.truncate(KEPT);
         }
-        self.cache.as_ref().ok_or_else(|| "probe: no frame".into())
+        self.cache.first().ok_or_else(|| "probe: no frame".into())
     }
 }
 
@@ -87,9 +99,9 @@ impl Host for RenderHost<'_> {
             ((px * s) as u32).min(scene.viewport.0 - 1),
             ((py * s) as u32).min(scene.viewport.1 - 1),
         );
-        let (_, floats, color) = self.frames(scene)?;
-        let [p, n, sp, sn] = floats.each_ref().map(|img| *img.get_pixel(x, y));
-        let c = color.get_pixel(x, y);
+        let (_, [p, n, sp, sn, c]) = self.frames(scene)?;
+        let [p, n, sp, sn] = [p, n, sp, sn].map(|fb| fb.pixel_rgba32f(x, y));
+        let c = c.pixel_rgba8(x, y);
         Ok(Probe {
             hit: p[3] > 0.0,
             position: [p[0], p[1], p[2]],

@@ -1,6 +1,7 @@
 //! Frames off the GPU: render a scene off-screen, read it back, write PNG or float32 EXR, and
 //! compare images with goldens (image-compare), writing actual and diff images on failure.
 
+pub mod difference;
 pub mod golden;
 pub mod host;
 pub mod record;
@@ -86,7 +87,7 @@ pub fn render_captioned(
     lines: &[&str],
 ) -> Result<RgbaImage, GpuError> {
     let frame = render_frame_with(gpu, renderer, scene, Output::Color, |w, h| {
-        captions.paint(w, h, scene.scale, lines)
+        captions.paint(w, h, scene.scale, lines, None)
     })?;
     match frame {
         Frame::Color(img) => Ok(img),

@@ -150,6 +150,42 @@ impl Framebuffer {
         data
     }
 
+    /// One pixel of the colour attachment, `x` from the left and `y` from the top, as
+    /// `pixel` bytes of `format`/`ty` (a probe reads a few pixels, not the frame).
+    fn read_pixel<const N: usize>(&self, x: u32, y: u32, format: u32, ty: u32) -> [u8; N] {
+        let mut data = [0u8; N];
+        let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
+        // SAFETY: the buffer holds one pixel of N bytes and PACK_ALIGNMENT is 1.
+        unsafe {
+            self.gl
+                .bind_framebuffer(glow::READ_FRAMEBUFFER, Some(self.fbo));
+            self.gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
+            self.gl.read_pixels(
+                x as i32,
+                (self.height - 1 - y) as i32,
+                1,
+                1,
+                format,
+                ty,
+                glow::PixelPackData::Slice(Some(&mut data)),
+            );
+            self.gl.bind_framebuffer(glow::READ_FRAMEBUFFER, None);
+        }
+        data
+    }
+
+    /// One pixel as 8-bit RGBA (`y` from the top).
+    pub fn pixel_rgba8(&self, x: u32, y: u32) -> [u8; 4] {
+        self.read_pixel::<4>(x, y, glow::RGBA, glow::UNSIGNED_BYTE)
+    }
+
+    /// One pixel as float RGBA (`y` from the top).
+    pub fn pixel_rgba32f(&self, x: u32, y: u32) -> [f32; 4] {
+        let b = self.read_pixel::<16>(x, y, glow::RGBA, glow::FLOAT);
+        [0, 1, 2, 3]
+            .map(|i| f32::from_ne_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]))
+    }
+
     /// The colour attachment as 8-bit RGBA, top row first.
     pub fn read_rgba8(&self) -> RgbaImage {
         let data = self.read(glow::RGBA, glow::UNSIGNED_BYTE, 4);
@@ -165,6 +201,85 @@ impl Framebuffer {
             .collect();
         Rgba32FImage::from_raw(self.width, self.height, floats).expect("buffer sized to the image")
     }
+}
+
+/// Draws `image` (top row first) over all of `target`, pixel for pixel: a texture of it
+/// blitted into the target's framebuffer (the difference view, which is made on the CPU).
+/// The image must have the target's size.
+pub fn blit_image(gpu: &Gpu, image: &RgbaImage, target: &super::Target) -> Result<(), GpuError> {
+    let (w, h) = target.size();
+    let fail = |reason: String| GpuError::Framebuffer {
+        width: w,
+        height: h,
+        reason,
+    };
+    if image.dimensions() != (w, h) {
+        let (iw, ih) = image.dimensions();
+        return Err(fail(format!(
+            "a {iw}x{ih} image cannot fill a {w}x{h} target"
+        )));
+    }
+    let mut rows = image.as_raw().clone();
+    flip_rows(&mut rows, w as usize * 4);
+    let gl = &gpu.gl;
+    // SAFETY: the texture and the read framebuffer are ours and deleted before returning;
+    // the pixel slice holds exactly w*h*4 bytes with UNPACK_ALIGNMENT 1; the draw framebuffer
+    // is the target's (the window's default one, or an off-screen one we own).
+    unsafe {
+        let texture = gl.create_texture().map_err(fail)?;
+        gl.bind_texture(glow::TEXTURE_2D, Some(texture));
+        gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
+        gl.tex_image_2d(
+            glow::TEXTURE_2D,
+            0,
+            glow::RGBA8 as i32,
+            w as i32,
+            h as i32,
+            0,
+            glow::RGBA,
+            glow::UNSIGNED_BYTE,
+            glow::PixelUnpackData::Slice(Some(&rows)),
+        );
+        gl.bind_texture(glow::TEXTURE_2D, None);
+        let read = match gl.create_framebuffer() {
+            Ok(f) => f,
+            Err(e) => {
+                gl.delete_texture(texture);
+                return Err(fail(e));
+            }
+        };
+        gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(read));
+        gl.framebuffer_texture_2d(
+            glow::READ_FRAMEBUFFER,
+            glow::COLOR_ATTACHMENT0,
+            glow::TEXTURE_2D,
+            Some(texture),
+            0,
+        );
+        let draw = match target {
+            super::Target::Window { .. } => None,
+            super::Target::Offscreen(fb) => Some(fb.raw()),
+        };
+        gl.bind_framebuffer(glow::DRAW_FRAMEBUFFER, draw);
+        let (w, h) = (w as i32, h as i32);
+        gl.blit_framebuffer(
+            0,
+            0,
+            w,
+            h,
+            0,
+            0,
+            w,
+            h,
+            glow::COLOR_BUFFER_BIT,
+            glow::NEAREST,
+        );
+        gl.bind_framebuffer(glow::READ_FRAMEBUFFER, None);
+        gl.delete_framebuffer(read);
+        gl.delete_texture(texture);
+    }
+    gpu.bind_target(target);
+    Ok(())
 }
 
 pub fn flip_rows(data: &mut [u8], row: usize) {

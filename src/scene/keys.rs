@@ -24,6 +24,8 @@ pub enum Key {
     Escape,
     /// Toggles the help/state overlay (added key; the course's table does not use it).
     F1,
+    /// Shows or hides the live checklist of the workspace's checks (added key).
+    F2,
     /// Starts or stops recording the window's frames (added key).
     F9,
     /// Saves a screenshot of the window (added key).
@@ -44,15 +46,16 @@ const NAMED: &[(&str, Key)] = &[
     ("SPACE", Key::Space),
     ("ESCAPE", Key::Escape),
     ("F1", Key::F1),
+    ("F2", Key::F2),
     ("F9", Key::F9),
     ("F12", Key::F12),
 ];
 
 /// The single-character keys that mean something (README, Keys and mouse).
-pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnzham";
+pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnzhamr";
 
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnzham\" or {named}")]
+#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnzhamr\" or {named}")]
 pub struct UnknownKey {
     pub name: String,
     named: String,
@@ -108,7 +111,7 @@ impl Key {
         }
     }
 
-    /// Whether the key table (README, Keys and mouse, F1/F9/F12 included) already gives this key
+    /// Whether the key table (README, Keys and mouse, F1/F2/F9/F12 included) already gives this key
     /// a meaning.
     pub fn in_table(self) -> bool {
         match self {

@@ -5,6 +5,7 @@
 //! unit-tested without a context.
 
 pub mod camera;
+pub mod compare;
 pub mod functions;
 pub mod keys;
 pub mod props;
@@ -13,6 +14,7 @@ mod setup;
 pub mod tess;
 
 use camera::{Camera, Eye};
+pub use compare::Compare;
 use glam::Vec3;
 pub use keys::Key;
 pub use setup::SetupError;
@@ -143,6 +145,8 @@ pub enum Effect {
     Quit,
     Reload,
     ToggleHud,
+    /// Show or hide the live checklist (the window's).
+    ToggleChecklist,
     Screenshot,
     /// Start or stop recording the window's frames.
     Record,
@@ -161,6 +165,8 @@ pub struct Scene {
     /// Deviation mode's most a chord may leave the curve, in logical pixels.
     pub tess_deviation: f32,
     pub view: View,
+    /// Key r: yours, the reference or their difference.
+    pub compare: Compare,
     /// facteurZ.
     pub z_scale: f32,
     pub function: usize,
@@ -207,6 +213,7 @@ impl Default for Scene {
             tess_pixels: tess::TESS_PIXELS_DEFAULT,
             tess_deviation: tess::TESS_DEVIATION_DEFAULT,
             view: View::Shaded,
+            compare: Compare::Yours,
             z_scale: 1.0,
             function: 1,
             function_names: functions::NAMES.iter().map(|n| n.to_string()).collect(),
@@ -322,6 +329,7 @@ impl Scene {
             Key::Char('q') | Key::Escape => return Effect::Quit,
             Key::Char('v') => return Effect::Reload,
             Key::F1 => return Effect::ToggleHud,
+            Key::F2 => return Effect::ToggleChecklist,
             Key::F9 => return Effect::Record,
             Key::F12 => return Effect::Screenshot,
             Key::Char('x') => self.axes = !self.axes,
@@ -386,6 +394,7 @@ impl Scene {
                 }
             }
             Key::Char('a') => self.tess_mode = self.tess_mode.next(),
+            Key::Char('r') => self.compare = self.compare.next(),
             Key::Char('m') => self.patches = tess::next_patches(self.patches),
             Key::Space => self.paused = !self.paused,
             Key::Char(_) => {}

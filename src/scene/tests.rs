@@ -41,12 +41,13 @@ fn defaults_follow_the_course() {
 fn quit_reload_and_added_keys_are_effects() {
     let mut s = Scene::default();
     assert_eq!(
-        press(&mut s, "q ESCAPE v F1 F9 F12"),
+        press(&mut s, "q ESCAPE v F1 F2 F9 F12"),
         vec![
             Effect::Quit,
             Effect::Quit,
             Effect::Reload,
             Effect::ToggleHud,
+            Effect::ToggleChecklist,
             Effect::Record,
             Effect::Screenshot
         ]

@@ -122,11 +122,11 @@ fn params_are_uniforms_on_the_gpu_and_values_on_the_cpu() {
 
 #[test]
 fn bindings_press_set_get_and_move_the_camera() {
-    let src = "bind(\"b\", || {\n    press(\"f\");\n    set(\"z_scale\", get(\"z_scale\") * 2);\n    camera(10, 45, 12);\n});\nbind(\"g\", || press(\"x\"));\nbind(\"r\", || set(\"tess_inner\", 99));\n";
+    let src = "bind(\"b\", || {\n    press(\"f\");\n    set(\"z_scale\", get(\"z_scale\") * 2);\n    camera(10, 45, 12);\n});\nbind(\"g\", || press(\"x\"));\nbind(\"y\", || set(\"tess_inner\", 99));\n";
     let set = ScriptSet::load(&[("k.rhai".into(), src.into())]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
         set.bound_keys(),
-        vec![Key::Char('b'), Key::Char('g'), Key::Char('r')]
+        vec![Key::Char('b'), Key::Char('g'), Key::Char('y')]
     );
     assert_eq!(
         set.warnings(),
@@ -148,7 +148,7 @@ fn bindings_press_set_get_and_move_the_camera() {
         "g runs the binding (axes off), not wireframe"
     );
     let before = scene.clone();
-    let e = set.press(Key::Char('r'), &mut scene).unwrap_err();
+    let e = set.press(Key::Char('y'), &mut scene).unwrap_err();
     assert!(
         e.to_string().starts_with("k.rhai:7:") && e.message.contains("out of range"),
         "{e}"

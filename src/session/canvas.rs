@@ -1,19 +1,22 @@
-//! What a session draws with: a current context, the one [`Renderer`], the caption painter
-//! and the CPU copies of the textures (for `height()`). Every colour frame it makes, into the
-//! window or an off-screen target, is [`Renderer::draw`] with the timeline's captions painted
+//! What a session draws with: a current context, the one [`Renderer`], the caption painter,
+//! the reference renderer (key r) and the CPU copies of the textures (for `height()`). Every
+//! colour frame it makes, into the window or an off-screen target, is [`Renderer::draw`]
+//! (or the reference's, or the difference of the two) with the timeline's captions painted
 //! over it at the scene's scale, so the window, F12, `shot`, `record` and `test` see the same
 //! pixels (ARCHITECTURE.md, "One session").
 
 use crate::caption::CaptionPainter;
+use crate::capture::difference::difference;
 use crate::capture::host::RenderHost;
-use crate::capture::{render_captioned, render_frame, Frame, Offscreen, OffscreenError};
+use crate::capture::{render_frame, Frame, Offscreen, OffscreenError};
+use crate::gpu::framebuffer::{blit_image, Framebuffer, PixelFormat};
 use crate::gpu::headless::Headless;
 use crate::gpu::{Gpu, Target};
 use crate::render::{Kind, Output, Renderer};
-use crate::scene::Scene;
+use crate::scene::{Compare, Scene};
 use crate::script::ScriptSet;
-use crate::shader_pp::Loader;
 use crate::textures::TextureImage;
+use crate::workspace::Workspace;
 use image::RgbaImage;
 
 pub struct Canvas {
@@ -21,84 +24,141 @@ pub struct Canvas {
     pub renderer: Renderer,
     /// The decoded textures, in the renderer's order (texture displacement on the CPU).
     pub textures: Vec<TextureImage>,
-    /// Made for the first frame with a caption: a frame without one never pays for it.
+    views: Views,
+}
+
+/// What frames are made with besides the workspace's renderer, each made on first use: a
+/// frame without a caption never pays for the painter, one of your shaders never for the
+/// reference.
+pub(super) struct Views {
     captions: Option<CaptionPainter>,
+    /// The workspace whose generated surfaces (scripts) the reference draws too.
+    workspace: Workspace,
+    /// The built-in reference solution: the embedded shaders, with the same textures.
+    reference: Option<Renderer>,
+}
+
+impl Views {
+    fn new(workspace: &Workspace) -> Views {
+        Views {
+            captions: None,
+            workspace: workspace.clone(),
+            reference: None,
+        }
+    }
+
+    /// The reference renderer, made now if need be.
+    fn reference(&mut self, gpu: &Gpu, textures: &[TextureImage]) -> Result<&Renderer, String> {
+        if self.reference.is_none() {
+            let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
+                .map_err(|e| format!("the reference view: {e}"))?;
+            for e in r.set_textures(gpu, textures) {
+                log::warn!("the reference view: {e} (skipped)");
+            }
+            self.reference = Some(r);
+        }
+        self.reference.as_ref().ok_or_else(|| "no reference".into())
+    }
+
+    /// The caption painter, made now if a frame with `captions` or a legend needs it.
+    fn painter(
+        &mut self,
+        gpu: &Gpu,
+        scene: &Scene,
+        captions: &[&str],
+    ) -> Result<Option<&mut CaptionPainter>, String> {
+        if captions.is_empty() && scene.compare != Compare::Difference {
+            return Ok(None);
+        }
+        if self.captions.is_none() {
+            self.captions = Some(CaptionPainter::new(gpu)?);
+        }
+        Ok(self.captions.as_mut())
+    }
 }
 
 impl Canvas {
-    /// `renderer` drawing with `gpu`; `textures` are the images it was given.
-    pub fn new(gpu: &Gpu, renderer: Renderer, textures: Vec<TextureImage>) -> Canvas {
+    /// `renderer` drawing with `gpu`; `textures` are the images it was given, `workspace` the
+    /// one its programs came from (the reference view draws its generated surfaces too).
+    pub fn new(
+        gpu: &Gpu,
+        renderer: Renderer,
+        textures: Vec<TextureImage>,
+        workspace: &Workspace,
+    ) -> Canvas {
         Canvas {
             gpu: gpu.clone(),
             renderer,
             textures,
-            captions: None,
+            views: Views::new(workspace),
         }
     }
 
-    /// A headless context with the programs of `loader` and `textures` uploaded; the
+    /// A headless context with the programs of `workspace` and `textures` uploaded; the
     /// messages of textures the driver refused come back beside it.
     pub fn headless(
-        loader: &dyn Loader,
+        workspace: &Workspace,
         textures: Vec<TextureImage>,
     ) -> Result<(Canvas, Vec<String>), OffscreenError> {
-        let (offscreen, refused) = Offscreen::new(loader, &textures)?;
-        Ok(Canvas::from_offscreen(offscreen, textures, refused))
+        let (offscreen, refused) = Offscreen::new(workspace, &textures)?;
+        Ok(Canvas::from_offscreen(
+            offscreen, textures, refused, workspace,
+        ))
     }
 
     /// [`Canvas::headless`] on a context made beforehand, linking the programs of `kinds`
     /// now and the others on first use.
     pub fn on(
         headless: Headless,
-        loader: &dyn Loader,
+        workspace: &Workspace,
         textures: Vec<TextureImage>,
         kinds: &[Kind],
     ) -> Result<(Canvas, Vec<String>), OffscreenError> {
-        let (offscreen, refused) = Offscreen::on(headless, loader, &textures, kinds)?;
-        Ok(Canvas::from_offscreen(offscreen, textures, refused))
+        let (offscreen, refused) = Offscreen::on(headless, workspace, &textures, kinds)?;
+        Ok(Canvas::from_offscreen(
+            offscreen, textures, refused, workspace,
+        ))
     }
 
     fn from_offscreen(
         offscreen: Offscreen,
         textures: Vec<TextureImage>,
         refused: Vec<String>,
+        workspace: &Workspace,
     ) -> (Canvas, Vec<String>) {
         let Offscreen { renderer, headless } = offscreen;
         // The context lives as long as the Gpu (and every GL object made with it).
-        (Canvas::new(&headless.gpu, renderer, textures), refused)
+        let canvas = Canvas::new(&headless.gpu, renderer, textures, workspace);
+        (canvas, refused)
+    }
+
+    /// After a reload that changed the scripts' surfaces or the textures: the reference is
+    /// made again, from `workspace`, when it is next shown.
+    pub fn follow(&mut self, workspace: &Workspace) {
+        self.views.workspace = workspace.clone();
+        self.views.reference = None;
     }
 
     /// Draws `scene` into `target` with `captions` over it (what the window shows).
-    /// The scene is drawn even when the captions cannot be (their error comes back).
     pub fn draw(
         &mut self,
         scene: &Scene,
         captions: &[&str],
         target: &Target,
     ) -> Result<(), String> {
-        // Made before drawing: making the painter sets GL state.
-        let painter = painter(&self.gpu, &mut self.captions, captions);
-        self.renderer.draw(&self.gpu, scene, target, Output::Color);
-        if let Some(p) = painter? {
-            let (w, h) = target.size();
-            p.paint(w, h, scene.scale, captions);
-        }
-        Ok(())
+        let (gpu, renderer, textures, views) = self.parts();
+        draw(gpu, renderer, textures, views, scene, captions, target)
     }
 
     /// The colour frame of `scene` with `captions`, read back: what F12, `screenshot(name)`,
     /// `relief shot` and the golden comparisons write.
     pub fn frame(&mut self, scene: &Scene, captions: &[&str]) -> Result<RgbaImage, String> {
-        color_frame(
-            &self.gpu,
-            &self.renderer,
-            &mut self.captions,
-            scene,
-            captions,
-        )
+        let (gpu, renderer, textures, views) = self.parts();
+        color_frame(gpu, renderer, textures, views, scene, captions)
     }
 
-    /// Any output of `scene`, without captions (the numeric outputs of `shot --aov`).
+    /// Any output of `scene` from your shaders, without captions (the numeric outputs of
+    /// `shot --aov`).
     pub fn render(&self, scene: &Scene, output: Output) -> Result<Frame, String> {
         render_frame(&self.gpu, &self.renderer, scene, output).map_err(|e| e.to_string())
     }
@@ -108,52 +168,82 @@ impl Canvas {
         RenderHost::new(&self.gpu, &self.renderer, scripts, &self.textures)
     }
 
-    /// What probes read beside the caption painter, for a cue's [`super::Moment`].
+    /// What probes read beside the views, for a cue's [`super::Moment`].
     pub(super) fn parts(&mut self) -> CanvasParts<'_> {
-        (
-            &self.gpu,
-            &self.renderer,
-            &self.textures,
-            &mut self.captions,
-        )
+        (&self.gpu, &self.renderer, &self.textures, &mut self.views)
     }
 }
 
-pub(super) type CanvasParts<'a> = (
-    &'a Gpu,
-    &'a Renderer,
-    &'a [TextureImage],
-    &'a mut Option<CaptionPainter>,
-);
+pub(super) type CanvasParts<'a> = (&'a Gpu, &'a Renderer, &'a [TextureImage], &'a mut Views);
 
-/// The painter for `captions`, made on first use.
-fn painter<'a>(
-    gpu: &Gpu,
-    slot: &'a mut Option<CaptionPainter>,
-    captions: &[&str],
-) -> Result<Option<&'a mut CaptionPainter>, String> {
-    if captions.is_empty() {
-        return Ok(None);
-    }
-    if slot.is_none() {
-        *slot = Some(CaptionPainter::new(gpu)?);
-    }
-    Ok(slot.as_mut())
-}
-
-pub(super) fn color_frame(
+/// Draws the view of `scene` that key r chose into `target`, and `captions` (and the
+/// difference's legend) over it. The scene is drawn even when the captions cannot be
+/// (their error comes back).
+pub(super) fn draw(
     gpu: &Gpu,
     renderer: &Renderer,
-    slot: &mut Option<CaptionPainter>,
+    textures: &[TextureImage],
+    views: &mut Views,
     scene: &Scene,
     captions: &[&str],
-) -> Result<RgbaImage, String> {
-    let frame = match painter(gpu, slot, captions)? {
-        Some(p) => render_captioned(gpu, renderer, scene, p, captions).map(Frame::Color),
-        None => render_frame(gpu, renderer, scene, Output::Color),
+    target: &Target,
+) -> Result<(), String> {
+    // Made before drawing: making the painter sets GL state.
+    let painter = views.painter(gpu, scene, captions).map(|p| p.is_some());
+    let differs = match scene.compare {
+        Compare::Yours => {
+            renderer.draw(gpu, scene, target, Output::Color);
+            None
+        }
+        Compare::Reference => {
+            let reference = views.reference(gpu, textures)?;
+            reference.draw(gpu, scene, target, Output::Color);
+            None
+        }
+        Compare::Difference => {
+            let yours = color(render_frame(gpu, renderer, scene, Output::Color))?;
+            let reference = views.reference(gpu, textures)?;
+            let theirs = color(render_frame(gpu, reference, scene, Output::Color))?;
+            let (heat, differs) = difference(&yours, &theirs);
+            blit_image(gpu, &heat, target).map_err(|e| e.to_string())?;
+            Some(differs)
+        }
     };
+    if painter? {
+        if let Some(p) = views.captions.as_mut() {
+            let (w, h) = target.size();
+            p.paint(w, h, scene.scale, captions, differs.as_ref());
+        }
+    }
+    Ok(())
+}
+
+fn color(frame: Result<Frame, crate::gpu::GpuError>) -> Result<RgbaImage, String> {
     match frame.map_err(|e| e.to_string())? {
         Frame::Color(img) => Ok(img),
         Frame::Float(_) => Err("a colour frame came back as floats".into()),
     }
+}
+
+/// [`draw`] into an off-screen target of the scene's size, read back.
+pub(super) fn color_frame(
+    gpu: &Gpu,
+    renderer: &Renderer,
+    textures: &[TextureImage],
+    views: &mut Views,
+    scene: &Scene,
+    captions: &[&str],
+) -> Result<RgbaImage, String> {
+    let (w, h) = scene.viewport;
+    let fb = Framebuffer::new(gpu, w, h, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
+    draw(
+        gpu,
+        renderer,
+        textures,
+        views,
+        scene,
+        captions,
+        &Target::Offscreen(&fb),
+    )?;
+    Ok(fb.read_rgba8())
 }

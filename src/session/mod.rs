@@ -11,9 +11,8 @@ pub mod record;
 pub use canvas::Canvas;
 
 use crate::capture::host::RenderHost;
-use crate::gpu::{Gpu, Target};
+use crate::gpu::Target;
 use crate::live::{Live, Outcome};
-use crate::render::Renderer;
 use crate::scene::{Command, Effect, Key, Scene};
 use crate::script::player::{Cue, Player};
 use crate::script::{ScriptError, ScriptSet};
@@ -40,19 +39,15 @@ pub struct Session {
 pub struct Moment<'a> {
     pub scene: &'a Scene,
     pub captions: &'a [&'a str],
-    canvas: Option<(
-        &'a Gpu,
-        &'a Renderer,
-        &'a mut Option<crate::caption::CaptionPainter>,
-    )>,
+    canvas: Option<canvas::CanvasParts<'a>>,
 }
 
 impl Moment<'_> {
     /// The frame of this moment, captions included (what a `screenshot(name)` shows).
     pub fn frame(&mut self) -> Result<RgbaImage, String> {
         match &mut self.canvas {
-            Some((gpu, renderer, painter)) => {
-                canvas::color_frame(gpu, renderer, painter, self.scene, self.captions)
+            Some((gpu, renderer, textures, views)) => {
+                canvas::color_frame(gpu, renderer, textures, views, self.scene, self.captions)
             }
             None => Err("a screenshot needs a renderer".into()),
         }
@@ -146,7 +141,7 @@ impl Session {
                 on_cue(&mut moment, cue)
             });
         };
-        let (gpu, renderer, textures, painter) = canvas.parts();
+        let (gpu, renderer, textures, views) = canvas.parts();
         let mut host = RenderHost::new(gpu, renderer, scripts, textures);
         player.advance_each(
             scripts,
@@ -157,7 +152,7 @@ impl Session {
                 let mut moment = Moment {
                     scene: now,
                     captions,
-                    canvas: Some((gpu, renderer, &mut *painter)),
+                    canvas: Some((gpu, renderer, textures, &mut *views)),
                 };
                 on_cue(&mut moment, cue)
             },
@@ -218,6 +213,9 @@ impl Session {
             Some(batch) => live.on_batch(batch, &c.gpu, &mut c.renderer, workspace),
             None => live.force(&c.gpu, &mut c.renderer, workspace),
         };
+        if outcome.textures_changed || outcome.surfaces.is_some() {
+            c.follow(workspace);
+        }
         if outcome.textures_changed {
             c.textures = workspace.load_textures().0;
             self.scene

@@ -396,8 +396,11 @@ impl Play<'_> {
                                     Err(e) => self.case.failures.push(format!("F12: {e}")),
                                 }
                             }
-                            // The HUD and recording are the window's.
-                            Effect::ToggleHud | Effect::Record | Effect::None => {}
+                            // The HUD, the checklist and recording are the window's.
+                            Effect::ToggleHud
+                            | Effect::ToggleChecklist
+                            | Effect::Record
+                            | Effect::None => {}
                         }
                     }
                 }

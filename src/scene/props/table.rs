@@ -1,5 +1,6 @@
 //! The property table: one row per property with its name, kind, range, reader and writer.
 
+use crate::scene::compare::Compare;
 use crate::scene::tess::{self, TessMode, View};
 use crate::scene::{camera, Scene, Stereo, TESS_MAX, TESS_MIN, Z_SCALE_LIMIT};
 
@@ -105,6 +106,15 @@ pub(super) const PROPS: &[Prop] = &[
             expected: "shaded or heat",
             get: |s| s.view as usize,
             set: |s, i| s.view = View::ALL[i],
+        },
+    },
+    Prop {
+        name: "compare",
+        access: Access::Choice {
+            names: Compare::NAMES,
+            expected: "yours, reference or difference",
+            get: |s| s.compare as usize,
+            set: |s, i| s.compare = Compare::ALL[i],
         },
     },
     Prop {

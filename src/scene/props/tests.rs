@@ -79,6 +79,7 @@ fn each_property_reads_back_what_was_set_and_changes_only_itself() {
         ("tess_pixels", "3.5"),
         ("tess_deviation", "0.5"),
         ("view", "heat"),
+        ("compare", "difference"),
         ("z_scale", "2.5"),
         ("function", "3"),
         ("displace_texture", "2"),

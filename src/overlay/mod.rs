@@ -1,7 +1,10 @@
 //! The window's overlay (egui): the shader-error panel, shown whenever the live build has
-//! errors, and the F1 HUD with the scene state and reload figures. Shots and recordings never
+//! errors, the F1 HUD with the scene state and reload figures, and the F2 checklist
+//! ([`checklist`]). Shots and recordings never
 //! contain the panels. The timeline's captions are not the overlay's: they are part of the
 //! frame the session draws ([`crate::caption`]), in the window as in every shot.
+
+mod checklist;
 
 use crate::gpu::Gpu;
 use crate::live::Status;
@@ -26,6 +29,8 @@ pub struct Overlay {
     /// Keeps the context alive until the painter is destroyed (in `Drop`).
     _gpu: Gpu,
     pub hud: bool,
+    /// F2: the checklist panel is shown.
+    pub checklist: bool,
 }
 
 /// What the HUD shows besides the scene.
@@ -39,6 +44,8 @@ pub struct Figures<'a> {
     pub gpu: Option<crate::gpu::query::FrameStats>,
     pub texture_names: &'a [String],
     pub workspace: &'a str,
+    /// The live checklist, once F2 started it.
+    pub checklist: Option<&'a crate::checklist::State>,
 }
 
 impl Overlay {
@@ -60,6 +67,7 @@ impl Overlay {
             painter,
             _gpu: gpu.clone(),
             hud: false,
+            checklist: false,
         })
     }
 
@@ -81,7 +89,8 @@ impl Overlay {
         let quiet = st.shader_errors.is_empty()
             && st.texture_errors.is_empty()
             && st.script_errors.is_empty();
-        if !self.hud && quiet {
+        let checks = figures.checklist.filter(|_| self.checklist);
+        if !self.hud && quiet && checks.is_none() {
             return Painted::default();
         }
         let input = self.state.take_egui_input(window);
@@ -90,6 +99,9 @@ impl Overlay {
         let output = self.ctx.run_pass(input, |ctx| {
             if hud {
                 hud_window(ctx, scene, figures, &mut changes);
+            }
+            if let Some(state) = checks {
+                checklist::window(ctx, state);
             }
             errors_window(ctx, figures.status);
         });
@@ -153,6 +165,10 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                     ),
                     format!("stereo      {}", scene.stereo.name()),
                     format!("view        {}", View::NAMES[scene.view as usize]),
+                    format!(
+                        "compare     {} (r: yours, reference, difference)",
+                        scene.compare.name()
+                    ),
                     format!(
                         "frame       {} swap to swap, cpu {:.1} ms",
                         f.frame_ms.map_or("-".into(), |ms| format!("{ms:.1} ms")),

@@ -1,0 +1,216 @@
+//! `cargo bench --bench window -- --checklist`: the live checklist (F2) in the real window,
+//! on the lab's starter with all its checks and on the reference with the same checks. Each
+//! is one run of `relief` on the bench's Xvfb, redrawing a static frame as fast as it can (a
+//! timeline that only waits), the panel shown (F2) from its first result on:
+//! - idle: the window with the panel up to date and no run going;
+//! - checking: saves of `shaders/surface.frag` back to back, each as soon as the checklist
+//!   of the one before is up to date. Each save declares a constant with a new value, so
+//!   Mesa's disk cache has never seen the source (a user's edit is new too).
+//!
+//! The reference runs a third time with the window at rest (no timeline: it draws when
+//! something changes), the usual state while a student edits.
+//!
+//! Printed: the latency of each save (the file written → relief logging the checklist up to
+//! date), and the window's swap-to-swap median in both spans, with their ratio. Frame times
+//! come from GALLIUM_HUD's dump, as in the rest of this bench.
+
+use super::xvfb::{stop, wait_timeout, Xvfb};
+use super::{find_window, median, xdotool};
+use std::io::BufRead;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+const SAVES: usize = 6;
+const IDLE: Duration = Duration::from_secs(6);
+const SETTLE: Duration = Duration::from_millis(1500);
+
+/// One run: its frame times after `skip` (time since spawn), up to `until`.
+fn frames(dump: &Path, skip: Duration, until: Duration) -> Vec<f64> {
+    let text = std::fs::read_to_string(dump.join("frametime_(ms)"))
+        .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
+    // The dump has no clock: the running sum is the time since the first swap, which came
+    // after the spawn, so cutting at `skip` drops at least every frame before it.
+    let (lo, hi) = (skip.as_secs_f64() * 1e3, until.as_secs_f64() * 1e3);
+    let mut sum = 0.0;
+    let mut out = Vec::new();
+    for f in text.lines().filter_map(|l| l.trim().parse::<f64>().ok()) {
+        sum += f;
+        if sum >= lo && sum <= hi {
+            out.push(f);
+        }
+    }
+    out
+}
+
+/// What one workspace measured.
+struct Measured {
+    opened: f64,
+    latencies: Vec<f64>,
+    idle_ms: f64,
+    checking_ms: f64,
+}
+
+pub fn run(x: &Xvfb) {
+    println!("live checklist, 12 checks, 900x600 window on Xvfb, GALLIUM_HUD frametime:");
+    let runs = [
+        ("starter", true, true),
+        ("reference", false, true),
+        ("reference, window at rest", false, false),
+    ];
+    for (name, starter, redraw) in runs {
+        let m = workspace(x, starter, redraw);
+        let list: Vec<String> = m.latencies.iter().map(|s| format!("{s:.2}")).collect();
+        println!(
+            "  {name:<9} F2 -> first checklist {:.2} s; save -> up to date: median {:.2} s, max {:.2} s ({} saves: {})",
+            m.opened,
+            median(&m.latencies),
+            m.latencies.iter().cloned().fold(0.0, f64::max),
+            m.latencies.len(),
+            list.join(" ")
+        );
+        if redraw {
+            println!(
+                "  {name:<9} window swap to swap (panel shown): idle {:.2} ms, while checking {:.2} ms, ratio {:.2}",
+                m.idle_ms,
+                m.checking_ms,
+                m.checking_ms / m.idle_ms
+            );
+        }
+    }
+}
+
+/// One workspace's run; `redraw`: a timeline keeps the window drawing (else it draws only
+/// when something changes, as when a user edits with the scene at rest, and no frame time is
+/// measured).
+fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
+    let root = std::env::temp_dir().join(format!("relief-checklist-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let init = |args: &[&str], dir: &Path| {
+        let out = Command::new(env!("CARGO_BIN_EXE_relief"))
+            .args(args)
+            .arg(dir)
+            .output()
+            .expect("run relief init");
+        assert!(out.status.success(), "relief init {args:?} failed");
+    };
+    // The reference gets the lab's checks from a starter beside it.
+    init(&["init", "--lab", "tp6"], &root.join("starter"));
+    let ws = if starter {
+        root.join("starter")
+    } else {
+        init(&["init"], &root.join("reference"));
+        let from = root.join("starter/checks");
+        copy_dir(&from, &root.join("reference/checks"));
+        root.join("reference")
+    };
+    let script = root.join("wait.rhai");
+    std::fs::write(&script, "wait(600);\n").unwrap();
+    let frag = ws.join("shaders/surface.frag");
+    let original = std::fs::read_to_string(&frag).unwrap();
+    let nonce = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_nanos() as u64;
+    let dump = root.join("hud");
+    std::fs::create_dir_all(&dump).unwrap();
+    let started = Instant::now();
+    let mut relief = Command::new(env!("CARGO_BIN_EXE_relief"));
+    if redraw {
+        relief.arg(&script);
+    }
+    let mut child = relief
+        .arg("--root")
+        .arg(&ws)
+        .env("DISPLAY", &x.display)
+        .env("RUST_LOG", "relief=info")
+        .env("GALLIUM_HUD", "fps,frametime")
+        .env("GALLIUM_HUD_VISIBLE", "false")
+        .env("GALLIUM_HUD_PERIOD", "0")
+        .env("GALLIUM_HUD_DUMP_DIR", &dump)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start relief");
+    // The checklist's log lines, as they come.
+    let (tx, results) = mpsc::channel();
+    let stderr = child.stderr.take().unwrap();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr)
+            .lines()
+            .map_while(Result::ok)
+        {
+            if line.contains("checklist:") {
+                let _ = tx.send(Instant::now());
+            }
+        }
+    });
+    let wait = |what: &str| {
+        results
+            .recv_timeout(Duration::from_secs(120))
+            .unwrap_or_else(|_| panic!("no checklist result in 120 s ({what})"))
+    };
+    let id = find_window(&x.display, "^relief", &mut child);
+    std::thread::sleep(SETTLE);
+    xdotool(&x.display, &["windowfocus", "--sync", &id]);
+    let pressed = Instant::now();
+    xdotool(&x.display, &["key", "F2"]);
+    let opened = wait("F2").duration_since(pressed).as_secs_f64();
+    std::thread::sleep(SETTLE);
+    let idle_from = started.elapsed();
+    std::thread::sleep(IDLE);
+    let checking_from = started.elapsed();
+    let mut latencies = Vec::new();
+    for n in 0..SAVES {
+        let text = format!(
+            "{original}\nconst float reliefBenchNonce = {}.0;\n",
+            (nonce + n as u64) % 1_000_000
+        );
+        // Written whole and renamed, as editors save.
+        let tmp = ws.join("surface.frag.tmp");
+        std::fs::write(&tmp, text).unwrap();
+        let saved = Instant::now();
+        std::fs::rename(&tmp, &frag).unwrap();
+        latencies.push(wait("a save").duration_since(saved).as_secs_f64());
+    }
+    let until = started.elapsed();
+    xdotool(&x.display, &["windowfocus", "--sync", &id]);
+    xdotool(&x.display, &["key", "q"]);
+    if wait_timeout(&mut child, Duration::from_secs(10)).is_none() {
+        stop(&mut child);
+    }
+    let (idle, checking) = match redraw {
+        true => (
+            frames(&dump, idle_from, checking_from),
+            frames(&dump, checking_from, until),
+        ),
+        false => (vec![f64::NAN], vec![f64::NAN]),
+    };
+    assert!(idle.len() >= 20 || !redraw, "too few idle frames");
+    assert!(
+        checking.len() >= 20 || !redraw,
+        "too few frames while checking"
+    );
+    let _ = std::fs::remove_dir_all(&root);
+    Measured {
+        opened,
+        latencies,
+        idle_ms: median(&idle),
+        checking_ms: median(&checking),
+    }
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_dir(&path, &target);
+        } else {
+            std::fs::copy(&path, &target).unwrap();
+        }
+    }
+}

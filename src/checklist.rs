@@ -1,0 +1,312 @@
+//! The live checklist (F2 in the window): the workspace's `checks/` scripts, run in the
+//! background after every good reload, graded per requirement as `relief test --grades`
+//! grades them (README, "Points and grading").
+//!
+//! The scripts run on a worker thread of their own, on a headless context of its own (any
+//! backend makes one on any thread: ARCHITECTURE.md, "Contexts and threads"), through the
+//! same [`Runner`] as `relief test`, so a check means one thing in the window and in CI. The
+//! window only sends requests and reads results: it keeps drawing and answering keys while a
+//! run goes. The worker runs at the lowest thread priority, so a run takes what the window
+//! leaves. A newer request supersedes a run still going: that run stops after its current
+//! script, and the latest state of the workspace is what the list shows.
+
+use crate::testrun::{self, grades, Options, Report, Runner};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::Instant;
+
+/// The folder of a workspace that the checklist runs.
+pub const CHECKS_DIR: &str = "checks";
+
+/// One requirement as the panel shows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Item {
+    pub id: String,
+    pub title: String,
+    pub points: f64,
+    pub passed: bool,
+    /// The first failure line of a failing requirement.
+    pub failure: Option<String>,
+}
+
+/// The last complete run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Results {
+    pub items: Vec<Item>,
+    pub earned: f64,
+    pub max: f64,
+    /// Scripts that declare no requirement, with their first failure if they failed.
+    pub unlisted: Vec<(String, Option<String>)>,
+    /// Wall time from the request to the last result.
+    pub seconds: f64,
+}
+
+/// What the panel shows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct State {
+    /// The latest complete run (kept on screen while the next one goes).
+    pub results: Option<Results>,
+    /// A run in progress: scripts done and scripts in all.
+    pub running: Option<(usize, usize)>,
+    /// Why there is nothing to run, or what stopped the run (one line).
+    pub note: Option<String>,
+    /// Runs finished since start.
+    pub runs: u32,
+}
+
+/// A request: its number, and whether the textures changed (the worker then decodes them
+/// again).
+struct Request {
+    generation: u64,
+    textures: bool,
+    asked: Instant,
+}
+
+enum Update {
+    Started { total: usize },
+    Progress { done: usize, total: usize },
+    Finished(Results),
+    Note(String),
+}
+
+/// The window's handle on the worker.
+pub struct Checklist {
+    requests: Option<mpsc::Sender<Request>>,
+    updates: mpsc::Receiver<(u64, Update)>,
+    /// The newest request's number; the worker stops a run that is no longer the newest.
+    latest: Arc<AtomicU64>,
+    pub state: State,
+    worker: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Checklist {
+    /// Starts the worker for the workspace at `root`; `notify` is called from the worker
+    /// after each update (the window wakes its event loop there and then calls
+    /// [`Checklist::poll`]). Nothing runs before the first [`Checklist::request`].
+    pub fn start(root: &Path, notify: impl Fn() + Send + 'static) -> Checklist {
+        let (requests, inbox) = mpsc::channel::<Request>();
+        let (outbox, updates) = mpsc::channel();
+        let latest = Arc::new(AtomicU64::new(0));
+        let root = root.to_path_buf();
+        let shared = latest.clone();
+        let send: Sender = Box::new(move |generation, update| {
+            let _ = outbox.send((generation, update));
+            notify();
+        });
+        // The worker (its runner holds a context, which stays on its thread) is made there.
+        let spawned = std::thread::Builder::new()
+            .name("relief-checklist".into())
+            .spawn(move || {
+                let worker = Worker {
+                    root,
+                    latest: shared,
+                    send,
+                    runner: None,
+                };
+                worker.serve(inbox)
+            });
+        let (requests, worker, note) = match spawned {
+            Ok(handle) => (Some(requests), Some(handle), None),
+            Err(e) => (
+                None,
+                None,
+                Some(format!("checklist: cannot start a thread: {e}")),
+            ),
+        };
+        Checklist {
+            requests,
+            updates,
+            latest,
+            state: State {
+                note,
+                ..State::default()
+            },
+            worker,
+        }
+    }
+
+    /// Runs the checks again on the workspace as it is on disk now, superseding any run
+    /// still going. `textures`: the textures changed since the last request.
+    pub fn request(&mut self, textures: bool) {
+        let generation = self.latest.fetch_add(1, Ordering::SeqCst) + 1;
+        if let Some(tx) = &self.requests {
+            let asked = Instant::now();
+            let _ = tx.send(Request {
+                generation,
+                textures,
+                asked,
+            });
+        }
+    }
+
+    /// Takes the worker's updates of the newest request into [`Checklist::state`]; true when
+    /// something changed.
+    pub fn poll(&mut self) -> bool {
+        let latest = self.latest.load(Ordering::SeqCst);
+        let mut changed = false;
+        while let Ok((generation, update)) = self.updates.try_recv() {
+            if generation != latest {
+                continue;
+            }
+            changed = true;
+            let state = &mut self.state;
+            match update {
+                Update::Started { total } => state.running = Some((0, total)),
+                Update::Progress { done, total } => state.running = Some((done, total)),
+                Update::Finished(results) => {
+                    state.running = None;
+                    state.note = None;
+                    state.results = Some(results);
+                    state.runs += 1;
+                }
+                Update::Note(note) => {
+                    state.running = None;
+                    state.results = None;
+                    state.note = Some(note);
+                }
+            }
+        }
+        changed
+    }
+}
+
+impl Drop for Checklist {
+    fn drop(&mut self) {
+        // Supersedes the run in progress (it stops after its current script) and closes the
+        // channel, so the worker ends and frees its context. Not joined: quitting the window
+        // never waits on a student's shader that takes minutes to compile.
+        self.latest.store(u64::MAX, Ordering::SeqCst);
+        self.requests = None;
+        drop(self.worker.take());
+    }
+}
+
+type Sender = Box<dyn Fn(u64, Update) + Send>;
+
+struct Worker {
+    root: PathBuf,
+    latest: Arc<AtomicU64>,
+    send: Sender,
+    /// Kept from run to run: it re-reads shaders and scripts before each script, and keeps
+    /// its context and decoded textures.
+    runner: Option<Runner>,
+}
+
+impl Worker {
+    fn serve(mut self, inbox: mpsc::Receiver<Request>) {
+        if let Err(e) = lower_priority() {
+            log::info!("checklist: the worker keeps the normal priority ({e:?})");
+        }
+        let out_dir = std::env::temp_dir().join(format!("relief-checklist-{}", std::process::id()));
+        while let Ok(mut request) = inbox.recv() {
+            // Only the newest request matters; the others were superseded while waiting.
+            let mut textures = request.textures;
+            while let Ok(newer) = inbox.try_recv() {
+                textures |= newer.textures;
+                request = Request {
+                    asked: request.asked,
+                    ..newer
+                };
+            }
+            if textures {
+                self.runner = None;
+            }
+            self.run(&request, &out_dir);
+        }
+        let _ = std::fs::remove_dir_all(&out_dir);
+    }
+
+    fn superseded(&self, generation: u64) -> bool {
+        self.latest.load(Ordering::SeqCst) != generation
+    }
+
+    fn run(&mut self, request: &Request, out_dir: &Path) {
+        let generation = request.generation;
+        if self.superseded(generation) {
+            return;
+        }
+        let send = |update| (self.send)(generation, update);
+        let dir = self.root.join(CHECKS_DIR);
+        let scripts = match testrun::collect(std::slice::from_ref(&dir)) {
+            Ok(s) => s,
+            Err(_) => return send(Update::Note(no_checks(&dir))),
+        };
+        let total = scripts.len();
+        send(Update::Started { total });
+        if self.runner.is_none() {
+            let opts = Options {
+                out_dir: out_dir.to_path_buf(),
+                ..Options::new(&self.root)
+            };
+            match Runner::new(opts) {
+                Ok(r) => self.runner = Some(r),
+                Err(e) => return send(Update::Note(format!("checklist: {e}"))),
+            }
+        }
+        let mut report = Report::default();
+        for (i, script) in scripts.iter().enumerate() {
+            if self.superseded(generation) {
+                return;
+            }
+            let Some(runner) = self.runner.as_mut() else {
+                return;
+            };
+            report.cases.push(runner.run_one(script));
+            let send = |update| (self.send)(generation, update);
+            send(Update::Progress { done: i + 1, total });
+        }
+        if self.superseded(generation) {
+            return;
+        }
+        let results = results(report, request.asked.elapsed().as_secs_f64());
+        (self.send)(generation, Update::Finished(results));
+    }
+}
+
+/// Puts the calling thread, and the driver threads it starts later (they inherit it), at the
+/// lowest priority of the normal class: the window comes first, and a window that redraws
+/// without pause still leaves the checks a share (the idle class would starve them).
+fn lower_priority() -> Result<(), thread_priority::Error> {
+    thread_priority::set_current_thread_priority(thread_priority::ThreadPriority::Min)
+}
+
+/// What the panel says in a workspace without checks.
+fn no_checks(dir: &Path) -> String {
+    format!(
+        "no checks in {}/: `relief init --lab tp6 {}` adds the lab's (your files are kept), or put test scripts there",
+        crate::paths::shown(dir),
+        crate::paths::shown(dir.parent().unwrap_or(Path::new(".")))
+    )
+}
+
+/// The report graded per requirement, as `relief test --grades` grades one workspace.
+pub fn results(report: Report, seconds: f64) -> Results {
+    let unlisted = report
+        .cases
+        .iter()
+        .filter(|c| c.requirements.is_empty())
+        .map(|c| (c.file.clone(), c.failures.first().cloned()))
+        .collect();
+    let g = grades::grade(&[(String::new(), report)]);
+    let row = &g.rows[0];
+    let items = g
+        .requirements
+        .iter()
+        .zip(&row.outputs)
+        .map(|(r, output)| Item {
+            id: r.id.clone(),
+            title: r.title.clone(),
+            points: r.points,
+            passed: output.is_empty(),
+            failure: output.lines().next().map(str::to_string),
+        })
+        .collect();
+    Results {
+        items,
+        earned: row.total,
+        max: g.max,
+        unlisted,
+        seconds,
+    }
+}

@@ -1,0 +1,93 @@
+//! The checklist panel (F2): each requirement of the workspace's checks with ✓ or ✗, its
+//! points and the first line of its failure, the total, and the run in progress
+//! ([`crate::checklist`] runs them).
+
+use crate::checklist::State;
+use egui::{Align2, Color32, RichText};
+
+const PASS: Color32 = Color32::from_rgb(120, 220, 130);
+const FAIL: Color32 = Color32::from_rgb(255, 120, 110);
+/// Logical points: the panel keeps one width, so its place at the right edge holds while
+/// its lines change.
+const WIDTH: f32 = 420.0;
+
+pub(super) fn window(ctx: &egui::Context, state: &State) {
+    egui::Area::new(egui::Id::unique("relief-checklist"))
+        .anchor(Align2::RIGHT_TOP, [-8.0, 8.0])
+        .show(ctx, |ui| {
+            egui::Frame::popup(ui.style())
+                .fill(Color32::from_black_alpha(225))
+                .show(ui, |ui| {
+                    ui.set_width(WIDTH);
+                    contents(ui, state);
+                    ui.label(RichText::new("F2 hides this").small());
+                });
+        });
+}
+
+fn contents(ui: &mut egui::Ui, state: &State) {
+    let heading = match (&state.results, state.running) {
+        (Some(r), _) => format!("checks   {} of {} points", r.earned, r.max),
+        (None, _) => "checks".to_string(),
+    };
+    ui.label(RichText::new(heading).strong().monospace());
+    match state.running {
+        Some((done, total)) => ui.label(
+            RichText::new(format!("checking… {done} of {total} scripts"))
+                .monospace()
+                .weak(),
+        ),
+        None => match &state.results {
+            Some(r) => ui.label(
+                RichText::new(format!("up to date ({:.1} s after the save)", r.seconds))
+                    .monospace()
+                    .weak(),
+            ),
+            None => ui.label(RichText::new("not run yet").monospace().weak()),
+        },
+    };
+    if let Some(note) = &state.note {
+        ui.label(RichText::new(note).monospace());
+    }
+    let Some(results) = &state.results else {
+        return;
+    };
+    for item in &results.items {
+        let points = if item.passed {
+            format!("{}/{}", item.points, item.points)
+        } else {
+            format!("0/{}", item.points)
+        };
+        let text = format!("{:<4}{points:>6}  {}", item.id, item.title);
+        row(ui, item.passed, &text);
+        if let Some(why) = &item.failure {
+            ui.label(RichText::new(format!("     {why}")).small().color(FAIL));
+        }
+    }
+    for (file, failure) in &results.unlisted {
+        row(ui, failure.is_none(), &format!("{file} (no requirement)"));
+        if let Some(why) = failure {
+            ui.label(RichText::new(format!("     {why}")).small().color(FAIL));
+        }
+    }
+}
+
+/// ✓ or ✗ (drawn: egui's built-in fonts have neither glyph) and `text`, cut to the panel.
+fn row(ui: &mut egui::Ui, passed: bool, text: &str) {
+    ui.horizontal(|ui| {
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+        let r = rect.shrink(2.0);
+        let at = |x: f32, y: f32| r.min + egui::vec2(x * r.width(), y * r.height());
+        let painter = ui.painter();
+        if passed {
+            let stroke = egui::Stroke::new(2.0, PASS);
+            painter.line_segment([at(0.0, 0.55), at(0.35, 0.9)], stroke);
+            painter.line_segment([at(0.35, 0.9), at(1.0, 0.1)], stroke);
+        } else {
+            let stroke = egui::Stroke::new(2.0, FAIL);
+            painter.line_segment([at(0.1, 0.1), at(0.9, 0.9)], stroke);
+            painter.line_segment([at(0.9, 0.1), at(0.1, 0.9)], stroke);
+        }
+        ui.add(egui::Label::new(RichText::new(text).monospace()).truncate());
+    });
+}
