@@ -9,11 +9,13 @@
 //! (its key table: u raises both tessellation levels, f the function, s the stereo mode), saves a
 //! screenshot of each program per state, and prints the ratios relief/anchor.
 //! `cargo bench --bench window -- --checklist` measures the live checklist instead
-//! ([`checklist`]).
+//! ([`checklist`]); `-- --hitch`, what a save costs the running window ([`hitch`]).
 //! Needs Xvfb, xdotool and ImageMagick's `import`, like the e2e tests.
 
 #[path = "window/checklist.rs"]
 mod checklist;
+#[path = "window/hitch.rs"]
+mod hitch;
 #[path = "../tests/common/xvfb.rs"]
 #[allow(dead_code)] // start(): this bench needs the 900x600 screen
 mod xvfb;
@@ -258,6 +260,9 @@ fn main() {
     let x = Xvfb::start_screen("900x600");
     if std::env::args().any(|a| a == "--checklist") {
         return checklist::run(&x);
+    }
+    if std::env::args().any(|a| a == "--hitch") {
+        return hitch::run(&x);
     }
     let shots = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("target")

@@ -6,7 +6,7 @@
 //! build dismisses them.
 
 use crate::gpu::Gpu;
-use crate::render::{Refresh, Renderer};
+use crate::render::{Kind, Refresh, Renderer};
 use crate::watch::{self, Batch, WatchError, Watcher};
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -51,6 +51,9 @@ pub struct Live {
     script_file: Option<PathBuf>,
     /// Folders of included files outside shaders/ (includes may use sub-folders).
     include_dirs: Vec<PathBuf>,
+    /// The programs a reload links before it goes live (the others link on first use; see
+    /// `Renderer::refresh_shaders_for`): all of them, unless the window says otherwise.
+    link_now: Vec<Kind>,
     pub status: Status,
 }
 
@@ -66,6 +69,7 @@ impl Live {
             script_dir: workspace.script_dir().map(|d| canonical(&d)),
             script_file: workspace.script().map(canonical),
             include_dirs: Vec::new(),
+            link_now: Kind::ALL.to_vec(),
             status: Status {
                 last_compile_ms: Some(renderer.compile_ms),
                 ..Status::default()
@@ -73,6 +77,13 @@ impl Live {
         };
         live.track(renderer);
         live
+    }
+
+    /// Links only `kinds` at each reload, the rest on first use (the window: the programs
+    /// its frames draw with).
+    pub fn linking_now(mut self, kinds: &[Kind]) -> Live {
+        self.link_now = kinds.to_vec();
+        self
     }
 
     fn track(&mut self, renderer: &Renderer) {
@@ -202,7 +213,7 @@ impl Live {
         }
         let workspace: &Workspace = workspace;
         if shaders {
-            match renderer.refresh_shaders(gpu, workspace, force) {
+            match renderer.refresh_shaders_for(gpu, workspace, force, &self.link_now) {
                 Ok(refresh) => {
                     if let Refresh::Rebuilt { compile_ms } = refresh {
                         self.status.compiles += 1;

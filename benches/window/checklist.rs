@@ -26,8 +26,16 @@ const SAVES: usize = 6;
 const IDLE: Duration = Duration::from_secs(6);
 const SETTLE: Duration = Duration::from_millis(1500);
 
-/// One run: its frame times after `skip` (time since spawn), up to `until`.
+/// One run's frame times after `skip` (time since spawn), up to `until`.
 fn frames(dump: &Path, skip: Duration, until: Duration) -> Vec<f64> {
+    frames_between(dump, skip, until)
+        .into_iter()
+        .map(|(_, f)| f)
+        .collect()
+}
+
+/// [`frames`], each with when it ended (time since the spawn, at the latest).
+pub fn frames_between(dump: &Path, skip: Duration, until: Duration) -> Vec<(Duration, f64)> {
     let text = std::fs::read_to_string(dump.join("frametime_(ms)"))
         .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
     // The dump has no clock: the running sum is the time since the first swap, which came
@@ -38,10 +46,36 @@ fn frames(dump: &Path, skip: Duration, until: Duration) -> Vec<f64> {
     for f in text.lines().filter_map(|l| l.trim().parse::<f64>().ok()) {
         sum += f;
         if sum >= lo && sum <= hi {
-            out.push(f);
+            out.push((Duration::from_secs_f64(sum / 1e3), f));
         }
     }
     out
+}
+
+/// `relief` in the workspace `root` on the bench's Xvfb, its frame times dumped into
+/// `dump`, its log on a pipe; `redraw`: a timeline that only waits keeps it drawing.
+pub fn relief_in(x: &Xvfb, root: &Path, dump: &Path, redraw: bool) -> std::process::Child {
+    std::fs::create_dir_all(dump).unwrap();
+    let script = dump.join("wait.rhai");
+    std::fs::write(&script, "wait(600);\n").unwrap();
+    let mut relief = Command::new(env!("CARGO_BIN_EXE_relief"));
+    if redraw {
+        relief.arg(&script);
+    }
+    relief
+        .arg("--root")
+        .arg(root)
+        .env("DISPLAY", &x.display)
+        .env("RUST_LOG", "relief=info")
+        .env("GALLIUM_HUD", "fps,frametime")
+        .env("GALLIUM_HUD_VISIBLE", "false")
+        .env("GALLIUM_HUD_PERIOD", "0")
+        .env("GALLIUM_HUD_DUMP_DIR", dump)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start relief")
 }
 
 /// What one workspace measured.
@@ -105,8 +139,6 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
         copy_dir(&from, &root.join("reference/checks"));
         root.join("reference")
     };
-    let script = root.join("wait.rhai");
-    std::fs::write(&script, "wait(600);\n").unwrap();
     let frag = ws.join("shaders/surface.frag");
     let original = std::fs::read_to_string(&frag).unwrap();
     let nonce = std::time::SystemTime::now()
@@ -114,26 +146,8 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
         .unwrap()
         .as_nanos() as u64;
     let dump = root.join("hud");
-    std::fs::create_dir_all(&dump).unwrap();
     let started = Instant::now();
-    let mut relief = Command::new(env!("CARGO_BIN_EXE_relief"));
-    if redraw {
-        relief.arg(&script);
-    }
-    let mut child = relief
-        .arg("--root")
-        .arg(&ws)
-        .env("DISPLAY", &x.display)
-        .env("RUST_LOG", "relief=info")
-        .env("GALLIUM_HUD", "fps,frametime")
-        .env("GALLIUM_HUD_VISIBLE", "false")
-        .env("GALLIUM_HUD_PERIOD", "0")
-        .env("GALLIUM_HUD_DUMP_DIR", &dump)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start relief");
+    let mut child = relief_in(x, &ws, &dump, redraw);
     // The checklist's log lines, as they come.
     let (tx, results) = mpsc::channel();
     let stderr = child.stderr.take().unwrap();

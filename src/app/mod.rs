@@ -19,7 +19,7 @@ use crate::capture::record::Recorder;
 use crate::gpu::window::WindowGl;
 use crate::live::Live;
 use crate::overlay::Overlay;
-use crate::render::{RenderError, Renderer};
+use crate::render::{Kind, RenderError, Renderer};
 use crate::scene::{Command, Effect};
 use crate::script::player::Cue;
 use crate::session::{Canvas, Session};
@@ -187,21 +187,22 @@ impl App {
         let gl = WindowGl::new(event_loop, attributes).map_err(|e| e.to_string())?;
         // Shaders that fail at start-up: the embedded defaults draw under the error until the
         // first good save (the watcher follows the workspace's files all the same).
-        let (mut r, shader_errors) = match Renderer::new(&gl.gpu, &self.workspace) {
-            Ok(r) => (r, Vec::new()),
-            Err(e @ (RenderError::Source(_) | RenderError::Program(_))) => {
-                let fallback = self.workspace.default_shaders();
-                let r = Renderer::new(&gl.gpu, &fallback).map_err(|e| e.to_string())?;
-                (r, e.to_string().lines().map(str::to_string).collect())
-            }
-            Err(e) => return Err(e.to_string()),
-        };
+        let (mut r, shader_errors) =
+            match Renderer::new_for(&gl.gpu, &self.workspace, &Kind::WINDOW) {
+                Ok(r) => (r, Vec::new()),
+                Err(e @ (RenderError::Source(_) | RenderError::Program(_))) => {
+                    let fallback = self.workspace.default_shaders();
+                    let r = Renderer::new(&gl.gpu, &fallback).map_err(|e| e.to_string())?;
+                    (r, e.to_string().lines().map(str::to_string).collect())
+                }
+                Err(e) => return Err(e.to_string()),
+            };
         for e in r.set_textures(&gl.gpu, &self.textures) {
             eprintln!("relief: {e} (skipped)");
         }
         let scene = &mut self.session.scene;
         scene.apply(Command::TextureCount(r.texture_count()));
-        let mut live = Live::new(&self.workspace, &r);
+        let mut live = Live::new(&self.workspace, &r).linking_now(&Kind::WINDOW);
         live.status.shader_errors = shader_errors;
         live.status.script_errors = std::mem::take(&mut self.startup_script_errors);
         let proxy = self.proxy.clone();

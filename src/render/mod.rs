@@ -145,6 +145,21 @@ impl Renderer {
         loader: &dyn Loader,
         force: bool,
     ) -> Result<Refresh, RenderError> {
+        self.refresh_shaders_for(gpu, loader, force, &Kind::ALL)
+    }
+
+    /// [`Renderer::refresh_shaders`], linking now only the changed programs of `now` (their
+    /// errors come back, and stop the swap); the other changed programs go live unlinked and
+    /// link on the first frame that draws with them (a failure then is logged, and that pass
+    /// draws nothing). The window passes the programs its frames draw with, so a save does
+    /// not wait on the numeric outputs' variant, which only probes use.
+    pub fn refresh_shaders_for(
+        &mut self,
+        gpu: &Gpu,
+        loader: &dyn Loader,
+        force: bool,
+        now: &[Kind],
+    ) -> Result<Refresh, RenderError> {
         let sources = Kind::ALL
             .iter()
             .map(|&kind| Sources::assemble(loader, kind))
@@ -159,24 +174,29 @@ impl Renderer {
         }
         let started = Instant::now();
         let mut linked = Vec::new();
-        for (source, &changed) in sources.iter().zip(&changed) {
-            linked.push(if changed {
-                Some(source.link(gpu)?)
-            } else {
-                None
+        for ((source, &changed), kind) in sources.iter().zip(&changed).zip(Kind::ALL) {
+            linked.push(match (changed, now.contains(&kind)) {
+                (false, _) => None,
+                (true, true) => Some(Some(source.link(gpu)?)),
+                (true, false) => Some(None),
             });
         }
         let compile_ms = started.elapsed().as_secs_f64() * 1e3;
-        // Everything linked: swap the new programs in.
+        // Everything asked for linked: swap the new programs in.
         for ((slot, source), program) in self.programs.iter_mut().zip(sources).zip(linked) {
-            if let Some(program) = program {
-                *slot = LiveProgram {
-                    program: programs::Linked::now(program),
-                    hash: source.hash,
-                    files: source.files(),
-                    sources: Rc::new(source),
-                };
-            }
+            let Some(program) = program else {
+                continue;
+            };
+            let sources = Rc::new(source);
+            *slot = LiveProgram {
+                program: match program {
+                    Some(p) => programs::Linked::now(p),
+                    None => programs::Linked::later(gpu, sources.clone()),
+                },
+                hash: sources.hash,
+                files: sources.files(),
+                sources,
+            };
         }
         // Variants of the old sources are stale; they are made again once a state holds.
         *self.fixed.borrow_mut() = FixedPrograms::default();

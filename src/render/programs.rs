@@ -58,6 +58,11 @@ impl Kind {
         Kind::SurfaceHeat,
     ];
 
+    /// What the window's frames draw with: linked at its start-up and before a save goes
+    /// live. The numeric outputs' variant, which only a timeline's probes use, links when one
+    /// first asks (`Linked`).
+    pub const WINDOW: [Kind; 4] = [Kind::Surface, Kind::Deco, Kind::DecoWide, Kind::SurfaceHeat];
+
     pub fn stages(self) -> &'static [(Stage, &'static str)] {
         match self {
             Kind::Surface | Kind::SurfaceAov => &SURFACE_STAGES,
@@ -256,6 +261,14 @@ impl Linked {
             later: None,
         }
     }
+
+    /// Linked from `sources` on first use.
+    pub fn later(gpu: &Gpu, sources: Rc<Sources>) -> Linked {
+        Linked {
+            program: OnceCell::new(),
+            later: Some((gpu.clone(), sources)),
+        }
+    }
 }
 
 impl std::ops::Deref for Linked {
@@ -296,10 +309,7 @@ impl LiveProgram {
         let program = if now {
             Linked::now(sources.link(gpu)?)
         } else {
-            Linked {
-                program: OnceCell::new(),
-                later: Some((gpu.clone(), sources.clone())),
-            }
+            Linked::later(gpu, sources.clone())
         };
         Ok(LiveProgram {
             program,

@@ -24,8 +24,12 @@ pub fn start(dir: &Path, size: u32) -> Rig {
     ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (images, bad) = ws.load_textures();
     assert!(bad.is_empty());
-    let (o, _) = Offscreen::new(&ws, &images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
-    let live = Live::new(&ws, &o.renderer);
+    // The window's programs, linked up front and at each reload as the window links them.
+    let window = relief::render::Kind::WINDOW;
+    let headless = relief::gpu::headless::Headless::new().unwrap_or_else(|e| panic!("{e}"));
+    let (o, _) = Offscreen::on(headless, &ws, &images, &window)
+        .unwrap_or_else(|e| panic!("no headless GL: {e}"));
+    let live = Live::new(&ws, &o.renderer).linking_now(&window);
     let (tx, rx) = mpsc::channel();
     let watcher = live
         .watch(move |b| {

@@ -82,8 +82,8 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
     eprintln!("soak: objects after the first build: {start:?}");
     assert_eq!(
         (start.programs, start.shaders),
-        (Kind::ALL.len(), 0),
-        "one program per kind, no shader left behind"
+        (Kind::WINDOW.len(), 0),
+        "one program per kind the window draws with, no shader left behind"
     );
     assert_eq!(
         (

@@ -1,0 +1,82 @@
+//! `cargo bench --bench window -- --hitch`: what a save costs the running window. `relief` on
+//! the bench's Xvfb, in a fresh workspace (`relief init`), redraws the default scene without
+//! pause (a timeline that only waits) while `shaders/surface.frag` is saved 12 times, 1.5 s
+//! apart, each declaring a constant with a new value so Mesa's disk cache has never seen the
+//! source. Printed: the median swap-to-swap frame, the longest frame near each save, and
+//! their ratio to the median (1 would be a save the window does not feel).
+
+use super::checklist::{frames_between, relief_in};
+use super::xvfb::{stop, wait_timeout, Xvfb};
+use super::{find_window, median, xdotool};
+use std::time::{Duration, Instant};
+
+const SAVES: usize = 12;
+const APART: Duration = Duration::from_millis(1500);
+const SETTLE: Duration = Duration::from_millis(2000);
+
+pub fn run(x: &Xvfb) {
+    let root = std::env::temp_dir().join(format!("relief-hitch-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_relief"))
+        .arg("init")
+        .arg(&root)
+        .output()
+        .expect("run relief init");
+    assert!(out.status.success(), "relief init failed");
+    let frag = root.join("shaders/surface.frag");
+    let original = std::fs::read_to_string(&frag).unwrap();
+    let nonce = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_nanos() as u64;
+    let dump = root.join("hud");
+    let started = Instant::now();
+    let mut child = relief_in(x, &root, &dump, true);
+    let id = find_window(&x.display, "^relief", &mut child);
+    std::thread::sleep(SETTLE);
+    let from = started.elapsed();
+    let mut saved = Vec::new();
+    for n in 0..SAVES {
+        let text = format!(
+            "{original}\nconst float reliefBenchNonce = {}.0;\n",
+            (nonce + n as u64) % 1_000_000
+        );
+        let tmp = root.join("surface.frag.tmp");
+        std::fs::write(&tmp, text).unwrap();
+        saved.push(started.elapsed());
+        std::fs::rename(&tmp, &frag).unwrap();
+        std::thread::sleep(APART);
+    }
+    let until = started.elapsed();
+    xdotool(&x.display, &["windowfocus", "--sync", &id]);
+    xdotool(&x.display, &["key", "q"]);
+    if wait_timeout(&mut child, Duration::from_secs(10)).is_none() {
+        stop(&mut child);
+    }
+    let all = frames_between(&dump, from, until);
+    assert!(all.len() >= 100, "only {} frames", all.len());
+    let mid = median(&all.iter().map(|(_, f)| *f).collect::<Vec<_>>());
+    // The longest frame within a save's span (the save until the next one).
+    let mut worst = Vec::new();
+    for (i, &at) in saved.iter().enumerate() {
+        let end = saved.get(i + 1).copied().unwrap_or(until);
+        let longest = all
+            .iter()
+            .filter(|(t, _)| *t >= at && *t < end)
+            .map(|(_, f)| *f)
+            .fold(0.0, f64::max);
+        worst.push(longest);
+    }
+    let _ = std::fs::remove_dir_all(&root);
+    let list: Vec<String> = worst.iter().map(|w| format!("{w:.0}")).collect();
+    println!("save hitch, default scene, 900x600 window on Xvfb, GALLIUM_HUD frametime:");
+    println!(
+        "  median frame {mid:.2} ms; longest frame per save (ms): {}",
+        list.join(" ")
+    );
+    println!(
+        "  longest / median: median over saves {:.1}, worst {:.1}",
+        median(&worst) / mid,
+        worst.iter().cloned().fold(0.0, f64::max) / mid
+    );
+}
