@@ -87,13 +87,14 @@ timed_phase install "$(secs "$t")"
 
 # --- 2. build --------------------------------------------------------------------------------
 # Test binaries that make WGL contexts in-process, on libtest's threads, several at once:
-# the hidden-window backend per thread (tests/contexts.rs makes and drops a hundred), and
-# the renderer through it. Always the debug profile (that of cargo test). Integration tests
+# the hidden-window backend per thread (tests/contexts.rs makes and drops a hundred;
+# tests/checklist.rs runs checks on the checklist's worker thread), and the renderer through
+# it. Always the debug profile (that of cargo test). Integration tests
 # build relief.exe too, into the same place `cargo build` would, so in the debug profile
 # this one build gives both (a separate `cargo build` would compile the dependencies again
 # with other features).
 t=$(now)
-GL_TESTS=(contexts render stats)
+GL_TESTS=(contexts checklist render stats)
 test_flags=()
 for name in "${GL_TESTS[@]}"; do test_flags+=(--test "$name"); done
 mapfile -t TEST_EXES < <(cargo test --quiet --target "$TRIPLE" --no-run "${test_flags[@]}" \

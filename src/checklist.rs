@@ -171,14 +171,28 @@ impl Checklist {
     }
 }
 
+/// How long dropping a [`Checklist`] waits for its worker to end.
+const JOIN_WITHIN: std::time::Duration = std::time::Duration::from_secs(2);
+
 impl Drop for Checklist {
     fn drop(&mut self) {
         // Supersedes the run in progress (it stops after its current script) and closes the
-        // channel, so the worker ends and frees its context. Not joined: quitting the window
-        // never waits on a student's shader that takes minutes to compile.
+        // channel, so the worker ends and frees its context. It is joined if it ends soon
+        // (an idle worker ends at once): a context left to the process's exit can crash
+        // there (Windows' driver unloads under it). One still busy after JOIN_WITHIN (a
+        // student's shader that takes minutes to compile) is left running: quitting the
+        // window never waits on it.
         self.latest.store(u64::MAX, Ordering::SeqCst);
         self.requests = None;
-        drop(self.worker.take());
+        if let Some(worker) = self.worker.take() {
+            let started = Instant::now();
+            while !worker.is_finished() && started.elapsed() < JOIN_WITHIN {
+                std::thread::sleep(std::time::Duration::from_millis(5));
+            }
+            if worker.is_finished() {
+                let _ = worker.join();
+            }
+        }
     }
 }
 
