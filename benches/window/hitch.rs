@@ -12,7 +12,9 @@ use std::time::{Duration, Instant};
 
 const SAVES: usize = 12;
 const APART: Duration = Duration::from_millis(1500);
-const SETTLE: Duration = Duration::from_millis(2000);
+/// Start-up's own work (the fixed-flags variant after 30 frames, first-use decoding) is done
+/// before the first save.
+const SETTLE: Duration = Duration::from_millis(5000);
 
 pub fn run(x: &Xvfb) {
     let root = std::env::temp_dir().join(format!("relief-hitch-bench-{}", std::process::id()));
