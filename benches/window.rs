@@ -16,6 +16,8 @@
 mod checklist;
 #[path = "window/hitch.rs"]
 mod hitch;
+#[path = "window/rig.rs"]
+mod rig;
 #[path = "../tests/common/xvfb.rs"]
 #[allow(dead_code)] // start(): this bench needs the 900x600 screen
 mod xvfb;
@@ -23,7 +25,7 @@ mod xvfb;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-use xvfb::{stop, wait_timeout, Xvfb};
+use xvfb::Xvfb;
 
 /// Frames of the first second after the state is reached are dropped (shader JIT, first
 /// allocations); then this long is measured.
@@ -183,27 +185,11 @@ fn run(x: &Xvfb, program: Program, state: &State, anchor: Option<&Path>, shot: &
     std::thread::sleep(SETTLE);
     screenshot(&x.display, &id, shot);
     std::thread::sleep(MEASURE);
-    xdotool(&x.display, &["windowfocus", "--sync", &id]);
-    xdotool(&x.display, &["key", "q"]);
-    if wait_timeout(&mut child, Duration::from_secs(5)).is_none() {
-        stop(&mut child);
-    }
-    let text = std::fs::read_to_string(dump.join("frametime_(ms)"))
-        .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
+    rig::quit(x, &id, &mut child);
+    // Frames from the state's settling on, for MEASURE (rig::frames: the dump's own clock).
+    let skip = ready + SETTLE;
+    let frames = rig::frames(&dump, skip, skip + MEASURE);
     let _ = std::fs::remove_dir_all(&dump);
-    let all: Vec<f64> = text.lines().filter_map(|l| l.trim().parse().ok()).collect();
-    // The dump has no clock: the running sum of frame times is the time since the first
-    // swap, which came after the spawn, so dropping frames whose sum is below the ready time
-    // plus SETTLE drops at least every frame before the state settled.
-    let skip_ms = (ready + SETTLE).as_secs_f64() * 1e3;
-    let mut sum = 0.0;
-    let mut frames = Vec::new();
-    for f in all {
-        sum += f;
-        if sum >= skip_ms && sum <= skip_ms + MEASURE.as_secs_f64() * 1e3 {
-            frames.push(f);
-        }
-    }
     assert!(
         frames.len() >= 20,
         "only {} frames measured in {}",

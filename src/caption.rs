@@ -1,6 +1,6 @@
 //! Captions (`caption(text, seconds)` in a timeline): drawn by egui at the bottom centre of
-//! the frame; the difference view's legend (key r) is painted the same way, at the top. One [`CaptionPainter`] per session paints them over every frame the session
-//! makes, the window's as well as F12's, `shot`'s, `record`'s and `test`'s, laid out in
+//! the frame; the difference view's legend (key r) is painted the same way, at the top. One
+//! [`CaptionPainter`] per session paints them over every frame the session makes, the window's as well as F12's, `shot`'s, `record`'s and `test`'s, laid out in
 //! logical points at the scene's scale, so a recording shows what the window showed
 //! (ARCHITECTURE.md, "One session").
 //!
@@ -9,7 +9,7 @@
 
 use crate::gpu::Gpu;
 use crate::scene::compare::{Differs, DIFFERENCE_COUNTED, DIFFERENCE_FULL};
-use crate::scene::tess::heat_color;
+use crate::scene::tess::heat_rgb8;
 use egui::{Align2, Color32, FontId, LayerId, Order, Pos2, Rect, Vec2};
 
 const FONT_SIZE: f32 = 22.0;
@@ -53,15 +53,7 @@ pub fn legend(ctx: &egui::Context, size: Vec2, differs: &Differs) {
     );
     y += line + 4.0;
     let left = rect.center().x - bar.x / 2.0;
-    let steps = 64;
-    for i in 0..steps {
-        let [r, g, b] =
-            heat_color((i as f32 + 0.5) / steps as f32).map(|c| (c * 255.0).round() as u8);
-        let x0 = left + bar.x * i as f32 / steps as f32;
-        let x1 = left + bar.x * (i + 1) as f32 / steps as f32 + 0.5;
-        let cell = Rect::from_x_y_ranges(x0..=x1, y..=y + bar.y);
-        painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
-    }
+    paint_ramp(&painter, Rect::from_min_size(Pos2::new(left, y), bar), 64);
     y += bar.y + 2.0;
     let high_x = left + bar.x - high.size().x;
     painter.galley(Pos2::new(left, y), low, Color32::WHITE);
@@ -72,6 +64,18 @@ pub fn legend(ctx: &egui::Context, size: Vec2, differs: &Differs) {
         figures,
         Color32::WHITE,
     );
+}
+
+/// The heat ramp, dark to bright from left to right, in `steps` cells across `rect` (the
+/// heat view's legend in the HUD and the difference view's).
+pub fn paint_ramp(painter: &egui::Painter, rect: Rect, steps: usize) {
+    for i in 0..steps {
+        let [r, g, b] = heat_rgb8((i as f32 + 0.5) / steps as f32);
+        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
+        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
+        let cell = Rect::from_x_y_ranges(x0..=x1 + 0.5, rect.y_range());
+        painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
+    }
 }
 
 /// Draws `lines` (oldest first, newest at the bottom) over a `size` frame.

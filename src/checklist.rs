@@ -240,14 +240,13 @@ impl Worker {
         if self.superseded(generation) {
             return;
         }
-        let send = |update| (self.send)(generation, update);
         let dir = self.root.join(CHECKS_DIR);
         let scripts = match testrun::collect(std::slice::from_ref(&dir)) {
             Ok(s) => s,
-            Err(_) => return send(Update::Note(no_checks(&dir))),
+            Err(_) => return (self.send)(generation, Update::Note(no_checks(&dir))),
         };
         let total = scripts.len();
-        send(Update::Started { total });
+        (self.send)(generation, Update::Started { total });
         if self.runner.is_none() {
             let opts = Options {
                 out_dir: out_dir.to_path_buf(),
@@ -255,7 +254,7 @@ impl Worker {
             };
             match Runner::new(opts) {
                 Ok(r) => self.runner = Some(r),
-                Err(e) => return send(Update::Note(format!("checklist: {e}"))),
+                Err(e) => return (self.send)(generation, Update::Note(format!("checklist: {e}"))),
             }
         }
         let mut report = Report::default();
@@ -267,8 +266,7 @@ impl Worker {
                 return;
             };
             report.cases.push(runner.run_one(script));
-            let send = |update| (self.send)(generation, update);
-            send(Update::Progress { done: i + 1, total });
+            (self.send)(generation, Update::Progress { done: i + 1, total });
         }
         if self.superseded(generation) {
             return;

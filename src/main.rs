@@ -59,7 +59,7 @@ enum Aov {
     SurfaceNormal,
 }
 
-/// `relief shot --view`: key r's three views.
+/// `relief shot --view`: key r's three views, named as `scene::Compare::NAMES` names them.
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 enum ViewArg {
     /// The workspace's shaders.
@@ -195,11 +195,9 @@ fn view_options(
     let Some(view) = view else {
         return Ok(scene);
     };
-    let name = match view {
-        ViewArg::Yours => "yours",
-        ViewArg::Reference => "reference",
-        ViewArg::Difference => "difference",
-    };
+    // clap's own name of the value: the scene's names of key r's views.
+    let name = view.to_possible_value().map(|v| v.get_name().to_string());
+    let name = name.unwrap_or_default();
     if aov != Aov::Color && view != ViewArg::Yours {
         return Err(verbs::usage(format!(
             "--view {name}: the views draw the colour image; --aov writes your shaders' numbers only"

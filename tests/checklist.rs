@@ -4,6 +4,8 @@
 //! workspace has no checks. Three of the lab's checks keep the runs short: E1 (the starter
 //! cuts it), E10 and E11 (relief's own, passed by the starter).
 
+mod common;
+
 use relief::checklist::{Checklist, Results, State};
 use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -11,11 +13,7 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 fn fresh(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("checklist")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::fresh("checklist", name)
 }
 
 /// A starter with three of the lab's checks and their goldens.

@@ -3,6 +3,8 @@
 //! difference is, outside its legend, the heat of the largest channel difference of the
 //! two frames, recomputed here from `yours` and `reference` shots.
 
+mod common;
+
 use image::RgbaImage;
 use relief::scene::compare::DIFFERENCE_FULL;
 use relief::scene::tess::heat_color;
@@ -11,11 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn fresh(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("compare")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::fresh("compare", name)
 }
 
 /// `relief shot` of the function-2 scene at level 32 in `root`, with `args`.

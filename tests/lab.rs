@@ -28,11 +28,7 @@ fn text(o: &Run) -> String {
 }
 
 fn fresh(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("lab")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::fresh("lab", name)
 }
 
 fn offscreen(root: &Path) -> Offscreen {

@@ -14,69 +14,17 @@
 //! date), and the window's swap-to-swap median in both spans, with their ratio. Frame times
 //! come from GALLIUM_HUD's dump, as in the rest of this bench.
 
-use super::xvfb::{stop, wait_timeout, Xvfb};
+use super::rig::{frames, init, quit, relief_in, Saves};
+use super::xvfb::Xvfb;
 use super::{find_window, median, xdotool};
 use std::io::BufRead;
 use std::path::Path;
-use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 const SAVES: usize = 6;
 const IDLE: Duration = Duration::from_secs(6);
 const SETTLE: Duration = Duration::from_millis(1500);
-
-/// One run's frame times after `skip` (time since spawn), up to `until`.
-fn frames(dump: &Path, skip: Duration, until: Duration) -> Vec<f64> {
-    frames_between(dump, skip, until)
-        .into_iter()
-        .map(|(_, f)| f)
-        .collect()
-}
-
-/// [`frames`], each with when it ended (time since the spawn, at the latest).
-pub fn frames_between(dump: &Path, skip: Duration, until: Duration) -> Vec<(Duration, f64)> {
-    let text = std::fs::read_to_string(dump.join("frametime_(ms)"))
-        .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
-    // The dump has no clock: the running sum is the time since the first swap, which came
-    // after the spawn, so cutting at `skip` drops at least every frame before it.
-    let (lo, hi) = (skip.as_secs_f64() * 1e3, until.as_secs_f64() * 1e3);
-    let mut sum = 0.0;
-    let mut out = Vec::new();
-    for f in text.lines().filter_map(|l| l.trim().parse::<f64>().ok()) {
-        sum += f;
-        if sum >= lo && sum <= hi {
-            out.push((Duration::from_secs_f64(sum / 1e3), f));
-        }
-    }
-    out
-}
-
-/// `relief` in the workspace `root` on the bench's Xvfb, its frame times dumped into
-/// `dump`, its log on a pipe; `redraw`: a timeline that only waits keeps it drawing.
-pub fn relief_in(x: &Xvfb, root: &Path, dump: &Path, redraw: bool) -> std::process::Child {
-    std::fs::create_dir_all(dump).unwrap();
-    let script = dump.join("wait.rhai");
-    std::fs::write(&script, "wait(600);\n").unwrap();
-    let mut relief = Command::new(env!("CARGO_BIN_EXE_relief"));
-    if redraw {
-        relief.arg(&script);
-    }
-    relief
-        .arg("--root")
-        .arg(root)
-        .env("DISPLAY", &x.display)
-        .env("RUST_LOG", "relief=info")
-        .env("GALLIUM_HUD", "fps,frametime")
-        .env("GALLIUM_HUD_VISIBLE", "false")
-        .env("GALLIUM_HUD_PERIOD", "0")
-        .env("GALLIUM_HUD_DUMP_DIR", dump)
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("start relief")
-}
 
 /// What one workspace measured.
 struct Measured {
@@ -121,14 +69,6 @@ pub fn run(x: &Xvfb) {
 fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
     let root = std::env::temp_dir().join(format!("relief-checklist-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    let init = |args: &[&str], dir: &Path| {
-        let out = Command::new(env!("CARGO_BIN_EXE_relief"))
-            .args(args)
-            .arg(dir)
-            .output()
-            .expect("run relief init");
-        assert!(out.status.success(), "relief init {args:?} failed");
-    };
     // The reference gets the lab's checks from a starter beside it.
     init(&["init", "--lab", "tp6"], &root.join("starter"));
     let ws = if starter {
@@ -139,12 +79,7 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
         copy_dir(&from, &root.join("reference/checks"));
         root.join("reference")
     };
-    let frag = ws.join("shaders/surface.frag");
-    let original = std::fs::read_to_string(&frag).unwrap();
-    let nonce = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap()
-        .as_nanos() as u64;
+    let mut saves = Saves::of(&ws);
     let dump = root.join("hud");
     let started = Instant::now();
     let mut child = relief_in(x, &ws, &dump, redraw);
@@ -177,24 +112,12 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
     std::thread::sleep(IDLE);
     let checking_from = started.elapsed();
     let mut latencies = Vec::new();
-    for n in 0..SAVES {
-        let text = format!(
-            "{original}\nconst float reliefBenchNonce = {}.0;\n",
-            (nonce + n as u64) % 1_000_000
-        );
-        // Written whole and renamed, as editors save.
-        let tmp = ws.join("surface.frag.tmp");
-        std::fs::write(&tmp, text).unwrap();
-        let saved = Instant::now();
-        std::fs::rename(&tmp, &frag).unwrap();
+    for _ in 0..SAVES {
+        let saved = saves.save();
         latencies.push(wait("a save").duration_since(saved).as_secs_f64());
     }
     let until = started.elapsed();
-    xdotool(&x.display, &["windowfocus", "--sync", &id]);
-    xdotool(&x.display, &["key", "q"]);
-    if wait_timeout(&mut child, Duration::from_secs(10)).is_none() {
-        stop(&mut child);
-    }
+    quit(x, &id, &mut child);
     let (idle, checking) = match redraw {
         true => (
             frames(&dump, idle_from, checking_from),

@@ -5,9 +5,9 @@
 //! source. Printed: the median swap-to-swap frame, the longest frame near each save, and
 //! their ratio to the median (1 would be a save the window does not feel).
 
-use super::checklist::{frames_between, relief_in};
-use super::xvfb::{stop, wait_timeout, Xvfb};
-use super::{find_window, median, xdotool};
+use super::rig::{frames_between, init, quit, relief_in, Saves};
+use super::xvfb::Xvfb;
+use super::{find_window, median};
 use std::time::{Duration, Instant};
 
 const SAVES: usize = 12;
@@ -19,18 +19,8 @@ const SETTLE: Duration = Duration::from_millis(5000);
 pub fn run(x: &Xvfb) {
     let root = std::env::temp_dir().join(format!("relief-hitch-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_relief"))
-        .arg("init")
-        .arg(&root)
-        .output()
-        .expect("run relief init");
-    assert!(out.status.success(), "relief init failed");
-    let frag = root.join("shaders/surface.frag");
-    let original = std::fs::read_to_string(&frag).unwrap();
-    let nonce = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap()
-        .as_nanos() as u64;
+    init(&["init"], &root);
+    let mut saves = Saves::of(&root);
     let dump = root.join("hud");
     let started = Instant::now();
     let mut child = relief_in(x, &root, &dump, true);
@@ -38,23 +28,12 @@ pub fn run(x: &Xvfb) {
     std::thread::sleep(SETTLE);
     let from = started.elapsed();
     let mut saved = Vec::new();
-    for n in 0..SAVES {
-        let text = format!(
-            "{original}\nconst float reliefBenchNonce = {}.0;\n",
-            (nonce + n as u64) % 1_000_000
-        );
-        let tmp = root.join("surface.frag.tmp");
-        std::fs::write(&tmp, text).unwrap();
-        saved.push(started.elapsed());
-        std::fs::rename(&tmp, &frag).unwrap();
+    for _ in 0..SAVES {
+        saved.push(saves.save().duration_since(started));
         std::thread::sleep(APART);
     }
     let until = started.elapsed();
-    xdotool(&x.display, &["windowfocus", "--sync", &id]);
-    xdotool(&x.display, &["key", "q"]);
-    if wait_timeout(&mut child, Duration::from_secs(10)).is_none() {
-        stop(&mut child);
-    }
+    quit(x, &id, &mut child);
     let all = frames_between(&dump, from, until);
     assert!(all.len() >= 100, "only {} frames", all.len());
     let mid = median(&all.iter().map(|(_, f)| *f).collect::<Vec<_>>());

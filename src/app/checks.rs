@@ -1,6 +1,7 @@
 //! F2 in the window: the live checklist. The first F2 starts the worker
 //! ([`crate::checklist`]); while the panel is shown, every good reload runs the checks again
-//! (a save during a run supersedes it), and showing it again runs them as the files are now. The worker's updates arrive as [`UserEvent::Checklist`].
+//! (a save during a run supersedes it), and showing it again runs them as the files are now.
+//! The worker's updates arrive as [`UserEvent::Checklist`].
 
 use super::{App, UserEvent};
 use crate::checklist::Checklist;
@@ -25,15 +26,15 @@ impl App {
         }
         // Every F2 that shows the panel runs the checks: a check script edited meanwhile
         // (checks/ is not watched) is run as it is now.
-        let textures = self.checks_stale.take() == Some(true);
+        let textures = std::mem::take(&mut self.checks_textures);
         if let Some(list) = &mut self.checklist {
             list.request(textures);
         }
         self.redraw();
     }
 
-    /// After a reload: a good one that changed something makes the checks stale; they run
-    /// now if the panel is shown.
+    /// After a reload: a good one that changed something runs the checks now if the panel is
+    /// shown (else the next F2 runs them).
     pub(super) fn checks_after_reload(&mut self, outcome: &Outcome) {
         let good = !outcome.shaders_failed && !outcome.scripts_failed;
         let changed = outcome
@@ -44,12 +45,10 @@ impl App {
         if !good || !changed || self.checklist.is_none() {
             return;
         }
-        let textures = outcome.textures_changed || self.checks_stale == Some(true);
-        self.checks_stale = Some(textures);
+        self.checks_textures |= outcome.textures_changed;
         let shown = self.overlay.as_ref().is_some_and(|o| o.checklist);
         if let (true, Some(list)) = (shown, &mut self.checklist) {
-            self.checks_stale = None;
-            list.request(textures);
+            list.request(std::mem::take(&mut self.checks_textures));
         }
     }
 

@@ -72,8 +72,8 @@ struct App {
     recordings: u32,
     /// F2's checks, from the first F2 on.
     checklist: Option<crate::checklist::Checklist>,
-    /// A good reload the checks have not run on yet: `Some(true)` if it changed textures.
-    checks_stale: Option<bool>,
+    /// The textures changed since the checks last ran (their worker then decodes them again).
+    checks_textures: bool,
 }
 
 /// Opens the window on `session` and runs until it is closed. Returns an error line on
@@ -118,7 +118,7 @@ pub fn run(
         recordings: 0,
         startup_script_errors: script_errors,
         checklist: None,
-        checks_stale: None,
+        checks_textures: false,
     };
     event_loop
         .run_app(&mut app)

@@ -3,7 +3,7 @@
 //! of the tessellation view (dark: equal; bright: [`DIFFERENCE_FULL`] levels of 255 or more).
 
 use crate::scene::compare::{Differs, DIFFERENCE_COUNTED, DIFFERENCE_FULL};
-use crate::scene::tess::heat_color;
+use crate::scene::tess::heat_rgb8;
 use image::{Rgba, RgbaImage};
 
 /// The heat image of `yours` against `reference` (same size), and its figures.
@@ -13,8 +13,7 @@ pub fn difference(yours: &RgbaImage, reference: &RgbaImage) -> (RgbaImage, Diffe
     // The 256 possible differences, coloured once.
     let ramp: Vec<Rgba<u8>> = (0..=255u32)
         .map(|d| {
-            let t = d as f32 / DIFFERENCE_FULL as f32;
-            let [r, g, b] = heat_color(t).map(|c| (c * 255.0).round() as u8);
+            let [r, g, b] = heat_rgb8(d as f32 / DIFFERENCE_FULL as f32);
             Rgba([r, g, b, 255])
         })
         .collect();
@@ -41,6 +40,7 @@ pub fn difference(yours: &RgbaImage, reference: &RgbaImage) -> (RgbaImage, Diffe
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::tess::heat_color;
 
     #[test]
     fn equal_pixels_are_dark_and_far_ones_bright() {

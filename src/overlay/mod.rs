@@ -1,7 +1,6 @@
 //! The window's overlay (egui): the shader-error panel, shown whenever the live build has
 //! errors, the F1 HUD with the scene state and reload figures, and the F2 checklist
-//! ([`checklist`]). Shots and recordings never
-//! contain the panels. The timeline's captions are not the overlay's: they are part of the
+//! ([`checklist`]). Shots and recordings never contain the panels. The timeline's captions are not the overlay's: they are part of the
 //! frame the session draws ([`crate::caption`]), in the window as in every shot.
 
 mod checklist;
@@ -253,17 +252,7 @@ fn heat_legend(ui: &mut egui::Ui) {
     let (lo, hi) = tess::HEAT_RANGE_LOG2;
     ui.label(RichText::new("heat        triangle area on screen").monospace());
     let (rect, _) = ui.allocate_exact_size(egui::vec2(240.0, 14.0), egui::Sense::hover());
-    let steps = 48;
-    for i in 0..steps {
-        let t = (i as f32 + 0.5) / steps as f32;
-        let [r, g, b] = tess::heat_color(t);
-        let x0 = rect.left() + rect.width() * i as f32 / steps as f32;
-        let x1 = rect.left() + rect.width() * (i + 1) as f32 / steps as f32;
-        let cell = egui::Rect::from_x_y_ranges(x0..=x1 + 0.5, rect.y_range());
-        let rgb = |c: f32| (c * 255.0).round() as u8;
-        ui.painter()
-            .rect_filled(cell, 0.0, Color32::from_rgb(rgb(r), rgb(g), rgb(b)));
-    }
+    crate::caption::paint_ramp(ui.painter(), rect, 48);
     let px2 = |l: f32| {
         let a = 2f32.powf(l);
         if a < 1.0 {

@@ -83,6 +83,11 @@ pub fn heat_color(t: f32) -> [f32; 3] {
     [0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * f)
 }
 
+/// [`heat_color`] in 8-bit channels.
+pub fn heat_rgb8(t: f32) -> [u8; 3] {
+    heat_color(t).map(|c| (c * 255.0).round() as u8)
+}
+
 /// The key m's cycle of patches per side: 1 → 2 → 4 → … → 64 → 1.
 pub fn next_patches(n: u32) -> u32 {
     if n >= PATCHES_MAX {

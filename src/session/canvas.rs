@@ -60,20 +60,21 @@ impl Views {
         self.reference.as_ref().ok_or_else(|| "no reference".into())
     }
 
-    /// The caption painter, made now if a frame with `captions` or a legend needs it.
-    fn painter(
+    /// Makes the caption painter now if a frame with `captions` or a legend needs it; true
+    /// when it does.
+    fn need_painter(
         &mut self,
         gpu: &Gpu,
         scene: &Scene,
         captions: &[&str],
-    ) -> Result<Option<&mut CaptionPainter>, String> {
+    ) -> Result<bool, String> {
         if captions.is_empty() && scene.compare != Compare::Difference {
-            return Ok(None);
+            return Ok(false);
         }
         if self.captions.is_none() {
             self.captions = Some(CaptionPainter::new(gpu)?);
         }
-        Ok(self.captions.as_mut())
+        Ok(true)
     }
 }
 
@@ -134,7 +135,7 @@ impl Canvas {
 
     /// After a reload that changed the scripts' surfaces or the textures: the reference is
     /// made again, from `workspace`, when it is next shown.
-    pub fn follow(&mut self, workspace: &Workspace) {
+    pub fn reload_reference(&mut self, workspace: &Workspace) {
         self.views.workspace = workspace.clone();
         self.views.reference = None;
     }
@@ -189,7 +190,7 @@ pub(super) fn draw(
     target: &Target,
 ) -> Result<(), String> {
     // Made before drawing: making the painter sets GL state.
-    let painter = views.painter(gpu, scene, captions).map(|p| p.is_some());
+    let painter = views.need_painter(gpu, scene, captions);
     let differs = match scene.compare {
         Compare::Yours => {
             renderer.draw(gpu, scene, target, Output::Color);

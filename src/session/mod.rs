@@ -214,7 +214,7 @@ impl Session {
             None => live.force(&c.gpu, &mut c.renderer, workspace),
         };
         if outcome.textures_changed || outcome.surfaces.is_some() {
-            c.follow(workspace);
+            c.reload_reference(workspace);
         }
         if outcome.textures_changed {
             c.textures = workspace.load_textures().0;

@@ -25,6 +25,16 @@ pub fn offscreen() -> Offscreen {
     o
 }
 
+/// An empty `name` folder under the test binary's scratch space, in `group` (what was there
+/// from an earlier run is removed).
+pub fn fresh(group: &str, name: &str) -> std::path::PathBuf {
+    let d = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(group)
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
 /// The default scene at `w`×`h` after `keys` and `sets`.
 pub fn scene(w: u32, h: u32, keys: &str, sets: &[&str]) -> Scene {
     let mut s = Scene::default();

@@ -1,0 +1,123 @@
+//! What the window bench's live modes share: a workspace made by `relief init`, `relief` run
+//! in it with GALLIUM_HUD's frame-time dump, saves that Mesa's disk cache has never seen, and
+//! the dump read back against the bench's clock.
+
+use super::xdotool;
+use super::xvfb::{stop, wait_timeout, Xvfb};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// `relief ARGS DIR` (an `init`), which must succeed.
+pub fn init(args: &[&str], dir: &Path) {
+    let out = Command::new(env!("CARGO_BIN_EXE_relief"))
+        .args(args)
+        .arg(dir)
+        .output()
+        .expect("run relief init");
+    assert!(out.status.success(), "relief {args:?} failed");
+}
+
+/// Saves of a workspace's `shaders/surface.frag`, each declaring a constant with a new value
+/// (this run's clock, then counting), so Mesa's disk cache has never seen the source: a
+/// user's edit is new too.
+pub struct Saves {
+    dir: PathBuf,
+    frag: PathBuf,
+    original: String,
+    next: u64,
+}
+
+impl Saves {
+    pub fn of(workspace: &Path) -> Saves {
+        let frag = workspace.join("shaders/surface.frag");
+        let original = std::fs::read_to_string(&frag).unwrap();
+        let next = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap()
+            .as_nanos() as u64;
+        Saves {
+            dir: workspace.to_path_buf(),
+            frag,
+            original,
+            next,
+        }
+    }
+
+    /// Writes the next save whole and renames it into place, as editors save; returns when
+    /// the rename began.
+    pub fn save(&mut self) -> Instant {
+        let text = format!(
+            "{}\nconst float reliefBenchNonce = {}.0;\n",
+            self.original,
+            self.next % 1_000_000
+        );
+        self.next += 1;
+        let tmp = self.dir.join("surface.frag.tmp");
+        std::fs::write(&tmp, text).unwrap();
+        let at = Instant::now();
+        std::fs::rename(&tmp, &self.frag).unwrap();
+        at
+    }
+}
+
+/// q to the window `id`, then the process's end (killed after 10 s).
+pub fn quit(x: &Xvfb, id: &str, child: &mut Child) {
+    xdotool(&x.display, &["windowfocus", "--sync", id]);
+    xdotool(&x.display, &["key", "q"]);
+    if wait_timeout(child, Duration::from_secs(10)).is_none() {
+        stop(child);
+    }
+}
+
+/// One run's frame times after `skip` (time since spawn), up to `until`.
+pub fn frames(dump: &Path, skip: Duration, until: Duration) -> Vec<f64> {
+    frames_between(dump, skip, until)
+        .into_iter()
+        .map(|(_, f)| f)
+        .collect()
+}
+
+/// [`frames`], each with when it ended (time since the spawn, at the latest).
+pub fn frames_between(dump: &Path, skip: Duration, until: Duration) -> Vec<(Duration, f64)> {
+    let text = std::fs::read_to_string(dump.join("frametime_(ms)"))
+        .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
+    // The dump has no clock: the running sum is the time since the first swap, which came
+    // after the spawn, so cutting at `skip` drops at least every frame before it.
+    let (lo, hi) = (skip.as_secs_f64() * 1e3, until.as_secs_f64() * 1e3);
+    let mut sum = 0.0;
+    let mut out = Vec::new();
+    for f in text.lines().filter_map(|l| l.trim().parse::<f64>().ok()) {
+        sum += f;
+        if sum >= lo && sum <= hi {
+            out.push((Duration::from_secs_f64(sum / 1e3), f));
+        }
+    }
+    out
+}
+
+/// `relief` in the workspace `root` on the bench's Xvfb, its frame times dumped into
+/// `dump`, its log on a pipe; `redraw`: a timeline that only waits keeps it drawing.
+pub fn relief_in(x: &Xvfb, root: &Path, dump: &Path, redraw: bool) -> Child {
+    std::fs::create_dir_all(dump).unwrap();
+    let script = dump.join("wait.rhai");
+    std::fs::write(&script, "wait(600);\n").unwrap();
+    let mut relief = Command::new(env!("CARGO_BIN_EXE_relief"));
+    if redraw {
+        relief.arg(&script);
+    }
+    relief
+        .arg("--root")
+        .arg(root)
+        .env("DISPLAY", &x.display)
+        .env("RUST_LOG", "relief=info")
+        .env("GALLIUM_HUD", "fps,frametime")
+        .env("GALLIUM_HUD_VISIBLE", "false")
+        .env("GALLIUM_HUD_PERIOD", "0")
+        .env("GALLIUM_HUD_DUMP_DIR", dump)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start relief")
+}
