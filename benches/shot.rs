@@ -1,5 +1,5 @@
 //! `relief shot` against two bare processes, side by side in one run:
-//! `cargo bench --bench shot --features bench`. README, Performance.
+//! `cargo bench --bench shot --features bench`. docs/performance.md.
 //!
 //! Both floors are this bench's own binary, each making the same headless EGL context as
 //! relief (relief::gpu::headless) and writing the PNG with relief's encoder:

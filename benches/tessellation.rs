@@ -1,5 +1,5 @@
 //! Fixed against adaptive tessellation at equal worst geometric error, near and far:
-//! `cargo bench --bench tessellation`. README, Performance.
+//! `cargo bench --bench tessellation`. docs/performance.md.
 //!
 //! The error is measured on what was drawn: every covered pixel of the position output (the
 //! evaluation stage's displaced points, interpolated over the rasterised triangles) against

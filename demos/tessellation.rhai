@@ -1,6 +1,6 @@
 // A lecture on tessellation, for a class: `relief demos/tessellation.rhai` plays it in the
 // window (F1 shows the triangle count and the heat legend; SPACE pauses), `relief record
-// demos/tessellation.rhai -o tess/` renders it to frames. README, Tessellation you can see.
+// demos/tessellation.rhai -o tess/` renders it to frames. docs/tessellation.md.
 size(960, 540);
 set("function", "sombrero");
 set("camera_theta", -60);

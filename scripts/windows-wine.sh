@@ -2,8 +2,9 @@
 # Builds relief for Windows (x86_64-pc-windows-gnu with MinGW) and runs relief.exe under
 # Wine on a private Xvfb and a private WINEPREFIX: --version, a headless `shot` compared
 # with the Linux render, `check` (Windows paths, true lines, CRLF files), `test` on a few
-# scene scripts, and the real window (drawn, quits on q). Every check prints PASS or FAIL;
-# the exit code is 1 if one failed. See the README, "Running the Windows build under Wine".
+# scene scripts, a grading run whose hung workspace --timeout ends, and the real window
+# (drawn, quits on q). Every check prints PASS or FAIL; the exit code is 1 if one failed.
+# See docs/windows.md.
 #
 #   bash scripts/windows-wine.sh                             # build, then the checks
 #   RELIEF_WINE_PROFILE=release bash scripts/windows-wine.sh # the exe users get
@@ -13,10 +14,10 @@
 # .ci/run builds first, in its own CARGO_TARGET_DIR while the Linux tests run, then runs the
 # checks with RELIEF_LINUX set to the relief `cargo test` built.
 #
-# The default is a debug build: from clean on two cores it takes 110 s against 256 s for
-# release (the host's build scripts and proc macros are shared with cargo test's build), and
-# the checks pass and take the same ~10 s with either. What they look for (the exe loads,
-# WGL contexts, Windows paths, CRLF) does not depend on the optimisation level.
+# The default is a debug build: it takes less than half the time of a release build from
+# clean (the host's build scripts and proc macros are shared with cargo test's build), and
+# the checks pass and take as long with either (docs/windows.md). What they look for (the
+# exe loads, WGL contexts, Windows paths, CRLF) does not depend on the optimisation level.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -174,8 +175,8 @@ export DISPLAY=":$n"
 export WINEPREFIX=$WORK/prefix WINEARCH=win64 WINEDEBUG=-all,err+module
 # No Mono or Gecko install dialogs: relief needs neither.
 export WINEDLLOVERRIDES="mscoree,mshtml="
-# llvmpipe reads GALLIVM_PERF from the Unix environment, which the exe's own default (see the
-# README's performance notes) does not reach under Wine; set it here so frames match goldens.
+# llvmpipe reads GALLIVM_PERF from the Unix environment, which the exe's own default (see
+# docs/performance.md) does not reach under Wine; set it here so frames match goldens.
 export GALLIVM_PERF=${GALLIVM_PERF:-no_opt}
 # A prefix made by this Wine is reused; another Wine's is made anew.
 stamp="$("$WINE" --version 2>/dev/null || echo unknown)"
@@ -339,6 +340,32 @@ check_gl_tests() {
     return $ok
 }
 
+# Grading under Windows: two workspaces in child processes of relief.exe, one whose fragment
+# shader compiles for minutes. --timeout must end that child (TerminateProcess) and fail the
+# hung workspace's scripts, one line each, while the good one passes. The constant is new
+# each run so that Mesa's disk cache cannot hide the compile.
+check_isolation() {
+    local dir=$WORK/isolation out rc=0 t0 took nonce
+    rm -rf "$dir" && mkdir -p "$dir" || return 1
+    (cd "$dir" && wrelief init good >/dev/null && wrelief init hung >/dev/null) || return 1
+    nonce=$(date +%N)
+    perl -0pi -e 's/void main\(\)/float big[200000];\nvoid main()/;
+        s/\}\s*\z/    for (int i = 0; i < 200000; i++) big[i] = float(i) * 0.'"$nonce"';\n    if (big[int(gl_FragCoord.x)] < -1.0) discard;\n}\n/' \
+        "$dir/hung/shaders/surface.frag"
+    t0=$(now)
+    out=$(cd "$dir" && wrelief test --timeout 5 --root good --root hung \
+        "$ROOT/tests/scenes/e01_default.rhai" 2>&1) || rc=$?
+    took=$(secs "$t0")
+    echo "$out" | sed 's/^/    /'
+    echo "    exit $rc in $took s"
+    [ "$rc" -eq 1 ] || { echo "    expected exit 1"; return 1; }
+    grep -q '^ok .*e01_default' <<<"$out" || { echo "    the good workspace did not pass"; return 1; }
+    grep -q 'timed out after 5 s in .*e01_default.rhai' <<<"$out" \
+        || { echo "    no 'timed out after 5 s' line for the hung workspace"; return 1; }
+    grep -qx '1 passed, 1 failed' <<<"$out" || { echo "    expected 1 passed, 1 failed"; return 1; }
+    awk -v t="$took" 'BEGIN { exit !(t < 90) }' || { echo "    took $took s"; return 1; }
+}
+
 # The window from start to q; on failure, what relief said.
 check_window() {
     window_steps && return 0
@@ -350,6 +377,7 @@ check "relief.exe --version" check_version
 check "relief.exe shot = Linux render" check_shot
 check "relief.exe check (Windows paths)" check_check
 check "relief.exe test (${#SCENES[@]} scenes)" check_test
+check "relief.exe test: a hung workspace times out alone" check_isolation
 check "relief.exe window + q" check_window
 check "GL test binaries in-process (${GL_TESTS[*]})" check_gl_tests
 

@@ -1,7 +1,7 @@
 #version 410 core
 // The heat view's colour: the triangle's area on a perceptual ramp (viridis), bright yellow
 // for the smallest triangles, dark violet for the largest. The renderer passes the ramp's
-// ends and stops, the same numbers as the HUD's legend (README, Tessellation you can see).
+// ends and stops, the same numbers as the HUD's legend (docs/tessellation.md).
 flat in float gArea;
 
 uniform vec2 uHeatRange;      // log2 of the area in px² at the ramp's large and small ends

@@ -1,5 +1,5 @@
 #version 410 core
-// The heat view (README, Tessellation you can see): measures each triangle's area on screen
+// The heat view (docs/tessellation.md): measures each triangle's area on screen
 // for heat.frag to colour it by. Positions and clip distances pass through unchanged, so the
 // heat image covers exactly the pixels of the lit one.
 layout(triangles) in;

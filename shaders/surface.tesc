@@ -1,8 +1,8 @@
 #version 410 core
 // Passes the four corners through and sets the tessellation levels (E1): the fixed levels
 // of the keys, adaptive ones from each edge's length on screen, or deviation ones from how
-// far each edge's chords would leave the displaced curve on screen (README, Tessellation
-// you can see).
+// far each edge's chords would leave the displaced curve on screen
+// (docs/tessellation.md).
 layout(vertices = 4) out;
 
 #include "surface_common.glsl"

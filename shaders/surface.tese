@@ -10,7 +10,7 @@ uniform mat4 uView;
 uniform mat4 uProj;
 
 out vec3 vWorldPos;
-out vec3 vNormal;   // world space, the lab's numerical normal (README; z component negative)
+out vec3 vNormal;   // world space, the lab's numerical normal (docs/cli.md; z component negative)
 out vec2 vParam;    // (x, y) before displacement
 out vec3 vPosEye;   // eye space, for the lighting (interpolates like vWorldPos: uView is affine)
 

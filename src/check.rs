@@ -79,11 +79,16 @@ pub fn check_workspace(
             workspace.set_script(Some(file.to_path_buf()));
         }
     }
-    // Scripts first: their surfaces are part of the surface programs.
-    if let Err(e) = workspace.load_scripts() {
+    // Scripts first: their surfaces are part of the surface programs. Every script's errors,
+    // the FILE's first; the programs are compiled with the surfaces of those that loaded.
+    let mut errors = workspace.load_scripts_each();
+    if let Some(file) = file.filter(|f| is_script(f)) {
+        let shown = crate::paths::shown(file);
+        errors.sort_by_key(|e| !(e.file == shown || Path::new(&e.file) == file));
+    }
+    for e in errors {
         report.errors += 1;
         report.lines.push(e.to_string());
-        return;
     }
     let workspace: &Workspace = workspace;
     let mut seen = std::collections::HashSet::new();

@@ -1,6 +1,6 @@
 //! The live checklist (F2 in the window): the workspace's `checks/` scripts, run in the
 //! background after every good reload, graded per requirement as `relief test --grades`
-//! grades them (README, "Points and grading").
+//! grades them (docs/instructors.md, "Points and partial credit").
 //!
 //! The scripts run on a worker thread of their own, on a headless context of its own (any
 //! backend makes one on any thread: ARCHITECTURE.md, "Contexts and threads"), through the

@@ -1,5 +1,5 @@
 //! The lab kit's starter: the reference shaders with the parts a student writes cut out
-//! (README, "The lab kit"; ARCHITECTURE.md, "The lab kit").
+//! (docs/workspaces.md, "Workspaces"; ARCHITECTURE.md, "The lab kit").
 //!
 //! The reference shaders mark each such part in place, as GLSL comments, so they compile
 //! and run as they are:

@@ -10,6 +10,7 @@ pub mod caption;
 pub mod capture;
 pub mod check;
 pub mod checklist;
+pub mod confine;
 pub mod gpu;
 pub mod lab;
 pub mod live;

@@ -25,6 +25,8 @@ pub struct Status {
     /// Programs compiled since start (a rebuild of unchanged sources is not counted).
     pub compiles: u32,
     pub last_reload: Option<Instant>,
+    /// A save building in the background: what it compiles, and for how long so far.
+    pub compiling: Option<(String, std::time::Duration)>,
 }
 
 /// What a batch or a forced reload changed.
@@ -55,6 +57,12 @@ pub struct Live {
     /// `Renderer::refresh_shaders_for`): all of them, unless the window says otherwise.
     link_now: Vec<Kind>,
     pub status: Status,
+}
+
+fn compiling(renderer: &Renderer) -> Option<(String, std::time::Duration)> {
+    renderer
+        .building()
+        .map(|(label, time)| (label.to_string(), time))
 }
 
 fn canonical(p: &Path) -> PathBuf {
@@ -193,7 +201,7 @@ impl Live {
         let mut outcome = Outcome::default();
         let mut shaders = shaders;
         if scripts {
-            match workspace.load_scripts() {
+            match workspace.load_scripts_all() {
                 Ok(set) => {
                     self.status.script_errors.clear();
                     outcome.params = Some(set.param_values());
@@ -205,8 +213,8 @@ impl Live {
                     // The surfaces are shader code: rebuild what changed.
                     shaders = true;
                 }
-                Err(e) => {
-                    self.status.script_errors = vec![e.to_string()];
+                Err(errors) => {
+                    self.status.script_errors = errors.iter().map(|e| e.to_string()).collect();
                     outcome.scripts_failed = true;
                 }
             }
@@ -214,21 +222,8 @@ impl Live {
         let workspace: &Workspace = workspace;
         if shaders {
             match renderer.refresh_shaders_for(gpu, workspace, force, &self.link_now) {
-                Ok(refresh) => {
-                    if let Refresh::Rebuilt { compile_ms } = refresh {
-                        self.status.compiles += 1;
-                        self.status.last_compile_ms = Some(compile_ms);
-                        self.status.last_reload = Some(Instant::now());
-                        self.track(renderer);
-                    }
-                    // A good build (or sources back to the live ones) dismisses the error.
-                    self.status.shader_errors.clear();
-                    outcome.shaders = Some(refresh);
-                }
-                Err(e) => {
-                    self.status.shader_errors = e.to_string().lines().map(str::to_string).collect();
-                    outcome.shaders_failed = true;
-                }
+                Ok(refresh) => self.built(Ok(refresh), renderer, &mut outcome),
+                Err(e) => self.built(Err(e), renderer, &mut outcome),
             }
         }
         if textures {
@@ -239,5 +234,47 @@ impl Live {
             }
         }
         outcome
+    }
+
+    /// A shader refresh's result, in the status and the outcome. A build in the background
+    /// leaves the errors shown until it is done ([`Live::poll`]).
+    fn built(
+        &mut self,
+        result: Result<Refresh, crate::render::RenderError>,
+        renderer: &Renderer,
+        outcome: &mut Outcome,
+    ) {
+        if let Ok(refresh) = &result {
+            outcome.shaders = Some(*refresh);
+        }
+        self.status.compiling = compiling(renderer);
+        match result {
+            Ok(Refresh::Building) => {}
+            Ok(refresh) => {
+                if let Refresh::Rebuilt { compile_ms } = refresh {
+                    self.status.compiles += 1;
+                    self.status.last_compile_ms = Some(compile_ms);
+                    self.status.last_reload = Some(Instant::now());
+                    self.track(renderer);
+                }
+                // A good build (or sources back to the live ones) dismisses the error.
+                self.status.shader_errors.clear();
+            }
+            Err(e) => {
+                self.status.shader_errors = e.to_string().lines().map(str::to_string).collect();
+                outcome.shaders_failed = true;
+            }
+        }
+    }
+
+    /// The background builds' news (see `Renderer::build_in_background`): Some when the
+    /// save building is done, live or failed, like a reload's outcome.
+    pub fn poll(&mut self, gpu: &Gpu, renderer: &mut Renderer) -> Option<Outcome> {
+        let result = renderer.poll_builds(gpu);
+        self.status.compiling = compiling(renderer);
+        let result = result?;
+        let mut outcome = Outcome::default();
+        self.built(result, renderer, &mut outcome);
+        Some(outcome)
     }
 }

@@ -3,8 +3,7 @@
 //! code. Everything a verb does is in the library.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use relief::render::Output;
-use relief::verbs::{self, Failure, SceneOptions};
+use relief::verbs::{self, Failure, Output, SceneOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -114,7 +113,7 @@ enum Verb {
         junit: Option<PathBuf>,
         /// Run the K-th of N disjoint slices of the scripts, ordered by path (a CI matrix).
         #[arg(long, value_name = "K/N")]
-        shard: Option<relief::testrun::Shard>,
+        shard: Option<verbs::Shard>,
         /// Also write a self-contained HTML report (index.html and its images) into DIR.
         #[arg(long, value_name = "DIR")]
         report: Option<PathBuf>,
@@ -122,6 +121,22 @@ enum Verb {
         /// import) or FILE.json (Gradescope's results.json, one per workspace); repeatable.
         #[arg(long, value_name = "FILE")]
         grades: Vec<PathBuf>,
+        /// Fail a script still running after S seconds (default 120). Given, or with several
+        /// --root, each workspace runs in child processes.
+        #[arg(long, value_name = "S", value_parser = parse_seconds)]
+        timeout: Option<f64>,
+        /// Kill a workspace's child over MB megabytes resident (default 2048; Linux, macOS).
+        #[arg(long, value_name = "MB", value_parser = clap::value_parser!(u64).range(1..))]
+        memory: Option<u64>,
+        /// Isolated workspaces run N side by side (default 2, or 1 on a one-core machine).
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]
+        jobs: Option<u64>,
+        /// A grading run's child: steps as JSON lines on stdout.
+        #[arg(long, hide = true)]
+        child: bool,
+        /// Where failure images go (a grading run's child).
+        #[arg(long, hide = true, value_name = "DIR")]
+        out_dir: Option<PathBuf>,
     },
     /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
@@ -144,6 +159,15 @@ enum Verb {
     },
 }
 
+fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(s) if s.is_finite() && s > 0.0 && s <= 86_400.0 => Ok(s),
+        _ => Err(format!(
+            "expected seconds, above 0 and at most 86400, got {text:?}"
+        )),
+    }
+}
+
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let bad = || format!("expected WIDTHxHEIGHT such as 900x600, each 1..=16384, got {text:?}");
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
@@ -164,9 +188,9 @@ fn parse_fps(text: &str) -> Result<f64, String> {
     }
 }
 
-/// `--duration`: within the timeline's one-hour limit (README, Timelines).
+/// `--duration`: within the timeline's one-hour limit (docs/scripting.md, Timelines).
 fn parse_duration(text: &str) -> Result<f64, String> {
-    let max = relief::script::timeline::MAX_SECONDS;
+    let max = verbs::MAX_SECONDS;
     match text.trim().parse::<f64>() {
         Ok(d) if (0.0..=max).contains(&d) => Ok(d),
         _ => Err(format!(
@@ -292,18 +316,44 @@ fn run(cli: Cli) -> Result<(), Failure> {
             shard,
             report,
             grades,
-        }) => verbs::test(
-            &verbs::TestOptions {
-                roots: if roots.is_empty() { vec![root] } else { roots },
-                paths,
-                bless,
-                junit,
-                shard,
-                report,
-                grades,
-            },
-            out,
-        ),
+            timeout,
+            memory,
+            jobs,
+            child,
+            out_dir,
+        }) => {
+            let roots = if roots.is_empty() { vec![root] } else { roots };
+            let limited = timeout.is_some() || memory.is_some() || jobs.is_some();
+            let isolation = if (roots.len() > 1 || limited) && !child {
+                let exe = std::env::current_exe()
+                    .map_err(|e| verbs::usage(format!("cannot find relief's executable: {e}")))?;
+                let mut iso = verbs::Isolation::new(exe);
+                iso.timeout_s = timeout.unwrap_or(iso.timeout_s);
+                iso.memory_mb = memory.or(iso.memory_mb);
+                if memory.is_some() && cfg!(windows) {
+                    eprintln!("relief: --memory is not enforced on Windows (--timeout is)");
+                }
+                Some(iso)
+            } else {
+                None
+            };
+            verbs::test(
+                &verbs::TestOptions {
+                    roots,
+                    paths,
+                    bless,
+                    junit,
+                    shard,
+                    report,
+                    grades,
+                    isolation,
+                    jobs: jobs.map_or_else(verbs::default_jobs, |n| n as usize),
+                    child,
+                    out_dir,
+                },
+                out,
+            )
+        }
         Some(Verb::Transpile { script }) => verbs::transpile(&script, out),
         Some(Verb::Init { dir, lab }) => verbs::init(&dir, lab.as_deref(), out),
     }
@@ -358,5 +408,5 @@ fn main() -> ExitCode {
         }
     };
     // Every verb has closed its files; the driver's exit handlers would only cost time.
-    relief::gpu::exit_now(code)
+    verbs::exit_now(code)
 }

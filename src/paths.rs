@@ -1,6 +1,6 @@
 //! How diagnostics show paths. Every `file:line:col: error: message` line relief prints
 //! (shaders, includes, scripts, `relief check`) must stay clickable in editors, VS Code's
-//! `$gcc` problem matcher included (README, "Command line"), whose pattern is
+//! `$gcc` problem matcher included (docs/cli.md), whose pattern is
 //! `^(.*?):(\d+):(\d*):?\s+(?:fatal\s+)?(warning|error):\s+(.*)$`. On Windows:
 //! - backslashes and a drive letter's colon are fine: the lazy file group grows past `C:`
 //!   to the first `:line:`, and no other colon can be in a Windows path;

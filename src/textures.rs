@@ -63,13 +63,14 @@ pub struct TextureImage {
 
 /// RGBA16 texels, bottom row first: decoded already, or (the embedded defaults, which are
 /// known to decode) on first use, so a run that samples no texture never decodes one
-/// (README, "Performance").
+/// (docs/performance.md).
 #[derive(Clone, Debug)]
 pub struct Texels(Arc<TexelCell>);
 
 #[derive(Debug)]
 struct TexelCell {
-    texels: OnceLock<Vec<u16>>,
+    /// Decoded, or the decode's error: set once, on first use.
+    texels: OnceLock<Result<Vec<u16>, TextureError>>,
     /// The PNG to decode on first use.
     png: Option<&'static [u8]>,
 }
@@ -77,37 +78,35 @@ struct TexelCell {
 impl Texels {
     pub fn new(texels: Vec<u16>) -> Texels {
         Texels(Arc::new(TexelCell {
-            texels: OnceLock::from(texels),
+            texels: OnceLock::from(Ok(texels)),
             png: None,
         }))
     }
-}
 
-impl Texels {
+    /// The texels, decoded now if this is their first use (an embedded default); a decode
+    /// that fails is an error, the same on every call.
+    pub fn get(&self) -> Result<&[u16], TextureError> {
+        let decoded = self.0.texels.get_or_init(|| match self.0.png {
+            Some(png) => load_bytes("<embedded>", png).and_then(|image| image.texels.into_vec()),
+            None => Err(error("<texels>", "neither decoded nor a file to decode")),
+        });
+        decoded.as_deref().map_err(Clone::clone)
+    }
+
     /// The texels, moved out when nothing else shares them (a fresh decode), else copied.
-    fn into_vec(self) -> Vec<u16> {
+    fn into_vec(self) -> Result<Vec<u16>, TextureError> {
         match Arc::try_unwrap(self.0) {
-            Ok(TexelCell { texels, png }) => texels.into_inner().unwrap_or_else(|| {
-                let undecoded = TexelCell {
+            Ok(TexelCell { texels, png }) => match texels.into_inner() {
+                Some(decoded) => decoded,
+                None => Texels(Arc::new(TexelCell {
                     texels: OnceLock::new(),
                     png,
-                };
-                Texels(Arc::new(undecoded)).to_vec()
-            }),
-            Err(shared) => Texels(shared).to_vec(),
+                }))
+                .get()
+                .map(<[u16]>::to_vec),
+            },
+            Err(shared) => Texels(shared).get().map(<[u16]>::to_vec),
         }
-    }
-}
-
-impl std::ops::Deref for Texels {
-    type Target = [u16];
-
-    fn deref(&self) -> &[u16] {
-        self.0.texels.get_or_init(|| {
-            let png = self.0.png.expect("texels are decoded or have their file");
-            let image = load_bytes("<embedded>", png).expect("the embedded textures decode");
-            image.texels.into_vec()
-        })
     }
 }
 
@@ -169,14 +168,9 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
     })
 }
 
-/// A path as messages show it: `textures/x.png` rather than `./textures/x.png`.
-pub fn shown(path: &Path) -> String {
-    crate::paths::shown(path)
-}
-
 /// Decodes one file.
 pub fn load_file(path: &Path) -> Result<TextureImage, TextureError> {
-    let name = shown(path);
+    let name = crate::paths::shown(path);
     let meta = std::fs::metadata(path).map_err(|e| error(&name, e))?;
     if meta.len() == 0 {
         return Err(error(&name, "the file is empty"));
@@ -236,7 +230,16 @@ pub fn load_all(dir: Option<&Path>) -> (Vec<TextureImage>, Vec<TextureError>) {
             .map(|(name, bytes)| embedded(&format!("<embedded>/textures/{name}"), bytes))
             .collect(),
         Some(dir) => match list_dir(dir) {
-            Ok(files) => files.iter().map(|f| load_file(f)).collect(),
+            Ok(files) => files
+                .iter()
+                .map(|f| match crate::confine::within(f, dir) {
+                    true => load_file(f),
+                    false => Err(error(
+                        &crate::paths::shown(f),
+                        "a link that leads outside textures/",
+                    )),
+                })
+                .collect(),
             Err(e) => vec![Err(e)],
         },
     };
@@ -254,8 +257,9 @@ pub fn load_all(dir: Option<&Path>) -> (Vec<TextureImage>, Vec<TextureError>) {
 impl TextureImage {
     /// The next mipmap level: each texel the mean of a 2×2 block (edges clamp for odd sizes).
     /// Done on the CPU because llvmpipe's glGenerateMipmap JIT-compiles a blit per format,
-    /// which cost ~18 ms per texture at start-up.
-    pub fn half(&self) -> TextureImage {
+    /// a start-up cost per texture (docs/performance.md).
+    pub fn half(&self) -> Result<TextureImage, TextureError> {
+        let texels_in = self.texels.get()?;
         let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
         let mut texels = Vec::with_capacity((w * h * 4) as usize);
         for j in 0..h {
@@ -267,30 +271,31 @@ impl TextureImage {
                 );
                 for c in 0..4 {
                     let at = |x: u32, y: u32| {
-                        self.texels[4 * (y as usize * self.width as usize + x as usize) + c] as u32
+                        texels_in[4 * (y as usize * self.width as usize + x as usize) + c] as u32
                     };
                     let sum = at(i0, j0) + at(i1, j0) + at(i0, j1) + at(i1, j1);
                     texels.push(((sum + 2) / 4) as u16);
                 }
             }
         }
-        TextureImage {
+        Ok(TextureImage {
             name: self.name.clone(),
             hash: self.hash,
             width: w,
             height: h,
             texels: Texels::new(texels),
-        }
+        })
     }
 
     /// The texel at column i, row j (GL orientation), RGBA in [0, 1].
-    pub fn texel(&self, i: u32, j: u32) -> [f32; 4] {
+    pub fn texel(&self, i: u32, j: u32) -> Result<[f32; 4], TextureError> {
+        let texels = self.texels.get()?;
         let k = 4 * (j as usize * self.width as usize + i as usize);
-        [0, 1, 2, 3].map(|c| self.texels[k + c] as f32 / 65535.0)
+        Ok([0, 1, 2, 3].map(|c| texels[k + c] as f32 / 65535.0))
     }
 
     /// Bilinear sample at texture coordinate (s, t) with clamp-to-edge, as `GL_LINEAR` does.
-    pub fn sample(&self, s: f32, t: f32) -> [f32; 4] {
+    pub fn sample(&self, s: f32, t: f32) -> Result<[f32; 4], TextureError> {
         let (w, h) = (self.width as f32, self.height as f32);
         let x = s * w - 0.5;
         let y = t * h - 0.5;
@@ -300,22 +305,22 @@ impl TextureImage {
         let (i0, i1) = (clamp(x0, self.width), clamp(x0 + 1.0, self.width));
         let (j0, j1) = (clamp(y0, self.height), clamp(y0 + 1.0, self.height));
         let (a, b, c, d) = (
-            self.texel(i0, j0),
-            self.texel(i1, j0),
-            self.texel(i0, j1),
-            self.texel(i1, j1),
+            self.texel(i0, j0)?,
+            self.texel(i1, j0)?,
+            self.texel(i0, j1)?,
+            self.texel(i1, j1)?,
         );
-        [0, 1, 2, 3].map(|k| {
+        Ok([0, 1, 2, 3].map(|k| {
             let bottom = a[k] + (b[k] - a[k]) * fx;
             let top = c[k] + (d[k] - c[k]) * fx;
             bottom + (top - bottom) * fy
-        })
+        }))
     }
 
     /// The course's texture displacement at world (x, y): facteurZ·(r + g + b)/30.
-    pub fn displacement(&self, z_scale: f32, x: f32, y: f32) -> f32 {
-        let [r, g, b, _] = self.sample((x + 2.0) / 4.0, (y + 2.0) / 4.0);
-        z_scale * (r + g + b) / 30.0
+    pub fn displacement(&self, z_scale: f32, x: f32, y: f32) -> Result<f32, TextureError> {
+        let [r, g, b, _] = self.sample((x + 2.0) / 4.0, (y + 2.0) / 4.0)?;
+        Ok(z_scale * (r + g + b) / 30.0)
     }
 }
 
@@ -337,23 +342,26 @@ mod tests {
     #[test]
     fn bilinear_sampling_matches_gl_linear() {
         let t = tiny();
-        assert_eq!(t.sample(0.25, 0.5)[0], 0.0, "texel centre");
-        assert_eq!(t.sample(0.75, 0.5)[0], 1.0);
-        assert!((t.sample(0.5, 0.5)[0] - 0.5).abs() < 1e-6, "half way");
-        assert_eq!(t.sample(0.0, 0.5)[0], 0.0, "clamped at the edge");
-        assert_eq!(t.sample(1.0, 0.5)[0], 1.0);
+        assert_eq!(t.sample(0.25, 0.5).unwrap()[0], 0.0, "texel centre");
+        assert_eq!(t.sample(0.75, 0.5).unwrap()[0], 1.0);
         assert!(
-            (t.displacement(1.0, 2.0, 0.0) - 0.1).abs() < 1e-6,
+            (t.sample(0.5, 0.5).unwrap()[0] - 0.5).abs() < 1e-6,
+            "half way"
+        );
+        assert_eq!(t.sample(0.0, 0.5).unwrap()[0], 0.0, "clamped at the edge");
+        assert_eq!(t.sample(1.0, 0.5).unwrap()[0], 1.0);
+        assert!(
+            (t.displacement(1.0, 2.0, 0.0).unwrap() - 0.1).abs() < 1e-6,
             "white gives 3/30"
         );
     }
 
     #[test]
     fn half_averages_blocks_and_clamps_odd_edges() {
-        let t = tiny().half();
+        let t = tiny().half().unwrap();
         assert_eq!((t.width, t.height), (1, 1));
         assert_eq!(
-            t.texel(0, 0)[0],
+            t.texel(0, 0).unwrap()[0],
             32768.0 / 65535.0,
             "black and white average to grey"
         );
@@ -364,8 +372,28 @@ mod tests {
             height: 1,
             texels: Texels::new(vec![0; 12]),
         }
-        .half();
+        .half()
+        .unwrap();
         assert_eq!((odd.width, odd.height), (1, 1));
+    }
+
+    #[test]
+    fn texels_that_cannot_be_decoded_are_an_error_on_every_use() {
+        let t = TextureImage {
+            name: "bad".into(),
+            hash: 0,
+            width: 2,
+            height: 2,
+            texels: Texels(Arc::new(TexelCell {
+                texels: OnceLock::new(),
+                png: Some(b"not a png"),
+            })),
+        };
+        let first = t.texels.get().unwrap_err();
+        assert!(first.file == "<embedded>", "{first}");
+        assert_eq!(t.texels.get().unwrap_err(), first);
+        assert_eq!(t.sample(0.5, 0.5).unwrap_err(), first);
+        assert_eq!(t.half().unwrap_err(), first);
     }
 
     #[test]
@@ -378,7 +406,7 @@ mod tests {
         for (t, (_, png)) in good.iter().zip(EMBEDDED) {
             let now = load_bytes("now", png).unwrap();
             assert_eq!((t.width, t.height), (now.width, now.height));
-            assert!(t.texels[..] == now.texels[..], "{}", t.name);
+            assert!(t.texels.get() == now.texels.get(), "{}", t.name);
         }
     }
 

@@ -2,7 +2,7 @@
 //! (`tolerance(#{..})`, `screenshot(name, #{..})`) and [`crate::capture::golden`] applies it,
 //! so the script layer needs nothing of the GPU side (ARCHITECTURE.md, Layers).
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tolerance {
     /// Minimum image-compare RMS score (1.0 is identical).
     pub min_score: f64,

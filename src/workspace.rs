@@ -1,4 +1,4 @@
-//! The workspace: where relief finds shaders/, scripts/ and textures/ (README, Workspaces).
+//! The workspace: where relief finds shaders/, scripts/ and textures/ (docs/workspaces.md).
 //!
 //! A workspace is a directory. Each of its three folders is used when it exists; otherwise the
 //! defaults embedded in the binary stand in, so an installed relief runs anywhere.
@@ -32,7 +32,7 @@ pub const SHADERS: &[(&str, &str)] = &[
 /// Shader files that relief added after workspaces were first made: a workspace from an
 /// older `relief init` lacks them, and the embedded default stands in (with one warning), so
 /// upgrading relief never breaks a student's workspace. A missing file of the lab's own set is
-/// an error (README, Bad inputs).
+/// an error (docs/errors.md).
 pub const ADDED_SHADERS: &[&str] = &["deco_wide.geom", "heat.geom", "heat.frag"];
 
 /// The default scripts, embedded like the shaders.
@@ -142,10 +142,41 @@ impl Workspace {
     /// Loads every script and, on success, makes its surfaces the shaders' `surfaces.glsl`.
     /// On failure the previous surfaces stay.
     pub fn load_scripts(&mut self) -> Result<Arc<ScriptSet>, ScriptError> {
-        let set = Arc::new(ScriptSet::load(&self.script_sources()?)?);
+        self.load_scripts_all().map_err(|errors| {
+            errors
+                .into_iter()
+                .next()
+                .expect("a failed load has an error")
+        })
+    }
+
+    /// [`Workspace::load_scripts`] with every failing script's error, in order (the window's
+    /// panel and `relief test` list them all). Nothing changes unless all of them load.
+    pub fn load_scripts_all(&mut self) -> Result<Arc<ScriptSet>, Vec<ScriptError>> {
+        let sources = self.script_sources().map_err(|e| vec![e])?;
+        let (set, errors) = ScriptSet::load_each(&sources);
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        let set = Arc::new(set);
         self.generated = Some(set.glsl.clone());
         self.scripts = Some(set.clone());
         Ok(set)
+    }
+
+    /// Every script's errors, going on after one that fails; the surfaces of those that
+    /// loaded become the programs' (so `relief check` still compiles every program).
+    pub fn load_scripts_each(&mut self) -> Vec<ScriptError> {
+        let sources = match self.script_sources() {
+            Ok(sources) => sources,
+            Err(e) => return vec![e],
+        };
+        let (set, errors) = ScriptSet::load_each(&sources);
+        self.generated = Some(set.glsl.clone());
+        if errors.is_empty() {
+            self.scripts = Some(Arc::new(set));
+        }
+        errors
     }
 
     /// The embedded default scripts, for a window whose own scripts fail at start-up: it
@@ -305,6 +336,13 @@ impl Loader for Workspace {
             Some(dir) => {
                 let path = dir.join(name);
                 let shown = display(&path);
+                // An absolute path, a `..` or a link that leaves the workspace.
+                if !crate::confine::within(&path, &self.root) {
+                    return Err(PpError::Read {
+                        file: shown,
+                        reason: "outside the workspace".to_string(),
+                    });
+                }
                 let missing = !path.exists() && ADDED_SHADERS.contains(&name);
                 if missing {
                     warn_once(&shown);

@@ -1,4 +1,4 @@
-//! Deviation-mode tessellation (README, Tessellation you can see): the triangles drawn
+//! Deviation-mode tessellation (docs/tessellation.md): the triangles drawn
 //! against a CPU model of the levels, and the mode's promise, fewer triangles than fixed 64
 //! at the same worst error on screen, measured on the position output.
 

@@ -188,6 +188,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
                 shard: None,
                 report: None,
                 grades: Vec::new(),
+                ..TestOptions::default()
             },
             &mut out,
         );

@@ -1,6 +1,6 @@
 //! Keys v and F12 through `relief test`'s runner, on a workspace of their own: v re-reads a
-//! shader changed on disk (the next frame shows it; F1 pressed instead does not), and F12
-//! writes the frame it is pressed on. Scene scripts cannot write files, so the change is
+//! shader changed on disk (the next frame shows it; F1, whose effect the runner hands over
+//! too, does not), and F12 writes the frame it is pressed on. Scene scripts cannot write files, so the change is
 //! made here, when the runner hands over the key's effect.
 
 use image::RgbaImage;

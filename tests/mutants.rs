@@ -167,7 +167,7 @@ const MUTANTS: &[Mutant] = &[
         to: "texture(uColorMap, vParam)",
         suspects: &["e09_color_texture", "e07_textures"],
     },
-    // Tessellation you can see (README): patches, adaptive levels, the heat view.
+    // Tessellation you can see (docs/tessellation.md): patches, adaptive levels, the heat view.
     Mutant {
         name: "every patch drawn at the first patch's place",
         file: "surface.vert",

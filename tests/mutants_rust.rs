@@ -16,7 +16,7 @@
 //!   must pass on the same binary, so a build or run that can pass nothing is never taken for
 //!   a kill. Then its suspects; only a survivor plays every script in tests/scenes/.
 //!
-//! The shader mutants are tests/mutants.rs; the README's "The tests" lists both.
+//! The shader mutants are tests/mutants.rs; docs/testing.md lists both.
 
 mod mutation;
 

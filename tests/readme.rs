@@ -1,5 +1,5 @@
-//! The README's "Bad inputs" table is true: every row with a command runs in an empty
-//! folder (with this build's `relief` first on PATH), and its output and exit code must be
+//! The bad-inputs table (docs/errors.md, linked from the README) is true: every row with a
+//! command runs in an empty folder (with this build's `relief` first on PATH), and its output and exit code must be
 //! exactly what the table says.
 
 use std::process::Command;
@@ -26,13 +26,12 @@ fn unquote(cell: &str) -> &str {
 }
 
 #[test]
-fn every_bad_input_in_the_readme_says_what_the_readme_says() {
-    let readme =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
-    let section = readme
-        .split("## Bad inputs")
+fn every_bad_input_in_the_docs_says_what_the_docs_say() {
+    let page =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/errors.md")).unwrap();
+    let section = page
+        .split("# Bad inputs")
         .nth(1)
-        .and_then(|s| s.split("\n## ").next())
         // The window's table below has no commands to run.
         .and_then(|s| s.split("\nIn the window").next())
         .expect("a Bad inputs section");
@@ -75,7 +74,7 @@ fn every_bad_input_in_the_readme_says_what_the_readme_says() {
         let got: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
         if got != want || out.status.code() != Some(code) {
             wrong.push(format!(
-                "{cmd}\n  README: {want:?} (exit {code})\n  actual: {got:?} (exit {:?})",
+                "{cmd}\n  docs/errors.md: {want:?} (exit {code})\n  actual: {got:?} (exit {:?})",
                 out.status.code()
             ));
         }

@@ -33,6 +33,8 @@ struct Harness {
     rx: mpsc::Receiver<Batch>,
     scene: Scene,
     _watcher: Watcher,
+    /// Watcher batches handled so far.
+    batches: usize,
 }
 
 impl Harness {
@@ -58,6 +60,7 @@ impl Harness {
             rx,
             scene,
             _watcher: watcher,
+            batches: 0,
         };
         assert_eq!(h.pixel(), [10, 20, 30], "the starting shader is live");
         h
@@ -83,6 +86,7 @@ impl Harness {
                     let gpu = &self.o.headless.gpu;
                     self.live
                         .on_batch(&batch, gpu, &mut self.o.renderer, &mut self.ws);
+                    self.batches += 1;
                 }
                 Err(_) => break,
             }
@@ -191,14 +195,13 @@ fn every_editor_save_style_goes_live() {
 }
 
 #[test]
-fn a_hundred_saves_in_a_second_end_with_the_last_and_few_compiles() {
+fn a_burst_of_saves_ends_with_the_last_and_compiles_once_a_batch_at_most() {
     let mut h = Harness::new("burst");
     let target = h.path("surface.frag");
-    let before = h.live.status.compiles;
+    let (before, batches_before) = (h.live.status.compiles, h.batches);
     let writer = std::thread::spawn(move || {
         for i in 0..100u8 {
             std::fs::write(&target, frag([i, 2 * i, 255 - i])).unwrap();
-            std::thread::sleep(Duration::from_millis(10));
         }
     });
     while !writer.is_finished() {
@@ -206,10 +209,13 @@ fn a_hundred_saves_in_a_second_end_with_the_last_and_few_compiles() {
     }
     writer.join().unwrap();
     h.assert_live([99, 198, 156]);
+    let batches = h.batches - batches_before;
+    // However the saves fall into batches, a batch compiles once at most, and the last
+    // save wins.
     let compiles = h.live.status.compiles - before;
     assert!(
-        (1..=20).contains(&compiles),
-        "{compiles} compiles for 100 saves"
+        (1..=batches).contains(&(compiles as usize)),
+        "{compiles} compiles for 100 saves in {batches} batches"
     );
 }
 
@@ -229,7 +235,7 @@ fn a_broken_save_keeps_the_last_good_frame_until_the_fix() {
     // Exact line and column: `oops` is on line 5 of the file, at column 22.
     let expected = format!(
         "{}:5:22: error: `oops' undeclared",
-        relief::textures::shown(&target)
+        relief::paths::shown(&target)
     );
     assert!(
         errors.contains(&expected) && errors.contains("oops"),
@@ -254,7 +260,7 @@ fn a_broken_include_is_reported_in_the_include() {
     // Through the include: line 3 of tint.glsl, where `nope` starts at column 24.
     let expected = format!(
         "{}:3:24: error: `nope' undeclared",
-        relief::textures::shown(&tint)
+        relief::paths::shown(&tint)
     );
     assert!(errors.contains(&expected), "{expected} in {errors}");
     std::fs::write(&tint, TINT.replace("vec3(1.0);", "vec3(0.5);")).unwrap();
@@ -271,7 +277,7 @@ fn a_missing_include_names_the_line_that_includes_it() {
     let errors = h.live.status.shader_errors.join("\n");
     let expected = format!(
         "{}:2:1: error: cannot include \"tnit.glsl\"",
-        relief::textures::shown(&target)
+        relief::paths::shown(&target)
     );
     assert!(errors.contains(&expected), "{expected} in {errors}");
     assert_eq!(h.pixel(), [10, 20, 30]);
@@ -293,7 +299,6 @@ fn an_include_from_a_folder_made_after_start_up_goes_live() {
     assert_eq!(h.pixel(), [10, 20, 30], "the last good frame stays");
     // Making the folder and then the file, as an editor's "save as" does, is seen.
     std::fs::create_dir(h.path("lib")).unwrap();
-    std::thread::sleep(Duration::from_millis(50));
     std::fs::write(h.path("lib/tint.glsl"), TINT).unwrap();
     h.assert_live([40, 80, 120]);
     // And later saves of the file in the new folder go live too.
@@ -369,7 +374,7 @@ fn a_saved_script_rebuilds_the_surface_and_a_broken_one_keeps_it() {
     let error = h.live.status.script_errors.join("\n");
     let expected = format!(
         "{}:3:6: error: `s.len()` can't be translated to GLSL",
-        relief::textures::shown(&script)
+        relief::paths::shown(&script)
     );
     assert_eq!(error, expected);
     assert_eq!(
@@ -377,4 +382,16 @@ fn a_saved_script_rebuilds_the_surface_and_a_broken_one_keeps_it() {
         good,
         "the last good surfaces stay"
     );
+    // A second broken script: the panel lists both, each at its own line.
+    let other = h.dir.join("scripts/zz.rhai");
+    std::fs::write(&other, "\nlet = 1;\n").unwrap();
+    h.wait_until("both script errors", |h| {
+        h.live.status.script_errors.len() == 2
+    });
+    let second = format!(
+        "{}:2:5: error: Expecting name of a variable",
+        relief::paths::shown(&other)
+    );
+    assert_eq!(h.live.status.script_errors, [expected, second]);
+    assert_eq!(h.o.renderer.program_hash(Kind::Surface), good);
 }

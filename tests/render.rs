@@ -13,7 +13,8 @@ use relief::render::Output;
 use relief::scene::camera::{self, Eye};
 use relief::scene::functions;
 
-/// The analytic normal of z = k·F(x, y) in the lab's convention (README, --aov; z component −1).
+/// The analytic normal of z = k·F(x, y) in the lab's convention (docs/cli.md, --aov; z
+/// component −1).
 fn analytic_normal(index: usize, k: f64, x: f32, y: f32) -> [f64; 3] {
     let (gx, gy) = functions::gradient(index, x, y);
     let n = [k * gx, k * gy, -1.0];
@@ -407,4 +408,26 @@ fn keys_and_sets_render_the_same_scene() {
         ),
     );
     assert_eq!(by_keys.as_raw(), by_sets.as_raw());
+}
+
+/// A program linked on first use (`render::programs::Linked`) whose sources do not compile:
+/// its `get` is the compiler's diagnostic, the same on every call, never a panic.
+#[test]
+fn a_program_linked_on_first_use_that_fails_is_a_diagnostic() {
+    use relief::render::programs::{Kind, Linked, Sources};
+    let dir = fresh("render", "lazy-link");
+    relief::workspace::Workspace::init(&dir, false).unwrap();
+    let frag = dir.join("shaders/deco.frag");
+    let text = std::fs::read_to_string(&frag).unwrap();
+    std::fs::write(&frag, format!("{text}\nvoid broken() {{ oops; }}\n")).unwrap();
+    let ws = relief::workspace::Workspace::open(&dir).unwrap();
+    let headless = relief::gpu::headless::Headless::new().unwrap();
+    let sources = Sources::assemble(&ws, Kind::Deco).unwrap();
+    let linked = Linked::later(&headless.gpu, std::sync::Arc::new(sources));
+    let first = linked.get().err().expect("a compile error").to_string();
+    assert!(
+        first.contains("deco.frag:") && first.contains("error"),
+        "{first}"
+    );
+    assert_eq!(linked.get().err(), Some(first.as_str()));
 }

@@ -120,6 +120,7 @@ fn test_prints_a_line_per_script_and_the_summary_and_fails_with_code_1() {
         bless: false,
         junit: Some(dir.join("junit.xml")),
         grades: Vec::new(),
+        ..TestOptions::default()
     };
     let failure = verbs::test(&options, &mut out).unwrap_err();
     assert_eq!(failure.code, 1);

@@ -29,11 +29,14 @@ fn equal_levels_l_give_two_l_squared_triangles_per_eye() {
             );
         }
     }
-    // Unequal levels: the inner grid and the outer ring differ (2·16² would be 512).
+    // Unequal levels, equal spacing: the quad domain's inner grid is (16 − 2)² cells of two
+    // triangles, and the ring that stitches the inner boundary (4 × 14 segments) to the
+    // outer edges (4 × 4) has one triangle per segment of either: 2·14² + 56 + 16 = 464
+    // (equal levels would give 2·16² = 512).
     o.color(&scene(300, 200, "", &["tess_inner=16", "tess_outer=4"]))
         .unwrap();
     let p = o.renderer.wait_stats().unwrap().primitives;
-    assert!(p != 512 && p > 2 * 14 * 14, "inner 16, outer 4: {p}");
+    assert_eq!(p, 2 * 14 * 14 + 4 * 14 + 4 * 4, "inner 16, outer 4");
 }
 
 #[test]

@@ -1,6 +1,6 @@
-//! Tessellation you can see (README): the heat view's colours against the CPU's triangle areas,
-//! and adaptive and deviation levels over a grid of patches without a crack at the seams,
-//! with a control that breaks the shared-edge rule and must show cracks.
+//! Tessellation you can see (docs/tessellation.md): the heat view's colours against the CPU's
+//! triangle areas, and adaptive and deviation levels over a grid of patches without a crack at
+//! the seams, with a control that breaks the shared-edge rule and must show cracks.
 
 mod common;
 

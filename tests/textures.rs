@@ -48,7 +48,7 @@ fn texture_displacement_matches_the_cpu_bilinear_sample() {
             let (mut covered, mut worst) = (0usize, 0f32);
             for p in pos.pixels().filter(|p| p[3] > 0.0) {
                 covered += 1;
-                worst = worst.max((p[2] - image.displacement(k, p[0], p[1])).abs());
+                worst = worst.max((p[2] - image.displacement(k, p[0], p[1]).unwrap()).abs());
             }
             assert!(
                 covered > 600 * 400 / 5,
@@ -286,13 +286,13 @@ fn any_format_and_depth_loads() {
     let (good, bad) = textures::load_all(Some(&dir));
     assert!(bad.is_empty(), "{bad:?}");
     assert_eq!(good.len(), 4);
-    let s = good[3].sample(0.5, 0.5);
+    let s = good[3].sample(0.5, 0.5).unwrap();
     assert!(
         (s[0] - 0x8000 as f32 / 65535.0).abs() < 1e-6,
         "16-bit precision kept: {s:?}"
     );
     assert!(
-        (good[1].sample(0.5, 0.5)[0] - 200.0 / 255.0).abs() < 0.02,
+        (good[1].sample(0.5, 0.5).unwrap()[0] - 200.0 / 255.0).abs() < 0.02,
         "JPEG colour"
     );
     let _ = std::fs::remove_dir_all(&dir);

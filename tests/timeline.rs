@@ -143,6 +143,65 @@ fn record_pipes_raw_frames_to_ffmpeg_or_says_it_is_missing() {
     );
 }
 
+/// A real encode, read back with ffprobe. Skipped where ffmpeg is missing, unless
+/// RELIEF_REQUIRE_FFMPEG is set (.ci/run installs ffmpeg and sets it).
+#[test]
+fn record_encodes_a_real_video_that_ffprobe_reads_back() {
+    let have = |tool: &str| Command::new(tool).arg("-version").output().is_ok();
+    if !(have("ffmpeg") && have("ffprobe")) {
+        assert!(
+            std::env::var_os("RELIEF_REQUIRE_FFMPEG").is_none(),
+            "RELIEF_REQUIRE_FFMPEG is set, and ffmpeg or ffprobe is missing"
+        );
+        eprintln!("skipped: no ffmpeg and ffprobe on PATH");
+        return;
+    }
+    let dir = temp("ffmpeg-real");
+    std::fs::write(dir.join("demo.rhai"), DEMO).unwrap();
+    let o = relief_in(
+        &dir,
+        &["record", "demo.rhai", "-o", "demo.mp4", "--fps", "10"],
+        &[],
+    );
+    assert!(o.status.success(), "{}", text(&o).1);
+    let probe = Command::new("ffprobe")
+        .args(["-v", "error", "-count_frames", "-select_streams", "v:0"])
+        .args([
+            "-show_entries",
+            "stream=codec_name,width,height,nb_read_frames",
+        ])
+        .args([
+            "-show_entries",
+            "format=duration",
+            "-of",
+            "default=noprint_wrappers=1",
+        ])
+        .arg(dir.join("demo.mp4"))
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&probe.stdout).into_owned();
+    assert!(
+        probe.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&probe.stderr)
+    );
+    let field = |name: &str| {
+        out.lines()
+            .find_map(|l| l.strip_prefix(&format!("{name}=")))
+            .unwrap_or_else(|| panic!("no {name} in {out}"))
+            .to_string()
+    };
+    assert_eq!(field("codec_name"), "h264");
+    assert_eq!(
+        (field("width"), field("height")),
+        ("160".into(), "120".into())
+    );
+    // 0.3 s of timeline at 10 fps: frames at 0, 0.1, 0.2 and 0.3 s, each lasting 0.1 s.
+    assert_eq!(field("nb_read_frames"), "4");
+    let duration: f64 = field("duration").parse().unwrap();
+    assert!((duration - 0.4).abs() < 1e-3, "duration {duration}");
+}
+
 #[test]
 fn record_refuses_bad_input_with_one_line() {
     let dir = temp("record-bad");

@@ -1,63 +1,207 @@
-//! `cargo bench --bench window -- --hitch`: what a save costs the running window. `relief` on
-//! the bench's Xvfb, in a fresh workspace (`relief init`), redraws the default scene without
-//! pause (a timeline that only waits) while `shaders/surface.frag` is saved 12 times, 1.5 s
-//! apart, each declaring a constant with a new value so Mesa's disk cache has never seen the
-//! source. Printed: the median swap-to-swap frame, the longest frame near each save, and
-//! their ratio to the median (1 would be a save the window does not feel).
+//! `cargo bench --bench window -- --hitch`: what a save costs the running window, with the
+//! save building in the background (the default) and on the window's thread
+//! (`RELIEF_BUILD=inline`, the path before background builds), in runs alternated in one
+//! bench. `relief` on the bench's Xvfb, in a fresh workspace (`relief init`), redraws the
+//! default scene without pause (a timeline that only waits) while `shaders/surface.frag` is
+//! saved 13 times per run, 1.5 s apart, each with a constant of a new value (Mesa's disk
+//! cache has never seen the source) and the surface's tint turned on or off.
+//!
+//! Each path also runs at rest (no timeline), where only save → picture is measured, once
+//! with new sources and once with two sources saved in turn (the disk cache warm).
+//! Printed per path: the median swap-to-swap frame (GALLIUM_HUD), the longest frame within
+//! a second of each save divided by that median (1: a save the window does not feel), and
+//! save → new picture: from the rename to the first time one pixel of the surface, read from
+//! the X server every millisecond or so, shows the new tint.
 
-use super::rig::{frames_between, init, quit, relief_in, Saves};
+use super::rig::{frames_between, init, quit, relief_env};
 use super::xvfb::Xvfb;
 use super::{find_window, median};
 use std::time::{Duration, Instant};
+use x11rb::connection::Connection;
+use x11rb::protocol::xproto::{ConnectionExt, ImageFormat};
 
-const SAVES: usize = 12;
+const SAVES: usize = 13;
 const APART: Duration = Duration::from_millis(1500);
+const ROUNDS: usize = 2;
 /// Start-up's own work (the fixed-flags variant after 30 frames, first-use decoding) is done
 /// before the first save.
 const SETTLE: Duration = Duration::from_millis(5000);
+/// Inside the default scene's surface in a 900×600 window.
+const PROBE: (i16, i16) = (450, 450);
+
+#[derive(Clone, Copy, PartialEq)]
+enum Mode {
+    Redrawing,
+    Rest,
+    Repeated,
+}
+
+#[derive(Default)]
+struct Figures {
+    median_frames: Vec<f64>,
+    ratios: Vec<f64>,
+    latencies: Vec<f64>,
+    missed: usize,
+}
 
 pub fn run(x: &Xvfb) {
+    // Background and inline: redrawing without pause; at rest (no timeline: the window
+    // draws when something changes, as while a student edits); at rest with two sources
+    // saved in turn, which Mesa's disk cache knows after the first two saves.
+    let mut paths: [Figures; 6] = Default::default();
+    for round in 0..ROUNDS {
+        for mode in [Mode::Redrawing, Mode::Rest, Mode::Repeated] {
+            for inline in [round % 2 == 1, round % 2 == 0] {
+                let at = mode as usize * 2 + inline as usize;
+                one_run(x, inline, mode, &mut paths[at]);
+            }
+        }
+    }
+    println!("save hitch and save → picture, default scene, 900x600 window on Xvfb, {ROUNDS} runs of {SAVES} saves per path, alternated:");
+    let names = [
+        "redrawing, background (default)",
+        "redrawing, window's thread (RELIEF_BUILD=inline)",
+        "at rest, background (default)",
+        "at rest, window's thread (RELIEF_BUILD=inline)",
+        "at rest, repeated sources, background (default)",
+        "at rest, repeated sources, window's thread (RELIEF_BUILD=inline)",
+    ];
+    for (at, (name, p)) in names.iter().zip(&paths).enumerate() {
+        let lat_max = p.latencies.iter().cloned().fold(0.0, f64::max);
+        let frames = if at < 2 {
+            format!(
+                "median frame {:.1} ms; longest frame within 1 s of a save / median: median {:.1}, worst {:.1}; ",
+                median(&p.median_frames),
+                median(&p.ratios),
+                p.ratios.iter().cloned().fold(0.0, f64::max),
+            )
+        } else {
+            String::new()
+        };
+        println!(
+            "  {name}: {frames}save → picture median {:.0} ms, max {:.0} ms ({} of {} saves seen)",
+            median(&p.latencies),
+            lat_max,
+            p.latencies.len(),
+            p.latencies.len() + p.missed,
+        );
+    }
+}
+
+fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
+    let rest = mode != Mode::Redrawing;
     let root = std::env::temp_dir().join(format!("relief-hitch-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     init(&["init"], &root);
-    let mut saves = Saves::of(&root);
+    let frag = root.join("shaders/surface.frag");
+    let original = std::fs::read_to_string(&frag).unwrap();
     let dump = root.join("hud");
     let started = Instant::now();
-    let mut child = relief_in(x, &root, &dump, true);
+    let env: &[(&str, &str)] = if inline {
+        &[("RELIEF_BUILD", "inline")]
+    } else {
+        &[]
+    };
+    let mut child = relief_env(x, &root, &dump, !rest, env);
     let id = find_window(&x.display, "^relief", &mut child);
+    let window: u32 = id.trim().parse().expect("a window id");
+    let (conn, _) = x11rb::connect(Some(&x.display)).expect("connect to the bench's Xvfb");
     std::thread::sleep(SETTLE);
     let from = started.elapsed();
+    let mut nonce = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_nanos() as u64;
     let mut saved = Vec::new();
-    for _ in 0..SAVES {
-        saved.push(saves.save().duration_since(started));
-        std::thread::sleep(APART);
+    for n in 0..SAVES {
+        let tinted = n % 2 == 0;
+        nonce += 1;
+        let constant = match mode {
+            Mode::Repeated => n as u64 % 2,
+            _ => nonce % 1_000_000,
+        };
+        let text = tint(&original, tinted, constant);
+        let tmp = root.join("surface.frag.tmp");
+        std::fs::write(&tmp, text).unwrap();
+        let at = Instant::now();
+        std::fs::rename(&tmp, &frag).unwrap();
+        saved.push(at.duration_since(started));
+        // Poll the pixel until it shows the new tint, or give up before the next save.
+        let mut seen = None;
+        while at.elapsed() < APART {
+            if let Some(rgb) = pixel(&conn, window) {
+                if is_tinted(rgb) == tinted {
+                    seen = Some(at.elapsed());
+                    break;
+                }
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        match seen {
+            Some(t) => out.latencies.push(t.as_secs_f64() * 1e3),
+            None => out.missed += 1,
+        }
+        std::thread::sleep(APART.saturating_sub(at.elapsed()));
     }
     let until = started.elapsed();
     quit(x, &id, &mut child);
+    if rest {
+        let _ = std::fs::remove_dir_all(&root);
+        return;
+    }
     let all = frames_between(&dump, from, until);
     assert!(all.len() >= 100, "only {} frames", all.len());
-    let mid = median(&all.iter().map(|(_, f)| *f).collect::<Vec<_>>());
-    // The longest frame within a save's span (the save until the next one).
-    let mut worst = Vec::new();
-    for (i, &at) in saved.iter().enumerate() {
-        let end = saved.get(i + 1).copied().unwrap_or(until);
+    // The steady frames: those more than a second after every save.
+    let steady: Vec<f64> = all
+        .iter()
+        .filter(|(t, _)| {
+            !saved
+                .iter()
+                .any(|s| *t >= *s && *t < *s + Duration::from_secs(1))
+        })
+        .map(|(_, f)| *f)
+        .collect();
+    let mid = median(&steady);
+    out.median_frames.push(mid);
+    for &at in &saved {
         let longest = all
             .iter()
-            .filter(|(t, _)| *t >= at && *t < end)
+            .filter(|(t, _)| *t >= at && *t < at + Duration::from_secs(1))
             .map(|(_, f)| *f)
             .fold(0.0, f64::max);
-        worst.push(longest);
+        out.ratios.push(longest / mid);
     }
     let _ = std::fs::remove_dir_all(&root);
-    let list: Vec<String> = worst.iter().map(|w| format!("{w:.0}")).collect();
-    println!("save hitch, default scene, 900x600 window on Xvfb, GALLIUM_HUD frametime:");
-    println!(
-        "  median frame {mid:.2} ms; longest frame per save (ms): {}",
-        list.join(" ")
+}
+
+/// The reference fragment shader with a new constant, half red over the lit colour or not.
+fn tint(original: &str, tinted: bool, nonce: u64) -> String {
+    let last = original
+        .rfind('}')
+        .expect("surface.frag ends with main's brace");
+    let amount = if tinted { "0.5" } else { "0.0" };
+    let with_mix = format!(
+        "{}    fragColor = mix(fragColor, vec4(1.0, 0.0, 0.0, 1.0), {amount} + reliefBenchNonce * 0.0);\n}}\n",
+        &original[..last]
     );
-    println!(
-        "  longest / median: median over saves {:.1}, worst {:.1}",
-        median(&worst) / mid,
-        worst.iter().cloned().fold(0.0, f64::max) / mid
-    );
+    with_mix.replacen(
+        "void main()",
+        &format!("const float reliefBenchNonce = {nonce}.0;\nvoid main()"),
+        1,
+    )
+}
+
+fn is_tinted([r, g, _]: [u8; 3]) -> bool {
+    r as i32 - g as i32 > 60
+}
+
+fn pixel(conn: &impl Connection, window: u32) -> Option<[u8; 3]> {
+    let reply = conn
+        .get_image(ImageFormat::Z_PIXMAP, window, PROBE.0, PROBE.1, 1, 1, !0)
+        .ok()?
+        .reply()
+        .ok()?;
+    // 24-bit TrueColor: blue, green, red, padding.
+    let d = reply.data;
+    (d.len() >= 3).then(|| [d[2], d[1], d[0]])
 }

@@ -99,6 +99,11 @@ pub fn frames_between(dump: &Path, skip: Duration, until: Duration) -> Vec<(Dura
 /// `relief` in the workspace `root` on the bench's Xvfb, its frame times dumped into
 /// `dump`, its log on a pipe; `redraw`: a timeline that only waits keeps it drawing.
 pub fn relief_in(x: &Xvfb, root: &Path, dump: &Path, redraw: bool) -> Child {
+    relief_env(x, root, dump, redraw, &[])
+}
+
+/// [`relief_in`] with more environment variables.
+pub fn relief_env(x: &Xvfb, root: &Path, dump: &Path, redraw: bool, env: &[(&str, &str)]) -> Child {
     std::fs::create_dir_all(dump).unwrap();
     let script = dump.join("wait.rhai");
     std::fs::write(&script, "wait(600);\n").unwrap();
@@ -115,6 +120,7 @@ pub fn relief_in(x: &Xvfb, root: &Path, dump: &Path, redraw: bool) -> Child {
         .env("GALLIUM_HUD_VISIBLE", "false")
         .env("GALLIUM_HUD_PERIOD", "0")
         .env("GALLIUM_HUD_DUMP_DIR", dump)
+        .envs(env.iter().copied())
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())

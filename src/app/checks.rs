@@ -39,7 +39,7 @@ impl App {
         let good = !outcome.shaders_failed && !outcome.scripts_failed;
         let changed = outcome
             .shaders
-            .is_some_and(|r| r != crate::render::Refresh::Unchanged)
+            .is_some_and(|r| matches!(r, crate::render::Refresh::Rebuilt { .. }))
             || outcome.surfaces.is_some()
             || outcome.textures_changed;
         if !good || !changed || self.checklist.is_none() {

@@ -44,6 +44,8 @@ impl App {
         if let Some(set) = self.workspace.scripts() {
             self.session.follow(set);
         }
+        // Programs built in the background go live on the first frame after they are ready.
+        self.poll_builds();
         if self.gl.is_none() || self.session.canvas().is_none() {
             return;
         }

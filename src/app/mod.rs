@@ -31,7 +31,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
 use winit::dpi::LogicalSize;
-use winit::event::WindowEvent;
+use winit::event::{StartCause, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::window::{Window, WindowId};
 
@@ -44,6 +44,8 @@ pub enum UserEvent {
     Files(Batch),
     /// The checklist's worker has news.
     Checklist,
+    /// A program building in the background is ready.
+    Built,
 }
 
 struct App {
@@ -197,6 +199,14 @@ impl App {
                 }
                 Err(e) => return Err(e.to_string()),
             };
+        // Saves compile on a context of their own, unless asked not to (the hitch bench's
+        // baseline); the window keeps drawing meanwhile (app/reload.rs).
+        if std::env::var_os("RELIEF_BUILD").is_none_or(|v| v != "inline") {
+            let proxy = self.proxy.clone();
+            r.build_in_background(gl.sharer(), move || {
+                let _ = proxy.send_event(UserEvent::Built);
+            });
+        }
         for e in r.set_textures(&gl.gpu, &self.textures) {
             eprintln!("relief: {e} (skipped)");
         }
@@ -248,6 +258,7 @@ impl ApplicationHandler<UserEvent> for App {
         match event {
             UserEvent::Files(batch) => self.on_files(batch),
             UserEvent::Checklist => self.on_checklist(),
+            UserEvent::Built => self.on_built(),
         }
     }
 
@@ -289,11 +300,31 @@ impl ApplicationHandler<UserEvent> for App {
         }
     }
 
+    fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: StartCause) {
+        if let StartCause::ResumeTimeReached { .. } = cause {
+            self.on_built();
+        }
+    }
+
+    /// While a save builds, the loop wakes every 100 ms: the HUD's compile time moves on,
+    /// and a worker stuck in a superseded compile is replaced (render/builds.rs).
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        event_loop.set_control_flow(if self.building() {
+            ControlFlow::WaitUntil(Instant::now() + std::time::Duration::from_millis(100))
+        } else {
+            ControlFlow::Wait
+        });
+    }
+
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
         // A recording in progress is finished (its frames flushed); GL objects free themselves
         // whenever they drop, since each keeps the context alive.
         self.watcher = None;
         self.checklist = None;
+        // An idle build worker is joined; one stuck in a compile is left to the process's end.
+        if let Some(c) = self.session.canvas_mut() {
+            c.renderer.end_builds(std::time::Duration::from_millis(300));
+        }
         if self.recording.is_some() {
             self.toggle_recording();
         }

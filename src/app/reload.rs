@@ -30,6 +30,30 @@ impl App {
         }
     }
 
+    /// The background builds have news (also polled every frame): a save that finished
+    /// building is reported like a reload.
+    pub(super) fn on_built(&mut self) {
+        self.poll_builds();
+        self.redraw();
+    }
+
+    pub(super) fn poll_builds(&mut self) {
+        let (Some(live), Some(canvas)) = (&mut self.live, self.session.canvas_mut()) else {
+            return;
+        };
+        let outcome = live.poll(&canvas.gpu.clone(), &mut canvas.renderer);
+        if let Some(outcome) = outcome {
+            self.after_reload(outcome);
+        }
+    }
+
+    /// Whether a save is building in the background.
+    pub(super) fn building(&self) -> bool {
+        self.live
+            .as_ref()
+            .is_some_and(|l| l.status.compiling.is_some())
+    }
+
     /// Reports the reload on stderr (each error once) and in the title, and redraws.
     pub(super) fn after_reload(&mut self, outcome: Outcome) {
         self.checks_after_reload(&outcome);

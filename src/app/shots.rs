@@ -12,7 +12,7 @@ impl App {
     pub(super) fn screenshot(&mut self) {
         let name = loop {
             self.shots += 1;
-            let name = format!("relief-{:03}.png", self.shots);
+            let name = crate::session::f12_name(self.shots as usize);
             if !self.workspace.root().join(&name).exists() {
                 break name;
             }

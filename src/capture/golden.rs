@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 pub use crate::tolerance::Tolerance;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Comparison {
     pub score: f64,
     pub bad_pixels: usize,

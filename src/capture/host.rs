@@ -132,7 +132,8 @@ impl Host for RenderHost<'_> {
                 .ok_or_else(|| {
                     format!("height(): texture {} is not loaded", scene.displace_texture)
                 })?;
-            return Ok(t.displacement(scene.z_scale, x as f32, y as f32) as f64);
+            let z = t.displacement(scene.z_scale, x as f32, y as f32);
+            return z.map(f64::from).map_err(|e| e.to_string());
         }
         let z = self
             .scripts

@@ -41,7 +41,7 @@ impl Frame {
             .is_some_and(|e| e.eq_ignore_ascii_case("png"));
         let result = match self {
             // The recorder's encoder (fast deflate, one filter): the same bytes as a recorded
-            // frame's, in about half the time of the adaptive filter (README, "Performance").
+            // frame's, in about half the time of the adaptive filter (docs/performance.md).
             Frame::Color(img) if png => {
                 return write_png(img, path).map_err(|reason| CaptureError::Write {
                     path: path.display().to_string(),

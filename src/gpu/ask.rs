@@ -16,6 +16,18 @@ pub fn core_41(window: Option<RawWindowHandle>) -> ContextAttributes {
         .build(window)
 }
 
+/// [`core_41`] in `context`'s share group.
+pub fn core_41_sharing(
+    window: Option<RawWindowHandle>,
+    context: &impl glutin::context::AsRawContext,
+) -> ContextAttributes {
+    ContextAttributesBuilder::new()
+        .with_profile(GlProfile::Core)
+        .with_context_api(ContextApi::OpenGl(Some(Version::new(4, 1))))
+        .with_sharing(context)
+        .build(window)
+}
+
 /// `configs.fewest_samples()`: of the configs a display offers, the first with the fewest
 /// samples.
 pub trait FewestSamples<C> {

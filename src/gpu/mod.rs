@@ -16,6 +16,7 @@ pub mod program;
 pub mod prototype;
 pub mod query;
 pub mod readback;
+pub mod share;
 pub mod texture;
 pub mod window;
 
@@ -46,8 +47,7 @@ pub enum GpuError {
 ///
 /// The driver's exit handlers (LLVM's and Mesa's static destructors, registered when the
 /// GL driver was loaded) and its teardown free what the kernel frees with the process
-/// anyway; skipping both took a shot's end, PNG written to process gone, from 9.7 to 7.2 ms
-/// (README, "Performance"). Everything relief writes is closed by then (each verb drops its
+/// anyway; skipping both shortens the end of a shot (docs/performance.md). Everything relief writes is closed by then (each verb drops its
 /// files and children before it returns); Rust's stdout buffer is flushed here, stderr is
 /// unbuffered.
 pub fn exit_now(code: u8) -> ! {
@@ -178,6 +178,16 @@ impl Gpu {
         self.gl.gl.clone()
     }
 
+    /// Whether the context has a default framebuffer to draw into (a window or a pbuffer;
+    /// a surfaceless context has none).
+    pub fn has_default_framebuffer(&self) -> bool {
+        // SAFETY: binding framebuffer 0 and a status query, on the current context.
+        unsafe {
+            self.gl.bind_framebuffer(glow::FRAMEBUFFER, None);
+            self.gl.check_framebuffer_status(glow::FRAMEBUFFER) == glow::FRAMEBUFFER_COMPLETE
+        }
+    }
+
     /// Binds the target's framebuffer and sets the viewport to all of it.
     pub fn bind_target(&self, target: &Target) {
         let (w, h) = target.size();
@@ -217,7 +227,7 @@ impl Gpu {
     /// Hands the draws so far to the rasteriser now. llvmpipe rasterises only what has been
     /// flushed, and otherwise the swap or the readback is a frame's only flush: after the
     /// surface pass, its raster threads draw the surface while this thread goes on with the
-    /// decorations and the next eye (README, "Performance"). Changes when work starts, not
+    /// decorations and the next eye (docs/performance.md). Changes when work starts, not
     /// the picture.
     pub fn flush(&self) {
         // SAFETY: a flush.

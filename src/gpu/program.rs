@@ -110,11 +110,13 @@ pub struct StageSource<'a> {
 }
 
 pub struct Program {
-    gl: Rc<Context>,
-    raw: glow::Program,
+    pub(super) gl: Rc<Context>,
+    pub(super) raw: glow::Program,
     locations: RefCell<HashMap<&'static str, Option<glow::UniformLocation>>>,
     /// Locations of uniforms named at run time (script params).
     named: RefCell<HashMap<String, Option<glow::UniformLocation>>>,
+    /// The name went to another context of the share group (`gpu::share`): not deleted here.
+    pub(super) handed_over: bool,
 }
 
 fn error(file: &str, message: String) -> ProgramError {
@@ -191,29 +193,20 @@ impl Program {
                 gl.delete_program(program);
                 return Err(ProgramError { diagnostics });
             }
-            LIVE_PROGRAMS.fetch_add(1, Ordering::Relaxed);
-            Ok(Program {
-                gl,
-                raw: program,
-                locations: RefCell::new(HashMap::new()),
-                named: RefCell::new(HashMap::new()),
-            })
+            Ok(Program::wrap(gpu, program))
         }
     }
 
-    /// A program object with no stages, for a program whose link failed where no error can
-    /// be returned (a program linked on first use): drawing with it draws nothing.
-    pub fn empty(gpu: &Gpu) -> Result<Program, String> {
-        let gl = gpu.gl.clone();
-        // SAFETY: creating a program object we own.
-        let raw = unsafe { gl.create_program()? };
+    /// Owns `raw`, a program of `gpu`'s context (or its share group) from now on.
+    pub(super) fn wrap(gpu: &Gpu, raw: glow::Program) -> Program {
         LIVE_PROGRAMS.fetch_add(1, Ordering::Relaxed);
-        Ok(Program {
-            gl,
+        Program {
+            gl: gpu.gl.clone(),
             raw,
             locations: RefCell::new(HashMap::new()),
             named: RefCell::new(HashMap::new()),
-        })
+            handed_over: false,
+        }
     }
 
     pub fn bind(&self) {
@@ -289,6 +282,9 @@ impl Program {
 impl Drop for Program {
     fn drop(&mut self) {
         LIVE_PROGRAMS.fetch_sub(1, Ordering::Relaxed);
+        if self.handed_over {
+            return;
+        }
         // SAFETY: deleting our own program; the owner keeps the context current until then.
         unsafe { self.gl.delete_program(self.raw) }
     }

@@ -110,10 +110,9 @@ impl FrameQueries {
         }
         // The flush ends llvmpipe's batch of binned work at the stamp. llvmpipe runs a
         // timestamp in its raster threads, tile by tile, so a stamp in the middle of a batch
-        // gave the time of one tile, not of the pass: the window's HUD read "surface 0.00 ms,
-        // deco 6.49 ms" for a surface-heavy frame, the surface's raster time landing in the
-        // next span. With the flush it reads surface 7.08, deco 0.28. Only frames with
-        // counters on (F1 once shown, --stats, get("primitives")) pay for it.
+        // gives the time of one tile, not of the pass, and a pass's raster time lands in the
+        // next pass's span. Only frames with counters on (F1 once shown, --stats,
+        // get("primitives")) pay for the flush.
         // SAFETY: a timestamp query we own.
         unsafe {
             gl.query_counter(slot.stamps[slot.used], glow::TIMESTAMP);

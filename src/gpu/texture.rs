@@ -46,6 +46,18 @@ impl Texture {
 
     pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, String> {
         Texture::fits(gpu, image)?;
+        // Every mipmap level, made on the CPU (see TextureImage::half) before any GL object
+        // exists, so that texels that cannot be had leave nothing behind.
+        let mut levels = vec![std::borrow::Cow::Borrowed(image)];
+        while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
+            let next = last.half().map_err(|e| e.to_string())?;
+            levels.push(std::borrow::Cow::Owned(next));
+        }
+        let texels = levels
+            .iter()
+            .map(|l| l.texels.get())
+            .collect::<Result<Vec<&[u16]>, _>>()
+            .map_err(|e| e.to_string())?;
         let gl = gpu.gl.clone();
         // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
         unsafe {
@@ -56,28 +68,18 @@ impl Texture {
             HIGHEST_NAME.fetch_max(raw.0.get(), Ordering::Relaxed);
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
             gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 2);
-            // Every mipmap level, made on the CPU (see TextureImage::half).
-            let mut level_image = std::borrow::Cow::Borrowed(image);
-            let mut level = 0;
-            loop {
+            for (level, (l, texels)) in levels.iter().zip(&texels).enumerate() {
                 gl.tex_image_2d(
                     glow::TEXTURE_2D,
-                    level,
+                    level as i32,
                     glow::RGBA16 as i32,
-                    level_image.width as i32,
-                    level_image.height as i32,
+                    l.width as i32,
+                    l.height as i32,
                     0,
                     glow::RGBA,
                     glow::UNSIGNED_SHORT,
-                    glow::PixelUnpackData::Slice(Some(bytemuck::cast_slice::<u16, u8>(
-                        &level_image.texels[..],
-                    ))),
+                    glow::PixelUnpackData::Slice(Some(bytemuck::cast_slice::<u16, u8>(texels))),
                 );
-                if level_image.width == 1 && level_image.height == 1 {
-                    break;
-                }
-                level_image = std::borrow::Cow::Owned(level_image.half());
-                level += 1;
             }
             gl.tex_parameter_i32(
                 glow::TEXTURE_2D,
@@ -108,7 +110,7 @@ impl Texture {
     /// A 1x1 texture with nearest filtering and no mipmaps, for the units whose sampler a
     /// frame does not use (the shaders sample them whatever their flags say). Left with a
     /// real texture bound, llvmpipe runs its whole mipmapped sampling path (derivatives,
-    /// level of detail) for a value the shader throws away: +18% raster work a frame.
+    /// level of detail) for a value the shader throws away, a cost on every frame.
     pub fn placeholder(gpu: &Gpu) -> Result<Texture, String> {
         let gl = gpu.gl.clone();
         // SAFETY: uploading one RGBA8 texel into a texture we own.

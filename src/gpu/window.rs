@@ -4,13 +4,14 @@
 //! the main thread (macOS requires it); headless contexts (`super::headless`) do without
 //! winit and work on any thread.
 
+use super::share::SharedContext;
 use super::{Gpu, GpuError};
 use crate::gpu::ask::FewestSamples;
 use glutin::config::{Config, ConfigTemplateBuilder};
-use glutin::context::PossiblyCurrentContext;
+use glutin::context::{NotCurrentContext, PossiblyCurrentContext};
 use glutin::display::{Display, DisplayApiPreference, GetGlDisplay};
 use glutin::prelude::*;
-use glutin::surface::{Surface, SwapInterval, WindowSurface};
+use glutin::surface::{PbufferSurface, Surface, SwapInterval, WindowSurface};
 use glutin_winit::GlWindow;
 use raw_window_handle::HasWindowHandle;
 use std::num::NonZeroU32;
@@ -110,6 +111,8 @@ pub struct WindowContext {
     pub window: Window,
     /// The window-system API that made the context, e.g. "GLX 1.4" or "WGL".
     pub api: String,
+    /// The config the context was made with (shared contexts are made with it too).
+    config: Config,
 }
 
 /// The window's context: the [`Gpu`] holds the window and its surface too (an `Rc`), so they
@@ -175,6 +178,7 @@ impl WindowContext {
                 gl: Some((surface, context)),
                 window,
                 api,
+                config,
             },
         ))
     }
@@ -220,6 +224,53 @@ impl WindowGl {
         }
     }
 
+    /// What makes new contexts in this one's share group, each to be made current on another
+    /// thread (`gpu::share`); it runs on the window's thread, with the window's config.
+    pub fn sharer(&self) -> impl Fn() -> Result<SharedContext, GpuError> + 'static {
+        let parts = self.parts.clone();
+        move || parts.share()
+    }
+}
+
+impl WindowContext {
+    fn share(&self) -> Result<SharedContext, GpuError> {
+        let Some((_, context)) = &self.gl else {
+            return Err(GpuError::Context("the window has no context".into()));
+        };
+        let handle = self
+            .window
+            .window_handle()
+            .map_err(|e| err("no window handle", e))?
+            .as_raw();
+        let attributes = crate::gpu::ask::core_41_sharing(Some(handle), context);
+        let config = &self.config;
+        // SAFETY: the config and display are the window context's own.
+        let not_current = unsafe { config.display().create_context(config, &attributes) }
+            .map_err(|e| err("cannot make a shared context", e))?;
+        // A small pbuffer of the window's own config where the platform has them (not CGL):
+        // a draw there has the window's pixel formats, so the driver code compiled for it is
+        // the code the window's draws need (llvmpipe finds it in its disk cache).
+        let pbuffer = pbuffer(config);
+        Ok(SharedContext::new(move || {
+            let current = match &pbuffer {
+                Some(surface) => not_current.make_current(surface),
+                None => surfaceless(not_current),
+            };
+            let context = current.map_err(|e| err("cannot make a shared context current", e))?;
+            let display = context.display();
+            // SAFETY: the context is current on this thread.
+            let gl = unsafe {
+                glow::Context::from_loader_function_cstr(super::loader::with_fallback(|s| {
+                    display.get_proc_address(s)
+                }))
+            };
+            // The pbuffer goes before the context.
+            Gpu::new(gl, (pbuffer, context))
+        }))
+    }
+}
+
+impl WindowGl {
     pub fn present(&self) -> Result<(), GpuError> {
         match &self.parts.gl {
             Some((surface, context)) => surface
@@ -228,6 +279,45 @@ impl WindowGl {
             None => Ok(()),
         }
     }
+}
+
+/// A small pbuffer of `config` (None where the platform has none, or it fails).
+fn pbuffer(config: &Config) -> Option<Surface<PbufferSurface>> {
+    #[cfg(target_os = "macos")]
+    {
+        let _ = config;
+        None
+    }
+    #[cfg(not(target_os = "macos"))]
+    {
+        let side = NonZeroU32::new(64).expect("64 is not zero");
+        let attributes =
+            glutin::surface::SurfaceAttributesBuilder::<PbufferSurface>::new().build(side, side);
+        // SAFETY: the config is the window's, on its display.
+        match unsafe { config.display().create_pbuffer_surface(config, &attributes) } {
+            Ok(surface) => Some(surface),
+            Err(e) => {
+                log::info!("no pbuffer for the build context ({e}): it draws into framebuffers");
+                None
+            }
+        }
+    }
+}
+
+/// Makes `context` current on this thread with no surface: EGL needs
+/// `EGL_KHR_surfaceless_context`, GLX a 3.0+ context, WGL `WGL_ARB_create_context`; CGL has
+/// no such limit.
+fn surfaceless(context: NotCurrentContext) -> glutin::error::Result<PossiblyCurrentContext> {
+    Ok(match context {
+        #[cfg(not(target_os = "macos"))]
+        NotCurrentContext::Egl(c) => PossiblyCurrentContext::Egl(c.make_current_surfaceless()?),
+        #[cfg(all(unix, not(target_os = "macos")))]
+        NotCurrentContext::Glx(c) => PossiblyCurrentContext::Glx(c.make_current_surfaceless()?),
+        #[cfg(windows)]
+        NotCurrentContext::Wgl(c) => PossiblyCurrentContext::Wgl(c.make_current_surfaceless()?),
+        #[cfg(target_os = "macos")]
+        NotCurrentContext::Cgl(c) => PossiblyCurrentContext::Cgl(c.make_current_surfaceless()?),
+    })
 }
 
 #[cfg(all(test, target_os = "macos"))]

@@ -184,12 +184,7 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                         Some(g) => format!("triangles   {}", g.primitives),
                         None => "triangles   n/a".to_string(),
                     },
-                    format!(
-                        "compile     {}",
-                        f.status
-                            .last_compile_ms
-                            .map_or("-".into(), |ms| format!("{ms:.1} ms"))
-                    ),
+                    compile_line(f.status),
                     format!(
                         "reload      {} ({} builds, watching {})",
                         if f.status.shader_errors.is_empty() {
@@ -283,6 +278,20 @@ fn heat_legend(ui: &mut egui::Ui) {
     }
 }
 
+/// The HUD's compile line: the save building in the background and for how long, else the
+/// last build's time.
+fn compile_line(status: &Status) -> String {
+    match &status.compiling {
+        Some((what, time)) => format!("compiling {what}… {:.1} s", time.as_secs_f64()),
+        None => format!(
+            "compile     {}",
+            status
+                .last_compile_ms
+                .map_or("-".into(), |ms| format!("{ms:.1} ms"))
+        ),
+    }
+}
+
 fn errors_window(ctx: &egui::Context, status: &Status) {
     if status.shader_errors.is_empty()
         && status.texture_errors.is_empty()
@@ -321,4 +330,21 @@ fn errors_window(ctx: &egui::Context, status: &Status) {
                     }
                 });
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{compile_line, Status};
+    use std::time::Duration;
+
+    #[test]
+    fn the_hud_says_what_is_compiling_and_for_how_long() {
+        let mut status = Status {
+            last_compile_ms: Some(57.94),
+            ..Status::default()
+        };
+        assert_eq!(compile_line(&status), "compile     57.9 ms");
+        status.compiling = Some(("surface.frag".into(), Duration::from_millis(2449)));
+        assert_eq!(compile_line(&status), "compiling surface.frag… 2.4 s");
+    }
 }

@@ -13,16 +13,19 @@ impl Renderer {
         proj: Mat4,
         viewport: (u32, u32),
     ) {
-        let d = &self.programs[Kind::Deco as usize].program;
+        // A program whose link failed (logged once) draws nothing.
+        let Ok(d) = self.programs[Kind::Deco as usize].program.get() else {
+            return;
+        };
         d.bind();
         d.set_mat4("uView", &view);
         d.set_mat4("uProj", &proj);
         d.set_mat4("uModel", &Mat4::IDENTITY);
         d.set_i32("uMode", 0);
         self.cube.draw();
-        if scene.axes {
+        let wide = self.programs[Kind::DecoWide as usize].program.get();
+        if let (true, Ok(wide)) = (scene.axes, wide) {
             // Wider than the 1-px lines every core context has: the geometry stage widens them.
-            let wide = &self.programs[Kind::DecoWide as usize].program;
             wide.bind();
             wide.set_mat4("uView", &view);
             wide.set_mat4("uProj", &proj);

@@ -1,9 +1,11 @@
 //! The one renderer: draws a [`Scene`] into any [`Target`] (window or off-screen), in colour
 //! or as numeric outputs. The window, `relief shot` and the tests all call [`Renderer::draw`].
 
+mod builds;
 mod deco;
 pub mod geometry;
 pub mod programs;
+mod refresh;
 mod surface;
 mod texture_cycle;
 
@@ -16,7 +18,7 @@ use crate::shader_pp::{Loader, PpError};
 
 use programs::FixedPrograms;
 pub use programs::{
-    Fixed, Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
+    BakedFlags, Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
 };
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -34,7 +36,7 @@ pub enum Output {
     /// needs a float target.
     Position,
     /// World normal per pixel as drawn: the evaluation stage's numerical normal (z < 0, see
-    /// the README), interpolated and renormalised; needs a float target.
+    /// docs/cli.md, `--aov`), interpolated and renormalised; needs a float target.
     Normal,
     /// The exact surface's position at each pixel's (x, y), evaluated per pixel (for tests of
     /// the translator); |z| > 2 is left empty like the clip planes would.
@@ -62,6 +64,9 @@ pub enum Refresh {
     Unchanged,
     /// New programs are live; compile + link took this long.
     Rebuilt { compile_ms: f64 },
+    /// The changed programs are building in the background
+    /// ([`Renderer::build_in_background`]); [`Renderer::poll_builds`] says when they are live.
+    Building,
 }
 
 pub struct Renderer {
@@ -81,6 +86,10 @@ pub struct Renderer {
     queries: RefCell<Option<FrameQueries>>,
     /// Window frames' colour surface programs with the scene's flags built in.
     fixed: RefCell<FixedPrograms>,
+    /// The window's background builds, once [`Renderer::build_in_background`] asked.
+    builds: RefCell<Option<builds::Builds>>,
+    /// The save building in the background.
+    pending: Option<refresh::Pending>,
 }
 
 /// The axes' width in logical pixels (twice as many device pixels on a scale-2 screen).
@@ -133,74 +142,9 @@ impl Renderer {
             placeholder: Texture::placeholder(gpu).map_err(RenderError::Texture)?,
             queries: RefCell::new(None),
             fixed: RefCell::default(),
+            builds: RefCell::new(None),
+            pending: None,
         })
-    }
-
-    /// Re-reads the shader files and rebuilds the programs whose assembled source changed
-    /// (all of them with `force`). On any error nothing is swapped: the last good programs
-    /// stay live and the error comes back.
-    pub fn refresh_shaders(
-        &mut self,
-        gpu: &Gpu,
-        loader: &dyn Loader,
-        force: bool,
-    ) -> Result<Refresh, RenderError> {
-        self.refresh_shaders_for(gpu, loader, force, &Kind::ALL)
-    }
-
-    /// [`Renderer::refresh_shaders`], linking now only the changed programs of `now` (their
-    /// errors come back, and stop the swap); the other changed programs go live unlinked and
-    /// link on the first frame that draws with them (a failure then is logged, and that pass
-    /// draws nothing). The window passes the programs its frames draw with, so a save does
-    /// not wait on the numeric outputs' variant, which only probes use.
-    pub fn refresh_shaders_for(
-        &mut self,
-        gpu: &Gpu,
-        loader: &dyn Loader,
-        force: bool,
-        now: &[Kind],
-    ) -> Result<Refresh, RenderError> {
-        let sources = Kind::ALL
-            .iter()
-            .map(|&kind| Sources::assemble(loader, kind))
-            .collect::<Result<Vec<_>, _>>()?;
-        let changed: Vec<bool> = sources
-            .iter()
-            .zip(&self.programs)
-            .map(|(s, live)| force || s.hash != live.hash)
-            .collect();
-        if !changed.contains(&true) {
-            return Ok(Refresh::Unchanged);
-        }
-        let started = Instant::now();
-        let mut linked = Vec::new();
-        for ((source, &changed), kind) in sources.iter().zip(&changed).zip(Kind::ALL) {
-            linked.push(match (changed, now.contains(&kind)) {
-                (false, _) => None,
-                (true, true) => Some(Some(source.link(gpu)?)),
-                (true, false) => Some(None),
-            });
-        }
-        let compile_ms = started.elapsed().as_secs_f64() * 1e3;
-        // Everything asked for linked: swap the new programs in.
-        for ((slot, source), program) in self.programs.iter_mut().zip(sources).zip(linked) {
-            let Some(program) = program else {
-                continue;
-            };
-            let sources = Rc::new(source);
-            *slot = LiveProgram {
-                program: match program {
-                    Some(p) => programs::Linked::now(p),
-                    None => programs::Linked::later(gpu, sources.clone()),
-                },
-                hash: sources.hash,
-                files: sources.files(),
-                sources,
-            };
-        }
-        // Variants of the old sources are stale; they are made again once a state holds.
-        *self.fixed.borrow_mut() = FixedPrograms::default();
-        Ok(Refresh::Rebuilt { compile_ms })
     }
 
     /// The shader files the live programs were built from (includes too).
@@ -332,12 +276,15 @@ impl Renderer {
     /// The colour surface program with this scene's flags built in, once they have held
     /// (see [`FixedPrograms`]).
     fn fixed_program(&self, gpu: &Gpu, scene: &Scene) -> Option<Rc<Program>> {
-        let key = Fixed {
+        let key = BakedFlags {
             show_normals: scene.show_normals,
             color_map: self.texture(scene.color_texture).is_some(),
             local_viewer: scene.local_viewer,
         };
         let general = &self.programs[Kind::Surface as usize].sources;
-        self.fixed.borrow_mut().get(gpu, key, general)
+        let mut builds = self.builds.borrow_mut();
+        self.fixed
+            .borrow_mut()
+            .get(gpu, key, general, builds.as_mut())
     }
 }

@@ -9,6 +9,7 @@ use std::cell::OnceCell;
 use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
 use std::rc::Rc;
+use std::sync::Arc;
 
 pub const SURFACE_STAGES: [(Stage, &str); 4] = [
     (Stage::Vertex, "surface.vert"),
@@ -81,27 +82,27 @@ impl Kind {
             ("RELIEF_EPSILON".to_string(), "0.01".to_string()),
             ("RELIEF_AOV".to_string(), aov.to_string()),
         ];
-        defines.extend(Fixed::lines(None));
+        defines.extend(BakedFlags::lines(None));
         defines
     }
 }
 
 /// Scene flags a colour surface program can have built in as constants (`RELIEF_FIXED 1`)
 /// instead of reading uniforms. llvmpipe runs both sides of a branch on a uniform for every
-/// pixel, so a program without the branches the frame does not take is cheaper (about 10% of
-/// a frame's raster work); the window uses one once a state has held (see the renderer).
+/// pixel, so a program without the branches the frame does not take is cheaper
+/// (docs/performance.md); the window uses one once a state has held (see the renderer).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Fixed {
+pub struct BakedFlags {
     pub show_normals: bool,
     pub color_map: bool,
     pub local_viewer: bool,
 }
 
-impl Fixed {
+impl BakedFlags {
     /// The define lines; every program has all of them (`RELIEF_FIXED 0` for the general
     /// one), so that a fixed variant has the same line numbers.
-    fn lines(fixed: Option<Fixed>) -> Vec<(String, String)> {
-        let f = fixed.unwrap_or(Fixed {
+    fn lines(fixed: Option<BakedFlags>) -> Vec<(String, String)> {
+        let f = fixed.unwrap_or(BakedFlags {
             show_normals: false,
             color_map: false,
             local_viewer: false,
@@ -117,8 +118,8 @@ impl Fixed {
 
     /// `sources` (the general colour surface program's) with these flags built in.
     pub fn apply(self, sources: &Sources) -> Sources {
-        let general = Fixed::lines(None);
-        let fixed = Fixed::lines(Some(self));
+        let general = BakedFlags::lines(None);
+        let fixed = BakedFlags::lines(Some(self));
         let mut hasher = std::collections::hash_map::DefaultHasher::new();
         let stages = sources
             .stages
@@ -201,14 +202,16 @@ impl Sources {
 }
 
 /// Window frames draw with a colour surface program that has the scene's flags built in
-/// ([`Fixed`]) once the same flags have held for [`FIXED_AFTER`] frames: a key press or a
+/// ([`BakedFlags`]) once the same flags have held for [`FIXED_AFTER`] frames: a key press or a
 /// reload keeps the general program meanwhile, so neither waits for a compile, and off-screen
 /// frames (shot, record, test) always use the general one. None: that variant failed to link.
 #[derive(Default)]
 pub(super) struct FixedPrograms {
-    last: Option<Fixed>,
+    last: Option<BakedFlags>,
     held: u32,
-    built: HashMap<Fixed, Option<Rc<Program>>>,
+    built: HashMap<BakedFlags, Option<Rc<Program>>>,
+    /// Asked of the background builds, not back yet.
+    asked: Vec<BakedFlags>,
 }
 
 const FIXED_AFTER: u32 = 30;
@@ -217,7 +220,15 @@ impl FixedPrograms {
     /// The variant for `key` (made from `general`, the general program's sources), once
     /// `key` has been asked for on [`FIXED_AFTER`] frames in a row; None before, or if it
     /// failed to link (the general program draws the same picture, only slower).
-    pub(super) fn get(&mut self, gpu: &Gpu, key: Fixed, general: &Sources) -> Option<Rc<Program>> {
+    /// With `builds`, the variant is built in the background (not while a save builds,
+    /// whose sources it would not have) and comes back through [`FixedPrograms::insert`].
+    pub(super) fn get(
+        &mut self,
+        gpu: &Gpu,
+        key: BakedFlags,
+        general: &Sources,
+        builds: Option<&mut super::builds::Builds>,
+    ) -> Option<Rc<Program>> {
         if self.last == Some(key) {
             self.held = self.held.saturating_add(1);
         } else {
@@ -228,6 +239,15 @@ impl FixedPrograms {
             return program.clone();
         }
         if self.held < FIXED_AFTER {
+            return None;
+        }
+        if let Some(builds) = builds {
+            if !builds.busy() && !self.asked.contains(&key) {
+                self.asked.push(key);
+                if let Err(e) = builds.variant(key, Arc::new(key.apply(general))) {
+                    log::info!("no fixed variant for {key:?}: {e}");
+                }
+            }
             return None;
         }
         let program = match key.apply(general).link(gpu) {
@@ -243,48 +263,50 @@ impl FixedPrograms {
         self.built.insert(key, program.clone());
         program
     }
+
+    /// A variant back from the background builds (None: it failed to link).
+    pub(super) fn insert(&mut self, key: BakedFlags, program: Option<Rc<Program>>) {
+        self.asked.retain(|k| *k != key);
+        self.built.insert(key, program);
+    }
 }
 
 /// A program linked when it was made, or on the first frame that draws with it (the
 /// programs a renderer was not asked to link up front, see `Renderer::new_for`): a shot
-/// links only the programs it draws with (README, "Performance"). A link that fails on
-/// first use is logged, and the pass draws nothing.
+/// links only the programs it draws with (docs/performance.md). [`Linked::get`] links on
+/// first use; a link that fails then is logged once, and its pass draws nothing.
 pub struct Linked {
-    program: OnceCell<Program>,
-    later: Option<(Gpu, Rc<Sources>)>,
+    program: OnceCell<Result<Program, String>>,
+    later: Option<(Gpu, Arc<Sources>)>,
 }
 
 impl Linked {
     pub fn now(program: Program) -> Linked {
         Linked {
-            program: OnceCell::from(program),
+            program: OnceCell::from(Ok(program)),
             later: None,
         }
     }
 
     /// Linked from `sources` on first use.
-    pub fn later(gpu: &Gpu, sources: Rc<Sources>) -> Linked {
+    pub fn later(gpu: &Gpu, sources: Arc<Sources>) -> Linked {
         Linked {
             program: OnceCell::new(),
             later: Some((gpu.clone(), sources)),
         }
     }
-}
 
-impl std::ops::Deref for Linked {
-    type Target = Program;
-
-    fn deref(&self) -> &Program {
-        self.program.get_or_init(|| {
-            let (gpu, sources) = self
-                .later
-                .as_ref()
-                .expect("a program is linked or has sources");
-            sources.link(gpu).unwrap_or_else(|e| {
+    /// The program, linked now if this is its first use; the link's error (the same on
+    /// every call) if it failed.
+    pub fn get(&self) -> Result<&Program, &str> {
+        let linked = self.program.get_or_init(|| match &self.later {
+            Some((gpu, sources)) => sources.link(gpu).map_err(|e| {
                 log::error!("{e}");
-                Program::empty(gpu).unwrap_or_else(|e| panic!("no GL program object: {e}"))
-            })
-        })
+                e.to_string()
+            }),
+            None => Err("a program with neither a link nor sources".to_string()),
+        });
+        linked.as_ref().map_err(String::as_str)
     }
 }
 
@@ -294,7 +316,7 @@ pub struct LiveProgram {
     pub hash: u64,
     pub files: Vec<String>,
     /// What it was linked from (fixed variants are made from it).
-    pub sources: Rc<Sources>,
+    pub sources: Arc<Sources>,
 }
 
 impl LiveProgram {
@@ -305,7 +327,7 @@ impl LiveProgram {
         kind: Kind,
         now: bool,
     ) -> Result<LiveProgram, RenderError> {
-        let sources = Rc::new(Sources::assemble(loader, kind)?);
+        let sources = Arc::new(Sources::assemble(loader, kind)?);
         let program = if now {
             Linked::now(sources.link(gpu)?)
         } else {
@@ -322,14 +344,14 @@ impl LiveProgram {
 
 #[cfg(test)]
 mod tests {
-    use super::{Fixed, Kind, Sources};
+    use super::{BakedFlags, Kind, Sources};
 
     #[test]
     fn a_fixed_variant_changes_only_its_define_lines() {
         let mut ws = crate::workspace::Workspace::open(env!("CARGO_MANIFEST_DIR")).unwrap();
         ws.load_scripts().unwrap();
         let general = Sources::assemble(&ws, Kind::Surface).unwrap();
-        let fixed = Fixed {
+        let fixed = BakedFlags {
             show_normals: true,
             color_map: false,
             local_viewer: true,

@@ -5,8 +5,8 @@
 //!
 //! The upload waits for a frame that samples the texture because most frames sample none:
 //! the default scene draws without textures, and uploading the nine defaults (every mipmap
-//! level made on the CPU) was a large part of `relief shot`'s start-up (README,
-//! "Performance").
+//! level made on the CPU) would be a large part of `relief shot`'s start-up
+//! (docs/performance.md).
 
 use super::Renderer;
 use crate::gpu::texture::Texture;
@@ -85,7 +85,7 @@ impl Renderer {
             .collect();
         let (mut changed, mut errors, mut next) = (false, Vec::new(), Vec::new());
         for path in files {
-            let name = textures::shown(&path);
+            let name = crate::paths::shown(&path);
             let previous = old.remove(&name);
             let loaded = std::fs::read(&path)
                 .map_err(|e| format!("{name}: {e}"))

@@ -1,4 +1,4 @@
-//! How the square is cut and shown (README, Tessellation you can see): N×N patches, fixed or
+//! How the square is cut and shown (docs/tessellation.md): N×N patches, fixed or
 //! adaptive levels, and the heat view of the triangles' screen-space areas.
 
 /// The most patches per side (`patches`, key m); 64 × 64 patches at level 64 is the finest.

@@ -2,7 +2,7 @@
 //! helper thread while the caller's (GL) thread answers its `probe` and `height` requests
 //! through a [`Host`].
 
-use super::api::Session;
+use super::api::CallState;
 use super::sandbox::{innermost, message, position_error};
 use super::{Called, Script, ScriptError};
 use crate::scene::Scene;
@@ -78,7 +78,7 @@ impl Script {
             f.call::<Dynamic>(&self.engine, &self.ast, ())
                 .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)))
         };
-        let mut session = Session {
+        let mut session = CallState {
             scene: scene.clone(),
             effects: Vec::new(),
             actions: Vec::new(),
@@ -151,7 +151,7 @@ impl Script {
         })
     }
 
-    fn open(&self, session: Session) {
+    fn open(&self, session: CallState) {
         if let Ok(mut slot) = self.slot.lock() {
             *slot = Some(session);
         }

@@ -90,7 +90,7 @@ impl Script {
             },
         );
         let slot: Slot = Arc::default();
-        let recorder: api::Recorder = Arc::default();
+        let recorder: api::TimelineSlot = Arc::default();
         api::register(&mut engine, &slot, &recorder);
         let binds: Arc<Mutex<Vec<(String, FnPtr, Position)>>> = Arc::default();
         let bind_sink = binds.clone();

@@ -1,9 +1,9 @@
-//! `requirement(id, title, points)`: what a test script checks, for grading (README,
-//! "Grading"). A script may declare several; several scripts may check one requirement, and
-//! its points are earned when all of them pass.
+//! `requirement(id, title, points)`: what a test script checks, for grading
+//! (docs/scripting.md, "Grading"). A script may declare several; several scripts may check
+//! one requirement, and its points are earned when all of them pass.
 
 /// One declaration, with where it was made (1-based line, for errors).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Requirement {
     pub id: String,
     pub title: String,

@@ -8,6 +8,10 @@ use rhai::{Dynamic, Engine, EvalAltResult, OptimizationLevel, Position};
 pub const MAX_OPERATIONS: u64 = 200_000;
 /// How deep script calls may nest (also what stops endless recursion).
 pub const MAX_CALL_LEVELS: usize = 32;
+/// The largest string (characters), array or BLOB (items) and map (entries) a script makes.
+pub const MAX_STRING: usize = 10_000;
+pub const MAX_ARRAY: usize = 10_000;
+pub const MAX_MAP: usize = 1_000;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}: error: {message}", place(file, *line, *col))]
@@ -47,6 +51,14 @@ pub(super) fn message(e: &EvalAltResult) -> String {
             "calls nest deeper than {MAX_CALL_LEVELS}: a function that calls itself without end?"
         );
     }
+    if let EvalAltResult::ErrorDataTooLarge(what, _) = e {
+        let limit = match what.as_str() {
+            w if w.starts_with("Length of string") => format!("{MAX_STRING} characters"),
+            w if w.starts_with("Size of object map") => format!("{MAX_MAP} entries"),
+            _ => format!("{MAX_ARRAY} items"),
+        };
+        return format!("{what} too large: scripts are limited to {limit}");
+    }
     // Rhai appends " (line L, position C)"; the position is reported separately.
     let text = e.to_string();
     let text = match text.rfind(" (line ") {
@@ -85,10 +97,14 @@ pub fn engine(values: Values) -> Engine {
     e.set_max_operations(MAX_OPERATIONS);
     e.set_max_call_levels(MAX_CALL_LEVELS);
     e.set_max_expr_depths(64, 32);
-    e.set_max_string_size(10_000);
-    e.set_max_array_size(10_000);
-    e.set_max_map_size(1_000);
+    e.set_max_string_size(MAX_STRING);
+    e.set_max_array_size(MAX_ARRAY);
+    e.set_max_map_size(MAX_MAP);
     e.disable_symbol("eval");
+    // stdout belongs to the verbs (a grading run's child reports on it): a script's print
+    // and debug go to stderr, where they cannot pass for relief's own lines.
+    e.on_print(|text| eprintln!("{text}"));
+    e.on_debug(|text, _, pos| eprintln!("relief: debug at {pos}: {text}"));
     // Registered operators must win over the built-in integer ones.
     e.set_fast_operators(false);
     // Integer literals are floats in GLSL: make integer division and powers float too.

@@ -10,6 +10,12 @@ pub mod record;
 
 pub use canvas::Canvas;
 
+/// The file F12 saves its `n`th frame as (from 1): `relief-001.png`, in the window's
+/// workspace and in `relief test`'s output folder alike.
+pub fn f12_name(n: usize) -> String {
+    format!("relief-{n:03}.png")
+}
+
 use crate::capture::host::RenderHost;
 use crate::gpu::Target;
 use crate::live::{Live, Outcome};

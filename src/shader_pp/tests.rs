@@ -119,8 +119,8 @@ fn collapsed_blank_columns_become_real_columns() {
 
 #[test]
 fn a_diamond_chain_of_includes_stops_at_the_line_limit() {
-    // Found by tests/fuzz/: each file includes the next three times, sixteen deep:
-    // 3^15 copies of the last file. It used to assemble (for hours); now it stops.
+    // Each file includes the next three times, sixteen deep: 3^15 copies of the last file,
+    // which would take hours to assemble without the line limit.
     let names: Vec<String> = (0..16).map(|i| format!("l{i}.glsl")).collect();
     let texts: Vec<String> = (0..16)
         .map(|i| match names.get(i + 1) {

@@ -1,8 +1,8 @@
-//! Points per requirement and workspace (README, "Grading"): a requirement's points are
-//! earned when every script that declares it passes in that workspace; there is no partial
-//! credit within a requirement (split it into several requirements for that). Then the files
-//! gradebooks import: CSV (Moodle, spreadsheets), Gradescope's `results.json`, and a Markdown
-//! table for `GITHUB_STEP_SUMMARY`.
+//! Points per requirement and workspace (docs/scripting.md, "Grading"): a requirement's
+//! points are earned when every script that declares it passes in that workspace; there is
+//! no partial credit within a requirement (split it into several requirements for that).
+//! Then the files gradebooks import: CSV (Moodle, spreadsheets), Gradescope's
+//! `results.json`, and a Markdown table for `GITHUB_STEP_SUMMARY`.
 
 use super::Report;
 use crate::script::requirement::{id_order, Requirement};

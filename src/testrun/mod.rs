@@ -6,10 +6,13 @@
 //! that ask the program act as in the window: `v` re-reads the workspace, F12 saves the frame.
 //! Each script plays on a [`Session`] of its own, drawn by the one [`Canvas`] of the run.
 
+mod files;
 pub mod grades;
+pub mod isolate;
 mod junit;
 mod report;
 mod shard;
+pub use files::{collect, golden_dir, suffixed};
 pub use junit::junit;
 pub use report::{write_grades, write_report};
 pub use shard::Shard;
@@ -52,7 +55,7 @@ impl Options {
 }
 
 /// One test script's outcome.
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Case {
     pub file: String,
     pub screenshots: usize,
@@ -68,7 +71,7 @@ pub struct Case {
 }
 
 /// One screenshot's comparison with its golden.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Shot {
     pub name: String,
     pub golden: PathBuf,
@@ -105,55 +108,21 @@ impl Report {
     }
 }
 
-/// The test scripts that `paths` name: files as given, folders' `*.rhai` sorted by name.
-pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
-    let mut scripts = Vec::new();
-    for p in paths {
-        if p.is_dir() {
-            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| format!("{}: {e}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.extension().is_some_and(|x| x == "rhai") && f.is_file())
-                .collect();
-            found.sort();
-            if found.is_empty() {
-                return Err(format!(
-                    "{}: no test scripts (*.rhai) in this folder",
-                    p.display()
-                ));
-            }
-            scripts.extend(found);
-        } else if p.is_file() {
-            scripts.push(p.clone());
-        } else {
-            return Err(format!("{}: no such test script or folder", p.display()));
-        }
-    }
-    Ok(scripts)
-}
-
-/// `junit.xml` + `alice` -> `junit-alice.xml`: one file per workspace.
-pub fn suffixed(path: &Path, name: &str) -> PathBuf {
-    let stem = path
-        .file_stem()
-        .map_or("junit".into(), |s| s.to_string_lossy());
-    let ext = path
-        .extension()
-        .map_or(String::new(), |e| format!(".{}", e.to_string_lossy()));
-    path.with_file_name(format!("{stem}-{name}{ext}"))
-}
-
-/// Where a script's goldens live: `golden/<stem>/` in its own folder.
-pub fn golden_dir(script: &Path) -> PathBuf {
-    let stem = script
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default();
-    script
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join("golden")
-        .join(stem)
+/// What a run is doing, as it does it: enough for a supervisor to say where a script that
+/// never finished was (isolate).
+pub enum Step<'a> {
+    /// A script begins.
+    Start(&'a Path),
+    /// The workspace's shaders are being compiled (for a script, or after `v`).
+    Compiling,
+    /// The timeline plays.
+    Playing,
+    /// A screenshot is drawn and compared.
+    Screenshot(&'a str),
+    /// A key asks for this effect; the runner acts on it next.
+    Effect(Effect),
+    /// A script ended.
+    Done(&'a Case),
 }
 
 /// Runs every script on one [`Runner`]; `progress` gets each case as it finishes.
@@ -162,11 +131,25 @@ pub fn run(
     opts: &Options,
     progress: &mut dyn FnMut(&Case),
 ) -> Result<Report, String> {
+    run_traced(scripts, opts, &mut |step| {
+        if let Step::Done(case) = step {
+            progress(case)
+        }
+    })
+}
+
+/// [`run`], telling `trace` every [`Step`].
+pub fn run_traced(
+    scripts: &[PathBuf],
+    opts: &Options,
+    trace: &mut dyn FnMut(Step),
+) -> Result<Report, String> {
     let mut runner = Runner::new(opts.clone())?;
     let mut report = Report::default();
     for script in scripts {
-        let case = runner.run_one(script);
-        progress(&case);
+        trace(Step::Start(script));
+        let case = runner.run_traced(script, trace);
+        trace(Step::Done(&case));
         report.cases.push(case);
     }
     if let Some(canvas) = &runner.canvas {
@@ -210,12 +193,21 @@ impl Runner {
     /// [`Runner::run_one`], handing `observe` each effect a key asks for (v, F1, F9, F12, q)
     /// just before the runner acts on it: a test can change the workspace on disk there.
     pub fn run_observed(&mut self, script: &Path, observe: &mut dyn FnMut(Effect)) -> Case {
+        self.run_traced(script, &mut |step| {
+            if let Step::Effect(effect) = step {
+                observe(effect)
+            }
+        })
+    }
+
+    /// [`Runner::run_one`], telling `trace` the steps within the script.
+    pub fn run_traced(&mut self, script: &Path, trace: &mut dyn FnMut(Step)) -> Case {
         let started = Instant::now();
         let mut case = Case {
             file: crate::paths::shown(script),
             ..Case::default()
         };
-        if let Err(e) = self.play(script, &mut case, observe) {
+        if let Err(e) = self.play(script, &mut case, trace) {
             case.failures.push(e);
         }
         case.seconds = started.elapsed().as_secs_f64();
@@ -226,18 +218,22 @@ impl Runner {
         &mut self,
         script: &Path,
         case: &mut Case,
-        observe: &mut dyn FnMut(Effect),
+        trace: &mut dyn FnMut(Step),
     ) -> Result<(), String> {
         let mut workspace = self
             .workspace
             .clone()
             .with_script(Some(script.to_path_buf()));
-        let set = workspace.load_scripts().map_err(|e| e.to_string())?;
+        let set = workspace.load_scripts_all().map_err(|errors| {
+            let lines: Vec<String> = errors.iter().map(|e| e.to_string()).collect();
+            lines.join("\n")
+        })?;
         // The test script loads last, after the workspace's scripts/.
         if let Some(own) = set.scripts.last() {
             case.requirements = own.timeline.requirements.clone();
         }
         // One context for the whole run: each script only rebuilds what its surfaces change.
+        trace(Step::Compiling);
         match &mut self.canvas {
             Some(c) => {
                 c.renderer
@@ -254,6 +250,7 @@ impl Runner {
                 self.canvas = Some(c);
             }
         }
+        trace(Step::Playing);
         let canvas = self.canvas.take().ok_or("no off-screen context")?;
         let live = Live::new(&workspace, &canvas.renderer);
         let (w, h) = set.size().unwrap_or(DEFAULT_SIZE);
@@ -265,7 +262,7 @@ impl Runner {
             opts: &self.opts,
             workspace,
             live,
-            observe,
+            trace,
         };
         let result = play.run(&mut session);
         self.canvas = session.into_canvas();
@@ -280,7 +277,7 @@ struct Play<'a> {
     opts: &'a Options,
     workspace: Workspace,
     live: Live,
-    observe: &'a mut dyn FnMut(Effect),
+    trace: &'a mut dyn FnMut(Step),
 }
 
 impl Play<'_> {
@@ -327,6 +324,7 @@ impl Play<'_> {
                             continue;
                         }
                         taken.push(name.clone());
+                        (self.trace)(Step::Screenshot(&name));
                         self.case.screenshots += 1;
                         let img = canvas.frame(&now, &lines)?;
                         let golden = goldens.join(format!("{name}.png"));
@@ -368,12 +366,14 @@ impl Play<'_> {
                     }
                     Cue::Failure(e) | Cue::Error(e) => self.case.failures.push(e.to_string()),
                     Cue::Effect(effect) => {
-                        (self.observe)(effect);
+                        (self.trace)(Step::Effect(effect));
                         match effect {
                             // q stops the timeline: nothing after it runs.
                             Effect::Quit => quit = true,
                             Effect::Reload => {
+                                (self.trace)(Step::Compiling);
                                 session.reload(&mut self.live, &mut self.workspace, None);
+                                (self.trace)(Step::Playing);
                                 let status = &self.live.status;
                                 let errors = status.script_errors.iter();
                                 let errors = errors.chain(&status.shader_errors);
@@ -384,7 +384,7 @@ impl Play<'_> {
                             // F12: the frame of that moment, captions included, as the window.
                             Effect::Screenshot => {
                                 let n = self.case.saved.len() + 1;
-                                let path = out.join(format!("relief-{n:03}.png"));
+                                let path = out.join(crate::session::f12_name(n));
                                 let saved = std::fs::create_dir_all(&out)
                                     .map_err(|e| format!("{}: {e}", out.display()))
                                     .and_then(|()| canvas.frame(&now, &lines))

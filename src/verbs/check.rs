@@ -1,5 +1,5 @@
 //! `relief check`: compiles every shader program of the workspaces headless and prints each
-//! diagnostic as `file:line:col: error: message` (README, "Command line").
+//! diagnostic as `file:line:col: error: message` (docs/cli.md).
 
 use super::{failed, usage, Failure};
 use crate::workspace::Workspace;

@@ -13,6 +13,14 @@ pub use record::{record, RecordOptions};
 pub use shot::{shot, ShotOptions};
 pub use test::{test, TestOptions};
 
+// What the binary needs from the layers below, so that it uses `verbs` and `app` alone
+// (ARCHITECTURE.md, "Layers").
+pub use crate::gpu::exit_now;
+pub use crate::render::Output;
+pub use crate::script::timeline::MAX_SECONDS;
+pub use crate::testrun::isolate::{default_jobs, Isolation};
+pub use crate::testrun::Shard;
+
 use crate::scene::{Effect, Scene};
 use crate::script::ScriptSet;
 use crate::session::Session;
@@ -120,11 +128,11 @@ pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> R
     // default scripts under the error, and the first good save goes live (ARCHITECTURE.md,
     // "One session"). The headless verbs keep exit 2.
     let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
-    let (surfaces, script_errors) = match workspace.load_scripts() {
+    let (surfaces, script_errors) = match workspace.load_scripts_all() {
         Ok(set) => (set, Vec::new()),
-        Err(e) => {
+        Err(errors) => {
             let set = workspace.load_default_scripts().map_err(usage)?;
-            (set, vec![e.to_string()])
+            (set, errors.iter().map(|e| e.to_string()).collect())
         }
     };
     for w in surfaces.warnings() {

@@ -67,7 +67,7 @@ fn play_to(session: &mut Session, t: f64) {
 /// What a shot drew with, handed back so that the caller decides when the GL context goes:
 /// dropping it releases the context (a test that takes many shots in one process), while
 /// `relief shot` ends the process with it alive ([`crate::gpu::exit_now`]): tearing down
-/// the context and the driver only repeats what the kernel does (README, "Performance").
+/// the context and the driver only repeats what the kernel does (docs/performance.md).
 #[must_use = "dropping it releases the GL context"]
 pub struct Drawn(Option<Session>);
 
@@ -90,7 +90,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     let draws = options.stats || output.is_some_and(|o| check_extension(o, options.aov).is_ok());
     // The context is made on this thread (it is current where it was made) while a helper
     // loads the scripts and decodes the textures: the driver's start-up and that work
-    // overlap (README, "Performance").
+    // overlap (docs/performance.md).
     let (loaded, headless) = std::thread::scope(|s| {
         let loading = s.spawn(|| {
             let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
@@ -138,7 +138,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
         .expect("a context is made whenever a frame is drawn")
         .map_err(usage)?;
     // The programs this shot draws with are linked now, so their errors fail it as before;
-    // the others only if a timeline's frame needs them (README, "Performance").
+    // the others only if a timeline's frame needs them (docs/performance.md).
     // A timeline may change the view, the axes or the output on the way to --time: it gets
     // every program up front, so a broken one fails the shot rather than a frame.
     let kinds = match options.aov {

@@ -1,14 +1,18 @@
-//! `relief test`: runs test scripts through the [`crate::testrun`] runner, prints a line per
-//! script and the summary, and writes JUnit XML and an HTML report when asked. Given several
-//! workspaces (`--root A --root B`), it runs the same tests against each: the shaders,
-//! scripts and textures come from the workspace, the goldens from beside the tests
-//! (grading, README "Grading").
+//! `relief test`: runs test scripts through the [`crate::testrun`] runner, prints a line
+//! per script and the summary, and writes JUnit XML and an HTML report when asked. Given
+//! several workspaces (`--root A --root B`), it runs the same tests against each: the
+//! shaders, scripts and textures come from the workspace, the goldens from beside the tests
+//! (grading, docs/scripting.md "Grading"). Several workspaces, or a limit given, run
+//! isolated: each workspace in child processes bounded in time and memory
+//! ([`testrun::isolate`]); one workspace with no limit runs in this process.
 
 use super::{failed, usage, Failure};
-use crate::testrun;
+use crate::testrun::{self, isolate::Isolation, Case, Report};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 
+#[derive(Default)]
 pub struct TestOptions {
     /// The workspace folders; one, or several to grade.
     pub roots: Vec<PathBuf>,
@@ -25,6 +29,15 @@ pub struct TestOptions {
     pub report: Option<PathBuf>,
     /// Also write the grades to these files (`.csv`, `.json`).
     pub grades: Vec<PathBuf>,
+    /// Run each workspace in child processes of this relief, within these limits.
+    pub isolation: Option<Isolation>,
+    /// Isolated workspaces run this many side by side.
+    pub jobs: usize,
+    /// This process is a grading run's child: one workspace, its steps as JSON lines on
+    /// stdout (`relief test --child`, hidden).
+    pub child: bool,
+    /// Where failure images and F12 frames go, instead of `target/relief-test/`.
+    pub out_dir: Option<PathBuf>,
 }
 
 /// A workspace's short name: its folder's name (for output lines, files and the report).
@@ -52,6 +65,25 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
     } else {
         options.paths.clone()
     };
+    let options_for = |root: &Path, name: &str| {
+        let mut opts = testrun::Options {
+            bless: options.bless,
+            ..testrun::Options::new(root)
+        };
+        if let Some(dir) = &options.out_dir {
+            opts.out_dir = dir.clone();
+        }
+        if options.roots.len() > 1 {
+            // Each workspace's failure images apart from the others'.
+            opts.out_dir = opts.out_dir.join(name);
+        }
+        opts
+    };
+    if options.child {
+        let scripts = testrun::collect(&paths).map_err(usage)?;
+        testrun::isolate::serve(&scripts, &options_for(first, ""), out);
+        return Ok(());
+    }
     // Bad --grades files fail before anything runs.
     for path in &options.grades {
         testrun::grades::Format::of(path).map_err(usage)?;
@@ -73,21 +105,31 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         let _ = writeln!(out, "shard {shard}: {} of {all} script(s)", scripts.len());
     }
     let grading = options.roots.len() > 1;
+    let names: Vec<String> = options.roots.iter().map(|r| name_of(r)).collect();
+    let workspaces: Vec<testrun::Options> = (options.roots.iter().zip(&names))
+        .map(|(root, name)| options_for(root, name))
+        .collect();
+    let header = |i: usize| {
+        if grading {
+            format!("workspace {}", crate::paths::shown(&options.roots[i]))
+        } else {
+            String::new()
+        }
+    };
+    let reports = match &options.isolation {
+        Some(iso) => isolated(iso, &scripts, &workspaces, options.jobs, &header, out),
+        None => {
+            let mut reports = Vec::new();
+            for (i, opts) in workspaces.iter().enumerate() {
+                print(out, &[header(i)]);
+                let report = testrun::run(&scripts, opts, &mut |case| print(out, &lines(case)));
+                reports.push(report.map_err(usage)?);
+            }
+            reports
+        }
+    };
     let mut graded = Vec::new();
-    for root in &options.roots {
-        let name = name_of(root);
-        if grading {
-            let _ = writeln!(out, "workspace {}", crate::paths::shown(root));
-        }
-        let mut opts = testrun::Options {
-            bless: options.bless,
-            ..testrun::Options::new(root)
-        };
-        if grading {
-            // Each workspace's failure images apart from the others'.
-            opts.out_dir = opts.out_dir.join(&name);
-        }
-        let report = run(&scripts, &opts, out).map_err(usage)?;
+    for (name, report) in names.into_iter().zip(reports) {
         let report = testrun::Report {
             shard: options.shard,
             ..report
@@ -153,29 +195,79 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The scripts against one workspace, a line per script as it finishes.
-fn run(
+/// The workspaces in child processes, `jobs` at a time. Their lines come out in the order of
+/// the workspaces, each workspace's as its cases finish while it is the first unfinished.
+fn isolated(
+    iso: &Isolation,
     scripts: &[PathBuf],
-    opts: &testrun::Options,
+    workspaces: &[testrun::Options],
+    jobs: usize,
+    header: &dyn Fn(usize) -> String,
     out: &mut dyn Write,
-) -> Result<testrun::Report, String> {
-    testrun::run(scripts, opts, &mut |case| {
-        if case.failures.is_empty() {
-            let blessed = if case.blessed > 0 {
-                format!(", {} blessed", case.blessed)
-            } else {
-                String::new()
-            };
-            let _ = writeln!(
-                out,
-                "ok   {} ({} screenshot(s){blessed}, {:.2} s)",
-                case.file, case.screenshots, case.seconds
-            );
-        } else {
-            let _ = writeln!(out, "FAIL {}", case.file);
-            for f in &case.failures {
-                let _ = writeln!(out, "     {f}");
+) -> Vec<Report> {
+    let n = workspaces.len();
+    let (tx, rx) = mpsc::channel::<(usize, Option<Vec<String>>)>();
+    let reports = std::thread::scope(|scope| {
+        let tx = &tx;
+        let runner = scope.spawn(move || {
+            testrun::isolate::run_all(iso, scripts, workspaces, jobs, &|i, case| {
+                let _ = tx.send((i, case.map(lines)));
+            })
+        });
+        // Lines of the workspaces after the one being printed wait here.
+        let mut waiting: Vec<Vec<String>> = vec![Vec::new(); n];
+        let mut ended = vec![false; n];
+        let mut current = 0;
+        print(out, &[header(0)]);
+        while current < n {
+            let Ok((i, lines)) = rx.recv() else { break };
+            match lines {
+                Some(lines) if i == current => print(out, &lines),
+                Some(lines) => waiting[i].extend(lines),
+                None => ended[i] = true,
+            }
+            while current < n && ended[current] {
+                current += 1;
+                if current < n {
+                    print(out, &[header(current)]);
+                    print(out, &std::mem::take(&mut waiting[current]));
+                }
             }
         }
-    })
+        runner.join().ok()
+    });
+    let mut reports = reports.unwrap_or_default();
+    reports.resize_with(n, Report::default);
+    reports
+}
+
+fn print(out: &mut dyn Write, lines: &[String]) {
+    for line in lines.iter().filter(|l| !l.is_empty()) {
+        let _ = writeln!(out, "{line}");
+    }
+}
+
+/// A finished script's lines: `ok …`, or `FAIL …` and its failures.
+fn lines(case: &Case) -> Vec<String> {
+    if case.failures.is_empty() {
+        let blessed = if case.blessed > 0 {
+            format!(", {} blessed", case.blessed)
+        } else {
+            String::new()
+        };
+        vec![format!(
+            "ok   {} ({} screenshot(s){blessed}, {:.2} s)",
+            case.file, case.screenshots, case.seconds
+        )]
+    } else {
+        let mut lines = vec![format!("FAIL {}", case.file)];
+        // A failure of several lines (every broken script of the workspace) keeps its indent.
+        lines.extend(
+            case.failures
+                .iter()
+                .flat_map(|f| f.lines())
+                .map(|l| format!("     {l}")),
+        );
+        lines
+    }
 }

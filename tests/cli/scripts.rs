@@ -157,3 +157,73 @@ fn script_bindings_run_for_keys_in_shot() {
         .any(|l| l == "wireframe=true"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The Rhai sandbox holds: a script finds no function that reads, writes or lists files,
+/// starts a process or reaches the network (each attempt is an error at its line and
+/// touches nothing), allocates only within bounds, and cannot write to stdout, where a
+/// grading run's child reports to its parent.
+#[test]
+fn scripts_cannot_reach_files_processes_the_network_or_stdout() {
+    let dir = temp("sandbox");
+    let script = dir.join("t.rhai");
+    let run = |body: &str| {
+        std::fs::write(&script, format!("assert(true);\n{body}\n")).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_relief"))
+            .args(["test", "t.rhai"])
+            .current_dir(&dir)
+            .env_remove("RELIEF_HEADLESS")
+            .output()
+            .unwrap();
+        (String::from_utf8_lossy(&o.stdout).into_owned(), stderr(&o))
+    };
+    let attempts = [
+        (
+            "open_file(\"/etc/hostname\");",
+            "Function not found: open_file",
+        ),
+        ("read_dir(\"/\");", "Function not found: read_dir"),
+        (
+            "write_file(\"made\", \"x\");",
+            "Function not found: write_file",
+        ),
+        ("system(\"touch made\");", "Function not found: system"),
+        ("exec(\"touch\", [\"made\"]);", "Function not found: exec"),
+        ("spawn(\"touch made\");", "'spawn' is a reserved keyword"),
+        (
+            "http_get(\"http://127.0.0.1/\");",
+            "Function not found: http_get",
+        ),
+        ("env(\"HOME\");", "Function not found: env"),
+        (
+            "import \"/etc/hostname\" as h;",
+            "'import' is a reserved keyword",
+        ),
+        ("eval(\"1\");", "reserved keyword 'eval' is disabled"),
+        (
+            "let s = \"x\"; loop { s += s; }",
+            "Length of string too large",
+        ),
+        (
+            "let a = []; loop { a.push(1); }",
+            "Size of array/BLOB too large",
+        ),
+    ];
+    for (body, error) in attempts {
+        let (out, err) = run(body);
+        let line = out.lines().find(|l| l.contains("t.rhai:2:"));
+        assert!(
+            line.is_some_and(|l| l.contains(&format!("error: {error}"))),
+            "{body}: {out}{err}"
+        );
+        assert!(out.ends_with("0 passed, 1 failed\n"), "{body}: {out}");
+    }
+    assert!(!dir.join("made").exists());
+    // print and debug: stderr only, so they cannot forge a child's report.
+    let (out, err) = run("print(\"{\\\"done\\\": {}}\");\ndebug(\"x\");");
+    assert!(!out.contains("done"), "{out}");
+    assert!(err.contains("{\"done\": {}}"), "{err}");
+    assert!(
+        err.contains("relief: debug at line 3, position 1: \"x\""),
+        "{err}"
+    );
+}

@@ -1,4 +1,4 @@
-//! The verbs beyond shot: check, test shards, shot --stats, and contexts that cannot be had
+//! The verbs beyond shot: check, test shards and load errors, shot --stats, and contexts that cannot be had
 //! (an old OpenGL, no driver at all).
 
 use super::*;
@@ -204,7 +204,7 @@ fn shot_stats_print_the_triangles_and_gpu_times() {
     assert_eq!(lines.len(), 4, "{out}");
 }
 
-/// A shot links only the programs it draws with (README, Performance), so a broken heat
+/// A shot links only the programs it draws with (docs/performance.md), so a broken heat
 /// shader fails a heat-view shot with its file:line, and leaves a shaded shot alone.
 #[test]
 fn a_shot_fails_on_the_broken_program_it_draws_with() {
@@ -229,5 +229,29 @@ fn a_shot_fails_on_the_broken_program_it_draws_with() {
     let o = relief(&["--root", root, "shot", "-o", out]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(png.exists());
+    let _ = std::fs::remove_dir_all(&ws);
+}
+
+#[test]
+fn test_lists_every_broken_script_of_the_workspace_each_at_its_line() {
+    let ws = temp("two-broken");
+    let o = relief(&["init", ws.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(ws.join("scripts/a.rhai"), "let = 1;\n").unwrap();
+    std::fs::write(ws.join("scripts/b.rhai"), "\nfn f(x { x }\n").unwrap();
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/e01_default.rhai");
+    let o = Command::new(env!("CARGO_BIN_EXE_relief"))
+        .args(["test", scene.to_str().unwrap()])
+        .current_dir(&ws)
+        .env_remove("RELIEF_HEADLESS")
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    let expected = format!(
+        "FAIL {}\n     scripts/a.rhai:1:5: error: Expecting name of a variable\n     scripts/b.rhai:2:8: error: Expecting ',' to separate the parameters of function 'f'\n0 passed, 1 failed\n",
+        scene.display()
+    );
+    assert_eq!(out, expected);
     let _ = std::fs::remove_dir_all(&ws);
 }

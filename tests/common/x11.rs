@@ -131,6 +131,17 @@ impl Window {
 
     /// Waits until relief's stderr has a line where `matches` holds, and returns that line.
     pub fn wait_stderr(&self, what: &str, matches: impl Fn(&str) -> bool) -> String {
+        self.wait_stderr_within(what, STEP_TIMEOUT, matches)
+    }
+
+    /// [`Window::wait_stderr`] for a line that may take longer than a step (a compile that
+    /// is slow on purpose, on a loaded machine).
+    pub fn wait_stderr_within(
+        &self,
+        what: &str,
+        timeout: Duration,
+        matches: impl Fn(&str) -> bool,
+    ) -> String {
         let start = Instant::now();
         loop {
             let text = std::fs::read_to_string(&self.stderr_path).unwrap_or_default();
@@ -140,9 +151,9 @@ impl Window {
                 eprintln!("e2e: stderr {what}: {line:?} after {:.2?}", start.elapsed());
                 return line.to_string();
             }
-            if start.elapsed() > STEP_TIMEOUT {
+            if start.elapsed() > timeout {
                 panic!(
-                    "relief's stderr has no line {what} within {STEP_TIMEOUT:?}{}",
+                    "relief's stderr has no line {what} within {timeout:?}{}",
                     self.stderr()
                 );
             }

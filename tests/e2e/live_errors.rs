@@ -175,10 +175,12 @@ fn a_workspace_broken_at_start_up_opens_the_window_and_goes_live_on_the_first_go
     );
     assert_ne!(red, frag_src, "the tint applies to surface.frag");
     std::fs::write(&frag, &red).unwrap();
+    // The programs build in the background: the frame to compare is the one after they
+    // are all live, which the all-good line announces.
+    win.wait_stderr("saying all is good", |l| l.contains("all good again"));
     let live = win.settle(Some(&broken), "live");
     let expected = win.shot("live", &[]).image();
     win.assert_same(&live, &expected, "the workspace's own shader is live");
-    win.wait_stderr("saying all is good", |l| l.contains("all good again"));
     assert_eq!(win.title(), "relief", "the title is clean again");
     let status = win.quit("q");
     assert_eq!(status.code(), Some(0));

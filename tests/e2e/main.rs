@@ -26,6 +26,7 @@ use std::time::{Duration, Instant};
 use x11::{differing, relief_bin, TempWorkspace, Window, STEP_TIMEOUT};
 use xvfb::{require_tools, Xvfb};
 
+mod builds;
 mod live_errors;
 mod pixels;
 mod timeline;

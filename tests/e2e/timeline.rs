@@ -39,28 +39,18 @@ fn a_timeline_script_plays_pauses_and_records_in_the_window() {
         "the default frame (relief shot) has no caption box: {:?}",
         caption_box(&default)
     );
-    std::thread::sleep(Duration::from_secs(1));
-    let later = win.snap("playing-1s-later");
-    let moved = differing(&later, &first, CHANGE_LEVELS);
-    eprintln!("e2e: playing: {moved} px changed in 1 s");
-    assert!(
-        moved > CHANGED_PIXELS,
-        "the camera path moves the frame: {moved} px changed in 1 s"
-    );
-    assert_caption(&later, "1 s later");
+    // The camera path moves the frame: wait for a frame that has moved.
+    let later = win.wait_for("playing-moved", |f| {
+        differing(f, &first, CHANGE_LEVELS) > CHANGED_PIXELS
+    });
+    assert_caption(&later, "once the camera has moved");
 
     // --- SPACE pauses the timeline: the frame holds still
     win.keys(&["space"]);
     let paused_line = win.wait_stderr("pausing", |l| l.contains("timeline paused at"));
-    std::thread::sleep(Duration::from_millis(300));
-    let paused = win.snap("paused");
-    std::thread::sleep(Duration::from_secs(1));
-    let still = win.snap("paused-1s-later");
-    let drift = differing(&still, &paused, 0);
-    assert_eq!(
-        drift, 0,
-        "paused: the frame holds still for 1 s ({drift} px changed)"
-    );
+    // Playing, the camera moves on every frame; paused, the frame holds still (settle fails
+    // if it never does). The timeline's own clock, below, shows it did not advance.
+    let still = win.settle(None, "paused");
     assert_caption(&still, "paused");
 
     // --- SPACE again: it plays on from where it paused
@@ -71,14 +61,9 @@ fn a_timeline_script_plays_pauses_and_records_in_the_window() {
         t_paused > 0.0 && t_resumed == t_paused,
         "the timeline resumes where it paused: {paused_line:?}, {resumed_line:?}"
     );
-    std::thread::sleep(Duration::from_secs(1));
-    let playing = win.snap("resumed-1s-later");
-    let moved = differing(&playing, &still, CHANGE_LEVELS);
-    eprintln!("e2e: resumed: {moved} px changed");
-    assert!(
-        moved > CHANGED_PIXELS,
-        "resumed: the camera moves again: {moved} px changed in 1 s"
-    );
+    win.wait_for("resumed-moved", |f| {
+        differing(f, &still, CHANGE_LEVELS) > CHANGED_PIXELS
+    });
 
     // --- F9 records the window's frames to relief-rec-001/, F9 again stops
     let dir = ws.0.join("relief-rec-001");
@@ -98,7 +83,11 @@ fn a_timeline_script_plays_pauses_and_records_in_the_window() {
         );
         std::thread::sleep(Duration::from_millis(20));
     }
-    std::thread::sleep(Duration::from_secs(1));
+    // Record until the window shows the camera moved since the recording began.
+    let recording = win.snap("recording");
+    win.wait_for("recording-moved", |f| {
+        differing(f, &recording, CHANGE_LEVELS) > CHANGED_PIXELS
+    });
     win.keys(&["F9"]);
     let line = win.wait_stderr("stopping the recording", |l| {
         l.contains("recorded ") && l.contains(" frames to")

@@ -3,26 +3,29 @@
 
 use super::*;
 
-/// Errors whose position is unknown (line 0), counted for the report.
-static NO_POSITION: AtomicUsize = AtomicUsize::new(0);
-
-/// An error is one line, `file:line:col: error: message`, naming one of the loaded files.
-fn check_error(files: &[&str], e: &ScriptError) -> Result<(), TestCaseError> {
+/// An error is one line, `file:line:col: error: message`, naming one of the loaded files
+/// (`files`: name and source) at a line of that file (or just past its end, where Rhai
+/// reports what the file lacks at its end).
+fn check_error(files: &[(&str, &str)], e: &ScriptError) -> Result<(), TestCaseError> {
     let text = e.to_string();
     let one_line = !text.contains('\n') && !text.contains('\r');
     prop_assert!(one_line, "the error is not one line: {text:?}");
-    prop_assert!(files.contains(&e.file.as_str()), "unknown file in {text:?}");
-    // Errors without a position (line 0) name just the file.
-    let prefix = if e.line == 0 {
-        format!("{}: error: ", e.file)
-    } else {
-        format!("{}:{}:{}: error: ", e.file, e.line, e.col)
+    let source = files
+        .iter()
+        .find(|(name, _)| *name == e.file)
+        .map(|(_, s)| *s);
+    let Some(source) = source else {
+        return Err(TestCaseError::fail(format!("unknown file in {text:?}")));
     };
+    let lines = source.lines().count().max(1);
+    prop_assert!(
+        (1..=lines + 1).contains(&e.line),
+        "line {} of a {lines}-line file: {text:?}",
+        e.line
+    );
+    let prefix = format!("{}:{}:{}: error: ", e.file, e.line, e.col);
     prop_assert!(text.starts_with(&prefix), "{text:?}");
     prop_assert!(!e.message.trim().is_empty(), "an empty message: {text:?}");
-    if e.line == 0 {
-        NO_POSITION.fetch_add(1, Ordering::Relaxed);
-    }
     Ok(())
 }
 
@@ -63,7 +66,7 @@ fn inlined_from_text(glsl: &str, name: &str, memo: &mut HashMap<String, u64>) ->
 
 /// A loaded script translated every surface within the GLSL size bound, evaluating them on
 /// the CPU returns, and no call used more operations than the sandbox allows.
-fn check_loaded(s: &Script) -> Result<(), TestCaseError> {
+fn check_loaded(s: &Script, source: &str) -> Result<(), TestCaseError> {
     let mut memo = HashMap::new();
     for (i, surface) in s.surfaces.iter().enumerate() {
         prop_assert!(
@@ -86,7 +89,7 @@ fn check_loaded(s: &Script) -> Result<(), TestCaseError> {
         );
         for (x, y) in [(0.3, -0.7), (2.0, 2.0)] {
             if let Err(e) = s.eval(i, x, y) {
-                check_error(&[s.file.as_str()], &e)?;
+                check_error(&[(s.file.as_str(), source)], &e)?;
             }
         }
     }
@@ -106,11 +109,11 @@ fn load_checked(file: &str, source: &str) -> Result<Option<Script>, TestCaseErro
     );
     match loaded {
         Ok(s) => {
-            check_loaded(&s)?;
+            check_loaded(&s, source)?;
             Ok(Some(s))
         }
         Err(e) => {
-            check_error(&[file], &e)?;
+            check_error(&[(file, source)], &e)?;
             Ok(None)
         }
     }
@@ -126,11 +129,7 @@ fn scripts_never_panic_or_hang_and_errors_are_one_located_line() {
             }
             Ok(())
         });
-        eprintln!(
-            "fuzz: script: {} loaded, {} errors without a position",
-            loaded.load(Ordering::Relaxed),
-            NO_POSITION.load(Ordering::Relaxed),
-        );
+        eprintln!("fuzz: script: {} loaded", loaded.load(Ordering::Relaxed));
     });
 }
 
@@ -176,8 +175,12 @@ fn script_sets_report_the_file_at_fault() {
                     prop_assert!(set.glsl.contains("float Fct(int index, vec2 p)"));
                 }
                 Err(e) => {
-                    let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
-                    check_error(&names, &e)?;
+                    let files: Vec<(&str, &str)> = named
+                        .iter()
+                        .map(|(n, s)| (n.as_str(), s.as_str()))
+                        .collect();
+                    check_error(&files, &e)?;
+                    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
                     // The first file that fails on its own is the one named (the others load).
                     let at = names.iter().position(|n| *n == e.file).unwrap();
                     prop_assert!(ScriptSet::load(&named[..at]).is_ok());
@@ -307,9 +310,9 @@ fn valid_scripts_round_trip() {
         .iter()
         .map(|(f, s)| (*f, Script::load(f, s).unwrap_or_else(|e| panic!("{e}"))))
         .collect();
-        for (_, s) in &originals {
+        for ((_, s), source) in originals.iter().zip([SURFACES, CORPUS]) {
             assert!(!s.surfaces.is_empty());
-            check_loaded(s).unwrap();
+            check_loaded(s, source).unwrap();
         }
         let sources = [SURFACES, CORPUS];
         fuzz(

@@ -1,4 +1,4 @@
-// Adaptive tessellation (README, Tessellation you can see): each patch edge's level is its
+// Adaptive tessellation (docs/tessellation.md): each patch edge's level is its
 // length on screen divided by tess_pixels, so the triangle count falls as the camera moves
 // away, and rises as tess_pixels shrinks. Key a: fixed → adaptive → deviation → fixed.
 set("function", "sombrero");

@@ -1,4 +1,4 @@
-// Deviation tessellation (README, Tessellation you can see): each patch edge gets the fewest
+// Deviation tessellation (docs/tessellation.md): each patch edge gets the fewest
 // segments whose chords stay within tess_deviation pixels of the displaced curve on screen,
 // and each inner level follows the two edges and the middle line that run its way.
 // Key a: fixed → adaptive → deviation. tests/deviation.rs checks the counts against the

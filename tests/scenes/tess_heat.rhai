@@ -1,4 +1,4 @@
-// The heat view (README, Tessellation you can see; key h): each triangle coloured by its area
+// The heat view (docs/tessellation.md; key h): each triangle coloured by its area
 // on screen, bright yellow for the smallest. Higher levels make smaller triangles, so the
 // surface gets brighter; a closer camera makes them larger, so it gets darker. With every
 // function, texture and stereo mode.

@@ -1,4 +1,4 @@
-// Patches (README, Tessellation you can see): the square cut into N×N patches at fixed levels
+// Patches (docs/tessellation.md): the square cut into N×N patches at fixed levels
 // L gives N²·2·L² triangles per eye (each patch is an L×L grid of cells, two triangles each),
 // read with get("primitives"). Past one patch's limit of 64: 4×4 patches at 64 are finer
 // than any single patch. Key m doubles the patches (1 → 2 → … → 64 → 1).

@@ -2,7 +2,7 @@
 //! into framebuffer objects (`super::Framebuffer`), so the picture does not depend on which
 //! backend made the context.
 //!
-//! Two backends, chosen automatically (README, "Running headless in CI"):
+//! Two backends, chosen automatically (docs/ci.md):
 //! - **egl**: an EGL device, surfaceless (Linux, and Windows where a libEGL exists). Needs no
 //!   X server: Mesa's software device renders on a machine without GPU or display.
 //! - **window**: the platform's window system, without winit: GLX with no drawable on an X

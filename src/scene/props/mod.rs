@@ -1,5 +1,5 @@
 //! Named scene properties: `--set name=value`, `--print-state`, and the script `set`/`get`
-//! (README, Command line). Each property has a type and a range; a bad value is an error that
+//! (docs/cli.md). Each property has a type and a range; a bad value is an error that
 //! names both. `table::PROPS` is the one table: every property's name, kind, range, reader and
 //! writer in one row, and everything else here derives from it.
 

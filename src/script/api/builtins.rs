@@ -4,7 +4,7 @@
 use super::convert::{
     easing, from_value, keyframe, probe_map, screenshot_name, seconds, to_value, tolerance,
 };
-use super::{Calls, Recorder, Reply, Request, Res, Session, Slot};
+use super::{CallState, Calls, Reply, Request, Res, Slot, TimelineSlot};
 use crate::scene::props::Value;
 use crate::scene::{Command, Key};
 use crate::script::bridge::COUNTERS;
@@ -109,7 +109,7 @@ impl Calls {
 }
 
 /// Registers press/set/get/camera, the mouse, the timeline calls, probe/height and assert.
-pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
+pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
     let calls = Calls {
         slot: slot.clone(),
         rec: rec.clone(),
@@ -120,7 +120,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
             .ok()
             .or_else(|| Key::parse_bindable(key))
             .ok_or_else(|| format!("press({key:?}): not a key (a letter, a digit or a key name such as PAGEUP)"))?;
-        let now = |s: &mut Session| {
+        let now = |s: &mut CallState| {
             s.apply(Command::Key(k));
             Ok(())
         };
@@ -131,7 +131,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         "set",
         move |ctx: NativeCallContext, name: &str, value: Dynamic| -> Res<()> {
             let v = to_value(&value);
-            let now = |s: &mut Session| s.scene.set(name, v.clone()).map_err(|e| e.to_string());
+            let now = |s: &mut CallState| s.scene.set(name, v.clone()).map_err(|e| e.to_string());
             c.now_or_later(
                 ctx.call_position(),
                 now,
@@ -167,7 +167,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
         "camera",
         move |ctx: NativeCallContext, theta: Dynamic, phi: Dynamic, dist: Dynamic| -> Res<()> {
             let (theta, phi, dist) = (number(&theta)?, number(&phi)?, number(&dist)?);
-            let now = |s: &mut Session| {
+            let now = |s: &mut CallState| {
                 for (name, v) in [
                     ("camera_theta", theta),
                     ("camera_phi", phi),
@@ -184,7 +184,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &Recorder) {
     );
     // Mouse input becomes the commands the window makes of it.
     let mouse = |c: &Calls, pos: Position, commands: Vec<Command>| -> Res<()> {
-        let now = |s: &mut Session| {
+        let now = |s: &mut CallState| {
             for command in commands.clone() {
                 s.apply(command);
             }

@@ -1,6 +1,6 @@
 //! The scene and timeline functions a script can call, and where each call goes.
 //!
-//! Inside a `bind(key, f)` or `at(t, f)` closure, a `Session` holds a copy of the scene:
+//! Inside a `bind(key, f)` or `at(t, f)` closure, a `CallState` holds a copy of the scene:
 //! `press`, `set`, `get` and `camera` change it at once, `probe` and `height` ask the
 //! [`Host`] (the renderer's thread) for what is on screen, and `tween`, `caption`,
 //! `screenshot` and `assert` come back as actions for the player. At the top level of a
@@ -23,7 +23,7 @@ pub(crate) use builtins::register;
 type Res<T> = Result<T, Box<EvalAltResult>>;
 
 /// A closure at work: the scene it changes, and what it asks of the player.
-pub(crate) struct Session {
+pub(crate) struct CallState {
     pub scene: Scene,
     pub effects: Vec<Effect>,
     /// (seconds from now, action, where the script asked for it).
@@ -33,7 +33,7 @@ pub(crate) struct Session {
     pub link: Option<Link>,
 }
 
-impl Session {
+impl CallState {
     /// Applies a command to the closure's scene, keeping what it asks beyond the scene.
     fn apply(&mut self, command: Command) {
         let effect = self.scene.apply(command);
@@ -41,20 +41,20 @@ impl Session {
     }
 }
 
-pub(crate) type Slot = Arc<Mutex<Option<Session>>>;
-pub(crate) type Recorder = Arc<Mutex<Timeline>>;
+pub(crate) type Slot = Arc<Mutex<Option<CallState>>>;
+pub(crate) type TimelineSlot = Arc<Mutex<Timeline>>;
 
 /// What every built-in reaches: the running closure's session, if one runs, and the
 /// script's timeline.
 #[derive(Clone)]
 struct Calls {
     slot: Slot,
-    rec: Recorder,
+    rec: TimelineSlot,
 }
 
 impl Calls {
     /// `f` on the running closure's session; None at the top level.
-    fn session<T>(&self, f: impl FnOnce(&mut Session) -> Result<T, String>) -> Res<Option<T>> {
+    fn session<T>(&self, f: impl FnOnce(&mut CallState) -> Result<T, String>) -> Res<Option<T>> {
         let mut guard = self
             .slot
             .lock()
@@ -82,7 +82,7 @@ impl Calls {
     /// the timeline.
     fn route(
         &self,
-        now: impl FnOnce(&mut Session) -> Result<(), String>,
+        now: impl FnOnce(&mut CallState) -> Result<(), String>,
         top: impl FnOnce(&mut Timeline) -> Result<(), String>,
     ) -> Res<()> {
         match self.session(now)? {
@@ -96,7 +96,7 @@ impl Calls {
     fn now_or_later(
         &self,
         pos: Position,
-        now: impl FnOnce(&mut Session) -> Result<(), String>,
+        now: impl FnOnce(&mut CallState) -> Result<(), String>,
         later: Action,
     ) -> Res<()> {
         match self.session(now)? {

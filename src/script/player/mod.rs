@@ -323,34 +323,31 @@ impl Player {
                 to,
                 duration,
                 easing,
-            } => match scene.get(&name) {
-                Ok(Value::Float(from)) => self.start_tween(
-                    ActiveTween {
-                        name,
-                        from,
-                        to,
-                        start: self.now,
-                        duration,
-                        easing,
-                    },
-                    scene,
-                ),
-                Ok(Value::Int(from)) => self.start_tween(
-                    ActiveTween {
-                        name,
-                        from: from as f64,
-                        to,
-                        start: self.now,
-                        duration,
-                        easing,
-                    },
-                    scene,
-                ),
-                Ok(other) => cues.push(error(format!(
-                    "tween({name:?}): the property is {other}, not a number"
-                ))),
-                Err(e) => cues.push(error(format!("tween: {e}"))),
-            },
+            } => {
+                let from = match scene.get(&name) {
+                    Ok(Value::Float(from)) => from,
+                    Ok(Value::Int(from)) => from as f64,
+                    Ok(other) => {
+                        let why = format!("tween({name:?}): the property is {other}, not a number");
+                        cues.push(error(why));
+                        return;
+                    }
+                    Err(e) => {
+                        cues.push(error(format!("tween: {e}")));
+                        return;
+                    }
+                };
+                let start = self.now;
+                let tween = ActiveTween {
+                    name,
+                    from,
+                    to,
+                    start,
+                    duration,
+                    easing,
+                };
+                self.start_tween(tween, scene);
+            }
             Action::Caption { text, duration } => {
                 self.end = self.end.max(self.now + duration);
                 self.captions.push(ActiveCaption {

@@ -24,16 +24,15 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 pub const MAX_CALL_DEPTH: usize = 32;
 
 /// How many times nested `for` loops may run in all, loops in called helpers included. GLSL
-/// compilers unroll short loops: 18 nested `for i in 0..2` took llvmpipe minutes to compile
-/// (each level doubles it; 12 levels, 4096 runs, take 0.3 s), freezing relief on the save.
+/// compilers unroll short loops, so each nested level doubles the compile: deep nests take
+/// a driver minutes. The bound keeps a surface's compile short.
 pub const MAX_LOOP_RUNS: u64 = 4096;
 
 /// How much GLSL a surface may become once every call is inlined (bytes of function bodies,
 /// each call counting its callee's whole inlined size). Drivers inline every call: helpers
-/// that each call the next twice double the code per level, and 13 levels took llvmpipe
-/// 13 s to compile (14 levels over 100 s), freezing relief on the save. Real surfaces stay
-/// far below (the whole 41-surface test corpus is 11 KB of GLSL); 8 doubling levels, just
-/// under the limit, compile in about 0.7 s.
+/// that each call the next twice double the code per level, and a dozen levels take a
+/// driver many seconds to compile. Real surfaces stay far below the bound (the test
+/// corpus's surfaces together are a third of it).
 pub const MAX_INLINED_BYTES: u64 = 32 * 1024;
 
 /// A translation error at a script position.

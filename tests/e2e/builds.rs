@@ -1,0 +1,106 @@
+//! Saves compile off the window's thread (docs/workspaces.md, "Live reload"): while a slow
+//! compile runs the window keeps drawing and answering keys, a newer save supersedes it (on
+//! a new context when the old one is stuck), the superseded result never shows, and q quits
+//! during a compile that never ends.
+
+use super::*;
+
+/// `source` (the reference surface.frag) drawing one flat colour, after `prelude` runs.
+fn flat(source: &str, rgb: &str, prelude: &str) -> String {
+    let lit = "fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);";
+    assert!(source.contains(lit), "surface.frag's last line changed");
+    let flat = format!("{prelude}\n    fragColor = vec4({rgb}, 1.0) + 0.0 * vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);");
+    source.replacen(lit, &flat, 1)
+}
+
+/// A fragment shader whose compile takes seconds per thousand `size` (Mesa unrolls the loop
+/// into a giant array's stores): 2000 takes a few seconds here, 200000 minutes.
+fn slow(source: &str, rgb: &str, size: u32) -> String {
+    let with_array = source.replacen(
+        "void main()",
+        &format!("float big[{size}];\nvoid main()"),
+        1,
+    );
+    // A constant new to every run keeps Mesa's disk cache from knowing the shader.
+    let nonce = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .subsec_nanos();
+    let fill = format!("for (int i = 0; i < {size}; i++) big[i] = float(i) * 0.{nonce:09};\n    if (big[int(gl_FragCoord.x)] < -1.0) discard;");
+    flat(&with_array, rgb, &fill)
+}
+
+/// Replaces `path` in one step, as editors save.
+fn save(path: &std::path::Path, text: &str) {
+    let tmp = path.with_extension("tmp-save");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+/// Fewer pixels than a surface: the axes are red, green and blue too.
+const AXES: usize = 2_000;
+
+fn coloured(img: &RgbImage, c: usize) -> usize {
+    img.pixels()
+        .filter(|p| (0..3).all(|i| if i == c { p[i] > 200 } else { p[i] < 40 }))
+        .count()
+}
+
+#[test]
+fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("builds");
+    let env = [("RUST_LOG", "relief=debug")];
+    let mut win = Window::open_env(&x, &ws.0, "builds", &[], &env);
+    let good = win.settle(None, "good");
+    let frag = ws.0.join("shaders/surface.frag");
+    let source = std::fs::read_to_string(&frag).unwrap();
+    let seen = |l: &str| l.contains("after the first file event");
+
+    // A red surface that takes seconds to compile: meanwhile the window answers f.
+    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 2000));
+    win.wait_stderr("seeing the slow save", seen);
+    win.keys(&["f"]);
+    let next = win.settle(Some(&good), "f-while-compiling");
+    assert!(
+        coloured(&next, 0) < AXES,
+        "the slow save is not live yet{}",
+        win.stderr()
+    );
+
+    // A green save goes live before the red one is done, on a new context; the red one's
+    // result, when it comes, is dropped.
+    std::thread::sleep(Duration::from_millis(400));
+    save(&frag, &flat(&source, "0.0, 1.0, 0.0", ""));
+    let green = win.wait_for("green", |f| coloured(f, 1) > 20_000);
+    assert!(coloured(&green, 0) < AXES);
+    win.wait_stderr("abandoning the stuck compile", |l| {
+        l.contains("building on a new context")
+    });
+    // The red compile takes seconds alone, and more while the other e2e tests run beside it.
+    let patience = Duration::from_secs(120);
+    win.wait_stderr_within("dropping the red result", patience, |l| {
+        l.contains("superseded build") && l.contains("dropped")
+    });
+    // A key's frame after that is drawn with whatever program is live by then.
+    win.keys(&["f"]);
+    let after = win.settle(Some(&green), "green-after-red-done");
+    assert!(
+        coloured(&after, 1) > 20_000 && coloured(&after, 0) < AXES,
+        "still green"
+    );
+
+    // A compile that never ends: a good save still goes live, and q quits at once.
+    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 200_000));
+    std::thread::sleep(Duration::from_millis(600));
+    save(&frag, &flat(&source, "0.0, 0.0, 1.0", ""));
+    let blue = win.wait_for("blue", |f| coloured(f, 2) > 20_000);
+    assert!(coloured(&blue, 0) < AXES);
+    let status = win.quit("q");
+    assert_eq!(
+        status.code(),
+        Some(0),
+        "q during a compile: relief exits with 0"
+    );
+}
