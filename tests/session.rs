@@ -1,11 +1,15 @@
 //! The session and the verbs as library calls, without the binary: `verbs::shot` writes the
 //! session's frame (captions included) and prints the state to the `out` it is given, the
 //! test runner's F12 keeps the captions as the window's does, `verbs::test` prints its lines
-//! and fails with exit code 1, and the window's clock (tick, SPACE, a script reload) holds
-//! the timeline where it should (ARCHITECTURE.md, "One session").
+//! and fails with exit code 1, the window's clock (tick, SPACE, a script reload) holds
+//! the timeline where it should, and the session says what each cue means for every mode
+//! (ARCHITECTURE.md, "One session").
 
-use relief::session::{Canvas, Session};
+use relief::scene::Effect;
+use relief::script::ScriptError;
+use relief::session::{Canvas, Frames, Moment, Played, Session};
 use relief::testrun::{Options, Runner};
+use relief::tolerance::Tolerance;
 use relief::verbs::{self, SceneOptions, ShotOptions, TestOptions};
 use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -63,7 +67,7 @@ fn shot_writes_the_sessions_frame_with_its_captions_and_prints_the_state_to_out(
     assert!(refused.is_empty(), "{refused:?}");
     let scene = set.scene(320, 200, canvas.renderer.texture_count());
     let mut session = Session::new(set, scene).with_canvas(canvas);
-    session.play_to(2.0, &mut |_, cue| panic!("no cue expected: {cue:?}"));
+    assert_eq!(session.play(2.0, &mut Log::default()), Played::Reached);
     assert_eq!(session.captions(), vec!["the session's caption"]);
     let frame = session.frame().unwrap();
     let shot = png(&output);
@@ -142,7 +146,7 @@ fn the_windows_clock_holds_while_paused_and_a_reload_carries_on_from_the_same_ti
     let src = "tween(\"z_scale\", 3, 10);\nat(5, || press(\"g\"));\n";
     let set = load(src);
     let mut session = Session::new(set.clone(), set.scene(90, 60, 0));
-    let tick = |session: &mut Session, dt| session.tick(dt, &mut |_, _| true);
+    let tick = |session: &mut Session, dt| session.tick(dt, &mut Log::default());
     tick(&mut session, 1.0);
     tick(&mut session, 1.0);
     assert_eq!(session.player().now(), 2.0);
@@ -172,4 +176,103 @@ fn the_windows_clock_holds_while_paused_and_a_reload_carries_on_from_the_same_ti
         session.scene.z_scale, z,
         "the tween began before the reload: skipped, not replayed"
     );
+}
+
+/// What a session handed its mode, in order.
+#[derive(Default)]
+struct Log {
+    calls: Vec<String>,
+    /// F12 names the mode says are taken.
+    taken: Vec<String>,
+}
+
+impl Frames for Log {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+        let z = moment.scene.z_scale;
+        self.calls.push(format!("still {name} z={z}"));
+        Ok(())
+    }
+
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+        let z = moment.scene.z_scale;
+        self.calls.push(format!("f12 {name} z={z}"));
+        Ok(())
+    }
+
+    fn taken(&self, name: &str) -> bool {
+        self.taken.iter().any(|t| t == name)
+    }
+
+    fn error(&mut self, e: &ScriptError) {
+        self.calls.push(format!("error {e}"));
+    }
+
+    fn effect(&mut self, effect: Effect) {
+        self.calls.push(format!("effect {effect:?}"));
+    }
+}
+
+#[test]
+fn the_session_says_what_each_cue_means_and_the_mode_only_where_it_goes() {
+    let src = "\
+fn bad() { assert(false, \"boom\"); }
+at(0.1, || { set(\"z_scale\", 2.0); screenshot(\"a\"); });
+at(0.1, || set(\"z_scale\", 3.0));
+at(0.2, || press(\"F12\"));
+at(0.3, bad);
+at(0.4, bad);
+at(0.5, || { press(\"v\"); set(\"z_scale\", 4.0); });
+at(0.6, || press(\"F12\"));
+at(0.7, || { press(\"q\"); screenshot(\"after_q\"); });
+at(0.8, || screenshot(\"never\"));
+wait(1);
+";
+    let set = Arc::new(relief::script::ScriptSet::load(&[("t.rhai".into(), src.into())]).unwrap());
+    let mut session = Session::new(set.clone(), set.scene(90, 60, 0));
+    let mut log = Log {
+        taken: vec!["relief-002.png".into()],
+        ..Log::default()
+    };
+    // v stops the play where it fired, so that the mode re-reads the workspace first.
+    assert_eq!(session.play(1.0, &mut log), Played::Reload);
+    assert_eq!(session.player().now(), 0.5);
+    assert_eq!(
+        session.scene.z_scale, 4.0,
+        "the closure that pressed v ran whole"
+    );
+    // q stops it for good: nothing after it runs, not even the rest of its own event.
+    assert_eq!(session.play(1.0, &mut log), Played::Quit);
+    let line = "t.rhai:1:12: error: boom";
+    assert_eq!(
+        log.calls,
+        [
+            "still a z=2",
+            "effect Screenshot",
+            "f12 relief-001.png z=3",
+            &format!("error {line}"),
+            "effect Reload",
+            "effect Screenshot",
+            "f12 relief-003.png z=4",
+            "effect Quit",
+        ],
+        "the still at its event's moment, F12 under the next free name, one error line though it fired twice"
+    );
+    // The window's own F12 key counts on from the timeline's.
+    assert_eq!(session.next_f12(&|_| false), "relief-004.png");
+    // A still that cannot go where the mode puts it stops the play with the reason.
+    struct Full;
+    impl Frames for Full {
+        fn still(&mut self, _: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+            Err(format!("{name}: no room"))
+        }
+        fn error(&mut self, e: &ScriptError) {
+            panic!("{e}");
+        }
+    }
+    let mut session = Session::new(set.clone(), set.scene(90, 60, 0));
+    assert_eq!(
+        session.play(1.0, &mut Full),
+        Played::Stopped("a: no room".into())
+    );
+    assert_eq!(session.player().now(), 0.1);
 }

@@ -1,11 +1,16 @@
 //! One window frame: the session's clock moves on by the time since the last frame (its
-//! screenshots taken as they fire), the session draws into the F9 recording and the window's
-//! surface, the overlay's panels go on top, and what the timeline asked for follows.
+//! screenshots and F12 frames saved into the workspace as they fire), the session draws into
+//! the F9 recording and the window's surface, the overlay's panels go on top, and what the
+//! timeline asked of the window follows.
 
 use super::{shots, App};
 use crate::gpu::Target;
 use crate::overlay::Figures;
-use crate::script::player::Cue;
+use crate::scene::Effect;
+use crate::script::ScriptError;
+use crate::session::{Frames, Moment};
+use crate::tolerance::Tolerance;
+use std::path::Path;
 use std::time::Duration;
 use std::time::Instant;
 use winit::event_loop::ActiveEventLoop;
@@ -49,18 +54,15 @@ impl App {
         if self.gl.is_none() || self.session.canvas().is_none() {
             return;
         }
-        let mut cues = Vec::new();
-        let root = self.workspace.root().to_path_buf();
-        self.session.tick(dt, &mut |moment, cue| {
-            match cue {
-                // Taken as its event fires, before later events of this frame.
-                Cue::Screenshot { name, .. } => {
-                    shots::save(moment.frame(), &root.join(format!("{name}.png")))
-                }
-                other => cues.push(other),
-            }
-            true
-        });
+        let mut frames = WindowFrames {
+            root: self.workspace.root(),
+            effects: Vec::new(),
+            errors: Vec::new(),
+        };
+        let played = self.session.tick(dt, &mut frames);
+        let WindowFrames {
+            effects, errors, ..
+        } = frames;
         let stop_recording = !self.record_frame();
         let Some(gl) = &self.gl else {
             return;
@@ -117,6 +119,44 @@ impl App {
         if stop_recording {
             self.toggle_recording();
         }
-        self.on_cues(event_loop, cues);
+        self.after_timeline(event_loop, played, effects, errors);
+    }
+}
+
+/// The window's place for what the timeline asks: stills and F12 frames go into the
+/// workspace as they fire; the panels, the recording and the errors wait for the frame's end
+/// (they need the whole window).
+struct WindowFrames<'a> {
+    root: &'a Path,
+    effects: Vec<Effect>,
+    errors: Vec<String>,
+}
+
+impl Frames for WindowFrames<'_> {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+        shots::save(moment.frame(), &self.root.join(format!("{name}.png")));
+        Ok(())
+    }
+
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+        shots::save(moment.frame(), &self.root.join(name));
+        Ok(())
+    }
+
+    fn taken(&self, name: &str) -> bool {
+        self.root.join(name).exists()
+    }
+
+    fn error(&mut self, e: &ScriptError) {
+        self.errors.push(e.to_string());
+    }
+
+    fn effect(&mut self, effect: Effect) {
+        if matches!(
+            effect,
+            Effect::ToggleHud | Effect::ToggleChecklist | Effect::Record
+        ) {
+            self.effects.push(effect);
+        }
     }
 }

@@ -21,8 +21,7 @@ use crate::live::Live;
 use crate::overlay::Overlay;
 use crate::render::{Kind, RenderError, Renderer};
 use crate::scene::{Command, Effect};
-use crate::script::player::Cue;
-use crate::session::{Canvas, Session};
+use crate::session::{Canvas, Played, Session};
 use crate::textures::TextureImage;
 use crate::watch::{Batch, Watcher};
 use crate::workspace::Workspace;
@@ -62,7 +61,6 @@ struct App {
     fatal: Option<String>,
     mouse: Mouse,
     last_frame: Instant,
-    shots: u32,
     /// Decoded textures, handed to the session's canvas once the context exists.
     textures: Vec<TextureImage>,
     /// What the HUD shows of time (app/frame.rs).
@@ -112,7 +110,6 @@ pub fn run(
         fatal: None,
         mouse: Mouse::default(),
         last_frame: Instant::now(),
-        shots: 0,
         textures,
         timing: frame::Timing::default(),
         reported: Vec::new(),
@@ -164,20 +161,31 @@ impl App {
         }
     }
 
-    /// What the timeline asked for during a frame, besides its screenshots (taken as their
-    /// events fired).
-    fn on_cues(&mut self, event_loop: &ActiveEventLoop, cues: Vec<Cue>) {
-        for cue in cues {
-            match cue {
-                Cue::Screenshot { name, .. } => self.screenshot_named(&format!("{name}.png")),
-                Cue::Effect(e) => self.effect(event_loop, e),
-                Cue::Failure(e) | Cue::Error(e) => {
-                    eprintln!("{e}");
-                    if let Some(live) = &mut self.live {
-                        live.status.script_errors = vec![e.to_string()];
-                    }
-                }
+    /// What the timeline asked of the window during a frame, besides its screenshots (saved
+    /// as their events fired): q quits, v reloads, the panels and F9 follow, and the errors
+    /// go to stderr and the error panel.
+    fn after_timeline(
+        &mut self,
+        event_loop: &ActiveEventLoop,
+        played: Played,
+        effects: Vec<Effect>,
+        errors: Vec<String>,
+    ) {
+        for e in effects {
+            self.effect(event_loop, e);
+        }
+        if !errors.is_empty() {
+            for e in &errors {
+                eprintln!("{e}");
             }
+            if let Some(live) = &mut self.live {
+                live.status.script_errors = errors;
+            }
+        }
+        match played {
+            Played::Quit => event_loop.exit(),
+            Played::Reload => self.reload(),
+            Played::Reached | Played::Stopped(_) => {}
         }
     }
 

@@ -10,23 +10,12 @@ impl App {
     /// F12: the frame now as `relief-NNN.png`, the next name not taken yet (so an earlier
     /// session's shots are not overwritten).
     pub(super) fn screenshot(&mut self) {
-        let name = loop {
-            self.shots += 1;
-            let name = crate::session::f12_name(self.shots as usize);
-            if !self.workspace.root().join(&name).exists() {
-                break name;
-            }
-        };
-        self.screenshot_named(&name);
-    }
-
-    /// The frame now as `file` in the workspace.
-    pub(super) fn screenshot_named(&mut self, file: &str) {
         if self.session.canvas().is_none() {
             return;
         }
-        let path = self.workspace.root().join(file);
-        save(self.session.frame(), &path);
+        let root = self.workspace.root();
+        let name = self.session.next_f12(&|name| root.join(name).exists());
+        save(self.session.frame(), &root.join(name));
     }
 }
 

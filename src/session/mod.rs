@@ -6,9 +6,11 @@
 //! comparison) and where input comes from (ARCHITECTURE.md, "One session").
 
 pub mod canvas;
+pub mod cues;
 pub mod record;
 
 pub use canvas::Canvas;
+pub use cues::{Frames, Moment, Played};
 
 /// The file F12 saves its `n`th frame as (from 1): `relief-001.png`, in the window's
 /// workspace and in `relief test`'s output folder alike.
@@ -16,15 +18,15 @@ pub fn f12_name(n: usize) -> String {
     format!("relief-{n:03}.png")
 }
 
-use crate::capture::host::RenderHost;
 use crate::gpu::Target;
 use crate::live::{Live, Outcome};
 use crate::scene::{Command, Effect, Key, Scene};
-use crate::script::player::{Cue, Player};
+use crate::script::player::Player;
 use crate::script::{ScriptError, ScriptSet};
 use crate::watch::Batch;
 use crate::workspace::Workspace;
 use image::RgbaImage;
+use std::collections::HashSet;
 use std::sync::Arc;
 
 pub struct Session {
@@ -38,26 +40,10 @@ pub struct Session {
     /// None until there is a context (the window's comes with its first resume), or never
     /// (`relief shot --print-state`: probes then say they need a renderer).
     canvas: Option<Canvas>,
-}
-
-/// A cue's moment: the scene and the captions as its event fired (not as later events of the
-/// same step leave them), and the canvas to take that moment's frame.
-pub struct Moment<'a> {
-    pub scene: &'a Scene,
-    pub captions: &'a [&'a str],
-    canvas: Option<canvas::CanvasParts<'a>>,
-}
-
-impl Moment<'_> {
-    /// The frame of this moment, captions included (what a `screenshot(name)` shows).
-    pub fn frame(&mut self) -> Result<RgbaImage, String> {
-        match &mut self.canvas {
-            Some((gpu, renderer, textures, views)) => {
-                canvas::color_frame(gpu, renderer, textures, views, self.scene, self.captions)
-            }
-            None => Err("a screenshot needs a renderer".into()),
-        }
-    }
+    /// F12's frames so far (the timeline's and the window's key alike).
+    shots: usize,
+    /// The script errors reported so far, so that each line is reported once.
+    reported: HashSet<String>,
 }
 
 impl Session {
@@ -69,6 +55,8 @@ impl Session {
             scripts,
             playing: true,
             canvas: None,
+            shots: 0,
+            reported: HashSet::new(),
         }
     }
 
@@ -125,58 +113,17 @@ impl Session {
         self.playing
     }
 
-    /// Plays the timeline on to `t` seconds, handing `on_cue` each cue with its [`Moment`] as
-    /// its event fires; `on_cue` returns false to stop there (then this returns false, and
-    /// the next call goes on from the event after it). Events that fail change nothing.
-    pub fn play_to(&mut self, t: f64, on_cue: &mut dyn FnMut(&mut Moment, Cue) -> bool) -> bool {
-        let Session {
-            scene,
-            scripts,
-            player,
-            canvas,
-            ..
-        } = self;
-        let scripts: &ScriptSet = scripts;
-        let Some(canvas) = canvas else {
-            return player.advance_each(scripts, scene, t, None, &mut |now, captions, cue| {
-                let mut moment = Moment {
-                    scene: now,
-                    captions,
-                    canvas: None,
-                };
-                on_cue(&mut moment, cue)
-            });
-        };
-        let (gpu, renderer, textures, views) = canvas.parts();
-        let mut host = RenderHost::new(gpu, renderer, scripts, textures);
-        player.advance_each(
-            scripts,
-            scene,
-            t,
-            Some(&mut host),
-            &mut |now, captions, cue| {
-                let mut moment = Moment {
-                    scene: now,
-                    captions,
-                    canvas: Some((gpu, renderer, textures, &mut *views)),
-                };
-                on_cue(&mut moment, cue)
-            },
-        )
-    }
-
     /// The window's clock: `dt` seconds pass. A timeline that runs and is not held plays on
     /// (it drives the scene clock, as in `relief record`); without one, or once it has
     /// ended, the scene's own animation runs.
-    pub fn tick(&mut self, dt: f64, on_cue: &mut dyn FnMut(&mut Moment, Cue) -> bool) {
-        if self.running() {
-            if self.playing {
-                let t = self.player.now() + dt;
-                self.play_to(t, on_cue);
-            }
-        } else {
+    pub fn tick(&mut self, dt: f64, frames: &mut dyn Frames) -> Played {
+        if !self.running() {
             self.scene.apply(Command::Advance(dt));
+        } else if self.playing {
+            let t = self.player.now() + dt;
+            return self.play(t, frames);
         }
+        Played::Reached
     }
 
     /// Follows a script reload: a new player for `scripts` when they are not the ones playing,
@@ -191,6 +138,8 @@ impl Session {
             self.player.skip_to(t);
         }
         self.scripts = scripts.clone();
+        // New scripts: their errors are news again.
+        self.reported.clear();
     }
 
     /// A key press: the scripts' binding for it when there is one, else the key table.

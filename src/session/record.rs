@@ -2,11 +2,11 @@
 //! drawn by the session into the recorder (the writer threads are in
 //! [`crate::capture::record`]), each `screenshot(name)` written as a still.
 
-use super::Session;
+use super::{Frames, Moment, Played, Session};
 use crate::capture::record::{frame_count, Recorder, Writer, MAX_UNTIL_END};
-use crate::scene::Effect;
-use crate::script::player::Cue;
-use std::path::PathBuf;
+use crate::script::ScriptError;
+use crate::tolerance::Tolerance;
+use std::path::{Path, PathBuf};
 
 /// How to record, besides the frames' destination (the [`Writer`]).
 pub struct Take {
@@ -14,7 +14,8 @@ pub struct Take {
     /// How many frames; None: until the timeline ends (closures may extend it as it plays),
     /// at most [`MAX_UNTIL_END`] seconds of it.
     pub frames: Option<usize>,
-    /// Where `screenshot(name)` stills go (`<dir>/<name>.png`).
+    /// Where `screenshot(name)` stills go (`<dir>/<name>.png`), and a script's F12 frames
+    /// (`<dir>/relief-NNN.png`).
     pub stills: PathBuf,
 }
 
@@ -36,20 +37,24 @@ impl Session {
 
     /// Plays the timeline from where it is with a fixed timestep (frame i at i/fps) and
     /// records every frame at the scene's viewport size. `progress` sees (frames done, frames
-    /// expected); `report` each failure or error. Each `screenshot(name)` is taken as its
-    /// event fires, before later events of the same frame; q stops the recording.
+    /// expected); `report` each failure or error, once. Each `screenshot(name)` (and a script's
+    /// F12) is taken as its event fires, before later events of the same frame; q stops the
+    /// recording; v changes nothing (a recording reads the workspace once).
     pub fn record(
         &mut self,
         take: &Take,
         writer: Writer,
         progress: &mut dyn FnMut(usize, usize),
-        report: &mut dyn FnMut(Cue),
+        report: &mut dyn FnMut(&ScriptError),
     ) -> Result<Recorded, String> {
         let (w, h) = self.scene.viewport;
         let gpu = &self.canvas().ok_or("record: no renderer")?.gpu;
         let mut recorder = Recorder::new(gpu, w, h, writer)?;
-        let mut failed: Option<String> = None;
-        let mut errors = 0;
+        let mut stills = Stills {
+            dir: &take.stills,
+            report,
+            errors: 0,
+        };
         let mut i = 0;
         loop {
             let expected = take
@@ -68,35 +73,11 @@ impl Session {
                     "the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?); give --duration SECONDS"
                 ));
             }
-            let going = self.play_to(t, &mut |moment, cue| match cue {
-                Cue::Screenshot { name, .. } => {
-                    let saved = moment.frame().and_then(|img| {
-                        std::fs::create_dir_all(&take.stills)
-                            .map_err(|e| format!("{}: {e}", take.stills.display()))?;
-                        let path = take.stills.join(format!("{name}.png"));
-                        crate::capture::write_png(&img, &path)
-                            .map_err(|e| format!("{}: {e}", path.display()))
-                    });
-                    if let Err(e) = saved {
-                        failed = Some(e);
-                        return false;
-                    }
-                    true
-                }
+            match self.play_on(t, &mut stills) {
+                Played::Reached | Played::Reload => {}
                 // q stops the recording: nothing after it runs.
-                Cue::Effect(Effect::Quit) => false,
-                Cue::Failure(_) | Cue::Error(_) => {
-                    errors += 1;
-                    report(cue);
-                    true
-                }
-                Cue::Effect(_) => true,
-            });
-            if let Some(e) = failed {
-                return Err(e);
-            }
-            if !going {
-                break;
+                Played::Quit => break,
+                Played::Stopped(e) => return Err(e),
             }
             self.record_frame(&mut recorder)?;
             i += 1;
@@ -106,7 +87,38 @@ impl Session {
         Ok(Recorded {
             frames,
             seconds: frames.saturating_sub(1) as f64 / take.fps,
-            errors,
+            errors: stills.errors,
         })
+    }
+}
+
+/// A recording's stills and F12 frames go into one folder; its errors to the caller.
+struct Stills<'a> {
+    dir: &'a Path,
+    report: &'a mut dyn FnMut(&ScriptError),
+    errors: usize,
+}
+
+impl Stills<'_> {
+    fn save(&self, moment: &mut Moment, file: &str) -> Result<(), String> {
+        let img = moment.frame()?;
+        std::fs::create_dir_all(self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
+        let path = self.dir.join(file);
+        crate::capture::write_png(&img, &path).map_err(|e| format!("{}: {e}", path.display()))
+    }
+}
+
+impl Frames for Stills<'_> {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+        self.save(moment, &format!("{name}.png"))
+    }
+
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+        self.save(moment, name)
+    }
+
+    fn error(&mut self, e: &ScriptError) {
+        self.errors += 1;
+        (self.report)(e);
     }
 }

@@ -10,6 +10,7 @@ mod files;
 pub mod grades;
 pub mod isolate;
 mod junit;
+mod play;
 mod report;
 mod shard;
 pub use files::{collect, golden_dir, suffixed};
@@ -18,11 +19,8 @@ pub use report::{write_grades, write_report};
 pub use shard::Shard;
 
 use crate::capture::golden;
-use crate::capture::record::MAX_UNTIL_END;
-use crate::capture::Frame;
 use crate::live::Live;
-use crate::scene::{Effect, Scene};
-use crate::script::player::Cue;
+use crate::scene::Effect;
 use crate::session::{Canvas, Session};
 use crate::textures::TextureImage;
 use crate::workspace::Workspace;
@@ -256,7 +254,7 @@ impl Runner {
         let (w, h) = set.size().unwrap_or(DEFAULT_SIZE);
         let scene = set.scene(w, h, canvas.renderer.texture_count());
         let mut session = Session::new(set, scene).with_canvas(canvas);
-        let mut play = Play {
+        let play = play::Play {
             script,
             case,
             opts: &self.opts,
@@ -267,152 +265,6 @@ impl Runner {
         let result = play.run(&mut session);
         self.canvas = session.into_canvas();
         result
-    }
-}
-
-/// One script's session as the runner plays it.
-struct Play<'a> {
-    script: &'a Path,
-    case: &'a mut Case,
-    opts: &'a Options,
-    workspace: Workspace,
-    live: Live,
-    trace: &'a mut dyn FnMut(Step),
-}
-
-impl Play<'_> {
-    fn run(&mut self, session: &mut Session) -> Result<(), String> {
-        let script = self.script;
-        let goldens = golden_dir(script);
-        let stem = script
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_default();
-        let out = self.opts.out_dir.join(&stem);
-        let mut taken: Vec<String> = Vec::new();
-        let mut quit = false;
-        // Until the timeline ends, as it plays: closures may schedule past the first end.
-        while !session.player().finished() && !quit {
-            if session.player().now() > MAX_UNTIL_END {
-                return Err(format!(
-                    "{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)",
-                    script.display()
-                ));
-            }
-            let end = session.player().end();
-            // Each cue with the scene and captions of its moment. Playing stops after a reload
-            // (what follows must see the re-read workspace) and a quit (nothing follows).
-            let mut cues: Vec<(Scene, Vec<String>, Cue)> = Vec::new();
-            session.play_to(end, &mut |moment, cue| {
-                let stop = matches!(cue, Cue::Effect(Effect::Reload | Effect::Quit));
-                let lines = moment.captions.iter().map(|l| l.to_string()).collect();
-                cues.push((moment.scene.clone(), lines, cue));
-                !stop
-            });
-            for (now, lines, cue) in cues {
-                let lines: Vec<&str> = lines.iter().map(String::as_str).collect();
-                let canvas = session.canvas_mut().ok_or("no off-screen context")?;
-                match cue {
-                    Cue::Screenshot {
-                        name, tolerance, ..
-                    } => {
-                        if taken.contains(&name) {
-                            self.case.failures.push(format!(
-                                "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
-                                script.display()
-                            ));
-                            continue;
-                        }
-                        taken.push(name.clone());
-                        (self.trace)(Step::Screenshot(&name));
-                        self.case.screenshots += 1;
-                        let img = canvas.frame(&now, &lines)?;
-                        let golden = goldens.join(format!("{name}.png"));
-                        let existed = golden.exists();
-                        let named = format!("{stem}/{name}");
-                        let bless = self.opts.bless;
-                        let out_dir = &self.opts.out_dir;
-                        let checked =
-                            golden::check(&img, &golden, &named, &tolerance, bless, out_dir);
-                        let mut shot = Shot {
-                            name: name.clone(),
-                            golden: golden.clone(),
-                            actual: None,
-                            diff: None,
-                            comparison: checked.as_ref().ok().cloned(),
-                            tolerance,
-                            passed: checked.is_ok(),
-                        };
-                        match checked {
-                            Ok(_) if bless && !existed => self.case.blessed += 1,
-                            Ok(_) => {}
-                            Err(e) => {
-                                let e = format!("{e} [{}]", canvas.gpu.info());
-                                self.case.failures.push(e);
-                                let written = |suffix| {
-                                    Some(golden::failure_path(out_dir, &named, suffix))
-                                        .filter(|p| p.exists())
-                                };
-                                shot.actual = written(".actual.png");
-                                shot.diff = written(".diff.png");
-                                shot.comparison = image::open(&golden).ok().and_then(|g| {
-                                    golden::compare(&img, &g.into_rgba8(), &tolerance)
-                                        .ok()
-                                        .map(|(c, _)| c)
-                                });
-                            }
-                        }
-                        self.case.shots.push(shot);
-                    }
-                    Cue::Failure(e) | Cue::Error(e) => self.case.failures.push(e.to_string()),
-                    Cue::Effect(effect) => {
-                        (self.trace)(Step::Effect(effect));
-                        match effect {
-                            // q stops the timeline: nothing after it runs.
-                            Effect::Quit => quit = true,
-                            Effect::Reload => {
-                                (self.trace)(Step::Compiling);
-                                session.reload(&mut self.live, &mut self.workspace, None);
-                                (self.trace)(Step::Playing);
-                                let status = &self.live.status;
-                                let errors = status.script_errors.iter();
-                                let errors = errors.chain(&status.shader_errors);
-                                let errors = errors.chain(&status.texture_errors);
-                                let failures = errors.map(|e| format!("v: {e}"));
-                                self.case.failures.extend(failures);
-                            }
-                            // F12: the frame of that moment, captions included, as the window.
-                            Effect::Screenshot => {
-                                let n = self.case.saved.len() + 1;
-                                let path = out.join(crate::session::f12_name(n));
-                                let saved = std::fs::create_dir_all(&out)
-                                    .map_err(|e| format!("{}: {e}", out.display()))
-                                    .and_then(|()| canvas.frame(&now, &lines))
-                                    .and_then(|img| {
-                                        Frame::Color(img).save(&path).map_err(|e| e.to_string())
-                                    });
-                                match saved {
-                                    Ok(()) => self.case.saved.push(path),
-                                    Err(e) => self.case.failures.push(format!("F12: {e}")),
-                                }
-                            }
-                            // The HUD, the checklist and recording are the window's.
-                            Effect::ToggleHud
-                            | Effect::ToggleChecklist
-                            | Effect::Record
-                            | Effect::None => {}
-                        }
-                    }
-                }
-            }
-        }
-        if self.case.screenshots == 0 && session.player().asserts_run() == 0 {
-            return Err(format!(
-                "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
-                script.display()
-            ));
-        }
-        Ok(())
     }
 }
 

@@ -4,7 +4,6 @@
 
 use super::{failed, open_workspace, scene_from, textures, usage, Failure, SceneOptions};
 use crate::capture::record::{self, Sink, Writer};
-use crate::script::player::Cue;
 use crate::session::record::Take;
 use crate::session::{Canvas, Session};
 use std::path::{Path, PathBuf};
@@ -71,7 +70,6 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
         frames,
         stills,
     };
-    let mut reported = Vec::new();
     let started = std::time::Instant::now();
     let recorded = session
         .record(
@@ -81,15 +79,8 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
                 bar.set_length(expected as u64);
                 bar.set_position(done as u64);
             },
-            &mut |cue| {
-                if let Cue::Failure(e) | Cue::Error(e) = &cue {
-                    let line = e.to_string();
-                    if !reported.contains(&line) {
-                        bar.suspend(|| eprintln!("{line}"));
-                        reported.push(line);
-                    }
-                }
-            },
+            // Each line once: the session leaves out the ones it has reported.
+            &mut |e| bar.suspend(|| eprintln!("{e}")),
         )
         .map_err(usage)?;
     bar.finish_and_clear();

@@ -6,8 +6,8 @@ use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
 use crate::gpu::headless::Headless;
 use crate::render::{Kind, Output};
 use crate::scene::{Scene, View};
-use crate::script::player::Cue;
-use crate::session::{Canvas, Session};
+use crate::script::ScriptError;
+use crate::session::{Canvas, Frames, Session};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -54,14 +54,17 @@ fn check_extension(path: &Path, aov: Output) -> Result<(), Failure> {
 }
 
 /// Plays the session's timeline to `t` seconds; its errors go to stderr (each event that
-/// fails changes nothing).
+/// fails changes nothing), and q stops it there. A shot has one frame, `-o`: the
+/// timeline's stills and F12 frames are `relief record`'s and `relief test`'s.
 fn play_to(session: &mut Session, t: f64) {
-    session.play_to(t, &mut |_, cue| {
-        if let Cue::Failure(e) | Cue::Error(e) = cue {
+    struct Stderr;
+    impl Frames for Stderr {
+        fn error(&mut self, e: &ScriptError) {
             eprintln!("{e}");
         }
-        true
-    });
+    }
+    // Played::Stopped comes only from a still or an F12 frame, which a shot does not take.
+    let _ = session.play_on(t, &mut Stderr);
 }
 
 /// What a shot drew with, handed back so that the caller decides when the GL context goes:

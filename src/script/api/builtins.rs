@@ -114,6 +114,15 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
         slot: slot.clone(),
         rec: rec.clone(),
     };
+    scene_calls(engine, &calls);
+    mouse_calls(engine, &calls);
+    timeline_calls(engine, &calls);
+    script_calls(engine, &calls);
+    renderer_calls(engine, &calls);
+}
+
+/// press, set, get and camera: the scene now inside a closure, or at their time.
+fn scene_calls(engine: &mut Engine, calls: &Calls) {
     let c = calls.clone();
     engine.register_fn("press", move |ctx: NativeCallContext, key: &str| -> Res<()> {
         let k = Key::parse(key)
@@ -182,7 +191,10 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
             c.now_or_later(ctx.call_position(), now, Action::Camera(theta, phi, dist))
         },
     );
-    // Mouse input becomes the commands the window makes of it.
+}
+
+/// drag and click: mouse input, as the commands the window makes of it.
+fn mouse_calls(engine: &mut Engine, calls: &Calls) {
     let mouse = |c: &Calls, pos: Position, commands: Vec<Command>| -> Res<()> {
         let now = |s: &mut CallState| {
             for command in commands.clone() {
@@ -223,6 +235,10 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
             mouse(&c, ctx.call_position(), commands)
         },
     );
+}
+
+/// at, wait, tween, caption and screenshot: the timeline's events.
+fn timeline_calls(engine: &mut Engine, calls: &Calls) {
     let c = calls.clone();
     engine.register_fn("at", move |ctx: NativeCallContext, t: Dynamic, f: FnPtr| -> Res<()> {
         let t = seconds("at", &t)?;
@@ -283,6 +299,10 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
             c.screenshot(ctx.call_position(), name, Some(tol))
         },
     );
+}
+
+/// tolerance, size, requirement and camera_path: what the script declares of itself.
+fn script_calls(engine: &mut Engine, calls: &Calls) {
     let c = calls.clone();
     engine.register_fn("tolerance", move |map: Map| -> Res<()> {
         let mut t = c.timeline(|tl| Ok(tl.tolerance))?;
@@ -339,6 +359,10 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
     engine.register_fn("camera_path", move |keys: rhai::Array, options: Map| {
         c.camera_path(keys, Some(options))
     });
+}
+
+/// probe, height and assert: questions to the renderer, and the checks on its answers.
+fn renderer_calls(engine: &mut Engine, calls: &Calls) {
     let c = calls.clone();
     engine.register_fn("probe", move |px: Dynamic, py: Dynamic| -> Res<Map> {
         let (px, py) = (number(&px)?, number(&py)?);
@@ -362,7 +386,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
             c.assert(ctx.call_position(), cond, message.to_string())
         },
     );
-    let c = calls;
+    let c = calls.clone();
     engine.register_fn("assert", move |ctx: NativeCallContext, cond: bool| {
         c.assert(ctx.call_position(), cond, "assertion failed".to_string())
     });

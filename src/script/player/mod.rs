@@ -218,7 +218,13 @@ impl Player {
             )));
             return Some(cues);
         }
-        self.fire(set, scene, script, event.action, event.pos, &mut cues, host);
+        let mut to = Firing {
+            set,
+            scene,
+            cues: &mut cues,
+            host,
+        };
+        self.fire(&mut to, script, event.action, event.pos);
         Some(cues)
     }
 
@@ -244,67 +250,52 @@ impl Player {
         set.set_value("time", scene.time);
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn fire(
-        &mut self,
-        set: &ScriptSet,
-        scene: &mut Scene,
-        script: usize,
-        action: Action,
-        pos: Position,
-        cues: &mut Vec<Cue>,
-        host: Option<&mut dyn Host>,
-    ) {
+    /// Fires one event of script number `script`: what it changes goes into `to.scene`, and
+    /// what it asks of the caller into `to.cues`.
+    fn fire(&mut self, to: &mut Firing<'_, '_>, script: usize, action: Action, pos: Position) {
+        let set = to.set;
         let Some(s) = set.scripts.get(script) else {
             return;
         };
         let error = |message: String| Cue::Error(position_error(&s.file, pos, message));
+        let effects = |effects: Vec<Effect>| {
+            effects
+                .into_iter()
+                .filter(|e| *e != Effect::None)
+                .map(Cue::Effect)
+        };
         match action {
-            Action::Key(key) => match set.press_with(key, scene, host) {
-                Ok(effects) => cues.extend(
-                    effects
-                        .into_iter()
-                        .filter(|e| *e != Effect::None)
-                        .map(Cue::Effect),
-                ),
-                Err(e) => cues.push(Cue::Error(e)),
+            Action::Key(key) => match set.press_with(key, to.scene, to.host.take()) {
+                Ok(done) => to.cues.extend(effects(done)),
+                Err(e) => to.cues.push(Cue::Error(e)),
             },
             Action::Commands(commands) => {
-                for c in commands {
-                    let effect = scene.apply(c);
-                    if effect != Effect::None {
-                        cues.push(Cue::Effect(effect));
-                    }
-                }
+                let done = commands.into_iter().map(|c| to.scene.apply(c)).collect();
+                to.cues.extend(effects(done));
             }
             Action::Set(name, value) => {
-                if let Err(e) = scene.set(&name, value) {
-                    cues.push(error(format!("set: {e}")));
+                if let Err(e) = to.scene.set(&name, value) {
+                    to.cues.push(error(format!("set: {e}")));
                 }
             }
             Action::Camera(theta, phi, dist) => {
-                let mut next = scene.clone();
-                for (name, v) in [
+                let mut next = to.scene.clone();
+                let applied = [
                     ("camera_theta", theta),
                     ("camera_phi", phi),
                     ("camera_dist", dist),
-                ] {
-                    if let Err(e) = next.set(name, Value::Float(v)) {
-                        cues.push(error(format!("camera: {e}")));
-                        return;
-                    }
+                ]
+                .into_iter()
+                .try_for_each(|(name, v)| next.set(name, Value::Float(v)));
+                match applied {
+                    Ok(()) => *to.scene = next,
+                    Err(e) => to.cues.push(error(format!("camera: {e}"))),
                 }
-                *scene = next;
             }
-            Action::Call(f) => match s.call(&f, scene, host) {
+            Action::Call(f) => match s.call(&f, to.scene, to.host.take()) {
                 Ok(done) => {
                     self.asserts += done.asserts;
-                    cues.extend(
-                        done.effects
-                            .into_iter()
-                            .filter(|e| *e != Effect::None)
-                            .map(Cue::Effect),
-                    );
+                    to.cues.extend(effects(done.effects));
                     for (offset, action, pos) in done.actions {
                         if offset > 0.0 || matches!(action, Action::Call(_)) {
                             // Closures run as events of their own (at this instant for
@@ -312,41 +303,40 @@ impl Player {
                             let t = on_grid(self.now + offset);
                             self.insert(script, Event { t, action, pos });
                         } else {
-                            self.fire(set, scene, script, action, pos, cues, None);
+                            self.fire(to, script, action, pos);
                         }
                     }
                 }
-                Err(e) => cues.push(Cue::Error(e)),
+                Err(e) => to.cues.push(Cue::Error(e)),
             },
             Action::Tween {
                 name,
-                to,
+                to: target,
                 duration,
                 easing,
             } => {
-                let from = match scene.get(&name) {
+                let from = match to.scene.get(&name) {
                     Ok(Value::Float(from)) => from,
                     Ok(Value::Int(from)) => from as f64,
                     Ok(other) => {
                         let why = format!("tween({name:?}): the property is {other}, not a number");
-                        cues.push(error(why));
+                        to.cues.push(error(why));
                         return;
                     }
                     Err(e) => {
-                        cues.push(error(format!("tween: {e}")));
+                        to.cues.push(error(format!("tween: {e}")));
                         return;
                     }
                 };
-                let start = self.now;
                 let tween = ActiveTween {
                     name,
                     from,
-                    to,
-                    start,
+                    to: target,
+                    start: self.now,
                     duration,
                     easing,
                 };
-                self.start_tween(tween, scene);
+                self.start_tween(tween, to.scene);
             }
             Action::Caption { text, duration } => {
                 self.end = self.end.max(self.now + duration);
@@ -356,14 +346,15 @@ impl Player {
                     duration,
                 })
             }
-            Action::Screenshot { name, tolerance } => cues.push(Cue::Screenshot {
+            Action::Screenshot { name, tolerance } => to.cues.push(Cue::Screenshot {
                 file: s.file.clone(),
                 name,
                 tolerance,
             }),
             Action::Fail(message) => {
                 self.asserts += 1;
-                cues.push(Cue::Failure(position_error(&s.file, pos, message)))
+                to.cues
+                    .push(Cue::Failure(position_error(&s.file, pos, message)))
             }
         }
     }
@@ -398,6 +389,15 @@ fn apply_tweens(tweens: &mut Vec<ActiveTween>, now: f64, scene: &mut Scene) {
         };
         scene.set(&tw.name, value).is_ok() && !done
     });
+}
+
+/// What an event fires into: the scripts, the scene it changes, the cues it leaves, and the
+/// renderer its first key or closure may ask (`probe()`; the ones it fires in turn get none).
+struct Firing<'a, 'h> {
+    set: &'a ScriptSet,
+    scene: &'a mut Scene,
+    cues: &'a mut Vec<Cue>,
+    host: Option<&'h mut dyn Host>,
 }
 
 fn reborrow<'a>(host: &'a mut Option<&mut dyn Host>) -> Option<&'a mut dyn Host> {

@@ -1,0 +1,233 @@
+//! What a timeline cue means, the same in every mode (ARCHITECTURE.md, "One session"):
+//!
+//! - `screenshot(name)`: the frame of the moment its event fired, handed to
+//!   [`Frames::still`];
+//! - F12 pressed by a script: that moment's frame under the session's next `relief-NNN.png`
+//!   name, handed to [`Frames::f12`] (the window's own F12 key takes the same names);
+//! - an assert that did not hold, or an event that could not run (its change was not made):
+//!   [`Frames::error`], each distinct line once per script set, and the timeline goes on;
+//! - q: the timeline stops and nothing after it runs ([`Played::Quit`]);
+//! - v: playing stops there, so that the mode re-reads the workspace before what follows
+//!   ([`Played::Reload`]; the mode calls [`Session::reload`] and plays on);
+//! - F1, F2 and F9: the window's panels and recording, which other modes have not.
+//!
+//! A mode implements [`Frames`] to say only where those frames and lines go.
+
+use super::{canvas, Session};
+use crate::capture::host::RenderHost;
+use crate::gpu::Gpu;
+use crate::scene::{Effect, Scene};
+use crate::script::player::Cue;
+use crate::script::ScriptError;
+use crate::tolerance::Tolerance;
+use image::RgbaImage;
+
+/// Where a mode puts what the timeline asks for. Every method but `error` does nothing
+/// unless the mode has a place for it.
+pub trait Frames {
+    /// `screenshot(name)` fired; `moment` takes its frame. An Err (a still that cannot be
+    /// written) stops the play, and [`Session::play`] returns it.
+    fn still(
+        &mut self,
+        moment: &mut Moment,
+        name: &str,
+        tolerance: &Tolerance,
+    ) -> Result<(), String> {
+        let _ = (moment, name, tolerance);
+        Ok(())
+    }
+
+    /// A script pressed F12; `name` is the session's next `relief-NNN.png`. An Err stops the
+    /// play as for `still`.
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+        let _ = (moment, name);
+        Ok(())
+    }
+
+    /// Whether `name` is taken where F12's frames go (the window does not overwrite an
+    /// earlier session's shots; the session then counts on to the next free name).
+    fn taken(&self, name: &str) -> bool {
+        let _ = name;
+        false
+    }
+
+    /// An assert that did not hold or an event that failed, each distinct line once.
+    fn error(&mut self, e: &ScriptError);
+
+    /// A key effect beyond the scene, told before the session acts on it (the window opens
+    /// its panels and recording on F1, F2 and F9; the test runner traces it).
+    fn effect(&mut self, effect: Effect) {
+        let _ = effect;
+    }
+}
+
+/// Why [`Session::play`] returned.
+#[derive(Debug, PartialEq)]
+pub enum Played {
+    /// The timeline reached the time asked for.
+    Reached,
+    /// A script pressed q: nothing after it runs.
+    Quit,
+    /// A script pressed v: re-read the workspace ([`Session::reload`]), then play on.
+    Reload,
+    /// A frame could not go where the mode puts it; the play stopped there.
+    Stopped(String),
+}
+
+/// A cue's moment: the scene and the captions as its event fired (not as later events of the
+/// same step leave them), and the canvas to take that moment's frame.
+pub struct Moment<'a> {
+    pub scene: &'a Scene,
+    pub captions: &'a [&'a str],
+    canvas: Option<canvas::CanvasParts<'a>>,
+}
+
+impl Moment<'_> {
+    /// The frame of this moment, captions included (what a `screenshot(name)` shows).
+    pub fn frame(&mut self) -> Result<RgbaImage, String> {
+        match &mut self.canvas {
+            Some((gpu, renderer, textures, views)) => {
+                canvas::color_frame(gpu, renderer, textures, views, self.scene, self.captions)
+            }
+            None => Err("a screenshot needs a renderer".into()),
+        }
+    }
+
+    /// The context the frame is drawn with (a failure's line names its renderer).
+    pub fn gpu(&self) -> Option<&Gpu> {
+        self.canvas.as_ref().map(|(gpu, ..)| &**gpu)
+    }
+}
+
+/// What one cue leaves the session to do.
+enum Next {
+    Go,
+    Stop(Played),
+}
+
+impl Session {
+    /// Plays the timeline on to `t` seconds; each cue means what this module's header says,
+    /// and its frames and lines go to `frames`. Stops early on q, v, or a frame that could not
+    /// go where `frames` puts it; the next call goes on from the event after it.
+    pub fn play(&mut self, t: f64, frames: &mut dyn Frames) -> Played {
+        let Session {
+            scene,
+            scripts,
+            player,
+            canvas,
+            shots,
+            reported,
+            ..
+        } = self;
+        let scripts: &crate::script::ScriptSet = scripts;
+        let mut stopped = None;
+        let mut on_cue = |mut moment: Moment, cue: Cue| {
+            // Once stopped, the rest of the event's cues are dropped: nothing after q runs.
+            if stopped.is_some() {
+                return false;
+            }
+            let next = match cue {
+                Cue::Screenshot {
+                    name, tolerance, ..
+                } => to_next(frames.still(&mut moment, &name, &tolerance)),
+                Cue::Failure(e) | Cue::Error(e) => {
+                    if reported.insert(e.to_string()) {
+                        frames.error(&e);
+                    }
+                    Next::Go
+                }
+                Cue::Effect(effect) => {
+                    frames.effect(effect);
+                    match effect {
+                        Effect::Quit => Next::Stop(Played::Quit),
+                        Effect::Reload => Next::Stop(Played::Reload),
+                        Effect::Screenshot => {
+                            let name = next_f12(shots, &|n| frames.taken(n));
+                            to_next(frames.f12(&mut moment, &name))
+                        }
+                        Effect::ToggleHud
+                        | Effect::ToggleChecklist
+                        | Effect::Record
+                        | Effect::None => Next::Go,
+                    }
+                }
+            };
+            match next {
+                Next::Go => true,
+                Next::Stop(why) => {
+                    stopped = Some(why);
+                    false
+                }
+            }
+        };
+        let going = match canvas {
+            None => player.advance_each(scripts, scene, t, None, &mut |now, captions, cue| {
+                let moment = Moment {
+                    scene: now,
+                    captions,
+                    canvas: None,
+                };
+                on_cue(moment, cue)
+            }),
+            Some(canvas) => {
+                let (gpu, renderer, textures, views) = canvas.parts();
+                let mut host = RenderHost::new(gpu, renderer, scripts, textures);
+                player.advance_each(
+                    scripts,
+                    scene,
+                    t,
+                    Some(&mut host),
+                    &mut |now, captions, cue| {
+                        let moment = Moment {
+                            scene: now,
+                            captions,
+                            canvas: Some((gpu, renderer, textures, &mut *views)),
+                        };
+                        on_cue(moment, cue)
+                    },
+                )
+            }
+        };
+        match stopped {
+            Some(why) => why,
+            None => {
+                debug_assert!(going, "the player stops only when a cue says so");
+                Played::Reached
+            }
+        }
+    }
+
+    /// [`Session::play`] for a mode that reads the workspace once (`shot`, `record`): v
+    /// changes nothing there, and the play goes on to `t`.
+    pub fn play_on(&mut self, t: f64, frames: &mut dyn Frames) -> Played {
+        loop {
+            match self.play(t, frames) {
+                Played::Reload => {}
+                played => return played,
+            }
+        }
+    }
+
+    /// The session's next F12 name that `taken` does not refuse: the window's own F12 key
+    /// counts on from the timeline's, and the other way round.
+    pub fn next_f12(&mut self, taken: &dyn Fn(&str) -> bool) -> String {
+        next_f12(&mut self.shots, taken)
+    }
+}
+
+fn next_f12(shots: &mut usize, taken: &dyn Fn(&str) -> bool) -> String {
+    loop {
+        *shots += 1;
+        let name = super::f12_name(*shots);
+        if !taken(&name) {
+            return name;
+        }
+    }
+}
+
+fn to_next(result: Result<(), String>) -> Next {
+    match result {
+        Ok(()) => Next::Go,
+        Err(e) => Next::Stop(Played::Stopped(e)),
+    }
+}

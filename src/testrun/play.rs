@@ -1,0 +1,182 @@
+//! One script's session as the runner plays it: the timeline to its end, each
+//! `screenshot(name)` compared with its golden, F12's frames saved into the output folder,
+//! the failures and errors kept with their lines, and `v` re-reading the workspace before
+//! what follows (the session says what each cue means: `session::cues`).
+
+use super::{golden_dir, Case, Options, Shot, Step};
+use crate::capture::golden;
+use crate::capture::record::MAX_UNTIL_END;
+use crate::capture::Frame;
+use crate::live::Live;
+use crate::scene::Effect;
+use crate::script::ScriptError;
+use crate::session::{Frames, Moment, Played, Session};
+use crate::tolerance::Tolerance;
+use crate::workspace::Workspace;
+use std::path::{Path, PathBuf};
+
+pub(super) struct Play<'a> {
+    pub script: &'a Path,
+    pub case: &'a mut Case,
+    pub opts: &'a Options,
+    pub workspace: Workspace,
+    pub live: Live,
+    pub trace: &'a mut dyn FnMut(Step),
+}
+
+impl Play<'_> {
+    pub fn run(self, session: &mut Session) -> Result<(), String> {
+        let Play {
+            script,
+            case,
+            opts,
+            mut workspace,
+            mut live,
+            trace,
+        } = self;
+        let stem = script
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let mut checks = Checks {
+            script,
+            goldens: golden_dir(script),
+            out: opts.out_dir.join(&stem),
+            stem,
+            opts,
+            case,
+            trace,
+            taken: Vec::new(),
+        };
+        // Until the timeline ends, as it plays: closures may schedule past the first end.
+        while !session.player().finished() {
+            if session.player().now() > MAX_UNTIL_END {
+                return Err(format!(
+                    "{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)",
+                    script.display()
+                ));
+            }
+            match session.play(session.player().end(), &mut checks) {
+                Played::Reached => {}
+                Played::Quit => break,
+                Played::Reload => checks.reload(session, &mut live, &mut workspace),
+                Played::Stopped(e) => return Err(e),
+            }
+        }
+        if checks.case.screenshots == 0 && session.player().asserts_run() == 0 {
+            return Err(format!(
+                "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
+                script.display()
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Where a test script's frames and lines go.
+struct Checks<'a> {
+    script: &'a Path,
+    goldens: PathBuf,
+    stem: String,
+    /// The script's output folder: failure images and F12's frames.
+    out: PathBuf,
+    opts: &'a Options,
+    case: &'a mut Case,
+    trace: &'a mut dyn FnMut(Step),
+    /// The screenshot names taken so far (each name once per run).
+    taken: Vec<String>,
+}
+
+impl Checks<'_> {
+    /// `v`: the workspace re-read, its errors failures of the script.
+    fn reload(&mut self, session: &mut Session, live: &mut Live, workspace: &mut Workspace) {
+        (self.trace)(Step::Compiling);
+        session.reload(live, workspace, None);
+        (self.trace)(Step::Playing);
+        let status = &live.status;
+        let errors = status.script_errors.iter();
+        let errors = errors.chain(&status.shader_errors);
+        let errors = errors.chain(&status.texture_errors);
+        self.case.failures.extend(errors.map(|e| format!("v: {e}")));
+    }
+}
+
+impl Frames for Checks<'_> {
+    fn still(
+        &mut self,
+        moment: &mut Moment,
+        name: &str,
+        tolerance: &Tolerance,
+    ) -> Result<(), String> {
+        if self.taken.iter().any(|n| n == name) {
+            self.case.failures.push(format!(
+                "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
+                self.script.display()
+            ));
+            return Ok(());
+        }
+        self.taken.push(name.to_string());
+        (self.trace)(Step::Screenshot(name));
+        self.case.screenshots += 1;
+        let img = moment.frame()?;
+        let golden = self.goldens.join(format!("{name}.png"));
+        let existed = golden.exists();
+        let named = format!("{}/{name}", self.stem);
+        let (bless, out_dir) = (self.opts.bless, &self.opts.out_dir);
+        let checked = golden::check(&img, &golden, &named, tolerance, bless, out_dir);
+        let mut shot = Shot {
+            name: name.to_string(),
+            golden: golden.clone(),
+            actual: None,
+            diff: None,
+            comparison: checked.as_ref().ok().cloned(),
+            tolerance: *tolerance,
+            passed: checked.is_ok(),
+        };
+        match checked {
+            Ok(_) if bless && !existed => self.case.blessed += 1,
+            Ok(_) => {}
+            Err(e) => {
+                let renderer = moment
+                    .gpu()
+                    .map(|g| g.info().to_string())
+                    .unwrap_or_default();
+                self.case.failures.push(format!("{e} [{renderer}]"));
+                let written = |suffix| {
+                    Some(golden::failure_path(out_dir, &named, suffix)).filter(|p| p.exists())
+                };
+                shot.actual = written(".actual.png");
+                shot.diff = written(".diff.png");
+                shot.comparison = image::open(&golden).ok().and_then(|g| {
+                    golden::compare(&img, &g.into_rgba8(), tolerance)
+                        .ok()
+                        .map(|(c, _)| c)
+                });
+            }
+        }
+        self.case.shots.push(shot);
+        Ok(())
+    }
+
+    /// F12: the frame of that moment, captions included, as the window saves it.
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+        let path = self.out.join(name);
+        let saved = std::fs::create_dir_all(&self.out)
+            .map_err(|e| format!("{}: {e}", self.out.display()))
+            .and_then(|()| moment.frame())
+            .and_then(|img| Frame::Color(img).save(&path).map_err(|e| e.to_string()));
+        match saved {
+            Ok(()) => self.case.saved.push(path),
+            Err(e) => self.case.failures.push(format!("F12: {e}")),
+        }
+        Ok(())
+    }
+
+    fn error(&mut self, e: &ScriptError) {
+        self.case.failures.push(e.to_string());
+    }
+
+    fn effect(&mut self, effect: Effect) {
+        (self.trace)(Step::Effect(effect));
+    }
+}
