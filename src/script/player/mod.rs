@@ -5,8 +5,8 @@
 //! whatever steps were taken to get there, so recordings do not depend on the frame rate.
 
 use super::api::Host;
-use super::timeline::{Action, ActiveCaption, ActiveTween, CameraPath, Event};
-use super::{position_error, ScriptError, ScriptSet};
+use super::timeline::{Action, ActiveCaption, ActiveTween, CameraPath, Easing, Event};
+use super::{position_error, Called, ScriptError, ScriptSet};
 use crate::scene::camera::{PHI_MAX, PHI_MIN};
 use crate::scene::props::Value;
 use crate::scene::{Command, Effect, Scene};
@@ -293,20 +293,7 @@ impl Player {
                 }
             }
             Action::Call(f) => match s.call(&f, to.scene, to.host.take()) {
-                Ok(done) => {
-                    self.asserts += done.asserts;
-                    to.cues.extend(effects(done.effects));
-                    for (offset, action, pos) in done.actions {
-                        if offset > 0.0 || matches!(action, Action::Call(_)) {
-                            // Closures run as events of their own (at this instant for
-                            // at(0, f)), never nested inside this one.
-                            let t = on_grid(self.now + offset);
-                            self.insert(script, Event { t, action, pos });
-                        } else {
-                            self.fire(to, script, action, pos);
-                        }
-                    }
-                }
+                Ok(done) => self.called(to, script, done),
                 Err(e) => to.cues.push(Cue::Error(e)),
             },
             Action::Tween {
@@ -315,28 +302,9 @@ impl Player {
                 duration,
                 easing,
             } => {
-                let from = match to.scene.get(&name) {
-                    Ok(Value::Float(from)) => from,
-                    Ok(Value::Int(from)) => from as f64,
-                    Ok(other) => {
-                        let why = format!("tween({name:?}): the property is {other}, not a number");
-                        to.cues.push(error(why));
-                        return;
-                    }
-                    Err(e) => {
-                        to.cues.push(error(format!("tween: {e}")));
-                        return;
-                    }
-                };
-                let tween = ActiveTween {
-                    name,
-                    from,
-                    to: target,
-                    start: self.now,
-                    duration,
-                    easing,
-                };
-                self.start_tween(tween, to.scene);
+                if let Err(why) = self.tween(to.scene, name, target, duration, easing) {
+                    to.cues.push(error(why));
+                }
             }
             Action::Caption { text, duration } => {
                 self.end = self.end.max(self.now + duration);
@@ -357,6 +325,59 @@ impl Player {
                     .push(Cue::Failure(position_error(&s.file, pos, message)))
             }
         }
+    }
+
+    /// What a closure did: its effects become cues, what it scheduled goes among the pending
+    /// events, and its timeline calls for now fire at once.
+    fn called(&mut self, to: &mut Firing<'_, '_>, script: usize, done: Called) {
+        self.asserts += done.asserts;
+        to.cues.extend(
+            done.effects
+                .into_iter()
+                .filter(|e| *e != Effect::None)
+                .map(Cue::Effect),
+        );
+        for (offset, action, pos) in done.actions {
+            if offset > 0.0 || matches!(action, Action::Call(_)) {
+                // Closures run as events of their own (at this instant for at(0, f)), never
+                // nested inside this one.
+                let t = on_grid(self.now + offset);
+                self.insert(script, Event { t, action, pos });
+            } else {
+                self.fire(to, script, action, pos);
+            }
+        }
+    }
+
+    /// `tween(name, to, duration, easing)` from the property's value now.
+    fn tween(
+        &mut self,
+        scene: &mut Scene,
+        name: String,
+        to: f64,
+        duration: f64,
+        easing: Easing,
+    ) -> Result<(), String> {
+        let from = match scene.get(&name) {
+            Ok(Value::Float(from)) => from,
+            Ok(Value::Int(from)) => from as f64,
+            Ok(other) => {
+                return Err(format!(
+                    "tween({name:?}): the property is {other}, not a number"
+                ))
+            }
+            Err(e) => return Err(format!("tween: {e}")),
+        };
+        let tween = ActiveTween {
+            name,
+            from,
+            to,
+            start: self.now,
+            duration,
+            easing,
+        };
+        self.start_tween(tween, scene);
+        Ok(())
     }
 
     fn start_tween(&mut self, tween: ActiveTween, scene: &mut Scene) {
