@@ -173,9 +173,7 @@ fn main() {
         let _ = std::fs::remove_dir_all(&out);
         std::fs::create_dir_all(&out).expect("out dir");
         stamp(&dir, &names);
-        // The same software-rendering defaults as relief's main, for every run alike.
         cmd.current_dir(&dir)
-            .env("GALLIVM_PERF", "no_opt")
             .env_remove("RELIEF_HEADLESS")
             .stdout(std::process::Stdio::null());
         let cpu = children_cpu();

@@ -175,9 +175,6 @@ export DISPLAY=":$n"
 export WINEPREFIX=$WORK/prefix WINEARCH=win64 WINEDEBUG=-all,err+module
 # No Mono or Gecko install dialogs: relief needs neither.
 export WINEDLLOVERRIDES="mscoree,mshtml="
-# llvmpipe reads GALLIVM_PERF from the Unix environment, which the exe's own default (see
-# docs/performance.md) does not reach under Wine; set it here so frames match goldens.
-export GALLIVM_PERF=${GALLIVM_PERF:-no_opt}
 # A prefix made by this Wine is reused; another Wine's is made anew.
 stamp="$("$WINE" --version 2>/dev/null || echo unknown)"
 if [ "$(cat "$WORK/prefix.stamp" 2>/dev/null)" != "$stamp" ]; then
@@ -199,7 +196,9 @@ wrelief() { timeout 300 "$WINE" "$EXE" "$@"; }
 # --- 4. the checks ---------------------------------------------------------------------------
 check_version() {
     local out want
+    # The version from Cargo.toml and the commit build.rs stamped in (docs/windows.md).
     want="relief $(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)"
+    want="$want ($(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown commit))"
     out=$(wrelief --version) || return 1
     echo "    $out"
     [ "$out" = "$want" ] || { echo "    expected \"$want\""; return 1; }

@@ -10,7 +10,8 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(
     name = "relief",
-    version,
+    // The version from Cargo.toml and the commit build.rs found: `relief 0.1.0 (1a2b3c4d5e6f)`.
+    version = concat!(env!("CARGO_PKG_VERSION"), " (", env!("RELIEF_COMMIT"), ")"),
     about = "A live playground for tessellated, displaced surfaces"
 )]
 struct Cli {
@@ -359,19 +360,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
 }
 
-/// Mesa's llvmpipe compiles shaders far faster without LLVM's optimisation passes, and
-/// relief's frames are bound by rasterisation, not shader code: take that default unless the
-/// user chose otherwise. Must run before any thread starts (it edits the environment).
-fn software_rendering_defaults() {
-    if std::env::var_os("GALLIVM_PERF").is_none() {
-        // SAFETY (edition 2021: safe, but documented as unsound with concurrent readers):
-        // called first thing in main, while the process has one thread.
-        std::env::set_var("GALLIVM_PERF", "no_opt");
-    }
-}
-
 fn main() -> ExitCode {
-    software_rendering_defaults();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     std::panic::set_hook(Box::new(|info| {
         eprintln!("relief: internal error (please report): {info}");

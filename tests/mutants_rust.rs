@@ -46,11 +46,9 @@ const MUTANTS: &[Mutant] = &[
 const CONTROL: &str = "e01_default";
 
 /// What the crate's build reads besides Cargo.toml and Cargo.lock: src/, the shaders,
-/// scripts, textures and lab checks it embeds (`include_str!`/`include_bytes!`), the benches its
-/// manifest names, and the cargo config beside it.
-const TREES: &[&str] = &[
-    "src", "shaders", "scripts", "textures", "checks", "benches", ".cargo",
-];
+/// scripts, textures and lab checks it embeds (`include_str!`/`include_bytes!`) and the benches its
+/// manifest names (build.rs is copied on its own).
+const TREES: &[&str] = &["src", "shaders", "scripts", "textures", "checks", "benches"];
 
 /// The empty integration test built beside the binary (see the module comment).
 const UNIFY: &str = "unify_dev_features";

@@ -13,6 +13,26 @@ fn relief_env(args: &[&str], key: &str, value: &str) -> Output {
 }
 
 #[test]
+fn the_version_names_the_release_and_the_commit() {
+    let o = relief_env(&["--version"], "RELIEF_UNUSED", "");
+    assert!(o.status.success());
+    let printed = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    // In a git checkout (CI's clone, a developer's tree), build.rs stamps HEAD's short hash.
+    let head = Command::new("git")
+        .args(["rev-parse", "--short=12", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let commit = head.unwrap_or_else(|| "unknown commit".into());
+    assert_eq!(
+        printed,
+        format!("relief {} ({commit})", env!("CARGO_PKG_VERSION"))
+    );
+}
+
+#[test]
 fn an_old_opengl_is_named_with_its_version() {
     // Mesa can pretend to offer only OpenGL 3.3.
     let dir = temp("old-gl");
