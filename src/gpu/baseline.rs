@@ -31,6 +31,7 @@ pub enum Uniform {
 }
 
 /// Vertex data: interleaved floats, the size of each attribute, and indices if any.
+#[derive(Clone)]
 pub struct Geometry {
     pub data: Vec<f32>,
     pub layout: Vec<i32>,
@@ -38,6 +39,7 @@ pub struct Geometry {
 }
 
 /// Everything the baseline draws, as plain data.
+#[derive(Clone)]
 pub struct Setup {
     /// Each program's (stage, assembled GLSL).
     pub surface: Vec<(Stage, String)>,
@@ -127,6 +129,24 @@ fn stage_enum(stage: Stage) -> u32 {
     }
 }
 
+/// Sets one uniform of `program` (made current).
+///
+/// # Safety
+/// `program` is a linked program of `gl`'s context.
+unsafe fn set_uniform(gl: &glow::Context, program: glow::Program, name: &str, value: Uniform) {
+    gl.use_program(Some(program));
+    let loc = gl.get_uniform_location(program, name);
+    let loc = loc.as_ref();
+    match value {
+        Uniform::F32(v) => gl.uniform_1_f32(loc, v),
+        Uniform::I32(v) => gl.uniform_1_i32(loc, v),
+        Uniform::Vec2(x, y) => gl.uniform_2_f32(loc, x, y),
+        Uniform::Vec3(v) => gl.uniform_3_f32(loc, v.x, v.y, v.z),
+        Uniform::Vec4(v) => gl.uniform_4_f32(loc, v.x, v.y, v.z, v.w),
+        Uniform::Mat4(m) => gl.uniform_matrix_4_f32_slice(loc, false, &m.to_cols_array()),
+    }
+}
+
 /// Uploads `g`; returns its vertex array, its buffers and how many vertices it has.
 unsafe fn upload(
     gl: &glow::Context,
@@ -182,19 +202,7 @@ impl Baseline {
                     Pass::Deco => deco,
                     Pass::DecoWide => deco_wide,
                 };
-                gl.use_program(Some(program));
-                let loc = gl.get_uniform_location(program, name);
-                let loc = loc.as_ref();
-                match *value {
-                    Uniform::F32(v) => gl.uniform_1_f32(loc, v),
-                    Uniform::I32(v) => gl.uniform_1_i32(loc, v),
-                    Uniform::Vec2(x, y) => gl.uniform_2_f32(loc, x, y),
-                    Uniform::Vec3(v) => gl.uniform_3_f32(loc, v.x, v.y, v.z),
-                    Uniform::Vec4(v) => gl.uniform_4_f32(loc, v.x, v.y, v.z, v.w),
-                    Uniform::Mat4(m) => {
-                        gl.uniform_matrix_4_f32_slice(loc, false, &m.to_cols_array())
-                    }
-                }
+                set_uniform(gl, program, name, *value);
             }
             let mut vaos = Vec::new();
             let mut buffers = Vec::new();
@@ -220,6 +228,25 @@ impl Baseline {
                 lights: setup.lights,
             })
         }
+    }
+
+    /// Replaces the surface program with one compiled from `setup.surface` and sets its
+    /// uniforms again: what a save of a surface shader costs a bare program (the floor that
+    /// `cargo bench --bench reload` sets relief's reload against).
+    pub fn rebuild_surface(&mut self, gpu: &Gpu, setup: &Setup) -> Result<(), String> {
+        let gl = &*gpu.gl;
+        let surface = compile(gl, &setup.surface)?;
+        // SAFETY: the old program is this baseline's own; the new one was linked just above.
+        unsafe {
+            gl.delete_program(self.surface);
+            for (pass, name, value) in &setup.uniforms {
+                if *pass == Pass::Surface {
+                    set_uniform(gl, surface, name, *value);
+                }
+            }
+        }
+        self.surface = surface;
+        Ok(())
     }
 
     /// Draws one frame: the surface patch, the box, the axes and the two light spheres.
