@@ -4,8 +4,11 @@
 //! defaults embedded in the binary stand in, so an installed relief runs anywhere.
 //! `relief init DIR` writes those defaults out for editing.
 
+mod shaders;
+
+pub use shaders::DefaultShaders;
+
 use crate::script::{ScriptError, ScriptSet};
-use crate::shader_pp::{Loader, PpError};
 use crate::textures::{self, TextureError, TextureImage};
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
@@ -13,20 +16,23 @@ use std::sync::Arc;
 
 /// The default shader files, embedded at build time from the repo's own shaders/.
 pub const SHADERS: &[(&str, &str)] = &[
-    ("surface.vert", include_str!("../shaders/surface.vert")),
-    ("surface.tesc", include_str!("../shaders/surface.tesc")),
-    ("surface.tese", include_str!("../shaders/surface.tese")),
-    ("surface.frag", include_str!("../shaders/surface.frag")),
+    ("surface.vert", include_str!("../../shaders/surface.vert")),
+    ("surface.tesc", include_str!("../../shaders/surface.tesc")),
+    ("surface.tese", include_str!("../../shaders/surface.tese")),
+    ("surface.frag", include_str!("../../shaders/surface.frag")),
     (
         "surface_common.glsl",
-        include_str!("../shaders/surface_common.glsl"),
+        include_str!("../../shaders/surface_common.glsl"),
     ),
-    ("lighting.glsl", include_str!("../shaders/lighting.glsl")),
-    ("deco.vert", include_str!("../shaders/deco.vert")),
-    ("deco.frag", include_str!("../shaders/deco.frag")),
-    ("deco_wide.geom", include_str!("../shaders/deco_wide.geom")),
-    ("heat.geom", include_str!("../shaders/heat.geom")),
-    ("heat.frag", include_str!("../shaders/heat.frag")),
+    ("lighting.glsl", include_str!("../../shaders/lighting.glsl")),
+    ("deco.vert", include_str!("../../shaders/deco.vert")),
+    ("deco.frag", include_str!("../../shaders/deco.frag")),
+    (
+        "deco_wide.geom",
+        include_str!("../../shaders/deco_wide.geom"),
+    ),
+    ("heat.geom", include_str!("../../shaders/heat.geom")),
+    ("heat.frag", include_str!("../../shaders/heat.frag")),
 ];
 
 /// Shader files that relief added after workspaces were first made: a workspace from an
@@ -36,7 +42,8 @@ pub const SHADERS: &[(&str, &str)] = &[
 pub const ADDED_SHADERS: &[&str] = &["deco_wide.geom", "heat.geom", "heat.frag"];
 
 /// The default scripts, embedded like the shaders.
-pub const SCRIPTS: &[(&str, &str)] = &[("surfaces.rhai", include_str!("../scripts/surfaces.rhai"))];
+pub const SCRIPTS: &[(&str, &str)] =
+    &[("surfaces.rhai", include_str!("../../scripts/surfaces.rhai"))];
 
 /// The include that the scripts' surfaces become (see [`Workspace::load_scripts`]).
 pub const GENERATED_SURFACES: &str = "surfaces.glsl";
@@ -301,94 +308,10 @@ impl Workspace {
     }
 }
 
-/// See [`Workspace::default_shaders`].
-pub struct DefaultShaders<'a>(&'a Workspace);
-
-impl Loader for DefaultShaders<'_> {
-    fn load(&self, name: &str) -> Result<(String, String), PpError> {
-        if name == GENERATED_SURFACES {
-            return self.0.load(name);
-        }
-        SHADERS
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(n, text)| (text.to_string(), format!("<embedded>/shaders/{n}")))
-            .ok_or_else(|| PpError::Read {
-                file: format!("<embedded>/shaders/{name}"),
-                reason: "no such embedded shader".to_string(),
-            })
-    }
-}
-
-impl Loader for Workspace {
-    fn load(&self, name: &str) -> Result<(String, String), PpError> {
-        if name == GENERATED_SURFACES {
-            return self
-                .generated
-                .clone()
-                .map(|text| (text, "<generated from scripts>".to_string()))
-                .ok_or_else(|| PpError::Read {
-                    file: name.to_string(),
-                    reason: "the scripts were not loaded".to_string(),
-                });
-        }
-        match self.shader_dir() {
-            Some(dir) => {
-                let path = dir.join(name);
-                let shown = display(&path);
-                // An absolute path, a `..` or a link that leaves the workspace.
-                if !crate::confine::within(&path, &self.root) {
-                    return Err(PpError::Read {
-                        file: shown,
-                        reason: "outside the workspace".to_string(),
-                    });
-                }
-                let missing = !path.exists() && ADDED_SHADERS.contains(&name);
-                if missing {
-                    warn_once(&shown);
-                    return self.default_shaders().load(name);
-                }
-                std::fs::read_to_string(&path)
-                    .map(|text| (text, shown.clone()))
-                    .map_err(|e| {
-                        let mut reason = e.to_string();
-                        // A workspace made by an older relief lacks the files added since.
-                        if e.kind() == std::io::ErrorKind::NotFound
-                            && SHADERS.iter().any(|(n, _)| *n == name)
-                        {
-                            reason.push_str(
-                                "; relief ships this file: relief init on the workspace \
-                                 writes the missing defaults and keeps yours",
-                            );
-                        }
-                        PpError::Read {
-                            file: shown,
-                            reason,
-                        }
-                    })
-            }
-            None => self.default_shaders().load(name),
-        }
-    }
-}
-
-/// Says once per process that `shown` (an added shader the workspace lacks) comes from the
-/// embedded defaults.
-fn warn_once(shown: &str) {
-    static WARNED: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
-    let mut warned = WARNED.lock().unwrap_or_else(|e| e.into_inner());
-    if !warned.iter().any(|w| w == shown) {
-        warned.push(shown.to_string());
-        log::warn!(
-            "{shown}: not in this workspace (made by an older relief), using relief's own; \
-             relief init on the workspace writes it and keeps your files"
-        );
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shader_pp::Loader;
 
     fn temp_dir(tag: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("relief-ws-{tag}-{}", std::process::id()));
