@@ -187,6 +187,9 @@ if [ "$(cat "$WORK/prefix.stamp" 2>/dev/null)" != "$stamp" ]; then
 else
     prefix_note="prefix reused"
 fi
+# Wine's own system folder gets the ProcessPrng stub too, so that an exe away from $OUT (the
+# archive layout below, which ships without it: Windows has the real DLL) finds it.
+cp "$OUT/bcryptprimitives.dll" "$WINEPREFIX/drive_c/windows/system32/"
 timed_phase "Xvfb + Wine prefix ($prefix_note)" "$(secs "$t")"
 say "$stamp, DISPLAY=$DISPLAY, WINEPREFIX=$WINEPREFIX, $EXE"
 
@@ -214,14 +217,23 @@ golden_case() {
 }
 
 check_shot() {
-    local dir=$WORK/shot
-    rm -rf "$dir" && mkdir -p "$dir" || return 1
-    # Without an EGL device (as under Wine) relief falls back to WGL on a hidden window by itself.
-    wrelief shot -o "$dir/win.png" || return 1
-    golden_case "$dir" default '// the default scene' "$dir/win.png"
+    local dir=$WORK/shot layout
+    rm -rf "$dir" && mkdir -p "$dir/empty" || return 1
+    # The Windows release archive's layout (dist's relief-<target>.zip: relief.exe, README.md,
+    # LICENSE; docs/ci.md, "Release archives"), from the mingw build, run from an empty folder:
+    # no shaders/, scripts/ or textures/ near it, so the embedded ones draw. Without an EGL
+    # device (as under Wine) relief falls back to WGL on a hidden window by itself.
+    layout=$dir/relief-$TRIPLE
+    mkdir -p "$layout" && cp "$EXE" README.md LICENSE "$layout/" || return 1
+    (cd "$dir/empty" && timeout 300 "$WINE" "$layout/relief.exe" shot -o win.png) || return 1
+    if [ "$(ls "$dir/empty")" != win.png ]; then
+        echo "    the shot left more than win.png in its folder: $(ls "$dir/empty" | tr '\n' ' ')"
+        return 1
+    fi
+    golden_case "$dir" default '// the default scene' "$dir/empty/win.png"
     # The control: a different scene against the same PNG must fail, or the comparison
     # proves nothing.
-    golden_case "$dir" control 'set("function", "sombrero");' "$dir/win.png"
+    golden_case "$dir" control 'set("function", "sombrero");' "$dir/empty/win.png"
     (cd "$dir" && "$LINUX_RELIEF" test default.rhai) | sed 's/^/    /' || return 1
     if (cd "$dir" && "$LINUX_RELIEF" test control.rhai >control.log 2>&1); then
         echo "    the control (another scene) matched the Windows shot too: the comparison is blind"
@@ -373,7 +385,7 @@ check_window() {
 }
 
 check "relief.exe --version" check_version
-check "relief.exe shot = Linux render" check_shot
+check "relief.exe shot from the archive layout, in an empty folder = Linux render" check_shot
 check "relief.exe check (Windows paths)" check_check
 check "relief.exe test (${#SCENES[@]} scenes)" check_test
 check "relief.exe test: a hung workspace times out alone" check_isolation
