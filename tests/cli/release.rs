@@ -1,0 +1,70 @@
+//! A release as a student unpacks it: the binary with README.md and LICENSE in a folder of
+//! their own, as dist lays out the archive (docs/ci.md, "Release archives"), run from an empty
+//! folder with no cargo on the PATH and a HOME of its own. The binary embeds its shaders,
+//! scripts, textures and the lab's checks, so it draws the repository's frame and writes a
+//! workspace. The binary here is the test build's, not dist's release build; the Wine check
+//! (scripts/windows-wine.sh) does the same for relief.exe.
+
+use super::*;
+
+fn unpacked(dir: &Path) -> PathBuf {
+    let folder = dir.join("relief-release");
+    std::fs::create_dir_all(&folder).unwrap();
+    let bin = folder.join("relief");
+    std::fs::copy(env!("CARGO_BIN_EXE_relief"), &bin).unwrap();
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for file in ["README.md", "LICENSE"] {
+        std::fs::copy(repo.join(file), folder.join(file)).unwrap();
+    }
+    bin
+}
+
+fn run_in(bin: &Path, cwd: &Path, home: &Path, args: &[&str]) -> Output {
+    Command::new(bin)
+        .args(args)
+        .current_dir(cwd)
+        .env_clear()
+        .env("PATH", "/usr/bin:/bin")
+        .env("HOME", home)
+        .output()
+        .expect("run the unpacked relief")
+}
+
+#[test]
+fn an_unpacked_release_draws_the_repositorys_frame_from_an_empty_folder() {
+    let dir = temp("release");
+    let bin = unpacked(&dir);
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = run_in(&bin, &empty, &dir, &["shot", "-o", "x.png"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let listed: Vec<_> = std::fs::read_dir(&empty)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        listed,
+        ["x.png"],
+        "the shot writes its PNG and nothing else"
+    );
+    // The same shot in the repository, whose shaders/, scripts/ and textures/ it reads.
+    let repo_png = dir.join("repo.png");
+    let o = relief(&["shot", "-o", repo_png.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read(empty.join("x.png")).unwrap() == std::fs::read(&repo_png).unwrap(),
+        "the embedded files draw the repository's frame"
+    );
+    let o = run_in(&bin, &empty, &dir, &["init", "lab"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for file in ["shaders/surface.frag", "scripts/surfaces.rhai", "textures"] {
+        assert!(empty.join("lab").join(file).exists(), "init wrote {file}");
+    }
+    let o = run_in(&bin, &empty, &dir, &["--version"]);
+    let version = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        version.starts_with(&format!("relief {} (", env!("CARGO_PKG_VERSION"))),
+        "{version}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
