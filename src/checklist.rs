@@ -19,41 +19,7 @@ use std::time::Instant;
 /// The folder of a workspace that the checklist runs.
 pub const CHECKS_DIR: &str = "checks";
 
-/// One requirement as the panel shows it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Item {
-    pub id: String,
-    pub title: String,
-    pub points: f64,
-    pub passed: bool,
-    /// The first failure line of a failing requirement.
-    pub failure: Option<String>,
-}
-
-/// The last complete run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Results {
-    pub items: Vec<Item>,
-    pub earned: f64,
-    pub max: f64,
-    /// Scripts that declare no requirement, with their first failure if they failed.
-    pub unlisted: Vec<(String, Option<String>)>,
-    /// Wall time from the request to the last result.
-    pub seconds: f64,
-}
-
-/// What the panel shows.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct State {
-    /// The latest complete run (kept on screen while the next one goes).
-    pub results: Option<Results>,
-    /// A run in progress: scripts done and scripts in all.
-    pub running: Option<(usize, usize)>,
-    /// Why there is nothing to run, or what stopped the run (one line).
-    pub note: Option<String>,
-    /// Runs finished since start.
-    pub runs: u32,
-}
+pub use crate::panels::{Item, Results, State};
 
 /// A request: its number, and whether the textures changed (the worker then decodes them
 /// again).

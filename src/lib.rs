@@ -15,6 +15,7 @@ pub mod gpu;
 pub mod lab;
 pub mod live;
 pub mod overlay;
+pub mod panels;
 pub mod paths;
 pub mod render;
 pub mod scene;

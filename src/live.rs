@@ -12,22 +12,7 @@ use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// What the user sees of the reload machinery (overlay, title, HUD).
-#[derive(Clone, Debug, Default)]
-pub struct Status {
-    /// Current shader errors, `file:line:col: error: message` each; empty when all is well.
-    pub shader_errors: Vec<String>,
-    /// Texture problems from the last texture reload.
-    pub texture_errors: Vec<String>,
-    /// The script error of the last script reload (the previous surfaces stay).
-    pub script_errors: Vec<String>,
-    pub last_compile_ms: Option<f64>,
-    /// Programs compiled since start (a rebuild of unchanged sources is not counted).
-    pub compiles: u32,
-    pub last_reload: Option<Instant>,
-    /// A save building in the background: what it compiles, and for how long so far.
-    pub compiling: Option<(String, std::time::Duration)>,
-}
+pub use crate::panels::Status;
 
 /// What a batch or a forced reload changed.
 #[derive(Clone, Debug, Default, PartialEq)]

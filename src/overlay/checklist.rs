@@ -2,7 +2,7 @@
 //! points and the first line of its failure, the total, and the run in progress
 //! ([`crate::checklist`] runs them).
 
-use crate::checklist::State;
+use crate::panels::State;
 use egui::{Align2, Color32, RichText};
 
 const PASS: Color32 = Color32::from_rgb(120, 220, 130);

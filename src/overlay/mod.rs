@@ -6,7 +6,7 @@
 mod checklist;
 
 use crate::gpu::Gpu;
-use crate::live::Status;
+use crate::panels::Status;
 use crate::scene::{tess, Scene, TessMode, View};
 use egui::{Align2, Color32, RichText};
 use winit::event::WindowEvent;
@@ -44,7 +44,7 @@ pub struct Figures<'a> {
     pub texture_names: &'a [String],
     pub workspace: &'a str,
     /// The live checklist, once F2 started it.
-    pub checklist: Option<&'a crate::checklist::State>,
+    pub checklist: Option<&'a crate::panels::State>,
 }
 
 impl Overlay {
