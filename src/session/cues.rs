@@ -99,12 +99,6 @@ impl Moment<'_> {
     }
 }
 
-/// What one cue leaves the session to do.
-enum Next {
-    Go,
-    Stop(Played),
-}
-
 impl Session {
     /// Plays the timeline on to `t` seconds; each cue means what this module's header says,
     /// and its frames and lines go to `frames`. Stops early on q, v, or a frame that could not
@@ -126,39 +120,38 @@ impl Session {
             if stopped.is_some() {
                 return false;
             }
-            let next = match cue {
+            // Some: why the play stops here.
+            stopped = match cue {
                 Cue::Screenshot {
                     name, tolerance, ..
-                } => to_next(frames.still(&mut moment, &name, &tolerance)),
+                } => frames
+                    .still(&mut moment, &name, &tolerance)
+                    .err()
+                    .map(Played::Stopped),
                 Cue::Failure(e) | Cue::Error(e) => {
                     if reported.insert(e.to_string()) {
                         frames.error(&e);
                     }
-                    Next::Go
+                    None
                 }
                 Cue::Effect(effect) => {
                     frames.effect(effect);
                     match effect {
-                        Effect::Quit => Next::Stop(Played::Quit),
-                        Effect::Reload => Next::Stop(Played::Reload),
+                        Effect::Quit => Some(Played::Quit),
+                        Effect::Reload => Some(Played::Reload),
                         Effect::Screenshot => {
                             let name = next_f12(shots, &|n| frames.taken(n));
-                            to_next(frames.f12(&mut moment, &name))
+                            frames.f12(&mut moment, &name).err().map(Played::Stopped)
                         }
                         Effect::ToggleHud
                         | Effect::ToggleChecklist
                         | Effect::Record
-                        | Effect::None => Next::Go,
+                        | Effect::None => None,
                     }
                 }
             };
-            match next {
-                Next::Go => true,
-                Next::Stop(why) => {
-                    stopped = Some(why);
-                    false
-                }
-            }
+            // Some: why the play stops here.
+            stopped.is_none()
         };
         let going = match canvas {
             None => player.advance_each(scripts, scene, t, None, &mut |now, captions, cue| {
@@ -222,12 +215,5 @@ fn next_f12(shots: &mut usize, taken: &dyn Fn(&str) -> bool) -> String {
         if !taken(&name) {
             return name;
         }
-    }
-}
-
-fn to_next(result: Result<(), String>) -> Next {
-    match result {
-        Ok(()) => Next::Go,
-        Err(e) => Next::Stop(Played::Stopped(e)),
     }
 }
