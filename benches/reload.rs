@@ -2,7 +2,7 @@
 //! set against the floor: the same edit compiled, linked and drawn by a bare-GL program.
 //!
 //! `cargo bench --bench reload --features bench`. A temp workspace, the real notify watcher,
-//! the real renderer, headless at 900×600 on the default scene. Each of the saves changes the
+//! the real renderer linking what the window links, headless at 900×600 on the default scene. Each of the saves changes the
 //! surface shader (a real recompile) with a constant of a new value in every run, so that
 //! Mesa's disk cache has never seen it; saves are 250 ms apart so each is a lone save, not a
 //! burst. After each, the bare-GL baseline (`relief::gpu::baseline`, the same assembled
@@ -21,7 +21,7 @@ use relief::capture::Offscreen;
 use relief::gpu::baseline::Baseline;
 use relief::gpu::{Framebuffer, PixelFormat, Stage, Target};
 use relief::live::Live;
-use relief::render::Output;
+use relief::render::{Kind, Output};
 use relief::scene::{Command, Scene};
 use relief::workspace::Workspace;
 use std::sync::mpsc;
@@ -45,7 +45,10 @@ fn main() {
     let mut ws = Workspace::open(&dir).unwrap();
     ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (mut off, _) = Offscreen::new(&ws, &[]).unwrap_or_else(|e| panic!("no headless GL: {e}"));
-    let mut live = Live::new(&ws, &off.renderer);
+    // What the window links before a save goes live (the numeric outputs' variant, which
+    // only probes use, links on first use), on the reload's own thread as the window's
+    // `RELIEF_BUILD=inline` path does.
+    let mut live = Live::new(&ws, &off.renderer).linking_now(&Kind::WINDOW);
     let (tx, rx) = mpsc::channel();
     let _watcher = live
         .watch(move |b| {

@@ -185,10 +185,10 @@ fn run(x: &Xvfb, program: Program, state: &State, anchor: Option<&Path>, shot: &
     std::thread::sleep(SETTLE);
     screenshot(&x.display, &id, shot);
     std::thread::sleep(MEASURE);
-    rig::quit(x, &id, &mut child);
-    // Frames from the state's settling on, for MEASURE (rig::frames: the dump's own clock).
+    let last = rig::quit(x, &id, &mut child).duration_since(started);
+    // Frames from the state's settling on, for MEASURE (rig::frames: the dump's clock).
     let skip = ready + SETTLE;
-    let frames = rig::frames(&dump, skip, skip + MEASURE);
+    let frames = rig::frames(&dump, last, skip, skip + MEASURE);
     let _ = std::fs::remove_dir_all(&dump);
     assert!(
         frames.len() >= 20,

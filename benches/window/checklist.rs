@@ -117,11 +117,11 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
         latencies.push(wait("a save").duration_since(saved).as_secs_f64());
     }
     let until = started.elapsed();
-    quit(x, &id, &mut child);
+    let last = quit(x, &id, &mut child).duration_since(started);
     let (idle, checking) = match redraw {
         true => (
-            frames(&dump, idle_from, checking_from),
-            frames(&dump, checking_from, until),
+            frames(&dump, last, idle_from, checking_from),
+            frames(&dump, last, checking_from, until),
         ),
         false => (vec![f64::NAN], vec![f64::NAN]),
     };

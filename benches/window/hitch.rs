@@ -9,11 +9,14 @@
 //! Each path also runs at rest (no timeline), where only save → picture is measured, once
 //! with new sources and once with two sources saved in turn (the disk cache warm).
 //! Printed per path: the median swap-to-swap frame (GALLIUM_HUD), the longest frame within
-//! a second of each save divided by that median (1: a save the window does not feel), and
-//! save → new picture: from the rename to the first time one pixel of the surface, read from
-//! the X server every millisecond or so, shows the new tint.
+//! a second of each save divided by that median, the same for seconds with no save in them
+//! (each redrawing run goes on as long again without saves), the first over the second (1: a
+//! save the window does not feel; the longest of a second's hundred frames is itself about
+//! twice the median here), and save → new picture: from the rename to the first time one
+//! pixel of the surface, read from the X server every millisecond or so, shows the new tint.
+//! `-- --hitch --redrawing` runs only the redrawing paths.
 
-use super::rig::{frames_between, init, quit, relief_env};
+use super::rig::{frames_ending, init, quit, relief_env};
 use super::xvfb::Xvfb;
 use super::{find_window, median};
 use std::time::{Duration, Instant};
@@ -40,6 +43,9 @@ enum Mode {
 struct Figures {
     median_frames: Vec<f64>,
     ratios: Vec<f64>,
+    /// The same statistic for windows of a second with no save in them, in the same runs:
+    /// the frame times' own spread, which a save's hitch is set against.
+    quiet: Vec<f64>,
     latencies: Vec<f64>,
     missed: usize,
 }
@@ -48,10 +54,15 @@ pub fn run(x: &Xvfb) {
     // Background and inline: redrawing without pause; at rest (no timeline: the window
     // draws when something changes, as while a student edits); at rest with two sources
     // saved in turn, which Mesa's disk cache knows after the first two saves.
+    // `--redrawing`: only the runs that redraw without pause (the hitch, not at rest).
+    let only_redrawing = std::env::args().any(|a| a == "--redrawing");
     let mut paths: [Figures; 6] = Default::default();
     for round in 0..ROUNDS {
         for mode in [Mode::Redrawing, Mode::Rest, Mode::Repeated] {
             for inline in [round % 2 == 1, round % 2 == 0] {
+                if only_redrawing && mode != Mode::Redrawing {
+                    continue;
+                }
                 let at = mode as usize * 2 + inline as usize;
                 one_run(x, inline, mode, &mut paths[at]);
             }
@@ -67,13 +78,19 @@ pub fn run(x: &Xvfb) {
         "at rest, repeated sources, window's thread (RELIEF_BUILD=inline)",
     ];
     for (at, (name, p)) in names.iter().zip(&paths).enumerate() {
+        if p.latencies.len() + p.missed == 0 {
+            continue;
+        }
         let lat_max = p.latencies.iter().cloned().fold(0.0, f64::max);
         let frames = if at < 2 {
             format!(
-                "median frame {:.1} ms; longest frame within 1 s of a save / median: median {:.1}, worst {:.1}; ",
+                "median frame {:.1} ms; longest frame within 1 s of a save / median: median {:.2}, worst {:.1}; \
+                 within 1 s with no save: median {:.2}; save / no save {:.2}; ",
                 median(&p.median_frames),
                 median(&p.ratios),
                 p.ratios.iter().cloned().fold(0.0, f64::max),
+                median(&p.quiet),
+                median(&p.ratios) / median(&p.quiet),
             )
         } else {
             String::new()
@@ -143,13 +160,21 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
         }
         std::thread::sleep(APART.saturating_sub(at.elapsed()));
     }
+    // As long again with no save: the windows the saves' are set against.
+    let quiet_from = started.elapsed();
+    if !rest {
+        std::thread::sleep(APART * SAVES as u32);
+    }
     let until = started.elapsed();
-    quit(x, &id, &mut child);
+    let last = quit(x, &id, &mut child).duration_since(started);
     if rest {
         let _ = std::fs::remove_dir_all(&root);
         return;
     }
-    let all = frames_between(&dump, from, until);
+    let all: Vec<(Duration, f64)> = frames_ending(&dump, last)
+        .into_iter()
+        .filter(|(t, _)| *t >= from && *t <= until)
+        .collect();
     assert!(all.len() >= 100, "only {} frames", all.len());
     // The steady frames: those more than a second after every save.
     let steady: Vec<f64> = all
@@ -163,13 +188,17 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
         .collect();
     let mid = median(&steady);
     out.median_frames.push(mid);
-    for &at in &saved {
-        let longest = all
-            .iter()
-            .filter(|(t, _)| *t >= at && *t < at + Duration::from_secs(1))
+    let longest = |from: Duration| {
+        all.iter()
+            .filter(|(t, _)| *t >= from && *t < from + Duration::from_secs(1))
             .map(|(_, f)| *f)
-            .fold(0.0, f64::max);
-        out.ratios.push(longest / mid);
+            .fold(0.0, f64::max)
+    };
+    for &at in &saved {
+        out.ratios.push(longest(at) / mid);
+    }
+    for k in 0..SAVES as u32 {
+        out.quiet.push(longest(quiet_from + APART * k) / mid);
     }
     let _ = std::fs::remove_dir_all(&root);
 }

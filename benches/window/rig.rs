@@ -62,38 +62,25 @@ impl Saves {
 }
 
 /// q to the window `id`, then the process's end (killed after 10 s).
-pub fn quit(x: &Xvfb, id: &str, child: &mut Child) {
+/// Returns when q was sent: the last swap is at most a frame after it.
+pub fn quit(x: &Xvfb, id: &str, child: &mut Child) -> Instant {
     xdotool(&x.display, &["windowfocus", "--sync", id]);
     xdotool(&x.display, &["key", "q"]);
+    let sent = Instant::now();
     if wait_timeout(child, Duration::from_secs(10)).is_none() {
         stop(child);
     }
+    sent
 }
 
-/// One run's frame times after `skip` (time since spawn), up to `until`.
-pub fn frames(dump: &Path, skip: Duration, until: Duration) -> Vec<f64> {
-    frames_between(dump, skip, until)
+/// One run's frame times from `skip` to `until` (times since the spawn), the dump's clock
+/// set by `last`, when q was sent ([`frames_ending`]).
+pub fn frames(dump: &Path, last: Duration, skip: Duration, until: Duration) -> Vec<f64> {
+    frames_ending(dump, last)
         .into_iter()
+        .filter(|(t, _)| *t >= skip && *t <= until)
         .map(|(_, f)| f)
         .collect()
-}
-
-/// [`frames`], each with when it ended (time since the spawn, at the latest).
-pub fn frames_between(dump: &Path, skip: Duration, until: Duration) -> Vec<(Duration, f64)> {
-    let text = std::fs::read_to_string(dump.join("frametime_(ms)"))
-        .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
-    // The dump has no clock: the running sum is the time since the first swap, which came
-    // after the spawn, so cutting at `skip` drops at least every frame before it.
-    let (lo, hi) = (skip.as_secs_f64() * 1e3, until.as_secs_f64() * 1e3);
-    let mut sum = 0.0;
-    let mut out = Vec::new();
-    for f in text.lines().filter_map(|l| l.trim().parse::<f64>().ok()) {
-        sum += f;
-        if sum >= lo && sum <= hi {
-            out.push((Duration::from_secs_f64(sum / 1e3), f));
-        }
-    }
-    out
 }
 
 /// `relief` in the workspace `root` on the bench's Xvfb, its frame times dumped into
@@ -126,4 +113,37 @@ pub fn relief_env(x: &Xvfb, root: &Path, dump: &Path, redraw: bool, env: &[(&str
         .stderr(Stdio::piped())
         .spawn()
         .expect("start relief")
+}
+
+/// Every frame of the dump with when it ended, in time since the spawn, the dump's clock set
+/// by its end: the running sum of swap-to-swap times is the time since the first swap, and
+/// the last swap came within a frame of `last` (q sent, also since the spawn). The first
+/// swap's own time after the spawn (start-up, a few hundred ms) is then no error.
+///
+/// Every context of the process gets a HUD, and each opens the dump anew: the first build
+/// worker's context (made for the fixed-flags variant, during the settle) truncates the
+/// file while the window's HUD goes on writing at its own offset, so the frames before it
+/// read back as NUL bytes. They are skipped; the frames after them keep their place, since
+/// the clock is set by the end.
+pub fn frames_ending(dump: &Path, last: Duration) -> Vec<(Duration, f64)> {
+    let text = std::fs::read(dump.join("frametime_(ms)"))
+        .expect("GALLIUM_HUD wrote no frametime dump (is this Mesa?)");
+    let frames: Vec<f64> = String::from_utf8_lossy(&text)
+        .lines()
+        .filter_map(|l| {
+            l.trim_matches(|c: char| c == '\0' || c.is_whitespace())
+                .parse::<f64>()
+                .ok()
+        })
+        .collect();
+    let total: f64 = frames.iter().sum();
+    let first = last.as_secs_f64() * 1e3 - total;
+    let mut sum = first;
+    frames
+        .into_iter()
+        .map(|f| {
+            sum += f;
+            (Duration::from_secs_f64(sum.max(0.0) / 1e3), f)
+        })
+        .collect()
 }
