@@ -220,11 +220,12 @@ check_shot() {
     local dir=$WORK/shot layout
     rm -rf "$dir" && mkdir -p "$dir/empty" || return 1
     # The Windows release archive's layout (dist's relief-<target>.zip: relief.exe, README.md,
-    # LICENSE; docs/ci.md, "Release archives"), from the mingw build, run from an empty folder:
+    # LICENSE, opengl.md; docs/ci.md, "Release archives"), from the mingw build, run from an
+    # empty folder:
     # no shaders/, scripts/ or textures/ near it, so the embedded ones draw. Without an EGL
     # device (as under Wine) relief falls back to WGL on a hidden window by itself.
     layout=$dir/relief-$TRIPLE
-    mkdir -p "$layout" && cp "$EXE" README.md LICENSE "$layout/" || return 1
+    mkdir -p "$layout" && cp "$EXE" README.md LICENSE docs/opengl.md "$layout/" || return 1
     (cd "$dir/empty" && timeout 300 "$WINE" "$layout/relief.exe" shot -o win.png) || return 1
     if [ "$(ls "$dir/empty")" != win.png ]; then
         echo "    the shot left more than win.png in its folder: $(ls "$dir/empty" | tr '\n' ' ')"

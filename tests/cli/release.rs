@@ -1,4 +1,4 @@
-//! A release as a student unpacks it: the binary with README.md and LICENSE in a folder of
+//! A release as a student unpacks it: the binary with README.md, LICENSE and opengl.md in a folder of
 //! their own, as dist lays out the archive (docs/ci.md, "Release archives"), run from an empty
 //! folder with no cargo on the PATH and a HOME of its own. The binary embeds its shaders,
 //! scripts, textures and the lab's checks, so it draws the repository's frame and writes a
@@ -13,8 +13,9 @@ fn unpacked(dir: &Path) -> PathBuf {
     let bin = folder.join("relief");
     std::fs::copy(env!("CARGO_BIN_EXE_relief"), &bin).unwrap();
     let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for file in ["README.md", "LICENSE"] {
-        std::fs::copy(repo.join(file), folder.join(file)).unwrap();
+    for file in ["README.md", "LICENSE", "docs/opengl.md"] {
+        let name = Path::new(file).file_name().unwrap();
+        std::fs::copy(repo.join(file), folder.join(name)).unwrap();
     }
     bin
 }
