@@ -14,7 +14,8 @@
 //! save the window does not feel; the longest of a second's hundred frames is itself about
 //! twice the median here), and save → new picture: from the rename to the first time one
 //! pixel of the surface, read from the X server every millisecond or so, shows the new tint.
-//! `-- --hitch --redrawing` runs only the redrawing paths.
+//! `-- --hitch --redrawing` runs only the redrawing paths, `-- --hitch --rest` only those at
+//! rest.
 
 use super::rig::{frames_ending, init, quit, relief_env};
 use super::xvfb::Xvfb;
@@ -54,13 +55,17 @@ pub fn run(x: &Xvfb) {
     // Background and inline: redrawing without pause; at rest (no timeline: the window
     // draws when something changes, as while a student edits); at rest with two sources
     // saved in turn, which Mesa's disk cache knows after the first two saves.
-    // `--redrawing`: only the runs that redraw without pause (the hitch, not at rest).
+    // `--redrawing`: only the runs that redraw without pause (the hitch); `--rest`: only
+    // those at rest (save → picture).
     let only_redrawing = std::env::args().any(|a| a == "--redrawing");
+    let only_rest = std::env::args().any(|a| a == "--rest");
     let mut paths: [Figures; 6] = Default::default();
     for round in 0..ROUNDS {
         for mode in [Mode::Redrawing, Mode::Rest, Mode::Repeated] {
             for inline in [round % 2 == 1, round % 2 == 0] {
-                if only_redrawing && mode != Mode::Redrawing {
+                if (only_redrawing && mode != Mode::Redrawing)
+                    || (only_rest && mode == Mode::Redrawing)
+                {
                     continue;
                 }
                 let at = mode as usize * 2 + inline as usize;

@@ -112,6 +112,7 @@ impl App {
             log::warn!("{e}");
         }
         self.timing.presented(Instant::now(), cpu);
+        log::trace!("frame presented");
         let timeline = self.session.playing() && self.session.running();
         if !self.session.scene.paused || timeline || self.recording.is_some() {
             gl.window().request_redraw();

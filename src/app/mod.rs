@@ -310,7 +310,7 @@ impl ApplicationHandler<UserEvent> for App {
 
     fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: StartCause) {
         if let StartCause::ResumeTimeReached { .. } = cause {
-            self.on_built();
+            self.on_build_tick();
         }
     }
 

@@ -37,6 +37,16 @@ impl App {
         self.redraw();
     }
 
+    /// The 100 ms tick while a save builds: the builds are polled (a worker stuck in a
+    /// superseded compile is replaced there), and the window redraws only for the HUD's
+    /// compile time. A frame nobody looks at would take the cores from the compile.
+    pub(super) fn on_build_tick(&mut self) {
+        self.poll_builds();
+        if self.overlay.as_ref().is_some_and(|o| o.hud) {
+            self.redraw();
+        }
+    }
+
     pub(super) fn poll_builds(&mut self) {
         let (Some(live), Some(canvas)) = (&mut self.live, self.session.canvas_mut()) else {
             return;
@@ -93,6 +103,15 @@ impl App {
             None => TITLE.to_string(),
         };
         gl.window().set_title(&title);
-        gl.window().request_redraw();
+        // A save that has only started building changes nothing on screen but the HUD's
+        // compile line: a frame now would only take the cores from the compile.
+        let started_building = outcome
+            == Outcome {
+                shaders: Some(crate::render::Refresh::Building),
+                ..Outcome::default()
+            };
+        if !started_building || self.overlay.as_ref().is_some_and(|o| o.hud) {
+            gl.window().request_redraw();
+        }
     }
 }

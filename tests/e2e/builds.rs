@@ -1,7 +1,8 @@
 //! Saves compile off the window's thread (docs/workspaces.md, "Live reload"): while a slow
 //! compile runs the window keeps drawing and answering keys, a newer save supersedes it (on
-//! a new context when the old one is stuck), the superseded result never shows, and q quits
-//! during a compile that never ends.
+//! a new context when the old one is stuck), the superseded result never shows, q quits
+//! during a compile that never ends, and at rest the window draws no frame of its own while a
+//! save builds (it would take the cores from the compile).
 
 use super::*;
 
@@ -51,7 +52,8 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     require_tools();
     let x = Xvfb::start();
     let ws = TempWorkspace::init("builds");
-    let env = [("RUST_LOG", "relief=debug")];
+    // The window's frames logged one by one (trace), to count them.
+    let env = [("RUST_LOG", "relief=debug,relief::app::frame=trace")];
     let mut win = Window::open_env(&x, &ws.0, "builds", &[], &env);
     let good = win.settle(None, "good");
     let frag = ws.0.join("shaders/surface.frag");
@@ -59,8 +61,26 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     let seen = |l: &str| l.contains("after the first file event");
 
     // A red surface that takes seconds to compile: meanwhile the window answers f.
+    let count = |w: &Window, what: &str| w.stderr().matches(what).count();
+    let (built, from) = (
+        count(&win, "Kind(Surface): linked in"),
+        count(&win, "frame presented"),
+    );
+    assert!(from > 0, "no frame logged{}", win.stderr());
     save(&frag, &slow(&source, "1.0, 0.0, 0.0", 2000));
     win.wait_stderr("seeing the slow save", seen);
+    // At rest with the HUD off, nothing on screen changes until the compile is done: no
+    // frame is drawn meanwhile (checked only while it is still compiling).
+    std::thread::sleep(Duration::from_millis(800));
+    let to = count(&win, "frame presented");
+    if count(&win, "Kind(Surface): linked in") == built {
+        assert_eq!(
+            to,
+            from,
+            "frames drawn at rest while the save built{}",
+            win.stderr()
+        );
+    }
     win.keys(&["f"]);
     let next = win.settle(Some(&good), "f-while-compiling");
     assert!(
@@ -91,9 +111,20 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
         "still green"
     );
 
-    // A compile that never ends: a good save still goes live, and q quits at once.
+    // A compile that never ends: a good save still goes live, and q quits at once. With the
+    // HUD (F1) on, the window redraws meanwhile, so that its compile time moves on.
+    win.keys(&["F1"]);
+    std::thread::sleep(Duration::from_millis(300));
+    let from = count(&win, "frame presented");
     save(&frag, &slow(&source, "1.0, 0.0, 0.0", 200_000));
     std::thread::sleep(Duration::from_millis(600));
+    let to = count(&win, "frame presented");
+    assert!(
+        to >= from + 3,
+        "{} frames in 600 ms with the HUD on while a save built{}",
+        to - from,
+        win.stderr()
+    );
     save(&frag, &flat(&source, "0.0, 0.0, 1.0", ""));
     let blue = win.wait_for("blue", |f| coloured(f, 2) > 20_000);
     assert!(coloured(&blue, 0) < AXES);
