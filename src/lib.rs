@@ -28,5 +28,6 @@ pub mod textures;
 pub mod tolerance;
 pub mod uniforms;
 pub mod verbs;
+pub mod version;
 pub mod watch;
 pub mod workspace;

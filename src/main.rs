@@ -10,8 +10,8 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(
     name = "relief",
-    // The version from Cargo.toml and the commit build.rs found: `relief 0.1.0 (1a2b3c4d5e6f)`.
-    version = concat!(env!("CARGO_PKG_VERSION"), " (", env!("RELIEF_COMMIT"), ")"),
+    // `relief 0.1.0 (1a2b3c4d5e6f)`.
+    version = relief::verbs::VERSION,
     about = "A live playground for tessellated, displaced surfaces"
 )]
 struct Cli {

@@ -210,12 +210,20 @@ fn grades_give_a_requirements_points_when_all_its_scripts_pass() {
         std::fs::read_to_string(dir.join("g.csv")).unwrap(),
         "workspace,E3,E11,total\nref,10,2.5,12.5\nstu,0,2.5,2.5\n"
     );
+    // The gradebooks name the relief that graded, as `relief --version` does.
+    let version = Command::new(env!("CARGO_BIN_EXE_relief"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    let version = String::from_utf8(version.stdout).unwrap();
+    let graded_by = format!("graded by {}", version.trim());
     for (who, score, e3) in [("ref", 12.5, 10.0), ("stu", 2.5, 0.0)] {
         let json: serde_json::Value = serde_json::from_str(
             &std::fs::read_to_string(dir.join(format!("results-{who}.json"))).unwrap(),
         )
         .unwrap();
         assert_eq!(json["score"], score, "{who}: {json}");
+        assert_eq!(json["output"], graded_by, "{who}: {json}");
         let tests = json["tests"].as_array().unwrap();
         assert_eq!(tests.len(), 2);
         assert_eq!(tests[0]["name"], "E3 Displacement by Fct(x, y)");
@@ -263,6 +271,7 @@ fn grades_give_a_requirements_points_when_all_its_scripts_pass() {
         summary.contains("| stu | ✗ 0 | ✓ 2.5 | **2.5** |"),
         "{summary}"
     );
+    assert!(summary.contains(&format!("\n{graded_by}\n")), "{summary}");
 }
 
 #[test]

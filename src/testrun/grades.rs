@@ -2,7 +2,8 @@
 //! points are earned when every script that declares it passes in that workspace; there is
 //! no partial credit within a requirement (split it into several requirements for that).
 //! Then the files gradebooks import: CSV (Moodle, spreadsheets), Gradescope's
-//! `results.json`, and a Markdown table for `GITHUB_STEP_SUMMARY`.
+//! `results.json`, and a Markdown table for `GITHUB_STEP_SUMMARY`; the last two name the
+//! relief that graded (CSV has no place for it that every gradebook's import skips).
 
 use super::Report;
 use crate::script::requirement::{id_order, Requirement};
@@ -154,7 +155,11 @@ impl Grades {
                 })
             })
             .collect();
-        let doc = serde_json::json!({ "score": row.total, "tests": tests });
+        let doc = serde_json::json!({
+            "score": row.total,
+            "output": graded_by(),
+            "tests": tests,
+        });
         serde_json::to_string_pretty(&doc).expect("JSON values serialise") + "\n"
     }
 
@@ -175,8 +180,14 @@ impl Grades {
             }
             out.push_str(&format!(" **{}** |\n", row.total));
         }
+        out.push_str(&format!("\n{}\n", graded_by()));
         out
     }
+}
+
+/// Which relief graded: Gradescope shows it above the tests, the job summary below its table.
+fn graded_by() -> String {
+    format!("graded by relief {}", crate::version::VERSION)
 }
 
 /// The kinds of file `--grades` writes, from FILE's extension.

@@ -20,6 +20,7 @@ pub use crate::render::Output;
 pub use crate::script::timeline::MAX_SECONDS;
 pub use crate::testrun::isolate::{default_jobs, Isolation};
 pub use crate::testrun::Shard;
+pub use crate::version::VERSION;
 
 use crate::scene::{Effect, Scene};
 use crate::script::ScriptSet;
