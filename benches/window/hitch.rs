@@ -17,7 +17,7 @@
 //! `-- --hitch --redrawing` runs only the redrawing paths, `-- --hitch --rest` only those at
 //! rest.
 
-use super::rig::{frames_ending, init, quit, relief_env};
+use super::rig::{frames_between, init, quit, relief_env};
 use super::xvfb::Xvfb;
 use super::{find_window, median};
 use std::time::{Duration, Instant};
@@ -165,7 +165,7 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
         }
         std::thread::sleep(APART.saturating_sub(at.elapsed()));
     }
-    // As long again with no save: the windows the saves' are set against.
+    // As long again with no save: the seconds the saves' seconds are set against.
     let quiet_from = started.elapsed();
     if !rest {
         std::thread::sleep(APART * SAVES as u32);
@@ -176,10 +176,7 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
         let _ = std::fs::remove_dir_all(&root);
         return;
     }
-    let all: Vec<(Duration, f64)> = frames_ending(&dump, last)
-        .into_iter()
-        .filter(|(t, _)| *t >= from && *t <= until)
-        .collect();
+    let all = frames_between(&dump, last, from, until);
     assert!(all.len() >= 100, "only {} frames", all.len());
     // The steady frames: those more than a second after every save.
     let steady: Vec<f64> = all

@@ -76,10 +76,22 @@ pub fn quit(x: &Xvfb, id: &str, child: &mut Child) -> Instant {
 /// One run's frame times from `skip` to `until` (times since the spawn), the dump's clock
 /// set by `last`, when q was sent ([`frames_ending`]).
 pub fn frames(dump: &Path, last: Duration, skip: Duration, until: Duration) -> Vec<f64> {
+    frames_between(dump, last, skip, until)
+        .into_iter()
+        .map(|(_, f)| f)
+        .collect()
+}
+
+/// [`frames`], each with when it ended.
+pub fn frames_between(
+    dump: &Path,
+    last: Duration,
+    skip: Duration,
+    until: Duration,
+) -> Vec<(Duration, f64)> {
     frames_ending(dump, last)
         .into_iter()
         .filter(|(t, _)| *t >= skip && *t <= until)
-        .map(|(_, f)| f)
         .collect()
 }
 
@@ -136,9 +148,8 @@ pub fn frames_ending(dump: &Path, last: Duration) -> Vec<(Duration, f64)> {
                 .ok()
         })
         .collect();
-    let total: f64 = frames.iter().sum();
-    let first = last.as_secs_f64() * 1e3 - total;
-    let mut sum = first;
+    // The first swap's time since the spawn, from which the running sum goes on.
+    let mut sum = last.as_secs_f64() * 1e3 - frames.iter().sum::<f64>();
     frames
         .into_iter()
         .map(|f| {

@@ -42,9 +42,14 @@ impl App {
     /// compile time. A frame nobody looks at would take the cores from the compile.
     pub(super) fn on_build_tick(&mut self) {
         self.poll_builds();
-        if self.overlay.as_ref().is_some_and(|o| o.hud) {
+        if self.hud_shown() {
             self.redraw();
         }
+    }
+
+    /// Whether F1's HUD, the one panel that shows a compile's time, is on screen.
+    fn hud_shown(&self) -> bool {
+        self.overlay.as_ref().is_some_and(|o| o.hud)
     }
 
     pub(super) fn poll_builds(&mut self) {
@@ -110,7 +115,7 @@ impl App {
                 shaders: Some(crate::render::Refresh::Building),
                 ..Outcome::default()
             };
-        if !started_building || self.overlay.as_ref().is_some_and(|o| o.hud) {
+        if !started_building || self.hud_shown() {
             gl.window().request_redraw();
         }
     }
