@@ -10,7 +10,11 @@ layout(vertices = 4) out;
 uniform float uTessInner;
 uniform float uTessOuter;
 
+#if RELIEF_FIXED
+const int uTessMode = RELIEF_TESS_MODE;  // built in, like surface_common.glsl's flags
+#else
 uniform int uTessMode;          // 0 fixed, 1 adaptive, 2 deviation (scene::TessMode)
+#endif
 uniform float uTessPixels;      // adaptive: the target edge length in logical pixels
 uniform float uTessDeviation;   // deviation: the most a chord may leave the curve, in pixels
 uniform mat4 uModel;

@@ -2,23 +2,32 @@
 // outputs (AOVs) evaluate exactly the surface that the tessellation draws.
 #include "surfaces.glsl"  // generated from scripts/*.rhai
 
-uniform int uFunction;   // which Fct
 uniform float uZScale;   // facteurZ
-uniform bool uDisplace;  // key z: apply the displacement or keep the square flat
-uniform bool uUseDisplaceMap;     // key t: displace by a texture instead of Fct
 uniform sampler2D uDisplaceMap;
 
-// The fragment stage's flags (surface.frag, lighting.glsl). A window that holds one state
-// draws with them built in as constants (RELIEF_FIXED 1, see the renderer): llvmpipe runs
-// both sides of a branch on a uniform for every pixel.
+// The scene's state that the stages branch on. A window that holds one state draws with it
+// built in as constants (RELIEF_FIXED 1, see the renderer): llvmpipe runs both sides of a
+// branch on a uniform, for every vertex (each function of the f cycle, five times) and pixel.
+// Key z (apply the displacement or keep the square flat) is built in only when on: off, the
+// compiler would fold the flat square's z = 0 into its eye-space position, and its lighting
+// would move by a level on a few pixels (tests/baked.rs).
+#if RELIEF_FIXED && RELIEF_DISPLACE
+const bool uDisplace = true;
+#else
+uniform bool uDisplace;
+#endif
 #if RELIEF_FIXED
+const int uFunction = RELIEF_FUNCTION;
+const bool uUseDisplaceMap = RELIEF_DISPLACE_MAP == 1;
 const bool uShowNormals = RELIEF_SHOW_NORMALS == 1;
 const bool uUseColorMap = RELIEF_COLOR_MAP == 1;
 const bool uLocalViewer = RELIEF_LOCAL_VIEWER == 1;
 #else
-uniform bool uShowNormals;  // key n
-uniform bool uUseColorMap;  // key c
-uniform bool uLocalViewer;  // key w
+uniform int uFunction;         // which Fct (key f)
+uniform bool uUseDisplaceMap;  // key t: displace by a texture instead of Fct
+uniform bool uShowNormals;     // key n (surface.frag)
+uniform bool uUseColorMap;     // key c (surface.frag)
+uniform bool uLocalViewer;     // key w (lighting.glsl)
 #endif
 
 // The texture covers the square once: (x, y) in [-2, 2]^2 -> ((x + 2)/4, (y + 2)/4).

@@ -84,12 +84,27 @@ pub struct Renderer {
     placeholder: Texture,
     /// GPU counters per frame, once [`Renderer::enable_stats`] asked for them.
     queries: RefCell<Option<FrameQueries>>,
-    /// Window frames' colour surface programs with the scene's flags built in.
+    /// Colour surface programs with the scene's state built in, and when frames use them.
     fixed: RefCell<FixedPrograms>,
+    baking: Baking,
     /// The window's background builds, once [`Renderer::build_in_background`] asked.
     builds: RefCell<Option<builds::Builds>>,
     /// The save building in the background.
     pending: Option<refresh::Pending>,
+}
+
+/// Which colour frames draw with a surface program that has the scene's state built in
+/// ([`BakedFlags`]): the same pixels as the general program, sooner.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Baking {
+    /// Window frames, once a state has held for a few frames (built in the background when
+    /// the window builds there); off-screen frames (shot, record, test) use the general
+    /// program, which needs no second compile.
+    #[default]
+    Window,
+    /// Every colour frame, its variant linked on the first frame that needs it: what
+    /// tests/baked.rs compares with the general program, pixel for pixel.
+    Always,
 }
 
 /// The axes' width in logical pixels (twice as many device pixels on a scale-2 screen).
@@ -142,6 +157,7 @@ impl Renderer {
             placeholder: Texture::placeholder(gpu).map_err(RenderError::Texture)?,
             queries: RefCell::new(None),
             fixed: RefCell::default(),
+            baking: Baking::default(),
             builds: RefCell::new(None),
             pending: None,
         })
@@ -217,8 +233,12 @@ impl Renderer {
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
         // The heat view has a program of its own: no shaded variant is held or built for it.
-        let fixed = match (target, output, scene.view) {
-            (Target::Window { .. }, Output::Color, View::Shaded) => self.fixed_program(gpu, scene),
+        let baked = match self.baking {
+            Baking::Window => matches!(target, Target::Window { .. }),
+            Baking::Always => true,
+        };
+        let fixed = match (output, scene.view) {
+            (Output::Color, View::Shaded) if baked => self.fixed_program(gpu, scene),
             _ => None,
         };
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
@@ -273,18 +293,33 @@ impl Renderer {
         gpu.color_mask(true, true, true);
     }
 
+    /// Which colour frames draw with the scene's state built in (the default: [`Baking::Window`]).
+    pub fn set_baking(&mut self, baking: Baking) {
+        self.baking = baking;
+    }
+
+    /// How many variants with a scene's state built in are linked and ready to draw.
+    pub fn baked_variants(&self) -> usize {
+        self.fixed.borrow().linked()
+    }
+
     /// The colour surface program with this scene's flags built in, once they have held
-    /// (see [`FixedPrograms`]).
+    /// (see [`FixedPrograms`]), or at once with [`Baking::Always`].
     fn fixed_program(&self, gpu: &Gpu, scene: &Scene) -> Option<Rc<Program>> {
         let key = BakedFlags {
             show_normals: scene.show_normals,
             color_map: self.texture(scene.color_texture).is_some(),
             local_viewer: scene.local_viewer,
+            function: scene.active_function(),
+            displace: scene.displace,
+            displace_map: self.texture(scene.displace_texture).is_some(),
+            tess_mode: scene.tess_mode as u32,
         };
         let general = &self.programs[Kind::Surface as usize].sources;
         let mut builds = self.builds.borrow_mut();
+        let now = self.baking == Baking::Always;
         self.fixed
             .borrow_mut()
-            .get(gpu, key, general, builds.as_mut())
+            .get(gpu, key, general, builds.as_mut().filter(|_| !now), now)
     }
 }

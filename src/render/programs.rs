@@ -87,15 +87,29 @@ impl Kind {
     }
 }
 
-/// Scene flags a colour surface program can have built in as constants (`RELIEF_FIXED 1`)
-/// instead of reading uniforms. llvmpipe runs both sides of a branch on a uniform for every
-/// pixel, so a program without the branches the frame does not take is cheaper
-/// (docs/performance.md); the window uses one once a state has held (see the renderer).
+/// Scene state a colour surface program can have built in as constants (`RELIEF_FIXED 1`)
+/// instead of reading uniforms: the fragment stage's flags, and what the evaluation and
+/// control stages evaluate (which function, or a texture, displaces the square, and the
+/// tessellation mode). llvmpipe runs both sides of a branch on a uniform, so the general
+/// program evaluates every function of the f cycle at each of a vertex's five samples, and
+/// lights every pixel both ways; a program without the branches the frame does not take is
+/// cheaper and draws the same pixels (docs/performance.md, tests/baked.rs). The window uses
+/// one once a state has held (see the renderer).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct BakedFlags {
     pub show_normals: bool,
     pub color_map: bool,
     pub local_viewer: bool,
+    /// `uFunction`: the index into the f cycle (0 while a texture displaces).
+    pub function: usize,
+    /// `uDisplace` (key z), built in only when on: the flat square's z = 0 as a constant is
+    /// folded into its eye-space position, which moves its lighting by a level on a few
+    /// pixels, so off it stays a uniform (tests/baked.rs).
+    pub displace: bool,
+    /// `uUseDisplaceMap` (key t).
+    pub displace_map: bool,
+    /// `uTessMode`, as `scene::TessMode`'s index.
+    pub tess_mode: u32,
 }
 
 impl BakedFlags {
@@ -106,6 +120,10 @@ impl BakedFlags {
             show_normals: false,
             color_map: false,
             local_viewer: false,
+            function: 0,
+            displace: false,
+            displace_map: false,
+            tess_mode: 0,
         });
         let bit = |b: bool| if b { "1" } else { "0" }.to_string();
         vec![
@@ -113,6 +131,10 @@ impl BakedFlags {
             ("RELIEF_SHOW_NORMALS".to_string(), bit(f.show_normals)),
             ("RELIEF_COLOR_MAP".to_string(), bit(f.color_map)),
             ("RELIEF_LOCAL_VIEWER".to_string(), bit(f.local_viewer)),
+            ("RELIEF_FUNCTION".to_string(), f.function.to_string()),
+            ("RELIEF_DISPLACE".to_string(), bit(f.displace)),
+            ("RELIEF_DISPLACE_MAP".to_string(), bit(f.displace_map)),
+            ("RELIEF_TESS_MODE".to_string(), f.tess_mode.to_string()),
         ]
     }
 
@@ -222,12 +244,14 @@ impl FixedPrograms {
     /// failed to link (the general program draws the same picture, only slower).
     /// With `builds`, the variant is built in the background (not while a save builds,
     /// whose sources it would not have) and comes back through [`FixedPrograms::insert`].
+    /// `now`: linked here on the first frame that asks, without waiting for the state to hold.
     pub(super) fn get(
         &mut self,
         gpu: &Gpu,
         key: BakedFlags,
         general: &Sources,
         builds: Option<&mut super::builds::Builds>,
+        now: bool,
     ) -> Option<Rc<Program>> {
         if self.last == Some(key) {
             self.held = self.held.saturating_add(1);
@@ -238,7 +262,7 @@ impl FixedPrograms {
         if let Some(program) = self.built.get(&key) {
             return program.clone();
         }
-        if self.held < FIXED_AFTER {
+        if self.held < FIXED_AFTER && !now {
             return None;
         }
         if let Some(builds) = builds {
@@ -262,6 +286,11 @@ impl FixedPrograms {
         };
         self.built.insert(key, program.clone());
         program
+    }
+
+    /// How many variants are linked.
+    pub(super) fn linked(&self) -> usize {
+        self.built.values().filter(|p| p.is_some()).count()
     }
 
     /// A variant back from the background builds (None: it failed to link).
@@ -355,6 +384,10 @@ mod tests {
             show_normals: true,
             color_map: false,
             local_viewer: true,
+            function: 3,
+            displace: true,
+            displace_map: false,
+            tess_mode: 2,
         }
         .apply(&general);
         assert_ne!(fixed.hash, general.hash);
@@ -374,7 +407,10 @@ mod tests {
                 [
                     "#define RELIEF_FIXED 1",
                     "#define RELIEF_SHOW_NORMALS 1",
-                    "#define RELIEF_LOCAL_VIEWER 1"
+                    "#define RELIEF_LOCAL_VIEWER 1",
+                    "#define RELIEF_FUNCTION 3",
+                    "#define RELIEF_DISPLACE 1",
+                    "#define RELIEF_TESS_MODE 2"
                 ]
             );
         }
