@@ -361,6 +361,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
 }
 
 fn main() -> ExitCode {
+    relief::verbs::keep_driver_heap();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     std::panic::set_hook(Box::new(|info| {
         eprintln!("relief: internal error (please report): {info}");

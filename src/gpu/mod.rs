@@ -63,6 +63,24 @@ pub fn exit_now(code: u8) -> ! {
     unsafe { _exit(code.into()) }
 }
 
+/// Keeps the memory that the driver frees at the top of the C heap, for its next frame.
+/// llvmpipe allocates each draw's tessellated vertices afresh and frees them after it
+/// (megabytes at level 64), and glibc gives a freed heap top back to the system once it
+/// passes its trim threshold; then every frame faulted the same pages in again, zeroed by
+/// the kernel, on the thread that tessellates (docs/performance.md). The heap keeps up to
+/// `KEEP` bytes it does not use. Called first in `main`. Elsewhere than glibc, the C
+/// library's own policy stays (never measured here).
+pub fn keep_driver_heap() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        const KEEP: std::ffi::c_int = 64 << 20;
+        // SAFETY: mallopt only sets one of malloc's tunables, under malloc's own lock.
+        unsafe {
+            libc::mallopt(libc::M_TRIM_THRESHOLD, KEEP);
+        }
+    }
+}
+
 /// What the driver says about itself (for logs and failure messages).
 #[derive(Clone, Debug)]
 pub struct GlInfo {
