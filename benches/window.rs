@@ -3,11 +3,10 @@
 //! Mesa's GALLIUM_HUD dump (one swap-to-swap frame time per line, for any GL program).
 //!
 //! `cargo bench --bench window` prints ms/frame (median and mean) in three states.
-//! `cargo bench --bench window -- --anchor DIR` also runs the course's C++ program (DIR is
-//! its built `src/` folder with `main.exe`, or the executable itself; never part of this
-//! repo), alternating the two programs, 3 pairs per state, drives its state with xdotool keys
-//! (its key table: u raises both tessellation levels, f the function, s the stereo mode), saves a
-//! screenshot of each program per state, and prints the ratios relief/anchor.
+//! `cargo bench --bench window -- --anchor DIR` sets relief against the course's C++ program
+//! instead (DIR is its built `src/` folder with `main.exe`, or the executable itself; never
+//! part of this repo), the two taking turns ([`parity`]), its state driven by xdotool keys
+//! (its key table: u raises both tessellation levels, f the function, s the stereo mode).
 //! `cargo bench --bench window -- --checklist` measures the live checklist instead
 //! ([`checklist`]); `-- --hitch`, what a save costs the running window ([`hitch`]).
 //! Needs Xvfb, xdotool and ImageMagick's `import`, like the e2e tests.
@@ -16,6 +15,8 @@
 mod checklist;
 #[path = "window/hitch.rs"]
 mod hitch;
+#[path = "window/parity.rs"]
+mod parity;
 #[path = "window/rig.rs"]
 mod rig;
 #[path = "../tests/common/xvfb.rs"]
@@ -69,10 +70,6 @@ enum Program {
     Anchor,
 }
 
-struct Run {
-    frames: Vec<f64>,
-}
-
 fn median(v: &[f64]) -> f64 {
     let mut v = v.to_vec();
     v.sort_by(|a, b| a.total_cmp(b));
@@ -123,15 +120,22 @@ fn screenshot(display: &str, id: &str, path: &Path) {
     assert!(ok, "import could not capture window {id}");
 }
 
-/// One run of `program` in `state`: start, reach the state, settle, screenshot, measure,
-/// quit with q, and read the frame times that fall in the measured span.
-fn run(x: &Xvfb, program: Program, state: &State, anchor: Option<&Path>, shot: &Path) -> Run {
+/// A program started in `state` on `x`, its frame times dumped into `dump`.
+struct Running {
+    child: Child,
+    id: String,
+    dump: PathBuf,
+    started: Instant,
+    /// When the state was reached, since the spawn.
+    ready: Duration,
+}
+
+/// Starts `program` on `x` and brings it to `state`: relief by its `--set`s, the course's
+/// program by its keys. `tag` names its frame-time dump.
+fn start(x: &Xvfb, program: Program, state: &State, anchor: Option<&Path>, tag: &str) -> Running {
     let root = env!("CARGO_MANIFEST_DIR");
-    let dump = std::env::temp_dir().join(format!(
-        "relief-window-bench-{}-{}",
-        std::process::id(),
-        shot.file_stem().unwrap().to_string_lossy()
-    ));
+    let dump =
+        std::env::temp_dir().join(format!("relief-window-bench-{}-{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dump);
     std::fs::create_dir_all(&dump).unwrap();
     let mut cmd = match program {
@@ -182,21 +186,47 @@ fn run(x: &Xvfb, program: Program, state: &State, anchor: Option<&Path>, shot: &
         }
     }
     let ready = started.elapsed();
+    Running {
+        child,
+        id,
+        dump,
+        started,
+        ready,
+    }
+}
+
+impl Running {
+    /// Quits with q and reads every frame with when it ended (since the spawn, on the
+    /// dump's clock, see rig::frames_between), from `skip` to `until`.
+    fn finish(mut self, x: &Xvfb, skip: Duration, until: Duration) -> Vec<(Duration, f64)> {
+        let last = rig::quit(x, &self.id, &mut self.child).duration_since(self.started);
+        let frames = rig::frames_between(&self.dump, last, skip, until);
+        let _ = std::fs::remove_dir_all(&self.dump);
+        frames
+    }
+}
+
+/// One run of relief in `state`: start, reach the state, settle, screenshot, measure, quit
+/// with q, and read the frame times that fall in the measured span.
+fn run(x: &Xvfb, state: &State, shot: &Path) -> Vec<f64> {
+    let tag = shot.file_stem().unwrap().to_string_lossy().to_string();
+    let r = start(x, Program::Relief, state, None, &tag);
     std::thread::sleep(SETTLE);
-    screenshot(&x.display, &id, shot);
+    screenshot(&x.display, &r.id, shot);
     std::thread::sleep(MEASURE);
-    let last = rig::quit(x, &id, &mut child).duration_since(started);
-    // Frames from the state's settling on, for MEASURE (rig::frames: the dump's clock).
-    let skip = ready + SETTLE;
-    let frames = rig::frames(&dump, last, skip, skip + MEASURE);
-    let _ = std::fs::remove_dir_all(&dump);
+    let skip = r.ready + SETTLE;
+    let frames: Vec<f64> = r
+        .finish(x, skip, skip + MEASURE)
+        .into_iter()
+        .map(|(_, f)| f)
+        .collect();
     assert!(
         frames.len() >= 20,
         "only {} frames measured in {}",
         frames.len(),
         state.name
     );
-    Run { frames }
+    frames
 }
 
 /// Fraction of pixels whose channels differ by more than 24 levels (a rough "same state"
@@ -254,76 +284,41 @@ fn main() {
         .join("target")
         .join("window-bench");
     std::fs::create_dir_all(&shots).unwrap();
-    let pairs = 3;
-    let mut relief_medians = Vec::new();
+    if let Some(anchor) = anchor {
+        return parity::run(&x, &anchor, &shots);
+    }
+    let mut medians = Vec::new();
     let mut lines = Vec::new();
     for (n, state) in STATES.iter().enumerate() {
-        let (mut ours, mut theirs, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
-        for pair in 0..pairs {
-            // Alternate which program goes first, so drift hits both alike.
-            let order: &[Program] = match (&anchor, pair % 2) {
-                (None, _) => &[Program::Relief],
-                (Some(_), 0) => &[Program::Relief, Program::Anchor],
-                (Some(_), _) => &[Program::Anchor, Program::Relief],
-            };
-            let mut medians = [0.0; 2];
-            for &p in order {
-                let tag = if p == Program::Relief {
-                    "relief"
-                } else {
-                    "anchor"
-                };
-                let shot = shots.join(format!("state{n}-{tag}-{pair}.png"));
-                let r = run(&x, p, state, anchor.as_deref(), &shot);
-                let m = median(&r.frames);
-                eprintln!(
-                    "  {:<30} {tag}: {m:.2} ms median, {:.2} mean, {} frames",
-                    state.name,
-                    mean(&r.frames),
-                    r.frames.len()
-                );
-                medians[(p == Program::Anchor) as usize] = m;
-                if p == Program::Relief {
-                    ours.extend(r.frames);
-                } else {
-                    theirs.extend(r.frames);
-                }
-            }
-            if anchor.is_some() {
-                ratios.push(medians[0] / medians[1]);
-            }
+        let mut frames = Vec::new();
+        for run_index in 0..3 {
+            let shot = shots.join(format!("state{n}-relief-{run_index}.png"));
+            let r = run(&x, state, &shot);
+            eprintln!(
+                "  {:<30} {:.2} ms median, {:.2} mean, {} frames",
+                state.name,
+                median(&r),
+                mean(&r),
+                r.len()
+            );
+            frames.extend(r);
         }
-        relief_medians.push(median(&ours));
-        let mut line = format!(
+        medians.push(median(&frames));
+        lines.push(format!(
             "{:<30} relief {:6.2} ms/frame median, {:6.2} mean",
             state.name,
-            median(&ours),
-            mean(&ours)
-        );
-        if anchor.is_some() {
-            let same = differing(
-                &shots.join(format!("state{n}-relief-0.png")),
-                &shots.join(format!("state{n}-anchor-0.png")),
-            );
-            line += &format!(
-                " | anchor {:6.2} median, {:6.2} mean | ratio relief/anchor {:.2} (pairs: {}) | screenshots differ in {:.1}% of pixels",
-                median(&theirs),
-                mean(&theirs),
-                median(&ratios),
-                ratios.iter().map(|r| format!("{r:.2}")).collect::<Vec<_>>().join(" "),
-                same * 100.0
-            );
-        }
-        lines.push(line);
+            median(&frames),
+            mean(&frames)
+        ));
     }
-    println!("window frame time, 900x600 on Xvfb, GALLIUM_HUD frametime ({} s per run after {} s settling; medians pool every run's frames):",
+    println!("window frame time, 900x600 on Xvfb, GALLIUM_HUD frametime (3 runs of {} s after {} s settling; medians pool every run's frames):",
         MEASURE.as_secs_f64(), SETTLE.as_secs_f64());
     for l in lines {
         println!("{l}");
     }
     println!(
         "anaglyph / mono (tess 64, function 6): {:.2} (goal <= 2)",
-        relief_medians[2] / relief_medians[1]
+        medians[2] / medians[1]
     );
     println!("screenshots: {}", shots.display());
 }
