@@ -284,7 +284,12 @@ impl Renderer {
                 format_args!("the surface pass ({eye:?} eye, {output:?})"),
             );
             if output == Output::Color {
-                gpu.flush();
+                // Stereo: the raster threads draw this eye's surface while this thread goes
+                // on. A mono frame has nothing to overlap but its decorations, and they then
+                // compete with the raster threads for the cores: its swap is its only flush.
+                if scene.stereo.eyes().len() > 1 {
+                    gpu.flush();
+                }
                 self.draw_decorations(scene, view, proj, viewport);
                 self.stamp(Some(Pass::Deco));
                 check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
