@@ -2,6 +2,18 @@
 // infinite viewer (E5, E6). Everything is in eye space (the lights: from the evaluation stage).
 uniform mat4 uView;
 flat in vec4 vLightEye[2];  // eye space; w = 0: the light shines from this direction
+// The lights' and the material's colours never change in relief: a program with the scene's
+// state built in (RELIEF_FIXED 1, see surface_common.glsl) has them as constants too, which
+// llvmpipe folds into the lighting.
+#if RELIEF_FIXED
+const vec3 uLightAmbient[2] = vec3[2](vec3(RELIEF_LIGHT_AMBIENT), vec3(RELIEF_LIGHT_AMBIENT));
+const vec3 uLightDiffuse[2] = vec3[2](vec3(RELIEF_LIGHT_DIFFUSE), vec3(RELIEF_LIGHT_DIFFUSE));
+const vec3 uLightSpecular[2] = vec3[2](vec3(RELIEF_LIGHT_SPECULAR), vec3(RELIEF_LIGHT_SPECULAR));
+const vec3 uGlobalAmbient = vec3(RELIEF_GLOBAL_AMBIENT);
+const vec3 uMatAmbient = vec3(RELIEF_MAT_AMBIENT);
+const vec3 uMatSpecular = vec3(RELIEF_MAT_SPECULAR);
+const float uMatShininess = RELIEF_MAT_SHININESS;
+#else
 uniform vec3 uLightAmbient[2];
 uniform vec3 uLightDiffuse[2];
 uniform vec3 uLightSpecular[2];
@@ -9,6 +21,7 @@ uniform vec3 uGlobalAmbient;
 uniform vec3 uMatAmbient;
 uniform vec3 uMatSpecular;
 uniform float uMatShininess;
+#endif
 // uLocalViewer comes from surface_common.glsl
 
 vec3 blinnPhong(vec3 posEye, vec3 normalEye, vec3 matDiffuse) {  // normalEye: unit length

@@ -9,7 +9,11 @@ in vec2 vParam;
 in vec3 vPosEye;
 
 // uView comes from lighting.glsl
+#if RELIEF_FIXED
+const vec3 uMatDiffuse = vec3(RELIEF_MAT_DIFFUSE);  // see lighting.glsl
+#else
 uniform vec3 uMatDiffuse;
+#endif
 // uUseColorMap (key c: the texture replaces the diffuse colour, E9), uShowNormals: surface_common
 uniform sampler2D uColorMap;
 uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's

@@ -4,6 +4,7 @@
 use super::RenderError;
 use crate::gpu::program::StageSource;
 use crate::gpu::{Gpu, Program, Stage};
+use crate::scene;
 use crate::shader_pp::{self, Assembled, Loader};
 use std::cell::OnceCell;
 use std::collections::HashMap;
@@ -126,7 +127,7 @@ impl BakedFlags {
             tess_mode: 0,
         });
         let bit = |b: bool| if b { "1" } else { "0" }.to_string();
-        vec![
+        let mut lines = vec![
             ("RELIEF_FIXED".to_string(), bit(fixed.is_some())),
             ("RELIEF_SHOW_NORMALS".to_string(), bit(f.show_normals)),
             ("RELIEF_COLOR_MAP".to_string(), bit(f.color_map)),
@@ -135,7 +136,20 @@ impl BakedFlags {
             ("RELIEF_DISPLACE".to_string(), bit(f.displace)),
             ("RELIEF_DISPLACE_MAP".to_string(), bit(f.displace_map)),
             ("RELIEF_TESS_MODE".to_string(), f.tess_mode.to_string()),
-        ]
+        ];
+        // The colours surface.rs sets as uniforms, as GLSL floats.
+        let colours = [
+            ("RELIEF_GLOBAL_AMBIENT", scene::GLOBAL_AMBIENT),
+            ("RELIEF_LIGHT_AMBIENT", scene::LIGHT_AMBIENT),
+            ("RELIEF_LIGHT_DIFFUSE", scene::LIGHT_DIFFUSE),
+            ("RELIEF_LIGHT_SPECULAR", scene::LIGHT_SPECULAR),
+            ("RELIEF_MAT_AMBIENT", scene::MATERIAL_AMBIENT),
+            ("RELIEF_MAT_DIFFUSE", scene::MATERIAL_DIFFUSE),
+            ("RELIEF_MAT_SPECULAR", scene::MATERIAL_SPECULAR),
+            ("RELIEF_MAT_SHININESS", scene::MATERIAL_SHININESS),
+        ];
+        lines.extend(colours.map(|(name, v)| (name.to_string(), glsl_float(v))));
+        lines
     }
 
     /// `sources` (the general colour surface program's) with these flags built in.
@@ -167,6 +181,17 @@ impl BakedFlags {
             stages,
             hash: hasher.finish(),
         }
+    }
+}
+
+/// `v` as a GLSL float literal (always with a point or an exponent): `{:?}` writes the
+/// shortest text that reads back as the same f32, so a constant equals its uniform.
+fn glsl_float(v: f32) -> String {
+    let text = format!("{v:?}");
+    if text.contains(['.', 'e', 'E']) {
+        text
+    } else {
+        format!("{text}.0")
     }
 }
 

@@ -133,7 +133,7 @@ pub(super) fn draw_surface(
         p.set_vec3(DIFFUSE[i], Vec3::splat(scene::LIGHT_DIFFUSE));
         p.set_vec3(SPECULAR[i], Vec3::splat(scene::LIGHT_SPECULAR));
     }
-    p.set_vec3("uGlobalAmbient", Vec3::ZERO);
+    p.set_vec3("uGlobalAmbient", Vec3::splat(scene::GLOBAL_AMBIENT));
     p.set_vec3("uMatAmbient", Vec3::splat(scene::MATERIAL_AMBIENT));
     p.set_vec3("uMatDiffuse", Vec3::splat(scene::MATERIAL_DIFFUSE));
     p.set_vec3("uMatSpecular", Vec3::splat(scene::MATERIAL_SPECULAR));

@@ -41,6 +41,8 @@ pub const ANIM_PHI_RANGE: (f32, f32) = (5.0, 175.0);
 /// The light positions at start and after key `0`, in world space.
 pub const LIGHT_DEFAULTS: [Vec3; 2] = [Vec3::new(-0.7, -1.0, 1.5), Vec3::new(0.7, -1.0, 1.5)];
 pub const LIGHT_AMBIENT: f32 = 0.2;
+/// The light model's ambient term (the lab's: none).
+pub const GLOBAL_AMBIENT: f32 = 0.0;
 pub const LIGHT_DIFFUSE: f32 = 0.4;
 pub const LIGHT_SPECULAR: f32 = 0.6;
 pub const MATERIAL_AMBIENT: f32 = 0.2;
