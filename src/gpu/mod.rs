@@ -245,8 +245,8 @@ impl Gpu {
     /// Hands the draws so far to the rasteriser now. llvmpipe rasterises only what has been
     /// flushed, and otherwise the swap or the readback is a frame's only flush: after a
     /// stereo eye's surface pass, its raster threads draw that surface while this thread
-    /// goes on with the decorations and the next eye (docs/performance.md). Changes when work starts, not
-    /// the picture.
+    /// goes on with the decorations and the next eye (docs/performance.md). Changes when
+    /// work starts, not the picture.
     pub fn flush(&self) {
         // SAFETY: a flush.
         unsafe { self.gl.flush() }

@@ -325,6 +325,6 @@ impl Renderer {
         let now = self.baking == Baking::Always;
         self.fixed
             .borrow_mut()
-            .get(gpu, key, general, builds.as_mut().filter(|_| !now), now)
+            .get(gpu, key, general, builds.as_mut(), now)
     }
 }

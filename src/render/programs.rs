@@ -91,7 +91,8 @@ impl Kind {
 /// Scene state a colour surface program can have built in as constants (`RELIEF_FIXED 1`)
 /// instead of reading uniforms: the fragment stage's flags, and what the evaluation and
 /// control stages evaluate (which function, or a texture, displaces the square, and the
-/// tessellation mode). llvmpipe runs both sides of a branch on a uniform, so the general
+/// tessellation mode); the lights' and material's colours, constants of relief, come with
+/// them (see `lines`). llvmpipe runs both sides of a branch on a uniform, so the general
 /// program evaluates every function of the f cycle at each of a vertex's five samples, and
 /// lights every pixel both ways; a program without the branches the frame does not take is
 /// cheaper and draws the same pixels (docs/performance.md, tests/baked.rs). The window uses
@@ -269,7 +270,8 @@ impl FixedPrograms {
     /// failed to link (the general program draws the same picture, only slower).
     /// With `builds`, the variant is built in the background (not while a save builds,
     /// whose sources it would not have) and comes back through [`FixedPrograms::insert`].
-    /// `now`: linked here on the first frame that asks, without waiting for the state to hold.
+    /// `now`: linked here on the first frame that asks, without waiting for the state to hold
+    /// and without the background builds.
     pub(super) fn get(
         &mut self,
         gpu: &Gpu,
@@ -290,7 +292,7 @@ impl FixedPrograms {
         if self.held < FIXED_AFTER && !now {
             return None;
         }
-        if let Some(builds) = builds {
+        if let Some(builds) = builds.filter(|_| !now) {
             if !builds.busy() && !self.asked.contains(&key) {
                 self.asked.push(key);
                 if let Err(e) = builds.variant(key, Arc::new(key.apply(general))) {
