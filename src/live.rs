@@ -31,13 +31,7 @@ pub struct Outcome {
 }
 
 pub struct Live {
-    shader_dir: Option<PathBuf>,
-    texture_dir: Option<PathBuf>,
-    script_dir: Option<PathBuf>,
-    /// The SCRIPT argument, which reloads like scripts/.
-    script_file: Option<PathBuf>,
-    /// Folders of included files outside shaders/ (includes may use sub-folders).
-    include_dirs: Vec<PathBuf>,
+    paths: Watched,
     /// The programs a reload links before it goes live (the others link on first use; see
     /// `Renderer::refresh_shaders_for`): all of them, unless the window says otherwise.
     link_now: Vec<Kind>,
@@ -54,14 +48,61 @@ fn canonical(p: &Path) -> PathBuf {
     p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
 }
 
+/// The files a reload reads, by folder: what a watcher batch is sorted by.
+#[derive(Clone)]
+struct Watched {
+    shader_dir: Option<PathBuf>,
+    texture_dir: Option<PathBuf>,
+    script_dir: Option<PathBuf>,
+    /// The SCRIPT argument, which reloads like scripts/.
+    script_file: Option<PathBuf>,
+    /// Folders of included files outside shaders/ (includes may use sub-folders).
+    include_dirs: Vec<PathBuf>,
+}
+
+impl Watched {
+    fn is_script_path(&self, p: &Path) -> bool {
+        let in_dir = self.script_dir.is_some()
+            && p.parent().map(canonical) == self.script_dir
+            && p.extension().is_some_and(|e| e == "rhai");
+        in_dir
+            || self
+                .script_file
+                .as_ref()
+                .is_some_and(|f| canonical(p) == *f)
+    }
+
+    /// A file in shaders/ or any folder below it (watched recursively), or in an include
+    /// folder elsewhere.
+    fn is_shader_path(&self, p: &Path) -> bool {
+        let Some(parent) = p.parent().map(canonical) else {
+            return false;
+        };
+        self.shader_dir
+            .as_ref()
+            .is_some_and(|dir| parent.starts_with(dir))
+            || self.include_dirs.contains(&parent)
+    }
+
+    fn is_texture_path(&self, p: &Path) -> bool {
+        self.texture_dir.is_some() && p.parent().map(canonical) == self.texture_dir
+    }
+
+    fn matters(&self, p: &Path) -> bool {
+        self.is_script_path(p) || self.is_shader_path(p) || self.is_texture_path(p)
+    }
+}
+
 impl Live {
     pub fn new(workspace: &Workspace, renderer: &Renderer) -> Live {
         let mut live = Live {
-            shader_dir: workspace.shader_dir().map(|d| canonical(&d)),
-            texture_dir: workspace.texture_dir().map(|d| canonical(&d)),
-            script_dir: workspace.script_dir().map(|d| canonical(&d)),
-            script_file: workspace.script().map(canonical),
-            include_dirs: Vec::new(),
+            paths: Watched {
+                shader_dir: workspace.shader_dir().map(|d| canonical(&d)),
+                texture_dir: workspace.texture_dir().map(|d| canonical(&d)),
+                script_dir: workspace.script_dir().map(|d| canonical(&d)),
+                script_file: workspace.script().map(canonical),
+                include_dirs: Vec::new(),
+            },
             link_now: Kind::ALL.to_vec(),
             status: Status {
                 last_compile_ms: Some(renderer.compile_ms),
@@ -85,24 +126,31 @@ impl Live {
             .iter()
             .filter_map(|f| Path::new(f).parent().map(canonical))
             // shaders/ is watched with its subfolders: only folders outside it count here.
-            .filter(|d| !self.shader_dir.as_ref().is_some_and(|s| d.starts_with(s)))
+            .filter(|d| {
+                !self
+                    .paths
+                    .shader_dir
+                    .as_ref()
+                    .is_some_and(|s| d.starts_with(s))
+            })
             .collect();
         dirs.sort();
         dirs.dedup();
-        self.include_dirs = dirs;
+        self.paths.include_dirs = dirs;
     }
 
     /// The folders to watch: shaders/ and any include folders, textures/, scripts/.
     pub fn watch_dirs(&self) -> Vec<PathBuf> {
-        let mut dirs: Vec<PathBuf> = self
+        let paths = &self.paths;
+        let mut dirs: Vec<PathBuf> = paths
             .shader_dir
             .iter()
-            .chain(&self.include_dirs)
+            .chain(&paths.include_dirs)
             .cloned()
             .collect();
-        dirs.extend(self.texture_dir.iter().cloned());
-        dirs.extend(self.script_dir.iter().cloned());
-        if let Some(dir) = self.script_file.as_ref().and_then(|f| f.parent()) {
+        dirs.extend(paths.texture_dir.iter().cloned());
+        dirs.extend(paths.script_dir.iter().cloned());
+        if let Some(dir) = paths.script_file.as_ref().and_then(|f| f.parent()) {
             if !dirs.iter().any(|d| d == dir) {
                 dirs.push(dir.to_path_buf());
             }
@@ -110,39 +158,23 @@ impl Live {
         dirs
     }
 
-    fn is_script_path(&self, p: &Path) -> bool {
-        let in_dir = self.script_dir.is_some()
-            && p.parent().map(canonical) == self.script_dir
-            && p.extension().is_some_and(|e| e == "rhai");
-        in_dir
-            || self
-                .script_file
-                .as_ref()
-                .is_some_and(|f| canonical(p) == *f)
-    }
-
-    /// Starts a watcher on [`Self::watch_dirs`] that hands each batch to `sink`.
+    /// Starts a watcher on [`Self::watch_dirs`] that hands each batch to `sink`. Only the
+    /// files a reload reads make a batch: another file written in a watched folder (a
+    /// recording's frames, a log beside the SCRIPT argument) neither reloads nor holds a
+    /// save back until the debounce's longest wait.
     pub fn watch(&self, sink: impl Fn(Batch) + Send + 'static) -> Result<Watcher, WatchError> {
         // shaders/ with its subfolders, so an include from a folder made after start-up
         // (`#include "lib/noise.glsl"` before lib/ exists) is seen once it appears.
-        let recursive: Vec<PathBuf> = self.shader_dir.iter().cloned().collect();
-        Watcher::start(self.watch_dirs(), &recursive, watch::DEBOUNCE, sink)
-    }
-
-    /// A file in shaders/ or any folder below it (watched recursively), or in an include
-    /// folder elsewhere.
-    fn is_shader_path(&self, p: &Path) -> bool {
-        let Some(parent) = p.parent().map(canonical) else {
-            return false;
-        };
-        self.shader_dir
-            .as_ref()
-            .is_some_and(|dir| parent.starts_with(dir))
-            || self.include_dirs.contains(&parent)
-    }
-
-    fn is_texture_path(&self, p: &Path) -> bool {
-        self.texture_dir.is_some() && p.parent().map(canonical) == self.texture_dir
+        let recursive: Vec<PathBuf> = self.paths.shader_dir.iter().cloned().collect();
+        let paths = self.paths.clone();
+        let matters = move |p: &Path| paths.matters(p);
+        Watcher::start(
+            self.watch_dirs(),
+            &recursive,
+            watch::DEBOUNCE,
+            matters,
+            sink,
+        )
     }
 
     /// Reacts to one watcher batch.
@@ -153,9 +185,9 @@ impl Live {
         renderer: &mut Renderer,
         workspace: &mut Workspace,
     ) -> Outcome {
-        let scripts = batch.paths.iter().any(|p| self.is_script_path(p));
-        let shaders = batch.paths.iter().any(|p| self.is_shader_path(p));
-        let textures = batch.paths.iter().any(|p| self.is_texture_path(p));
+        let scripts = batch.paths.iter().any(|p| self.paths.is_script_path(p));
+        let shaders = batch.paths.iter().any(|p| self.paths.is_shader_path(p));
+        let textures = batch.paths.iter().any(|p| self.paths.is_texture_path(p));
         self.reload(
             gpu,
             renderer,
@@ -212,7 +244,7 @@ impl Live {
             }
         }
         if textures {
-            if let Some(dir) = &self.texture_dir {
+            if let Some(dir) = &self.paths.texture_dir {
                 let (changed, errors) = renderer.refresh_textures(gpu, dir);
                 self.status.texture_errors = errors;
                 outcome.textures_changed = changed;

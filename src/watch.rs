@@ -8,7 +8,7 @@
 
 use notify::{EventKind, RecommendedWatcher, RecursiveMode, Watcher as _};
 use std::collections::BTreeSet;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -45,11 +45,13 @@ pub struct WatchError {
 impl Watcher {
     /// Watches `dirs`, non-recursively except those also in `recursive` (their subfolders,
     /// also ones made later, are watched too); `sink` is called from a background thread
-    /// with each debounced batch.
+    /// with each debounced batch of the paths for which `matters` is true (the others are
+    /// dropped before the debounce, so they neither make a batch nor keep one open).
     pub fn start(
         dirs: Vec<PathBuf>,
         recursive: &[PathBuf],
         debounce: Duration,
+        matters: impl Fn(&Path) -> bool + Send + 'static,
         sink: impl Fn(Batch) + Send + 'static,
     ) -> Result<Watcher, WatchError> {
         let (tx, rx) = mpsc::channel::<(Instant, Vec<PathBuf>)>();
@@ -57,7 +59,11 @@ impl Watcher {
             notify::recommended_watcher(move |res: notify::Result<notify::Event>| match res {
                 Ok(event) => {
                     if !matches!(event.kind, EventKind::Access(_) | EventKind::Remove(_)) {
-                        let _ = tx.send((Instant::now(), event.paths));
+                        let paths: Vec<PathBuf> =
+                            event.paths.into_iter().filter(|p| matters(p)).collect();
+                        if !paths.is_empty() {
+                            let _ = tx.send((Instant::now(), paths));
+                        }
                     }
                 }
                 Err(e) => log::warn!("file watcher: {e}"),

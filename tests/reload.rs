@@ -395,3 +395,20 @@ fn a_saved_script_rebuilds_the_surface_and_a_broken_one_keeps_it() {
     assert_eq!(h.live.status.script_errors, [expected, second]);
     assert_eq!(h.o.renderer.program_hash(Kind::Surface), good);
 }
+
+#[test]
+fn files_a_reload_does_not_read_make_no_batch() {
+    let mut h = Harness::new("unread");
+    let scripts = h.ws.script_dir().expect("relief init makes scripts/");
+    let before = h.batches;
+    // Notes and logs in a watched folder (only scripts/*.rhai is read from there), written
+    // the way a recording or a log is: again and again.
+    for i in 0..20 {
+        std::fs::write(scripts.join("notes.txt"), format!("line {i}\n")).unwrap();
+        h.pump(Duration::from_millis(10));
+    }
+    h.pump(Duration::from_millis(200));
+    assert_eq!(h.batches, before, "a file no reload reads made a batch");
+    std::fs::write(h.path("surface.frag"), frag([40, 50, 60])).unwrap();
+    h.assert_live([40, 50, 60]);
+}
