@@ -49,6 +49,8 @@ struct Figures {
     quiet: Vec<f64>,
     latencies: Vec<f64>,
     missed: usize,
+    /// Seconds with no frame in the dump, left out.
+    lost: usize,
 }
 
 pub fn run(x: &Xvfb) {
@@ -96,7 +98,11 @@ pub fn run(x: &Xvfb) {
                 p.ratios.iter().cloned().fold(0.0, f64::max),
                 median(&p.quiet),
                 median(&p.ratios) / median(&p.quiet),
-            )
+            ) + &if p.lost > 0 {
+                format!("{} seconds with no frame in the dump left out; ", p.lost)
+            } else {
+                String::new()
+            }
         } else {
             String::new()
         };
@@ -190,17 +196,26 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
         .collect();
     let mid = median(&steady);
     out.median_frames.push(mid);
+    // None: no frame of the dump falls in that second. The dump lost frames (a context made
+    // later truncates it, see `frames_ending`), and the second is left out rather than
+    // counted as a hitch of 0.
     let longest = |from: Duration| {
         all.iter()
             .filter(|(t, _)| *t >= from && *t < from + Duration::from_secs(1))
             .map(|(_, f)| *f)
-            .fold(0.0, f64::max)
+            .reduce(f64::max)
     };
     for &at in &saved {
-        out.ratios.push(longest(at) / mid);
+        match longest(at) {
+            Some(worst) => out.ratios.push(worst / mid),
+            None => out.lost += 1,
+        }
     }
     for k in 0..SAVES as u32 {
-        out.quiet.push(longest(quiet_from + APART * k) / mid);
+        match longest(quiet_from + APART * k) {
+            Some(worst) => out.quiet.push(worst / mid),
+            None => out.lost += 1,
+        }
     }
     let _ = std::fs::remove_dir_all(&root);
 }

@@ -112,6 +112,9 @@ impl App {
             log::warn!("{e}");
         }
         self.timing.presented(Instant::now(), cpu);
+        if let Some(canvas) = self.session.canvas_mut() {
+            canvas.renderer.prime_builds();
+        }
         log::trace!("frame presented");
         let timeline = self.session.playing() && self.session.running();
         if !self.session.scene.paused || timeline || self.recording.is_some() {

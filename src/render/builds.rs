@@ -41,6 +41,8 @@ pub(super) struct Built {
     pub program: Result<Program, RenderError>,
     /// Compile, link and warm-up, on the worker.
     pub ms: f64,
+    /// One of the newest save's programs (not a fixed-flags variant asked on its own).
+    pub for_save: bool,
 }
 
 struct Done {
@@ -73,6 +75,7 @@ pub(super) struct Builds {
     sent: mpsc::Sender<Done>,
     done: mpsc::Receiver<Done>,
     request: Option<Request>,
+    primed: bool,
 }
 
 impl Builds {
@@ -92,10 +95,34 @@ impl Builds {
             sent,
             done,
             request: None,
+            primed: false,
         }
     }
 
+    /// Once: makes the worker, which links and warms up `sources` (the live surface program)
+    /// and drops it. A context's first link and draw take several times as long as later
+    /// ones (llvmpipe compiles its own code for that context, and the stages' code the
+    /// window's context has), which the first save would otherwise wait for.
+    pub(super) fn prime(&mut self, sources: &Arc<Sources>) -> Result<(), GpuError> {
+        if std::mem::replace(&mut self.primed, true) {
+            return Ok(());
+        }
+        let sources = sources.clone();
+        self.worker()?.run(Box::new(move |gpu: &Gpu| {
+            let started = Instant::now();
+            if let Ok(program) = sources.link(gpu) {
+                warm_up(gpu, &program, Slot::Kind(Kind::Surface));
+            }
+            log::debug!(
+                "build context primed in {:.1} ms",
+                started.elapsed().as_secs_f64() * 1e3
+            );
+        }));
+        Ok(())
+    }
+
     /// Builds `items` (in this order) for a new save, superseding any save still building.
+    /// A fixed-flags variant among them that fails to link does not end the save.
     pub(super) fn request(&mut self, items: Vec<(Slot, Arc<Sources>)>) -> Result<(), GpuError> {
         let epoch = self.epoch.fetch_add(1, Ordering::SeqCst) + 1;
         self.request = Some(Request {
@@ -186,7 +213,9 @@ impl Builds {
                     return;
                 }
                 wake();
-                if failed {
+                // A fixed-flags variant that fails leaves the general program to draw; the
+                // save's own failure is that program's.
+                if failed && matches!(slot, Slot::Kind(_)) {
                     return;
                 }
             }
@@ -205,9 +234,13 @@ impl Builds {
                 log::debug!("a superseded build of {:?} came back: dropped", done.slot);
                 continue;
             }
-            if let (Some(request), Slot::Kind(_)) = (&mut self.request, done.slot) {
+            let mut for_save = false;
+            if let Some(request) = &mut self.request {
+                let before = request.items.len();
                 request.items.retain(|(slot, _)| *slot != done.slot);
-                if program.is_err() || request.items.is_empty() {
+                for_save = request.items.len() < before;
+                let failed = program.is_err() && matches!(done.slot, Slot::Kind(_));
+                if for_save && (failed || request.items.is_empty()) {
                     self.request = None;
                 }
             }
@@ -216,6 +249,7 @@ impl Builds {
                 sources: done.sources,
                 program,
                 ms: done.ms,
+                for_save,
             });
         }
         self.unstick()?;

@@ -3,6 +3,7 @@
 
 mod builds;
 mod deco;
+mod fixed;
 pub mod geometry;
 pub mod programs;
 mod refresh;
@@ -16,7 +17,7 @@ use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo, View};
 use crate::shader_pp::{Loader, PpError};
 
-use programs::FixedPrograms;
+use fixed::FixedPrograms;
 pub use programs::{
     BakedFlags, Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
 };
@@ -239,6 +240,10 @@ impl Renderer {
         };
         let fixed = match (output, scene.view) {
             (Output::Color, View::Shaded) if baked => self.fixed_program(gpu, scene),
+            (Output::Color, View::Heat) if baked => {
+                self.fixed.borrow_mut().not_drawn();
+                None
+            }
             _ => None,
         };
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {

@@ -7,9 +7,7 @@ use crate::gpu::{Gpu, Program, Stage};
 use crate::scene;
 use crate::shader_pp::{self, Assembled, Loader};
 use std::cell::OnceCell;
-use std::collections::HashMap;
 use std::hash::{Hash, Hasher};
-use std::rc::Rc;
 use std::sync::Arc;
 
 pub const SURFACE_STAGES: [(Stage, &str); 4] = [
@@ -96,7 +94,7 @@ impl Kind {
 /// program evaluates every function of the f cycle at each of a vertex's five samples, and
 /// lights every pixel both ways; a program without the branches the frame does not take is
 /// cheaper and draws the same pixels (docs/performance.md, tests/baked.rs). The window uses
-/// one once a state has held (see the renderer).
+/// one once a state has held (`super::fixed`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct BakedFlags {
     pub show_normals: bool,
@@ -246,84 +244,6 @@ impl Sources {
             })
             .collect();
         Ok(Program::new(gpu, &sources)?)
-    }
-}
-
-/// Window frames draw with a colour surface program that has the scene's flags built in
-/// ([`BakedFlags`]) once the same flags have held for [`FIXED_AFTER`] frames: a key press or a
-/// reload keeps the general program meanwhile, so neither waits for a compile, and off-screen
-/// frames (shot, record, test) always use the general one. None: that variant failed to link.
-#[derive(Default)]
-pub(super) struct FixedPrograms {
-    last: Option<BakedFlags>,
-    held: u32,
-    built: HashMap<BakedFlags, Option<Rc<Program>>>,
-    /// Asked of the background builds, not back yet.
-    asked: Vec<BakedFlags>,
-}
-
-const FIXED_AFTER: u32 = 30;
-
-impl FixedPrograms {
-    /// The variant for `key` (made from `general`, the general program's sources), once
-    /// `key` has been asked for on [`FIXED_AFTER`] frames in a row; None before, or if it
-    /// failed to link (the general program draws the same picture, only slower).
-    /// With `builds`, the variant is built in the background (not while a save builds,
-    /// whose sources it would not have) and comes back through [`FixedPrograms::insert`].
-    /// `now`: linked here on the first frame that asks, without waiting for the state to hold
-    /// and without the background builds.
-    pub(super) fn get(
-        &mut self,
-        gpu: &Gpu,
-        key: BakedFlags,
-        general: &Sources,
-        builds: Option<&mut super::builds::Builds>,
-        now: bool,
-    ) -> Option<Rc<Program>> {
-        if self.last == Some(key) {
-            self.held = self.held.saturating_add(1);
-        } else {
-            self.last = Some(key);
-            self.held = 1;
-        }
-        if let Some(program) = self.built.get(&key) {
-            return program.clone();
-        }
-        if self.held < FIXED_AFTER && !now {
-            return None;
-        }
-        if let Some(builds) = builds.filter(|_| !now) {
-            if !builds.busy() && !self.asked.contains(&key) {
-                self.asked.push(key);
-                if let Err(e) = builds.variant(key, Arc::new(key.apply(general))) {
-                    log::info!("no fixed variant for {key:?}: {e}");
-                }
-            }
-            return None;
-        }
-        let program = match key.apply(general).link(gpu) {
-            Ok(p) => {
-                log::debug!("fixed variant {key:?} linked");
-                Some(Rc::new(p))
-            }
-            Err(e) => {
-                log::info!("no fixed variant for {key:?}: {e}");
-                None
-            }
-        };
-        self.built.insert(key, program.clone());
-        program
-    }
-
-    /// How many variants are linked.
-    pub(super) fn linked(&self) -> usize {
-        self.built.values().filter(|p| p.is_some()).count()
-    }
-
-    /// A variant back from the background builds (None: it failed to link).
-    pub(super) fn insert(&mut self, key: BakedFlags, program: Option<Rc<Program>>) {
-        self.asked.retain(|k| *k != key);
-        self.built.insert(key, program);
     }
 }
 

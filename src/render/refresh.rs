@@ -2,7 +2,7 @@
 //! here and now or, in the window, in the background (`builds`); each program is swapped
 //! in only once it linked, and a failed rebuild leaves the live one in place.
 
-use super::programs::{self, FixedPrograms, Kind, LiveProgram, Sources};
+use super::programs::{self, Kind, LiveProgram, Sources};
 use super::{builds, Refresh, RenderError, Renderer};
 use crate::gpu::share::SharedContext;
 use crate::gpu::{Gpu, GpuError};
@@ -75,6 +75,8 @@ impl Renderer {
             .zip(&self.programs)
             .map(|(s, live)| force || s.hash != live.hash)
             .collect();
+        // A save still building is superseded, or dropped below: so is its early variant.
+        self.fixed.get_mut().drop_early();
         if !changed.contains(&true) {
             // Back to the live sources: a save still building is dropped.
             if self.pending.take().is_some() {
@@ -96,9 +98,20 @@ impl Renderer {
             .into_iter()
             .partition(|(kind, _)| now.contains(kind));
         if let Some(builds) = self.builds.get_mut() {
-            let slots = items
+            // What the next frame draws comes first: the variant of the state the window
+            // draws with, made from the new surface sources (see `FixedPrograms`).
+            let early = items
                 .iter()
-                .map(|(kind, s)| (builds::Slot::Kind(*kind), s.clone()))
+                .find(|(kind, _)| *kind == Kind::Surface)
+                .and_then(|(_, s)| Some((self.fixed.get_mut().drawn()?, s)))
+                .map(|(key, s)| (builds::Slot::Baked(key), Arc::new(key.apply(s))));
+            let slots = early
+                .into_iter()
+                .chain(
+                    items
+                        .iter()
+                        .map(|(kind, s)| (builds::Slot::Kind(*kind), s.clone())),
+                )
                 .collect();
             match builds.request(slots) {
                 Ok(()) => {
@@ -150,15 +163,26 @@ impl Renderer {
             files: sources.files(),
             sources,
         };
-        // Variants of the old sources are stale; they are made again once a state holds.
+        // Variants of the old sources are stale (but for the one the save made first).
         if kind == Kind::Surface {
-            *self.fixed.get_mut() = FixedPrograms::default();
+            self.fixed.get_mut().renew();
         }
     }
 
     fn stop_background(&mut self, why: &GpuError) {
         log::warn!("building shaders on the window's thread: {why}");
         *self.builds.get_mut() = None;
+    }
+
+    /// Once the window has shown its first frame: readies the background builds' context
+    /// for the first save (see `Builds::prime`). Failing, the first save finds out.
+    pub fn prime_builds(&mut self) {
+        let sources = &self.programs[Kind::Surface as usize].sources;
+        if let Some(builds) = self.builds.get_mut() {
+            if let Err(e) = builds.prime(sources) {
+                log::debug!("no build context yet: {e}");
+            }
+        }
     }
 
     /// Swaps in the programs the background builds finished since the last call. Some when
@@ -171,6 +195,7 @@ impl Renderer {
             Err(e) => {
                 let items = builds.take_request();
                 self.stop_background(&e);
+                self.fixed.get_mut().drop_early();
                 let pending = self.pending.take()?;
                 let items = items
                     .into_iter()
@@ -188,8 +213,14 @@ impl Renderer {
                 (builds::Slot::Baked(key), program) => {
                     let program = program
                         .map_err(|e| log::info!("no fixed variant for {key:?}: {e}"))
-                        .ok();
-                    self.fixed.get_mut().insert(key, program.map(Rc::new));
+                        .ok()
+                        .map(Rc::new);
+                    if b.for_save {
+                        log::debug!("{key:?}, the save's first program, built in {:.1} ms", b.ms);
+                        self.fixed.get_mut().early(key, program);
+                    } else {
+                        self.fixed.get_mut().insert(key, program);
+                    }
                 }
                 (builds::Slot::Kind(kind), Ok(program)) => {
                     log::debug!("{kind:?} built in {:.1} ms", b.ms);
@@ -200,6 +231,7 @@ impl Renderer {
                 }
                 (builds::Slot::Kind(_), Err(e)) => {
                     self.pending = None;
+                    self.fixed.get_mut().drop_early();
                     finished = Some(Err(e));
                 }
             }

@@ -2,7 +2,8 @@
 //! compile runs the window keeps drawing and answering keys, a newer save supersedes it (on
 //! a new context when the old one is stuck), the superseded result never shows, q quits
 //! during a compile that never ends, and at rest the window draws no frame of its own while a
-//! save builds (it would take the cores from the compile).
+//! save builds (it would take the cores from the compile). A save shows first through the
+//! program of the state the window draws, and a save that fails after that is taken back.
 
 use super::*;
 
@@ -15,7 +16,7 @@ fn flat(source: &str, rgb: &str, prelude: &str) -> String {
 }
 
 /// A fragment shader whose compile takes seconds per thousand `size` (Mesa unrolls the loop
-/// into a giant array's stores): 2000 takes a few seconds here, 200000 minutes.
+/// into a giant array's stores): 2000 takes about two seconds here, 200000 minutes.
 fn slow(source: &str, rgb: &str, size: u32) -> String {
     let with_array = source.replacen(
         "void main()",
@@ -67,7 +68,8 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
         count(&win, "frame presented"),
     );
     assert!(from > 0, "no frame logged{}", win.stderr());
-    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 2000));
+    // Still compiling when the green save below comes, about two seconds later.
+    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 6000));
     win.wait_stderr("seeing the slow save", seen);
     // At rest with the HUD off, nothing on screen changes until the compile is done: no
     // frame is drawn meanwhile (checked only while it is still compiling).
@@ -134,4 +136,62 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
         Some(0),
         "q during a compile: relief exits with 0"
     );
+}
+
+/// The reference surface.frag with a block only the general program compiles, which fails.
+fn failing_in_general(source: &str, rgb: &str) -> String {
+    format!(
+        "{}\n#if !RELIEF_FIXED\n#error only the general program fails\n#endif\n",
+        flat(source, rgb, "")
+    )
+}
+
+#[test]
+fn a_save_shows_first_in_the_drawn_state_and_a_failure_after_that_is_taken_back() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("early");
+    let env = [("RUST_LOG", "relief=debug")];
+    let mut win = Window::open_env(&x, &ws.0, "early", &[], &env);
+    win.settle(None, "start");
+    let frag = ws.0.join("shaders/surface.frag");
+    let source = std::fs::read_to_string(&frag).unwrap();
+
+    // A green save: the program with the drawn state built in comes back first and is
+    // shown; the general program follows.
+    save(&frag, &flat(&source, "0.0, 1.0, 0.0", ""));
+    let green = win.wait_for("green", |f| coloured(f, 1) > 20_000);
+    win.wait_stderr("the save's general program", |l| {
+        l.contains("Kind(Surface): linked in")
+    });
+    let log = win.stderr();
+    let early = log.find("the save's first program");
+    let general = log.find("Kind(Surface): linked in");
+    assert!(
+        early.is_some() && early < general,
+        "the drawn state's program was not built first{log}"
+    );
+    // Another state draws with the save's general program: green too.
+    win.keys(&["f"]);
+    let other = win.settle(Some(&green), "green-f");
+    assert!(coloured(&other, 1) > 20_000 && coloured(&other, 0) < AXES);
+
+    // A red save whose program for the drawn state links but whose general program fails:
+    // the error is reported, and the last good picture is back on screen.
+    save(&frag, &failing_in_general(&source, "1.0, 0.0, 0.0"));
+    win.wait_stderr("the general program's error", |l| {
+        l.contains("only the general program fails")
+    });
+    let back = win.wait_for("green-after-failure", |f| {
+        coloured(f, 1) > 20_000 && coloured(f, 0) < AXES
+    });
+    std::thread::sleep(Duration::from_millis(300));
+    win.keys(&["f", "f", "f", "f", "f", "f"]);
+    let again = win.settle(Some(&back), "green-cycled");
+    assert!(
+        coloured(&again, 1) > 20_000 && coloured(&again, 0) < AXES,
+        "the failed save shows in some state{}",
+        win.stderr()
+    );
+    assert_eq!(win.quit("q").code(), Some(0));
 }
