@@ -10,6 +10,7 @@ use crate::render::{Kind, Refresh, Renderer};
 use crate::watch::{self, Batch, WatchError, Watcher};
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 pub use crate::panels::Status;
@@ -48,7 +49,8 @@ fn canonical(p: &Path) -> PathBuf {
     p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
 }
 
-/// The files a reload reads, by folder: what a watcher batch is sorted by.
+/// The files a reload reads, by folder: what a watcher batch is sorted by. A clone shares the
+/// include folders, which change as the shaders do: the watcher's filter has one.
 #[derive(Clone)]
 struct Watched {
     shader_dir: Option<PathBuf>,
@@ -57,7 +59,7 @@ struct Watched {
     /// The SCRIPT argument, which reloads like scripts/.
     script_file: Option<PathBuf>,
     /// Folders of included files outside shaders/ (includes may use sub-folders).
-    include_dirs: Vec<PathBuf>,
+    include_dirs: Arc<Mutex<Vec<PathBuf>>>,
 }
 
 impl Watched {
@@ -81,11 +83,18 @@ impl Watched {
         self.shader_dir
             .as_ref()
             .is_some_and(|dir| parent.starts_with(dir))
-            || self.include_dirs.contains(&parent)
+            || self.include_dirs().contains(&parent)
     }
 
     fn is_texture_path(&self, p: &Path) -> bool {
         self.texture_dir.is_some() && p.parent().map(canonical) == self.texture_dir
+    }
+
+    fn include_dirs(&self) -> Vec<PathBuf> {
+        self.include_dirs
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone()
     }
 
     fn matters(&self, p: &Path) -> bool {
@@ -101,7 +110,7 @@ impl Live {
                 texture_dir: workspace.texture_dir().map(|d| canonical(&d)),
                 script_dir: workspace.script_dir().map(|d| canonical(&d)),
                 script_file: workspace.script().map(canonical),
-                include_dirs: Vec::new(),
+                include_dirs: Arc::default(),
             },
             link_now: Kind::ALL.to_vec(),
             status: Status {
@@ -136,7 +145,11 @@ impl Live {
             .collect();
         dirs.sort();
         dirs.dedup();
-        self.paths.include_dirs = dirs;
+        *self
+            .paths
+            .include_dirs
+            .lock()
+            .unwrap_or_else(|e| e.into_inner()) = dirs;
     }
 
     /// The folders to watch: shaders/ and any include folders, textures/, scripts/.
@@ -145,7 +158,7 @@ impl Live {
         let mut dirs: Vec<PathBuf> = paths
             .shader_dir
             .iter()
-            .chain(&paths.include_dirs)
+            .chain(&paths.include_dirs())
             .cloned()
             .collect();
         dirs.extend(paths.texture_dir.iter().cloned());

@@ -412,3 +412,23 @@ fn files_a_reload_does_not_read_make_no_batch() {
     std::fs::write(h.path("surface.frag"), frag([40, 50, 60])).unwrap();
     h.assert_live([40, 50, 60]);
 }
+
+#[test]
+fn an_include_from_another_watched_folder_goes_live_once_included() {
+    let mut h = Harness::new("scripts-include");
+    let scripts = h.ws.script_dir().expect("relief init makes scripts/");
+    let lib = scripts.join("tint.glsl");
+    std::fs::write(&lib, TINT.replace("vec3(1.0)", "vec3(0.5)")).unwrap();
+    // Not read by any reload yet: no batch.
+    h.pump(Duration::from_millis(200));
+    assert_eq!(h.pixel(), [10, 20, 30]);
+    std::fs::write(
+        h.path("surface.frag"),
+        frag([40, 80, 120]).replace("\"tint.glsl\"", "\"../scripts/tint.glsl\""),
+    )
+    .unwrap();
+    h.wait_for([20, 40, 60]);
+    // From now on scripts/tint.glsl is read by a reload: a save of it goes live.
+    std::fs::write(&lib, TINT.replace("vec3(1.0)", "vec3(0.25)")).unwrap();
+    h.wait_for([10, 20, 30]);
+}
