@@ -190,6 +190,16 @@ impl Live {
         )
     }
 
+    /// Adds to `watcher` the folders a rebuild started to include from (outside shaders/,
+    /// which is watched with its subfolders): the window calls it after each reload.
+    pub fn follow(&self, watcher: &mut Watcher) -> Vec<WatchError> {
+        self.paths
+            .include_dirs()
+            .iter()
+            .filter_map(|dir| watcher.add(dir).err())
+            .collect()
+    }
+
     /// Reacts to one watcher batch.
     pub fn on_batch(
         &mut self,

@@ -31,7 +31,7 @@ pub struct Batch {
 }
 
 pub struct Watcher {
-    _watcher: RecommendedWatcher,
+    watcher: RecommendedWatcher,
     pub dirs: Vec<PathBuf>,
 }
 
@@ -94,10 +94,22 @@ impl Watcher {
                 path: "<watcher>".into(),
                 reason: e.to_string(),
             })?;
-        Ok(Watcher {
-            _watcher: watcher,
-            dirs,
-        })
+        Ok(Watcher { watcher, dirs })
+    }
+
+    /// Watches `dir` too from now on (non-recursively), unless it already is.
+    pub fn add(&mut self, dir: &Path) -> Result<(), WatchError> {
+        if self.dirs.iter().any(|d| d == dir) {
+            return Ok(());
+        }
+        self.watcher
+            .watch(dir, RecursiveMode::NonRecursive)
+            .map_err(|e| WatchError {
+                path: dir.display().to_string(),
+                reason: e.to_string(),
+            })?;
+        self.dirs.push(dir.to_path_buf());
+        Ok(())
     }
 }
 

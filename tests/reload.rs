@@ -32,7 +32,7 @@ struct Harness {
     live: Live,
     rx: mpsc::Receiver<Batch>,
     scene: Scene,
-    _watcher: Watcher,
+    watcher: Watcher,
     /// Watcher batches handled so far.
     batches: usize,
 }
@@ -59,7 +59,7 @@ impl Harness {
             live,
             rx,
             scene,
-            _watcher: watcher,
+            watcher,
             batches: 0,
         };
         assert_eq!(h.pixel(), [10, 20, 30], "the starting shader is live");
@@ -86,6 +86,8 @@ impl Harness {
                     let gpu = &self.o.headless.gpu;
                     self.live
                         .on_batch(&batch, gpu, &mut self.o.renderer, &mut self.ws);
+                    // As the window does after a reload (app/reload.rs).
+                    assert!(self.live.follow(&mut self.watcher).is_empty());
                     self.batches += 1;
                 }
                 Err(_) => break,
@@ -429,6 +431,24 @@ fn an_include_from_another_watched_folder_goes_live_once_included() {
     .unwrap();
     h.wait_for([20, 40, 60]);
     // From now on scripts/tint.glsl is read by a reload: a save of it goes live.
+    std::fs::write(&lib, TINT.replace("vec3(1.0)", "vec3(0.25)")).unwrap();
+    h.wait_for([10, 20, 30]);
+}
+
+#[test]
+fn an_include_from_a_folder_outside_shaders_made_later_goes_live() {
+    let mut h = Harness::new("outside-include");
+    let common = h.dir.join("common");
+    std::fs::create_dir(&common).unwrap();
+    let lib = common.join("tint.glsl");
+    std::fs::write(&lib, TINT.replace("vec3(1.0)", "vec3(0.5)")).unwrap();
+    std::fs::write(
+        h.path("surface.frag"),
+        frag([40, 80, 120]).replace("\"tint.glsl\"", "\"../common/tint.glsl\""),
+    )
+    .unwrap();
+    h.wait_for([20, 40, 60]);
+    // common/ is watched from that reload on: a save there goes live by itself.
     std::fs::write(&lib, TINT.replace("vec3(1.0)", "vec3(0.25)")).unwrap();
     h.wait_for([10, 20, 30]);
 }

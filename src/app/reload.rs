@@ -98,6 +98,12 @@ impl App {
         }
         if let Some(crate::render::Refresh::Rebuilt { compile_ms }) = outcome.shaders {
             eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
+            // An include from a folder not watched yet: saves there reload from now on.
+            if let Some(watcher) = &mut self.watcher {
+                for e in live.follow(watcher) {
+                    eprintln!("relief: {e}; saves there will not reload by themselves (press v)");
+                }
+            }
         }
         let title = match status
             .script_errors
