@@ -83,18 +83,15 @@ impl Watched {
         self.shader_dir
             .as_ref()
             .is_some_and(|dir| parent.starts_with(dir))
-            || self.include_dirs().contains(&parent)
+            || self.lock_include_dirs().contains(&parent)
     }
 
     fn is_texture_path(&self, p: &Path) -> bool {
         self.texture_dir.is_some() && p.parent().map(canonical) == self.texture_dir
     }
 
-    fn include_dirs(&self) -> Vec<PathBuf> {
-        self.include_dirs
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .clone()
+    fn lock_include_dirs(&self) -> std::sync::MutexGuard<'_, Vec<PathBuf>> {
+        self.include_dirs.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     fn matters(&self, p: &Path) -> bool {
@@ -145,11 +142,7 @@ impl Live {
             .collect();
         dirs.sort();
         dirs.dedup();
-        *self
-            .paths
-            .include_dirs
-            .lock()
-            .unwrap_or_else(|e| e.into_inner()) = dirs;
+        *self.paths.lock_include_dirs() = dirs;
     }
 
     /// The folders to watch: shaders/ and any include folders, textures/, scripts/.
@@ -158,7 +151,7 @@ impl Live {
         let mut dirs: Vec<PathBuf> = paths
             .shader_dir
             .iter()
-            .chain(&paths.include_dirs())
+            .chain(paths.lock_include_dirs().iter())
             .cloned()
             .collect();
         dirs.extend(paths.texture_dir.iter().cloned());
@@ -194,7 +187,7 @@ impl Live {
     /// which is watched with its subfolders): the window calls it after each reload.
     pub fn follow(&self, watcher: &mut Watcher) -> Vec<WatchError> {
         self.paths
-            .include_dirs()
+            .lock_include_dirs()
             .iter()
             .filter_map(|dir| watcher.add(dir).err())
             .collect()

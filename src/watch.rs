@@ -73,19 +73,12 @@ impl Watcher {
                 reason: e.to_string(),
             })?;
         for dir in &dirs {
-            watcher
-                .watch(
-                    dir,
-                    if recursive.contains(dir) {
-                        RecursiveMode::Recursive
-                    } else {
-                        RecursiveMode::NonRecursive
-                    },
-                )
-                .map_err(|e| WatchError {
-                    path: dir.display().to_string(),
-                    reason: e.to_string(),
-                })?;
+            let mode = if recursive.contains(dir) {
+                RecursiveMode::Recursive
+            } else {
+                RecursiveMode::NonRecursive
+            };
+            watch_dir(&mut watcher, dir, mode)?;
         }
         std::thread::Builder::new()
             .name("relief-watch".into())
@@ -102,15 +95,21 @@ impl Watcher {
         if self.dirs.iter().any(|d| d == dir) {
             return Ok(());
         }
-        self.watcher
-            .watch(dir, RecursiveMode::NonRecursive)
-            .map_err(|e| WatchError {
-                path: dir.display().to_string(),
-                reason: e.to_string(),
-            })?;
+        watch_dir(&mut self.watcher, dir, RecursiveMode::NonRecursive)?;
         self.dirs.push(dir.to_path_buf());
         Ok(())
     }
+}
+
+fn watch_dir(
+    watcher: &mut RecommendedWatcher,
+    dir: &Path,
+    mode: RecursiveMode,
+) -> Result<(), WatchError> {
+    watcher.watch(dir, mode).map_err(|e| WatchError {
+        path: dir.display().to_string(),
+        reason: e.to_string(),
+    })
 }
 
 /// Collects events until `quiet` passes without one (or MAX_DELAY since the first), then
