@@ -23,6 +23,35 @@ pub const MAX_DELAY: Duration = Duration::from_millis(150);
 pub const BURST_WINDOW: Duration = Duration::from_millis(100);
 pub const BURST_QUIET: Duration = Duration::from_millis(40);
 
+/// The debounce's times. relief's own are [`Timing::EDITOR`]; a test that saves back to
+/// back on purpose, one save per handled batch, leaves the rapid-fire rule out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Timing {
+    /// Quiet time that closes a burst.
+    pub quiet: Duration,
+    /// The longest a burst is held, however busy.
+    pub max_delay: Duration,
+    /// Events this soon after the last delivery wait [`Timing::burst_quiet`] instead.
+    pub burst_window: Duration,
+    pub burst_quiet: Duration,
+}
+
+impl Timing {
+    pub const EDITOR: Timing = Timing {
+        quiet: DEBOUNCE,
+        max_delay: MAX_DELAY,
+        burst_window: BURST_WINDOW,
+        burst_quiet: BURST_QUIET,
+    };
+
+    /// [`Timing::EDITOR`] without the rapid-fire rule: every burst closes after
+    /// [`DEBOUNCE`] of quiet.
+    pub const NO_RAPID_FIRE: Timing = Timing {
+        burst_window: Duration::ZERO,
+        ..Timing::EDITOR
+    };
+}
+
 /// One delivered burst: the paths touched and when its first event arrived.
 #[derive(Debug, Clone)]
 pub struct Batch {
@@ -45,12 +74,13 @@ pub struct WatchError {
 impl Watcher {
     /// Watches `dirs`, non-recursively except those also in `recursive` (their subfolders,
     /// also ones made later, are watched too); `sink` is called from a background thread
-    /// with each debounced batch of the paths for which `matters` is true (the others are
-    /// dropped before the debounce, so they neither make a batch nor keep one open).
+    /// with each batch of the paths for which `matters` is true, debounced by `timing` (the
+    /// other paths are dropped before the debounce, so they neither make a batch nor keep
+    /// one open).
     pub fn start(
         dirs: Vec<PathBuf>,
         recursive: &[PathBuf],
-        debounce: Duration,
+        timing: Timing,
         matters: impl Fn(&Path) -> bool + Send + 'static,
         sink: impl Fn(Batch) + Send + 'static,
     ) -> Result<Watcher, WatchError> {
@@ -82,7 +112,7 @@ impl Watcher {
         }
         std::thread::Builder::new()
             .name("relief-watch".into())
-            .spawn(move || debounce_loop(rx, debounce, sink))
+            .spawn(move || debounce_loop(rx, timing, sink))
             .map_err(|e| WatchError {
                 path: "<watcher>".into(),
                 reason: e.to_string(),
@@ -112,28 +142,29 @@ fn watch_dir(
     })
 }
 
-/// Collects events until `quiet` passes without one (or MAX_DELAY since the first), then
-/// delivers them as one batch. Ends when the watcher is dropped.
+/// Collects events until `timing.quiet` passes without one (or `max_delay` since the
+/// first), then delivers them as one batch. Ends when the watcher is dropped.
 fn debounce_loop(
     rx: mpsc::Receiver<(Instant, Vec<PathBuf>)>,
-    debounce: Duration,
+    timing: Timing,
     sink: impl Fn(Batch),
 ) {
     let mut last_delivery: Option<Instant> = None;
     while let Ok((first_event, paths)) = rx.recv() {
-        let rapid = last_delivery.is_some_and(|t| first_event.duration_since(t) < BURST_WINDOW);
+        let rapid =
+            last_delivery.is_some_and(|t| first_event.duration_since(t) < timing.burst_window);
         let quiet = if rapid {
-            BURST_QUIET.max(debounce)
+            timing.burst_quiet.max(timing.quiet)
         } else {
-            debounce
+            timing.quiet
         };
         let mut set: BTreeSet<PathBuf> = paths.into_iter().collect();
         loop {
             let waited = first_event.elapsed();
-            if waited >= MAX_DELAY {
+            if waited >= timing.max_delay {
                 break;
             }
-            match rx.recv_timeout(quiet.min(MAX_DELAY - waited)) {
+            match rx.recv_timeout(quiet.min(timing.max_delay - waited)) {
                 Ok((_, more)) => set.extend(more),
                 Err(mpsc::RecvTimeoutError::Timeout) => break,
                 Err(mpsc::RecvTimeoutError::Disconnected) => {
@@ -172,7 +203,7 @@ mod tests {
     /// Runs `steps` through the debouncer with a sink that reads the file's version when a
     /// batch arrives (as [`crate::live::Live`] re-reads files and compares content hashes);
     /// returns the version each batch saw and the final version.
-    fn play(steps: &[Step]) -> (Vec<u32>, u32) {
+    fn play(steps: &[Step], timing: Timing) -> (Vec<u32>, u32) {
         let version = Arc::new(AtomicU32::new(0));
         let seen = Arc::new(Mutex::new(Vec::new()));
         let (tx, rx) = mpsc::channel();
@@ -183,7 +214,7 @@ mod tests {
                 seen.lock().unwrap().push(version.load(Ordering::SeqCst));
             }
         };
-        let debouncer = std::thread::spawn(move || debounce_loop(rx, DEBOUNCE, sink));
+        let debouncer = std::thread::spawn(move || debounce_loop(rx, timing, sink));
         for step in steps {
             match *step {
                 Step::Save => {
@@ -241,12 +272,26 @@ mod tests {
             ),
         ];
         for (what, steps) in scenarios {
-            let (seen, last) = play(&steps);
+            let (seen, last) = play(&steps, Timing::EDITOR);
             assert_eq!(
                 seen.last(),
                 Some(&last),
                 "{what}: the last batch reads the last save (batches saw {seen:?})"
             );
         }
+    }
+
+    #[test]
+    fn a_save_soon_after_a_delivery_waits_for_the_burst_quiet_unless_the_rule_is_off() {
+        use Step::{Event, Save, Wait};
+        // A lone save is delivered after DEBOUNCE; two more saves 20 ms apart come right
+        // after it. The window's rule holds the first of them for BURST_QUIET, which the
+        // second comes within: one batch for both. Without the rule, 20 ms is far over
+        // DEBOUNCE: a batch each.
+        let steps = [Save, Event, Wait(20), Save, Event, Wait(20), Save, Event];
+        let (editor, _) = play(&steps, Timing::EDITOR);
+        assert_eq!(editor, vec![1, 3], "Timing::EDITOR");
+        let (off, _) = play(&steps, Timing::NO_RAPID_FIRE);
+        assert_eq!(off, vec![1, 2, 3], "Timing::NO_RAPID_FIRE");
     }
 }

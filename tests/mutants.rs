@@ -1,7 +1,7 @@
 //! Mutation tests for the scene tests: each mutant is one line of a shader changed the way a
 //! plausible bug would change it, applied to a copy of the workspace, and the scene scripts
-//! of tests/scenes/ (through `relief test`'s runner, on one context) must fail on it. A
-//! mutant that survives is a missing scene test.
+//! of tests/scenes/ (through `relief test`'s runner) must fail on it. A mutant that survives
+//! is a missing scene test.
 //!
 //! Each mutant runs its suspects first (the scripts most likely to catch it) and stops at
 //! the first failing script; only a survivor plays every script. A mutant whose original
@@ -16,6 +16,8 @@ mod mutation;
 
 use mutation::Mutant;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::Instant;
 
 const MUTANTS: &[Mutant] = &[
@@ -255,19 +257,74 @@ fn stem(p: &Path) -> String {
     p.file_stem().unwrap().to_string_lossy().to_string()
 }
 
-#[test]
-fn every_shader_mutant_fails_a_scene_test() {
-    let started = Instant::now();
-    let ws = std::env::temp_dir().join(format!("relief-mutants-{}", std::process::id()));
+/// A copy of the repo's shaders, scripts and textures to mutate, in a folder of its own.
+fn workspace(tag: &str) -> PathBuf {
+    let ws = std::env::temp_dir().join(format!("relief-mutants-{}-{tag}", std::process::id()));
     let _ = std::fs::remove_dir_all(&ws);
     for dir in ["shaders", "scripts", "textures"] {
         mutation::copy_files(&repo().join(dir), &ws.join(dir));
     }
+    ws
+}
+
+/// What hunting one mutant found: the script that killed it and its first failure, if any,
+/// and how many scripts ran.
+struct Hunt {
+    killer: Option<(String, String)>,
+    runs: usize,
+}
+
+/// Applies `m` to the workspace `ws`, runs its suspects and then the other scripts on
+/// `runner` until one fails, and puts the shader back.
+fn hunt(m: &Mutant, ws: &Path, runner: &mut Runner, scripts: &[PathBuf]) -> Hunt {
+    let shader_dir = ws.join("shaders").display().to_string();
+    let path = ws.join("shaders").join(m.file);
+    let original = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, original.replacen(m.from, m.to, 1)).unwrap();
+    let mut order: Vec<&PathBuf> = m
+        .suspects
+        .iter()
+        .filter_map(|s| scripts.iter().find(|p| stem(p) == *s))
+        .collect();
+    order.extend(
+        scripts
+            .iter()
+            .filter(|p| !m.suspects.contains(&stem(p).as_str())),
+    );
+    let mut hunt = Hunt {
+        killer: None,
+        runs: 0,
+    };
+    for script in order {
+        hunt.runs += 1;
+        let case = runner.run_one(script);
+        if let Some(first) = case.failures.first() {
+            assert!(
+                !first.contains(&shader_dir),
+                "mutant {:?} does not compile, so it tests nothing: {first}",
+                m.name
+            );
+            hunt.killer = Some((stem(script), first.clone()));
+            break;
+        }
+    }
+    std::fs::write(&path, &original).unwrap();
+    hunt
+}
+
+/// The mutants are hunted by workers side by side, each on a workspace copy and a context of
+/// its own (a mutant's scripts are mostly one shader compile after another, on one core),
+/// taking the next mutant of the list as each finishes.
+const WORKERS: usize = 2;
+
+#[test]
+fn every_shader_mutant_fails_a_scene_test() {
+    let started = Instant::now();
     let scripts = testrun::collect(&[repo().join("tests/scenes")]).unwrap();
     let stems: Vec<String> = scripts.iter().map(|s| stem(s)).collect();
     // Rot: every mutant's original text is still in its shader, once, and its suspects exist.
     for m in MUTANTS {
-        let text = std::fs::read_to_string(ws.join("shaders").join(m.file)).unwrap();
+        let text = std::fs::read_to_string(repo().join("shaders").join(m.file)).unwrap();
         assert_eq!(
             text.matches(m.from).count(),
             1,
@@ -284,62 +341,53 @@ fn every_shader_mutant_fails_a_scene_test() {
             );
         }
     }
-    let out = ws.join("out");
-    let mut runner = Runner::new(Options {
-        out_dir: out.clone(),
-        ..Options::new(&ws)
-    })
-    .unwrap();
-    let shader_dir = ws.join("shaders").display().to_string();
-    let mut rows = Vec::new();
-    let mut survivors = Vec::new();
-    let mut runs = 0;
-    for m in MUTANTS {
-        let path = ws.join("shaders").join(m.file);
-        let original = std::fs::read_to_string(&path).unwrap();
-        std::fs::write(&path, original.replacen(m.from, m.to, 1)).unwrap();
-        let mut order: Vec<&PathBuf> = m
-            .suspects
-            .iter()
-            .filter_map(|s| scripts.iter().find(|p| stem(p) == *s))
-            .collect();
-        order.extend(
-            scripts
-                .iter()
-                .filter(|p| !m.suspects.contains(&stem(p).as_str())),
-        );
-        let mut killer = None;
-        for script in order {
-            runs += 1;
-            let case = runner.run_one(script);
-            if let Some(first) = case.failures.first() {
-                assert!(
-                    !first.contains(&shader_dir),
-                    "mutant {:?} does not compile, so it tests nothing: {first}",
-                    m.name
-                );
-                killer = Some((stem(script), first.clone()));
-                break;
-            }
+    let next = AtomicUsize::new(0);
+    let hunts: Mutex<Vec<Option<Hunt>>> = Mutex::new((0..MUTANTS.len()).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for w in 0..WORKERS {
+            let (next, hunts, scripts) = (&next, &hunts, &scripts);
+            scope.spawn(move || {
+                let ws = workspace(&w.to_string());
+                let mut runner = Runner::new(Options {
+                    out_dir: ws.join("out"),
+                    ..Options::new(&ws)
+                })
+                .unwrap();
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(m) = MUTANTS.get(i) else { break };
+                    let found = hunt(m, &ws, &mut runner, scripts);
+                    hunts.lock().unwrap()[i] = Some(found);
+                }
+                drop(runner);
+                let _ = std::fs::remove_dir_all(&ws);
+            });
         }
-        std::fs::write(&path, &original).unwrap();
-        match killer {
-            Some(k) => rows.push((m.name, k)),
+    });
+    let hunts: Vec<Hunt> = hunts
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(|h| h.expect("every mutant hunted"))
+        .collect();
+    let runs: usize = hunts.iter().map(|h| h.runs).sum();
+    let mut survivors = Vec::new();
+    eprintln!("\n{:<62} killed by", "mutant");
+    for (m, h) in MUTANTS.iter().zip(&hunts) {
+        match &h.killer {
+            Some((script, line)) => {
+                let line: String = line.chars().take(160).collect();
+                eprintln!("{:<62} {script}: {line}", m.name);
+            }
             None => survivors.push(m.name),
         }
     }
-    eprintln!("\n{:<62} killed by", "mutant");
-    for (name, (script, line)) in &rows {
-        let line: String = line.chars().take(160).collect();
-        eprintln!("{name:<62} {script}: {line}");
-    }
     eprintln!(
-        "{} mutants, {} killed, {runs} script runs, {:.1} s",
+        "{} mutants, {} killed, {runs} script runs on {WORKERS} workers, {:.1} s",
         MUTANTS.len(),
-        rows.len(),
+        MUTANTS.len() - survivors.len(),
         started.elapsed().as_secs_f64()
     );
-    let _ = std::fs::remove_dir_all(&ws);
     assert!(
         survivors.is_empty(),
         "mutants no scene test caught (a missing test each): {survivors:?}"

@@ -4,7 +4,7 @@
 use relief::capture::Offscreen;
 use relief::live::Live;
 use relief::scene::{Command, Scene};
-use relief::watch::{Batch, Watcher};
+use relief::watch::{Batch, Timing, Watcher};
 use relief::workspace::Workspace;
 use std::path::Path;
 use std::sync::mpsc;
@@ -18,8 +18,15 @@ pub struct Rig {
     pub watcher: Watcher,
 }
 
-/// Starts on the workspace in `dir` (its files already written), with a `size`² scene.
+/// Starts on the workspace in `dir` (its files already written), with a `size`² scene,
+/// the watcher debounced as the window's is.
+#[allow(dead_code)]
 pub fn start(dir: &Path, size: u32) -> Rig {
+    start_timed(dir, size, Timing::EDITOR)
+}
+
+/// [`start`] with the watcher debounced by `timing`.
+pub fn start_timed(dir: &Path, size: u32, timing: Timing) -> Rig {
     let mut ws = Workspace::open(dir).unwrap();
     ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (images, bad) = ws.load_textures();
@@ -32,7 +39,7 @@ pub fn start(dir: &Path, size: u32) -> Rig {
     let live = Live::new(&ws, &o.renderer).linking_now(&window);
     let (tx, rx) = mpsc::channel();
     let watcher = live
-        .watch(move |b| {
+        .watch(timing, move |b| {
             let _ = tx.send(b);
         })
         .unwrap();

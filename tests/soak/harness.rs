@@ -43,7 +43,7 @@ impl Harness {
             rx,
             scene,
             watcher,
-        } = common::live::start(&dir, SIZE);
+        } = common::live::start_timed(&dir, SIZE, Timing::NO_RAPID_FIRE);
         let h = Harness {
             dir,
             ws,

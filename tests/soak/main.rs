@@ -13,6 +13,12 @@
 //!   and the Rust heap (counted by this test's allocator: relief, Rhai, notify, not the
 //!   driver) within 64 KiB of it.
 //!
+//! Each save comes as soon as the last one is handled, which the window's debounce takes for
+//! a rapid-fire series (a script saving in a loop) and holds 40 ms to coalesce. Here every
+//! save is to be handled alone, so the watcher runs without that rule
+//! ([`Timing::NO_RAPID_FIRE`]). The rule has its own test in src/watch.rs, and the
+//! reload tests run with it.
+//!
 //! `cargo test --test soak -- --nocapture` prints the timings, memory and object counts.
 //! `RELIEF_SOAK_CYCLES=N` runs another number of cycles (for a quick look; CI runs 1,000).
 //! This file holds the test; what each cycle saves, the rig and the memory counters are its
@@ -32,7 +38,7 @@ use relief::live::{Live, Outcome};
 use relief::paths::shown;
 use relief::render::{Kind, Refresh, Sources};
 use relief::scene::Scene;
-use relief::watch::{Batch, Watcher};
+use relief::watch::{Batch, Timing, Watcher};
 use relief::workspace::Workspace;
 use saves::*;
 use std::path::{Path, PathBuf};
