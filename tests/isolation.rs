@@ -182,12 +182,14 @@ fn a_hung_or_missing_workspace_fails_alone() {
 fn a_workspace_over_the_memory_limit_is_killed() {
     let dir = class("memory", &["bob", "carol"]);
     hang(&dir.join("bob"));
-    let o = grade(&dir, &["bob", "carol"], &["--memory", "700"]);
+    // Twice what carol's child peaks at (three checks, one with screenshots), and soon
+    // reached by bob's compile, which grows for minutes.
+    let o = grade(&dir, &["bob", "carol"], &["--memory", "350"]);
     let out = text(&o);
     let e01 = &scripts()[0];
     assert!(
         out.contains(&format!(
-            "FAIL {e01}\n     killed: over the 700 MB memory limit in {e01} while playing the timeline\n"
+            "FAIL {e01}\n     killed: over the 350 MB memory limit in {e01} while playing the timeline\n"
         )),
         "{out}"
     );
