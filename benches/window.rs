@@ -278,7 +278,7 @@ fn main() {
         return checklist::run(&x);
     }
     if std::env::args().any(|a| a == "--hitch") {
-        return hitch::run(&x);
+        return hitch::run(&x, anchor.as_deref());
     }
     let shots = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("target")

@@ -16,10 +16,15 @@
 //! pixel of the surface, read from the X server every millisecond or so, shows the new tint.
 //! `-- --hitch --redrawing` runs only the redrawing paths, `-- --hitch --rest` only those at
 //! rest.
+//!
+//! With `--anchor DIR` too, each round also runs the course's C++ program redrawing its
+//! start-up frame (the default scene's state) for as long as a redrawing run, with no save:
+//! the same statistic over its seconds is the floor any GL program has on this machine.
 
 use super::rig::{frames_between, init, quit, relief_env};
 use super::xvfb::Xvfb;
-use super::{find_window, median};
+use super::{find_window, median, start, Program, STATES};
+use std::path::Path;
 use std::time::{Duration, Instant};
 use x11rb::connection::Connection;
 use x11rb::protocol::xproto::{ConnectionExt, ImageFormat};
@@ -53,7 +58,7 @@ struct Figures {
     lost: usize,
 }
 
-pub fn run(x: &Xvfb) {
+pub fn run(x: &Xvfb, anchor: Option<&Path>) {
     // Background and inline: redrawing without pause; at rest (no timeline: the window
     // draws when something changes, as while a student edits); at rest with two sources
     // saved in turn, which Mesa's disk cache knows after the first two saves.
@@ -62,7 +67,11 @@ pub fn run(x: &Xvfb) {
     let only_redrawing = std::env::args().any(|a| a == "--redrawing");
     let only_rest = std::env::args().any(|a| a == "--rest");
     let mut paths: [Figures; 6] = Default::default();
+    let mut course = Figures::default();
     for round in 0..ROUNDS {
+        if let (Some(exe), false) = (anchor, only_rest) {
+            anchor_quiet(x, exe, &mut course);
+        }
         for mode in [Mode::Redrawing, Mode::Rest, Mode::Repeated] {
             for inline in [round % 2 == 1, round % 2 == 0] {
                 if (only_redrawing && mode != Mode::Redrawing)
@@ -84,6 +93,17 @@ pub fn run(x: &Xvfb) {
         "at rest, repeated sources, background (default)",
         "at rest, repeated sources, window's thread (RELIEF_BUILD=inline)",
     ];
+    if !course.quiet.is_empty() {
+        println!(
+            "  the course's program (--anchor), no save: median frame {:.1} ms; longest frame within 1 s / median: median {:.2}, worst {:.1}; \
+             relief's seconds with no save over it: {:.2}, a save over it: {:.2}",
+            median(&course.median_frames),
+            median(&course.quiet),
+            course.quiet.iter().cloned().fold(0.0, f64::max),
+            median(&paths[0].quiet) / median(&course.quiet),
+            median(&paths[0].ratios) / median(&course.quiet),
+        );
+    }
     for (at, (name, p)) in names.iter().zip(&paths).enumerate() {
         if p.latencies.len() + p.missed == 0 {
             continue;
@@ -113,6 +133,36 @@ pub fn run(x: &Xvfb) {
             p.latencies.len(),
             p.latencies.len() + p.missed,
         );
+    }
+}
+
+/// The course's program with no save, for as long as a redrawing run of relief: its median
+/// frame and, for each second starting [`APART`] apart, the longest frame over that median.
+fn anchor_quiet(x: &Xvfb, exe: &Path, out: &mut Figures) {
+    let r = start(x, Program::Anchor, &STATES[0], Some(exe), "hitch-anchor");
+    let from = r.ready + SETTLE;
+    let span = APART * 2 * SAVES as u32;
+    std::thread::sleep(SETTLE + span);
+    let all = r.finish(x, from, from + span);
+    assert!(
+        all.len() >= 100,
+        "only {} frames of the course's program",
+        all.len()
+    );
+    let frames: Vec<f64> = all.iter().map(|(_, f)| *f).collect();
+    let mid = median(&frames);
+    out.median_frames.push(mid);
+    for k in 0..2 * SAVES as u32 {
+        let at = from + APART * k;
+        let worst = all
+            .iter()
+            .filter(|(t, _)| *t >= at && *t < at + Duration::from_secs(1))
+            .map(|(_, f)| *f)
+            .reduce(f64::max);
+        match worst {
+            Some(w) => out.quiet.push(w / mid),
+            None => out.lost += 1,
+        }
     }
 }
 
