@@ -1,8 +1,8 @@
 //! The window: a winit `ApplicationHandler` around a [`Session`]. It supplies what only a
-//! window has: input (keys and mouse turned into [`Command`]s, [`input`]), the surface the
-//! session draws each frame into ([`frame`]), the overlay's panels, live reload from the
-//! watcher with its reports ([`reload`]), F9 recording ([`recording`]) and F12's file names
-//! ([`shots`]). Stepping the timeline, its cues, captions, probes and every frame's pixels
+//! window has: input (keys and mouse turned into [`Command`]s, `input`), the surface the
+//! session draws each frame into (`frame`), the overlay's panels, live reload from the
+//! watcher with its reports (`reload`), F9 recording (`recording`) and F12's file names
+//! (`shots`). Stepping the timeline, its cues, captions, probes and every frame's pixels
 //! are the session's, as in `relief shot`, `record` and `test` (ARCHITECTURE.md, "One
 //! session").
 

@@ -1,6 +1,6 @@
 //! The window's overlay (egui): the shader-error panel, shown whenever the live build has
 //! errors, the F1 HUD with the scene state and reload figures, and the F2 checklist
-//! ([`checklist`]). Shots and recordings never contain the panels. The timeline's captions are not the overlay's: they are part of the
+//! (`checklist`). Shots and recordings never contain the panels. The timeline's captions are not the overlay's: they are part of the
 //! frame the session draws ([`crate::caption`]), in the window as in every shot.
 
 mod checklist;

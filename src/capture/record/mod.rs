@@ -1,5 +1,5 @@
 //! The recording pipeline: draw → pixel-pack ring (asynchronous readback) → a writer thread
-//! ([`writer`]) that flips, encodes and writes each frame (numbered PNGs, or raw frames piped
+//! (`writer`) that flips, encodes and writes each frame (numbered PNGs, or raw frames piped
 //! to ffmpeg). Drawing frame N, reading back frame N-1 and encoding frame N-2 overlap. What is
 //! drawn comes from the caller (a [`crate::session::Session`]: the scene with its captions).
 

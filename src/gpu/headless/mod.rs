@@ -6,8 +6,8 @@
 //! - **egl**: an EGL device, surfaceless (Linux, and Windows where a libEGL exists). Needs no
 //!   X server: Mesa's software device renders on a machine without GPU or display.
 //! - **window**: the platform's window system, without winit: GLX with no drawable on an X
-//!   connection of the context's own ([`glx`]), WGL on a hidden Win32 window of its own
-//!   ([`wgl`]), raw CGL with no drawable on macOS ([`cgl`]).
+//!   connection of the context's own (`glx`), WGL on a hidden Win32 window of its own
+//!   (`wgl`), raw CGL with no drawable on macOS (`cgl`).
 //!
 //! Every backend makes its context on the calling thread, on any thread, as many times as
 //! asked, and frees all it made when the context is dropped (ARCHITECTURE.md, "Contexts and

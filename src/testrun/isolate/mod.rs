@@ -1,6 +1,6 @@
 //! Grading untrusted workspaces (docs/instructors.md, "Isolation"): each workspace's scripts
 //! run in a child process of relief itself (`relief test --child`), which reports every
-//! [`Step`] as a JSON line on its stdout. The parent ([`supervise`]) watches the child: a
+//! [`Step`] as a JSON line on its stdout. The parent (`supervise`) watches the child: a
 //! script that runs past the time limit, a child over the memory limit, or a child that
 //! crashes becomes that script's failure, one line naming what happened and where, and a new
 //! child goes on with the scripts after it. Nothing a workspace does reaches another's
