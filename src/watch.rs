@@ -12,40 +12,34 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-/// Quiet time that closes a burst. inotify delivers a save's events within a millisecond, so
-/// this only has to outlast one editor's multi-step save.
-pub const DEBOUNCE: Duration = Duration::from_millis(8);
-/// A burst that never goes quiet (a script saving in a loop) is still delivered this often.
-pub const MAX_DELAY: Duration = Duration::from_millis(150);
-/// Saves that come back within this time of the last delivery are a rapid-fire series
-/// (a formatter, a script): they wait for [`BURST_QUIET`] instead, so a hundred saves a
-/// second cost a handful of compiles, while a lone save still goes out after [`DEBOUNCE`].
-pub const BURST_WINDOW: Duration = Duration::from_millis(100);
-pub const BURST_QUIET: Duration = Duration::from_millis(40);
-
 /// The debounce's times. relief's own are [`Timing::EDITOR`]; a test that saves back to
 /// back on purpose, one save per handled batch, leaves the rapid-fire rule out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Timing {
     /// Quiet time that closes a burst.
     pub quiet: Duration,
-    /// The longest a burst is held, however busy.
+    /// The longest a burst is held, however busy: a burst that never goes quiet (a script
+    /// saving in a loop) is still delivered this often.
     pub max_delay: Duration,
-    /// Events this soon after the last delivery wait [`Timing::burst_quiet`] instead.
+    /// Events this soon after the last delivery are a rapid-fire series (a formatter, a
+    /// script): they wait for `burst_quiet` of quiet instead, so a hundred saves a second
+    /// cost a handful of compiles, while a lone save still goes out after `quiet`.
     pub burst_window: Duration,
     pub burst_quiet: Duration,
 }
 
 impl Timing {
+    /// The window's. inotify delivers a save's events within a millisecond, so `quiet` only
+    /// has to outlast one editor's multi-step save.
     pub const EDITOR: Timing = Timing {
-        quiet: DEBOUNCE,
-        max_delay: MAX_DELAY,
-        burst_window: BURST_WINDOW,
-        burst_quiet: BURST_QUIET,
+        quiet: Duration::from_millis(8),
+        max_delay: Duration::from_millis(150),
+        burst_window: Duration::from_millis(100),
+        burst_quiet: Duration::from_millis(40),
     };
 
-    /// [`Timing::EDITOR`] without the rapid-fire rule: every burst closes after
-    /// [`DEBOUNCE`] of quiet.
+    /// [`Timing::EDITOR`] without the rapid-fire rule: every burst closes after its
+    /// `quiet`.
     pub const NO_RAPID_FIRE: Timing = Timing {
         burst_window: Duration::ZERO,
         ..Timing::EDITOR
@@ -244,7 +238,7 @@ mod tests {
                 "late after a delivery",
                 vec![Save, Event, Wait(20), Save, Wait(2), Save, Wait(30), Event],
             ),
-            // The late event lands in the rapid-fire window and waits BURST_QUIET.
+            // The late event lands in the rapid-fire window and waits `burst_quiet`.
             (
                 "in the rapid window",
                 vec![
@@ -262,7 +256,7 @@ mod tests {
             // The last save's event was coalesced into the one before: the earlier event is
             // the last one, and it arrives after the save.
             ("coalesced ahead", vec![Save, Wait(3), Save, Event]),
-            // Saves for longer than MAX_DELAY, events in pairs, then the last one late.
+            // Saves for longer than `max_delay`, events in pairs, then the last one late.
             (
                 "long storm",
                 (0..40)
@@ -284,10 +278,10 @@ mod tests {
     #[test]
     fn a_save_soon_after_a_delivery_waits_for_the_burst_quiet_unless_the_rule_is_off() {
         use Step::{Event, Save, Wait};
-        // A lone save is delivered after DEBOUNCE; two more saves 20 ms apart come right
-        // after it. The window's rule holds the first of them for BURST_QUIET, which the
+        // A lone save is delivered after `quiet`; two more saves 20 ms apart come right
+        // after it. The window's rule holds the first of them for `burst_quiet`, which the
         // second comes within: one batch for both. Without the rule, 20 ms is far over
-        // DEBOUNCE: a batch each.
+        // `quiet`: a batch each.
         let steps = [Save, Event, Wait(20), Save, Event, Wait(20), Save, Event];
         let (editor, _) = play(&steps, Timing::EDITOR);
         assert_eq!(editor, vec![1, 3], "Timing::EDITOR");
