@@ -152,16 +152,29 @@ fn anchor_quiet(x: &Xvfb, exe: &Path, out: &mut Figures) {
     let frames: Vec<f64> = all.iter().map(|(_, f)| *f).collect();
     let mid = median(&frames);
     out.median_frames.push(mid);
-    for k in 0..2 * SAVES as u32 {
-        let at = from + APART * k;
+    let starts = (0..2 * SAVES as u32).map(|k| from + APART * k);
+    seconds(&all, mid, starts, &mut out.quiet, &mut out.lost);
+}
+
+/// For each second from `starts`, its longest frame of `all` over `mid`, into `ratios`. A
+/// second in which no frame of the dump falls (a context made later truncates it, see
+/// `frames_ending`) is counted in `lost` and left out, rather than counted as a hitch of 0.
+fn seconds(
+    all: &[(Duration, f64)],
+    mid: f64,
+    starts: impl Iterator<Item = Duration>,
+    ratios: &mut Vec<f64>,
+    lost: &mut usize,
+) {
+    for from in starts {
         let worst = all
             .iter()
-            .filter(|(t, _)| *t >= at && *t < at + Duration::from_secs(1))
+            .filter(|(t, _)| *t >= from && *t < from + Duration::from_secs(1))
             .map(|(_, f)| *f)
             .reduce(f64::max);
         match worst {
-            Some(w) => out.quiet.push(w / mid),
-            None => out.lost += 1,
+            Some(w) => ratios.push(w / mid),
+            None => *lost += 1,
         }
     }
 }
@@ -246,27 +259,15 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
         .collect();
     let mid = median(&steady);
     out.median_frames.push(mid);
-    // None: no frame of the dump falls in that second. The dump lost frames (a context made
-    // later truncates it, see `frames_ending`), and the second is left out rather than
-    // counted as a hitch of 0.
-    let longest = |from: Duration| {
-        all.iter()
-            .filter(|(t, _)| *t >= from && *t < from + Duration::from_secs(1))
-            .map(|(_, f)| *f)
-            .reduce(f64::max)
-    };
-    for &at in &saved {
-        match longest(at) {
-            Some(worst) => out.ratios.push(worst / mid),
-            None => out.lost += 1,
-        }
-    }
-    for k in 0..SAVES as u32 {
-        match longest(quiet_from + APART * k) {
-            Some(worst) => out.quiet.push(worst / mid),
-            None => out.lost += 1,
-        }
-    }
+    seconds(
+        &all,
+        mid,
+        saved.iter().copied(),
+        &mut out.ratios,
+        &mut out.lost,
+    );
+    let quiet = (0..SAVES as u32).map(|k| quiet_from + APART * k);
+    seconds(&all, mid, quiet, &mut out.quiet, &mut out.lost);
     let _ = std::fs::remove_dir_all(&root);
 }
 
