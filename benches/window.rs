@@ -2,7 +2,8 @@
 //! own, redrawing a static frame (a timeline that only waits keeps it drawing), timed by
 //! Mesa's GALLIUM_HUD dump (one swap-to-swap frame time per line, for any GL program).
 //!
-//! `cargo bench --bench window` prints ms/frame (median and mean) in three states.
+//! `cargo bench --bench window` prints ms/frame (median and mean) in three states, relief's
+//! frames unpaced (`RELIEF_PACE=off`), as fast as the driver draws them.
 //! `cargo bench --bench window -- --anchor DIR` sets relief against the course's C++ program
 //! instead (DIR is its built `src/` folder with `main.exe`, or the executable itself; never
 //! part of this repo), the two taking turns ([`parity`]), its state driven by xdotool keys
@@ -143,7 +144,10 @@ fn start(x: &Xvfb, program: Program, state: &State, anchor: Option<&Path>, tag: 
             let script = dump.join("wait.rhai");
             std::fs::write(&script, "wait(120);\n").unwrap();
             let mut c = Command::new(env!("CARGO_BIN_EXE_relief"));
+            // What a frame costs, as the course's program draws: as fast as the driver allows,
+            // not once per display refresh (src/app/pace.rs).
             c.arg(&script).arg("--root").arg(root).current_dir(root);
+            c.env("RELIEF_PACE", "off");
             for s in state.sets {
                 c.args(["--set", s]);
             }

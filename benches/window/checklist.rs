@@ -1,7 +1,8 @@
 //! `cargo bench --bench window -- --checklist`: the live checklist (F2) in the real window,
 //! on the lab's starter with all its checks and on the reference with the same checks. Each
 //! is one run of `relief` on the bench's Xvfb, redrawing a static frame as fast as it can (a
-//! timeline that only waits), the panel shown (F2) from its first result on:
+//! timeline that only waits, the frames unpaced: `RELIEF_PACE=off`), the panel shown (F2)
+//! from its first result on:
 //! - idle: the window with the panel up to date and no run going;
 //! - checking: saves of `shaders/surface.frag` back to back, each as soon as the checklist
 //!   of the one before is up to date. Each save declares a constant with a new value, so
@@ -14,7 +15,7 @@
 //! date), and the window's swap-to-swap median in both spans, with their ratio. Frame times
 //! come from GALLIUM_HUD's dump, as in the rest of this bench.
 
-use super::rig::{frames, init, quit, relief_in, Saves};
+use super::rig::{frames, init, quit, relief_env, Saves};
 use super::xvfb::Xvfb;
 use super::{find_window, median, xdotool};
 use std::io::BufRead;
@@ -82,7 +83,7 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
     let mut saves = Saves::of(&ws);
     let dump = root.join("hud");
     let started = Instant::now();
-    let mut child = relief_in(x, &ws, &dump, redraw);
+    let mut child = relief_env(x, &ws, &dump, redraw, &[("RELIEF_PACE", "off")]);
     // The checklist's log lines, as they come.
     let (tx, results) = mpsc::channel();
     let stderr = child.stderr.take().unwrap();

@@ -1,27 +1,30 @@
 //! `cargo bench --bench window -- --hitch`: what a save costs the running window, with the
-//! save building in the background (the default) and on the window's thread
-//! (`RELIEF_BUILD=inline`, the path before background builds), in runs alternated in one
-//! bench. `relief` on the bench's Xvfb, in a fresh workspace (`relief init`), redraws the
-//! default scene without pause (a timeline that only waits) while `shaders/surface.frag` is
-//! saved 13 times per run, 1.5 s apart, each with a constant of a new value (Mesa's disk
-//! cache has never seen the source) and the surface's tint turned on or off.
+//! save building in the background (the default), on the window's thread
+//! (`RELIEF_BUILD=inline`, the path before background builds), and in the background with
+//! the window's frames unpaced (`RELIEF_PACE=off`: drawn as fast as the driver allows rather
+//! than once per display refresh), in runs alternated in one bench. `relief` on the bench's
+//! Xvfb, in a fresh workspace (`relief init`), redraws the default scene without pause (a
+//! timeline that only waits) while `shaders/surface.frag` is saved 13 times per run, 1.5 s
+//! apart, each with a constant of a new value (Mesa's disk cache has never seen the source)
+//! and the surface's tint turned on or off.
 //!
-//! Each path also runs at rest (no timeline), where only save → picture is measured, once
-//! with new sources and once with two sources saved in turn (the disk cache warm).
-//! Printed per path: the median swap-to-swap frame (GALLIUM_HUD), the longest frame within
-//! a second of each save divided by that median, the same for seconds with no save in them
-//! (each redrawing run goes on as long again without saves), the first over the second (1: a
-//! save the window does not feel; the longest of a second's hundred frames is itself about
-//! twice the median here), and save → new picture: from the rename to the first time one
-//! pixel of the surface, read from the X server every millisecond or so, shows the new tint.
-//! `-- --hitch --redrawing` runs only the redrawing paths, `-- --hitch --rest` only those at
-//! rest.
+//! The first two paths also run at rest (no timeline), where only save → picture is
+//! measured, once with new sources and once with two sources saved in turn (the disk cache
+//! warm). Printed per path: the median swap-to-swap frame (GALLIUM_HUD), the longest frame
+//! within a second of each save divided by that median, the same for seconds with no save in
+//! them (each redrawing run goes on as long again without saves), the first over the second
+//! (1: a save the window does not feel), the cores the whole process keeps busy in the
+//! seconds with no save (its CPU time from /proc over the wall time), and save → new picture:
+//! from the rename to the first time one pixel of the surface, read from the X server every
+//! millisecond or so, shows the new tint. `-- --hitch --redrawing` runs only the redrawing
+//! paths, `-- --hitch --rest` only those at rest.
 //!
 //! With `--anchor DIR` too, each round also runs the course's C++ program redrawing its
-//! start-up frame (the default scene's state) for as long as a redrawing run, with no save:
-//! the same statistic over its seconds is the floor any GL program has on this machine.
+//! start-up frame (the default scene's state, unpaced) for as long as a redrawing run, with
+//! no save: the same statistic over its seconds is the floor an unpaced GL program has on
+//! this machine.
 
-use super::rig::{frames_between, init, quit, relief_env};
+use super::rig::{cpu_seconds, frames_between, init, quit, relief_env};
 use super::xvfb::Xvfb;
 use super::{find_window, median, start, Program, STATES};
 use std::path::Path;
@@ -56,83 +59,119 @@ struct Figures {
     missed: usize,
     /// Seconds with no frame in the dump, left out.
     lost: usize,
+    /// Cores kept busy by the whole process in the span with no save (CPU time over wall
+    /// time, from /proc).
+    cores: Vec<f64>,
 }
 
+/// One path a save can take: how relief is started, and for which modes.
+struct Route {
+    name: &'static str,
+    env: &'static [(&'static str, &'static str)],
+    /// Only for a window redrawing without pause (pacing changes nothing at rest).
+    redrawing_only: bool,
+}
+
+const PATHS: [Route; 3] = [
+    Route {
+        name: "background (default)",
+        env: &[],
+        redrawing_only: false,
+    },
+    Route {
+        name: "window's thread (RELIEF_BUILD=inline)",
+        env: &[("RELIEF_BUILD", "inline")],
+        redrawing_only: false,
+    },
+    Route {
+        name: "background, frames unpaced (RELIEF_PACE=off)",
+        env: &[("RELIEF_PACE", "off")],
+        redrawing_only: true,
+    },
+];
+
 pub fn run(x: &Xvfb, anchor: Option<&Path>) {
-    // Background and inline: redrawing without pause; at rest (no timeline: the window
-    // draws when something changes, as while a student edits); at rest with two sources
-    // saved in turn, which Mesa's disk cache knows after the first two saves.
-    // `--redrawing`: only the runs that redraw without pause (the hitch); `--rest`: only
-    // those at rest (save → picture).
+    // Each path redrawing without pause; at rest (no timeline: the window draws when
+    // something changes, as while a student edits); at rest with two sources saved in turn,
+    // which Mesa's disk cache knows after the first two saves. `--redrawing`: only the runs
+    // that redraw without pause (the hitch); `--rest`: only those at rest (save → picture).
     let only_redrawing = std::env::args().any(|a| a == "--redrawing");
     let only_rest = std::env::args().any(|a| a == "--rest");
-    let mut paths: [Figures; 6] = Default::default();
+    let modes = [Mode::Redrawing, Mode::Rest, Mode::Repeated];
+    let mut figures: Vec<Vec<Figures>> = modes
+        .iter()
+        .map(|_| PATHS.iter().map(|_| Figures::default()).collect())
+        .collect();
     let mut course = Figures::default();
     for round in 0..ROUNDS {
         if let (Some(exe), false) = (anchor, only_rest) {
             anchor_quiet(x, exe, &mut course);
         }
-        for mode in [Mode::Redrawing, Mode::Rest, Mode::Repeated] {
-            for inline in [round % 2 == 1, round % 2 == 0] {
-                if (only_redrawing && mode != Mode::Redrawing)
-                    || (only_rest && mode == Mode::Redrawing)
-                {
+        for (m, &mode) in modes.iter().enumerate() {
+            if (only_redrawing && mode != Mode::Redrawing) || (only_rest && mode == Mode::Redrawing)
+            {
+                continue;
+            }
+            // The paths' order turns round from one round to the next.
+            let mut order: Vec<usize> = (0..PATHS.len()).collect();
+            if round % 2 == 1 {
+                order.reverse();
+            }
+            for p in order {
+                if PATHS[p].redrawing_only && mode != Mode::Redrawing {
                     continue;
                 }
-                let at = mode as usize * 2 + inline as usize;
-                one_run(x, inline, mode, &mut paths[at]);
+                one_run(x, PATHS[p].env, mode, &mut figures[m][p]);
             }
         }
     }
     println!("save hitch and save → picture, default scene, 900x600 window on Xvfb, {ROUNDS} runs of {SAVES} saves per path, alternated:");
-    let names = [
-        "redrawing, background (default)",
-        "redrawing, window's thread (RELIEF_BUILD=inline)",
-        "at rest, background (default)",
-        "at rest, window's thread (RELIEF_BUILD=inline)",
-        "at rest, repeated sources, background (default)",
-        "at rest, repeated sources, window's thread (RELIEF_BUILD=inline)",
-    ];
     if !course.quiet.is_empty() {
         println!(
-            "  the course's program (--anchor), no save: median frame {:.1} ms; longest frame within 1 s / median: median {:.2}, worst {:.1}; \
-             relief's seconds with no save over it: {:.2}, a save over it: {:.2}",
+            "  the course's program (--anchor), no save, unpaced: median frame {:.1} ms, {:.2} cores busy; longest frame within 1 s / median: median {:.2}, worst {:.1}; \
+             relief's unpaced seconds with no save over it: {:.2}, a save over it: {:.2}",
             median(&course.median_frames),
+            median(&course.cores),
             median(&course.quiet),
             course.quiet.iter().cloned().fold(0.0, f64::max),
-            median(&paths[0].quiet) / median(&course.quiet),
-            median(&paths[0].ratios) / median(&course.quiet),
+            median(&figures[0][2].quiet) / median(&course.quiet),
+            median(&figures[0][2].ratios) / median(&course.quiet),
         );
     }
-    for (at, (name, p)) in names.iter().zip(&paths).enumerate() {
-        if p.latencies.len() + p.missed == 0 {
-            continue;
-        }
-        let lat_max = p.latencies.iter().cloned().fold(0.0, f64::max);
-        let frames = if at < 2 {
-            format!(
-                "median frame {:.1} ms; longest frame within 1 s of a save / median: median {:.2}, worst {:.1}; \
-                 within 1 s with no save: median {:.2}; save / no save {:.2}; ",
-                median(&p.median_frames),
-                median(&p.ratios),
-                p.ratios.iter().cloned().fold(0.0, f64::max),
-                median(&p.quiet),
-                median(&p.ratios) / median(&p.quiet),
-            ) + &if p.lost > 0 {
-                format!("{} seconds with no frame in the dump left out; ", p.lost)
+    let labels = ["redrawing", "at rest", "at rest, repeated sources"];
+    for (m, label) in labels.iter().enumerate() {
+        for (path, p) in PATHS.iter().zip(&figures[m]) {
+            if p.latencies.len() + p.missed == 0 {
+                continue;
+            }
+            let lat_max = p.latencies.iter().cloned().fold(0.0, f64::max);
+            let frames = if modes[m] == Mode::Redrawing {
+                format!(
+                    "median frame {:.1} ms, {:.2} cores busy with no save; longest frame within 1 s of a save / median: median {:.2}, worst {:.1}; \
+                     within 1 s with no save: median {:.2}; save / no save {:.2}; ",
+                    median(&p.median_frames),
+                    median(&p.cores),
+                    median(&p.ratios),
+                    p.ratios.iter().cloned().fold(0.0, f64::max),
+                    median(&p.quiet),
+                    median(&p.ratios) / median(&p.quiet),
+                ) + &if p.lost > 0 {
+                    format!("{} seconds with no frame in the dump left out; ", p.lost)
+                } else {
+                    String::new()
+                }
             } else {
                 String::new()
-            }
-        } else {
-            String::new()
-        };
-        println!(
-            "  {name}: {frames}save → picture median {:.0} ms, max {:.0} ms ({} of {} saves seen)",
-            median(&p.latencies),
-            lat_max,
-            p.latencies.len(),
-            p.latencies.len() + p.missed,
-        );
+            };
+            println!(
+                "  {label}, {}: {frames}save → picture median {:.0} ms, max {:.0} ms ({} of {} saves seen)",
+                path.name,
+                median(&p.latencies),
+                lat_max,
+                p.latencies.len(),
+                p.latencies.len() + p.missed,
+            );
+        }
     }
 }
 
@@ -142,7 +181,11 @@ fn anchor_quiet(x: &Xvfb, exe: &Path, out: &mut Figures) {
     let r = start(x, Program::Anchor, &STATES[0], Some(exe), "hitch-anchor");
     let from = r.ready + SETTLE;
     let span = APART * 2 * SAVES as u32;
-    std::thread::sleep(SETTLE + span);
+    std::thread::sleep(SETTLE);
+    let cpu = cpu_seconds(r.child.id());
+    std::thread::sleep(span);
+    out.cores
+        .push((cpu_seconds(r.child.id()) - cpu) / span.as_secs_f64());
     let all = r.finish(x, from, from + span);
     assert!(
         all.len() >= 100,
@@ -179,7 +222,7 @@ fn seconds(
     }
 }
 
-fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
+fn one_run(x: &Xvfb, env: &[(&str, &str)], mode: Mode, out: &mut Figures) {
     let rest = mode != Mode::Redrawing;
     let root = std::env::temp_dir().join(format!("relief-hitch-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
@@ -188,11 +231,6 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
     let original = std::fs::read_to_string(&frag).unwrap();
     let dump = root.join("hud");
     let started = Instant::now();
-    let env: &[(&str, &str)] = if inline {
-        &[("RELIEF_BUILD", "inline")]
-    } else {
-        &[]
-    };
     let mut child = relief_env(x, &root, &dump, !rest, env);
     let id = find_window(&x.display, "^relief", &mut child);
     let window: u32 = id.trim().parse().expect("a window id");
@@ -237,7 +275,11 @@ fn one_run(x: &Xvfb, inline: bool, mode: Mode, out: &mut Figures) {
     // As long again with no save: the seconds the saves' seconds are set against.
     let quiet_from = started.elapsed();
     if !rest {
+        let cpu = cpu_seconds(child.id());
         std::thread::sleep(APART * SAVES as u32);
+        let wall = started.elapsed() - quiet_from;
+        out.cores
+            .push((cpu_seconds(child.id()) - cpu) / wall.as_secs_f64());
     }
     let until = started.elapsed();
     let last = quit(x, &id, &mut child).duration_since(started);

@@ -96,12 +96,8 @@ pub fn frames_between(
 }
 
 /// `relief` in the workspace `root` on the bench's Xvfb, its frame times dumped into
-/// `dump`, its log on a pipe; `redraw`: a timeline that only waits keeps it drawing.
-pub fn relief_in(x: &Xvfb, root: &Path, dump: &Path, redraw: bool) -> Child {
-    relief_env(x, root, dump, redraw, &[])
-}
-
-/// [`relief_in`] with more environment variables.
+/// `dump`, its log on a pipe, with `env` added; `redraw`: a timeline that only waits keeps it
+/// drawing.
 pub fn relief_env(x: &Xvfb, root: &Path, dump: &Path, redraw: bool, env: &[(&str, &str)]) -> Child {
     std::fs::create_dir_all(dump).unwrap();
     let script = dump.join("wait.rhai");
@@ -157,4 +153,27 @@ pub fn frames_ending(dump: &Path, last: Duration) -> Vec<(Duration, f64)> {
             (Duration::from_secs_f64(sum.max(0.0) / 1e3), f)
         })
         .collect()
+}
+
+/// The CPU time process `pid` has used so far, all its threads, user and system, from
+/// /proc (its clock ticks by `getconf CLK_TCK`).
+pub fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).expect("read /proc/PID/stat");
+    // The fields after the command's name (in parentheses, which may hold spaces): the state,
+    // then ... utime and stime, the 14th and 15th fields of the line.
+    let after = &stat[stat.rfind(')').expect("a /proc stat line") + 1..];
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+    ticks / clock_ticks()
+}
+
+fn clock_ticks() -> f64 {
+    let out = Command::new("getconf")
+        .arg("CLK_TCK")
+        .output()
+        .expect("run getconf");
+    String::from_utf8_lossy(&out.stdout)
+        .trim()
+        .parse()
+        .unwrap_or(100.0)
 }

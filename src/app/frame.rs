@@ -42,6 +42,7 @@ impl Timing {
 impl App {
     pub(super) fn draw(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
+        self.pace.began();
         let dt = now.duration_since(self.last_frame).as_secs_f64();
         self.last_frame = now;
         // Long stalls (a dragged window, a debugger) should not make the animation jump.
@@ -86,6 +87,7 @@ impl App {
             let figures = Figures {
                 status: &live.status,
                 frame_ms: self.timing.frame_ms,
+                pace_hz: self.pace.period().map(|p| 1.0 / p.as_secs_f64()),
                 cpu_ms: self.timing.cpu_ms,
                 gpu: canvas.and_then(|c| c.renderer.stats()),
                 texture_names: &names,
@@ -108,16 +110,27 @@ impl App {
             }
         }
         let cpu = now.elapsed();
+        let timeline = self.session.playing() && self.session.running();
+        let animating = !self.session.scene.paused || timeline || self.recording.is_some();
+        // An animation's frame waits for its beat (app/pace.rs), rasterised meanwhile.
+        if let Some(hold) = animating.then(|| self.pace.hold(Instant::now())).flatten() {
+            gl.gpu.flush();
+            std::thread::sleep(hold);
+        }
+        let swap = Instant::now();
         if let Err(e) = gl.present() {
             log::warn!("{e}");
+        }
+        if animating {
+            self.pace.presented(swap.elapsed());
         }
         self.timing.presented(Instant::now(), cpu);
         if let Some(canvas) = self.session.canvas_mut() {
             canvas.renderer.prime_builds();
         }
         log::trace!("frame presented");
-        let timeline = self.session.playing() && self.session.running();
-        if !self.session.scene.paused || timeline || self.recording.is_some() {
+        // The next frame is due a lead before its beat (app/pace.rs, App::about_to_wait).
+        if animating && self.pace.want(Instant::now()) {
             gl.window().request_redraw();
         }
         if stop_recording {

@@ -9,6 +9,7 @@
 mod checks;
 mod frame;
 mod input;
+mod pace;
 mod recording;
 mod reload;
 mod shots;
@@ -65,6 +66,8 @@ struct App {
     textures: Vec<TextureImage>,
     /// What the HUD shows of time (app/frame.rs).
     timing: frame::Timing,
+    /// When the animation's next frame is presented (app/pace.rs).
+    pace: pace::Pacer,
     /// The errors last printed to stderr, so each is printed once.
     reported: Vec<String>,
     /// F9: the window's frames going to a folder, through the recording pipeline.
@@ -112,6 +115,7 @@ pub fn run(
         last_frame: Instant::now(),
         textures,
         timing: frame::Timing::default(),
+        pace: pace::Pacer::new(pace::Setting::from_env()),
         reported: Vec::new(),
         recording: None,
         recordings: 0,
@@ -131,6 +135,15 @@ pub fn run(
 impl App {
     fn window(&self) -> Option<&Window> {
         self.gl.as_ref().map(|g| g.window())
+    }
+
+    /// The pacer follows the refresh of the monitor the window is on.
+    fn follow_monitor(&mut self) {
+        let refresh = self
+            .window()
+            .and_then(|w| w.current_monitor())
+            .and_then(|m| m.refresh_rate_millihertz());
+        self.pace.set_refresh(refresh);
     }
 
     fn redraw(&self) {
@@ -242,7 +255,10 @@ impl App {
         let scene = &mut self.session.scene;
         scene.apply(Command::Resize { width, height });
         scene.apply(Command::Scale(gl.window().scale_factor() as f32));
+        self.pace.set_renderer(&gl.gpu.info().renderer);
         self.gl = Some(gl);
+        self.follow_monitor();
+        log::info!("{}", self.pace.describe());
         self.last_frame = Instant::now();
         // Start-up errors go to stderr, the title and the overlay like a failed save's.
         self.after_reload(crate::live::Outcome::default());
@@ -280,10 +296,12 @@ impl ApplicationHandler<UserEvent> for App {
         }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Moved(_) => self.follow_monitor(),
             WindowEvent::Resized(size) => {
                 if let Some(gl) = &self.gl {
                     gl.resize(size.width, size.height);
                 }
+                self.follow_monitor();
                 let command = Command::Resize {
                     width: size.width,
                     height: size.height,
@@ -314,14 +332,19 @@ impl ApplicationHandler<UserEvent> for App {
         }
     }
 
-    /// While a save builds, the loop wakes every 100 ms: the HUD's compile time moves on,
-    /// and a worker stuck in a superseded compile is replaced (render/builds.rs).
+    /// The loop wakes when the animation's next frame is due (app/pace.rs), and every 100 ms
+    /// while a save builds: the HUD's compile time moves on, and a worker stuck in a
+    /// superseded compile is replaced (render/builds.rs).
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        event_loop.set_control_flow(if self.building() {
-            ControlFlow::WaitUntil(Instant::now() + std::time::Duration::from_millis(100))
-        } else {
-            ControlFlow::Wait
-        });
+        let now = Instant::now();
+        if self.pace.take_due(now) {
+            self.redraw();
+        }
+        let tick = self
+            .building()
+            .then(|| now + std::time::Duration::from_millis(100));
+        let wake = tick.into_iter().chain(self.pace.due()).min();
+        event_loop.set_control_flow(wake.map_or(ControlFlow::Wait, ControlFlow::WaitUntil));
     }
 
     fn exiting(&mut self, _event_loop: &ActiveEventLoop) {

@@ -37,6 +37,8 @@ pub struct Figures<'a> {
     pub status: &'a Status,
     /// Swap to swap, smoothed (None before the second frame).
     pub frame_ms: Option<f64>,
+    /// The rate an animation's frames are held to (None: unpaced).
+    pub pace_hz: Option<f64>,
     /// The CPU's part of the last frame, before the swap.
     pub cpu_ms: f64,
     /// The GPU's counters of a recent frame (None: not back yet, or no timer queries).
@@ -169,8 +171,10 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
                         scene.compare.name()
                     ),
                     format!(
-                        "frame       {} swap to swap, cpu {:.1} ms",
+                        "frame       {} swap to swap{}, cpu {:.1} ms",
                         f.frame_ms.map_or("-".into(), |ms| format!("{ms:.1} ms")),
+                        f.pace_hz
+                            .map_or(String::new(), |hz| format!(" (paced to {hz:.0} Hz)")),
                         f.cpu_ms
                     ),
                     match f.gpu {

@@ -28,6 +28,7 @@ use xvfb::{require_tools, Xvfb};
 
 mod builds;
 mod live_errors;
+mod pace;
 mod pixels;
 mod timeline;
 

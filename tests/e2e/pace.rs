@@ -1,0 +1,58 @@
+//! An animation's frames in the window are paced (src/app/pace.rs): at `RELIEF_PACE=10` the
+//! window draws about ten frames a second, not as many as the driver can, and still answers
+//! its keys; by default, llvmpipe's frames are paced to the display's refresh.
+
+use super::*;
+
+/// The frames relief logged as presented so far (`RUST_LOG=relief=trace`).
+fn presented(win: &Window) -> usize {
+    std::fs::read_to_string(&win.stderr_path)
+        .unwrap_or_default()
+        .lines()
+        .filter(|l| l.ends_with("frame presented"))
+        .count()
+}
+
+#[test]
+fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("pace");
+    // A timeline that only waits keeps the window drawing.
+    std::fs::write(ws.0.join("wait.rhai"), "wait(600);\n").unwrap();
+    let env = [("RELIEF_PACE", "10"), ("RUST_LOG", "relief=trace")];
+    let win = Window::open_env(&x, &ws.0, "pace", &["wait.rhai"], &env);
+    win.wait_stderr("a first frame", |l| l.ends_with("frame presented"));
+    let (first, from) = (presented(&win), Instant::now());
+    std::thread::sleep(Duration::from_secs(3));
+    let frames = presented(&win) - first;
+    let seconds = from.elapsed().as_secs_f64();
+    eprintln!("e2e: {frames} frames in {seconds:.2} s at RELIEF_PACE=10");
+    // No more than ten a second, one more for where the span falls and one for a frame
+    // asked for by something else (the title, the overlay). A slow machine draws fewer: the
+    // upper bound holds on any machine; unpaced, this window draws about a hundred a second.
+    let most = (seconds * 10.0).ceil() as usize + 2;
+    assert!(
+        frames <= most,
+        "{frames} frames in {seconds:.2} s: more than {most} at 10 a second{}",
+        win.stderr()
+    );
+    // It keeps animating.
+    assert!(
+        frames >= 3,
+        "only {frames} frames in {seconds:.2} s{}",
+        win.stderr()
+    );
+    let status = win.quit("q");
+    assert!(status.success(), "q: {status}");
+
+    // By default, a software renderer's frames (llvmpipe's, here) are paced to the display:
+    // Xvfb reports no refresh rate, so 60 Hz.
+    let env = [("RUST_LOG", "relief=info")];
+    let win = Window::open_env(&x, &ws.0, "pace-auto", &["wait.rhai"], &env);
+    win.wait_stderr("pacing", |l| {
+        l.ends_with(
+            "animation paced to 60 Hz (the software renderer's swap does not wait for the display)",
+        )
+    });
+}
