@@ -45,8 +45,12 @@ impl App {
         self.pace.began();
         let dt = now.duration_since(self.last_frame).as_secs_f64();
         self.last_frame = now;
-        // Long stalls (a dragged window, a debugger) should not make the animation jump.
-        let dt = dt.min(0.1);
+        // Long stalls (a dragged window, a debugger) should not make the animation jump. While
+        // F9 records, each frame is one frame of the recording (app/recording.rs).
+        let dt = match self.recording {
+            Some(_) => 1.0 / super::recording::RECORD_FPS,
+            None => dt.min(0.1),
+        };
         if let Some(set) = self.workspace.scripts() {
             self.session.follow(set);
         }

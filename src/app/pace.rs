@@ -103,6 +103,8 @@ pub(super) struct Pacer {
     due: Option<Instant>,
     /// The last frame drawn was held for its beat (it was not late).
     held: bool,
+    /// An F9 recording's rate, which the window keeps while it records, whatever the setting.
+    recording: Option<f64>,
 }
 
 impl Pacer {
@@ -115,6 +117,7 @@ impl Pacer {
             lead: None,
             due: None,
             held: false,
+            recording: None,
         }
     }
 
@@ -128,14 +131,22 @@ impl Pacer {
         self.refresh_mhz = millihertz.filter(|&m| m > 0);
     }
 
+    /// An F9 recording at `hz` starts, or (`None`) stops.
+    pub fn record_at(&mut self, hz: Option<f64>) {
+        self.recording = hz;
+    }
+
     /// The time from one beat to the next, or `None` when unpaced.
     pub fn period(&self) -> Option<Duration> {
         let display = || self.refresh_mhz.map_or(FALLBACK_HZ, |m| m as f64 / 1e3);
-        let hz = match self.setting {
-            Setting::Off => return None,
-            Setting::Auto if !self.software => return None,
-            Setting::Auto | Setting::On => display(),
-            Setting::Rate(hz) => hz,
+        let hz = match (self.recording, self.setting) {
+            (Some(hz), _) => hz,
+            (None, setting) => match setting {
+                Setting::Off => return None,
+                Setting::Auto if !self.software => return None,
+                Setting::Auto | Setting::On => display(),
+                Setting::Rate(hz) => hz,
+            },
         };
         Some(Duration::from_secs_f64(1.0 / hz))
     }
@@ -378,5 +389,24 @@ mod tests {
         assert!(off.want(t0 + ms(1)));
         assert_eq!(off.hold(t0 + ms(1)), None);
         assert_eq!(off.due(), None);
+    }
+
+    #[test]
+    fn a_recording_keeps_its_rate_whatever_the_setting() {
+        for setting in [
+            Setting::Off,
+            Setting::Auto,
+            Setting::On,
+            Setting::Rate(144.0),
+        ] {
+            let mut p = Pacer::new(setting);
+            p.set_renderer("NVIDIA GeForce RTX 3060/PCIe/SSE2");
+            p.set_refresh(Some(144_000));
+            let before = p.period();
+            p.record_at(Some(50.0));
+            assert_eq!(p.period(), Some(ms(20)), "{setting:?}");
+            p.record_at(None);
+            assert_eq!(p.period(), before, "{setting:?}");
+        }
     }
 }

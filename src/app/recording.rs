@@ -1,13 +1,21 @@
 //! F9: the window's frames, as the session draws them (captions included), recorded to
-//! `relief-rec-NNN/` through the recording pipeline of `relief record`.
+//! `relief-rec-NNN/` through the recording pipeline of `relief record`. While it records, the
+//! scene steps by one frame of the recording's rate each frame (app/frame.rs) and the window
+//! is paced at that rate (app/pace.rs), so the frames play back at the speed they were drawn
+//! at: a display faster than the rate would otherwise record more frames a second than they
+//! play at, and a machine slower than it (each frame waits for its PNG) fewer.
 
 use super::App;
 use crate::capture::record::{Recorder, Sink, Writer};
+
+/// The frame rate of an F9 recording.
+pub(super) const RECORD_FPS: f64 = 60.0;
 
 impl App {
     /// Starts recording to the next `relief-rec-NNN/`, or stops and says where it went.
     pub(super) fn toggle_recording(&mut self) {
         if let Some((recorder, dir)) = self.recording.take() {
+            self.pace.record_at(None);
             match recorder.finish() {
                 Ok(n) => eprintln!("relief: recorded {n} frames to {}", dir.display()),
                 Err(e) => eprintln!("relief: recording failed: {e}"),
@@ -29,12 +37,13 @@ impl App {
                 break dir;
             }
         };
-        let started = Writer::new(Sink::Pngs(dir.clone()), w, h, 60.0)
+        let started = Writer::new(Sink::Pngs(dir.clone()), w, h, RECORD_FPS)
             .and_then(|writer| Recorder::new(&gl.gpu, w, h, writer));
         match started {
             Ok(r) => {
                 eprintln!("relief: recording to {} (F9 stops)", dir.display());
                 self.recording = Some((r, dir));
+                self.pace.record_at(Some(RECORD_FPS));
                 self.redraw();
             }
             Err(e) => eprintln!("relief: cannot record: {e}"),

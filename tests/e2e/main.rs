@@ -39,6 +39,21 @@ const H: u32 = 600;
 /// The clear colour (0.2, 0.2, 0.2) in 8 bits.
 const BG: [u8; 3] = [51, 51, 51];
 
+/// Waits (up to `timeout`) for the line in which relief says an F9 recording ended
+/// (`relief: recorded N frames to DIR`), and returns N and the line.
+fn recording_end(win: &Window, timeout: Duration) -> (usize, String) {
+    let line = win.wait_stderr_within("the recording's end", timeout, |l| {
+        l.contains("recorded ") && l.contains(" frames to")
+    });
+    let n = line
+        .split_whitespace()
+        .skip_while(|w| *w != "recorded")
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("F9: no frame count in {line:?}"));
+    (n, line)
+}
+
 /// The default scene, keys f t c g s, an orbit drag, a right-click light move, and q.
 #[test]
 fn the_window_draws_the_scene_and_follows_keys_and_mouse() {

@@ -56,3 +56,25 @@ fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
         )
     });
 }
+
+/// An F9 recording plays back at the speed it was drawn at: 2 s of the timeline make 2 s of
+/// frames at the recording's 60 a second, with the window unpaced (it draws faster than that
+/// with nothing to record, and as fast as each frame's PNG allows while recording).
+#[test]
+fn an_f9_recording_has_sixty_frames_per_second_of_the_timeline() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("pace-record");
+    let script = "wait(1);\npress(\"F9\");\nwait(2);\npress(\"F9\");\nwait(600);\n";
+    std::fs::write(ws.0.join("rec.rhai"), script).unwrap();
+    let env = [("RELIEF_PACE", "off")];
+    let win = Window::open_env(&x, &ws.0, "pace-record", &["rec.rhai"], &env);
+    let (n, line) = recording_end(&win, Duration::from_secs(60));
+    // The recording starts with the frame after the one that reaches 1 s, and stops with the
+    // one that reaches 3 s: 2 s at 60 frames a second, less the part of a frame by which the
+    // first overshot 1 s, and one more where the frames' sum of 1/60 s rounds under 3 s.
+    assert!(
+        (118..=121).contains(&n),
+        "2 s of the timeline recorded as {n} frames, not 120 at 60 a second: {line:?}"
+    );
+}

@@ -89,15 +89,7 @@ fn a_timeline_script_plays_pauses_and_records_in_the_window() {
         differing(f, &recording, CHANGE_LEVELS) > CHANGED_PIXELS
     });
     win.keys(&["F9"]);
-    let line = win.wait_stderr("stopping the recording", |l| {
-        l.contains("recorded ") && l.contains(" frames to")
-    });
-    let n: usize = line
-        .split_whitespace()
-        .skip_while(|w| *w != "recorded")
-        .nth(1)
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("F9: no frame count in {line:?}"));
+    let (n, line) = recording_end(&win, STEP_TIMEOUT);
     assert!(n >= 2, "F9: at least two frames recorded: {line:?}");
     let mut files: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
