@@ -116,8 +116,9 @@ impl App {
         let cpu = now.elapsed();
         let timeline = self.session.playing() && self.session.running();
         let animating = !self.session.scene.paused || timeline || self.recording.is_some();
-        // An animation's frame waits for its beat (app/pace.rs), rasterised meanwhile.
-        if let Some(hold) = animating.then(|| self.pace.hold(Instant::now())).flatten() {
+        // A frame that follows the last within a refresh (an animation's, a drag's) waits for
+        // its beat (app/pace.rs), rasterised meanwhile; the first after a pause goes at once.
+        if let Some(hold) = self.pace.hold(Instant::now()) {
             gl.gpu.flush();
             std::thread::sleep(hold);
         }
@@ -125,9 +126,7 @@ impl App {
         if let Err(e) = gl.present() {
             log::warn!("{e}");
         }
-        if animating {
-            self.pace.presented(swap.elapsed());
-        }
+        self.pace.presented(swap.elapsed());
         self.timing.presented(Instant::now(), cpu);
         if let Some(canvas) = self.session.canvas_mut() {
             canvas.renderer.prime_builds();

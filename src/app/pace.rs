@@ -1,5 +1,6 @@
-//! Frame pacing: while the scene animates, the window presents a frame once per refresh of its
-//! display, on a steady beat, as a swap that waits for the display (vsync) would.
+//! Frame pacing: the window presents at most one frame per refresh of its display, on a steady
+//! beat, as a swap that waits for the display (vsync) would: an animation's frames, and those
+//! that input asks for one after another (a drag). A frame after a pause goes at once.
 //!
 //! A GPU's driver does that in the swap already. A software renderer's swap does not wait
 //! (llvmpipe on X11, a virtual display): unpaced, frames would follow one another as fast as
@@ -7,10 +8,10 @@
 //! compile (a save would show later) and from the rest of the laptop, and each swap falling
 //! wherever its frame happened to end.
 //!
-//! Paced, the loop sleeps until a frame is due, draws it, hands it to the rasteriser (a
-//! flush) and holds it until its beat, then presents it. The frame is due a *lead* before its
-//! beat, so that it shows what is newest (the keys, a program a save just built) and is still
-//! rasterised in time. The lead follows the frames: a frame whose swap still had work left at
+//! Paced, the loop sleeps until an animation's frame is due, draws it, hands it to the
+//! rasteriser (a flush) and holds it until its beat, then presents it. The frame is due a
+//! *lead* before its beat, so that it shows what is newest (the keys, a program a save just
+//! built) and is still rasterised in time. The lead follows the frames: a frame whose swap still had work left at
 //! its beat (it was late) lengthens the lead by that much at once, and each frame that made
 //! its beat shortens it a little, so that frames slowed by a compile beside them still make
 //! their beats, and the lead comes back once they are quick again.
@@ -207,7 +208,7 @@ impl Pacer {
         }
     }
 
-    /// An animation frame is drawn and flushed at `now`: how long to hold it before
+    /// A frame is drawn and flushed at `now`: how long to hold it before
     /// presenting it, on the beat after the last one. A frame that missed its beat is
     /// presented at once and the beat starts again from it; if it was late by less than a
     /// refresh, the lead grows by what it missed by (more is the animation starting again).

@@ -1,6 +1,7 @@
 //! An animation's frames in the window are paced (src/app/pace.rs): at `RELIEF_PACE=10` the
 //! window draws about ten frames a second, not as many as the driver can, and still answers
-//! its keys; by default, llvmpipe's frames are paced to the display's refresh.
+//! its keys; a drag at rest keeps the same beat; by default, llvmpipe's frames are paced to the
+//! display's refresh.
 
 use super::*;
 
@@ -45,6 +46,32 @@ fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
     );
     let status = win.quit("q");
     assert!(status.success(), "q: {status}");
+
+    // A drag at rest (no animation) asks for a frame per pointer move: they keep the beat too.
+    let ws_rest = TempWorkspace::init("pace-drag");
+    let env = [("RELIEF_PACE", "10"), ("RUST_LOG", "relief=trace")];
+    let mut win = Window::open_env(&x, &ws_rest.0, "pace-drag", &[], &env);
+    win.wait_stderr("a first frame", |l| l.ends_with("frame presented"));
+    std::thread::sleep(Duration::from_millis(300));
+    win.pointer(450, 300);
+    let (first, from) = (presented(&win), Instant::now());
+    win.xdo(&["mousedown", "1"]);
+    for step in 1..=100 {
+        win.pointer(450 + step, 300);
+    }
+    win.xdo(&["mouseup", "1"]);
+    let frames = presented(&win) - first;
+    let seconds = from.elapsed().as_secs_f64();
+    eprintln!("e2e: {frames} frames for a drag of 100 moves in {seconds:.2} s at RELIEF_PACE=10");
+    // The frame that follows the last move may come after the count: one more.
+    let most = (seconds * 10.0).ceil() as usize + 2;
+    assert!(
+        frames <= most,
+        "a drag of 100 moves drew {frames} frames in {seconds:.2} s: more than {most} at 10 a second{}",
+        win.stderr()
+    );
+    assert!(frames >= 1, "the drag drew no frame{}", win.stderr());
+    drop(win);
 
     // By default, a software renderer's frames (llvmpipe's, here) are paced to the display:
     // Xvfb reports no refresh rate, so 60 Hz.
