@@ -24,7 +24,7 @@
 //! no save: the same statistic over its seconds is the floor an unpaced GL program has on
 //! this machine.
 
-use super::rig::{cpu_seconds, frames_between, init, quit, relief_env};
+use super::rig::{busy_cores, frames_between, init, quit, relief_env};
 use super::xvfb::Xvfb;
 use super::{find_window, median, start, Program, STATES};
 use std::path::Path;
@@ -72,7 +72,7 @@ struct Route {
     redrawing_only: bool,
 }
 
-const PATHS: [Route; 3] = [
+const ROUTES: [Route; 3] = [
     Route {
         name: "background (default)",
         env: &[],
@@ -89,6 +89,8 @@ const PATHS: [Route; 3] = [
         redrawing_only: true,
     },
 ];
+/// The unpaced route, which the course's program (unpaced too) is set against.
+const UNPACED: usize = 2;
 
 pub fn run(x: &Xvfb, anchor: Option<&Path>) {
     // Each path redrawing without pause; at rest (no timeline: the window draws when
@@ -100,7 +102,7 @@ pub fn run(x: &Xvfb, anchor: Option<&Path>) {
     let modes = [Mode::Redrawing, Mode::Rest, Mode::Repeated];
     let mut figures: Vec<Vec<Figures>> = modes
         .iter()
-        .map(|_| PATHS.iter().map(|_| Figures::default()).collect())
+        .map(|_| ROUTES.iter().map(|_| Figures::default()).collect())
         .collect();
     let mut course = Figures::default();
     for round in 0..ROUNDS {
@@ -113,15 +115,15 @@ pub fn run(x: &Xvfb, anchor: Option<&Path>) {
                 continue;
             }
             // The paths' order turns round from one round to the next.
-            let mut order: Vec<usize> = (0..PATHS.len()).collect();
+            let mut order: Vec<usize> = (0..ROUTES.len()).collect();
             if round % 2 == 1 {
                 order.reverse();
             }
             for p in order {
-                if PATHS[p].redrawing_only && mode != Mode::Redrawing {
+                if ROUTES[p].redrawing_only && mode != Mode::Redrawing {
                     continue;
                 }
-                one_run(x, PATHS[p].env, mode, &mut figures[m][p]);
+                one_run(x, ROUTES[p].env, mode, &mut figures[m][p]);
             }
         }
     }
@@ -134,13 +136,13 @@ pub fn run(x: &Xvfb, anchor: Option<&Path>) {
             median(&course.cores),
             median(&course.quiet),
             course.quiet.iter().cloned().fold(0.0, f64::max),
-            median(&figures[0][2].quiet) / median(&course.quiet),
-            median(&figures[0][2].ratios) / median(&course.quiet),
+            median(&figures[0][UNPACED].quiet) / median(&course.quiet),
+            median(&figures[0][UNPACED].ratios) / median(&course.quiet),
         );
     }
     let labels = ["redrawing", "at rest", "at rest, repeated sources"];
     for (m, label) in labels.iter().enumerate() {
-        for (path, p) in PATHS.iter().zip(&figures[m]) {
+        for (path, p) in ROUTES.iter().zip(&figures[m]) {
             if p.latencies.len() + p.missed == 0 {
                 continue;
             }
@@ -182,10 +184,7 @@ fn anchor_quiet(x: &Xvfb, exe: &Path, out: &mut Figures) {
     let from = r.ready + SETTLE;
     let span = APART * 2 * SAVES as u32;
     std::thread::sleep(SETTLE);
-    let cpu = cpu_seconds(r.child.id());
-    std::thread::sleep(span);
-    out.cores
-        .push((cpu_seconds(r.child.id()) - cpu) / span.as_secs_f64());
+    out.cores.push(busy_cores(r.child.id(), span));
     let all = r.finish(x, from, from + span);
     assert!(
         all.len() >= 100,
@@ -275,11 +274,7 @@ fn one_run(x: &Xvfb, env: &[(&str, &str)], mode: Mode, out: &mut Figures) {
     // As long again with no save: the seconds the saves' seconds are set against.
     let quiet_from = started.elapsed();
     if !rest {
-        let cpu = cpu_seconds(child.id());
-        std::thread::sleep(APART * SAVES as u32);
-        let wall = started.elapsed() - quiet_from;
-        out.cores
-            .push((cpu_seconds(child.id()) - cpu) / wall.as_secs_f64());
+        out.cores.push(busy_cores(child.id(), APART * SAVES as u32));
     }
     let until = started.elapsed();
     let last = quit(x, &id, &mut child).duration_since(started);

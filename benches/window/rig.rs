@@ -155,9 +155,17 @@ pub fn frames_ending(dump: &Path, last: Duration) -> Vec<(Duration, f64)> {
         .collect()
 }
 
+/// Waits `span` and returns the cores process `pid` kept busy meanwhile: its CPU time over
+/// the wall time.
+pub fn busy_cores(pid: u32, span: Duration) -> f64 {
+    let (from, cpu) = (Instant::now(), cpu_seconds(pid));
+    std::thread::sleep(span);
+    (cpu_seconds(pid) - cpu) / from.elapsed().as_secs_f64()
+}
+
 /// The CPU time process `pid` has used so far, all its threads, user and system, from
 /// /proc (its clock ticks by `getconf CLK_TCK`).
-pub fn cpu_seconds(pid: u32) -> f64 {
+fn cpu_seconds(pid: u32) -> f64 {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).expect("read /proc/PID/stat");
     // The fields after the command's name (in parentheses, which may hold spaces): the state,
     // then ... utime and stime, the 14th and 15th fields of the line.

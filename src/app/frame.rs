@@ -91,7 +91,7 @@ impl App {
             let figures = Figures {
                 status: &live.status,
                 frame_ms: self.timing.frame_ms,
-                pace_hz: self.pace.period().map(|p| 1.0 / p.as_secs_f64()),
+                pace_hz: self.pace.rate(),
                 cpu_ms: self.timing.cpu_ms,
                 gpu: canvas.and_then(|c| c.renderer.stats()),
                 texture_names: &names,
@@ -114,8 +114,6 @@ impl App {
             }
         }
         let cpu = now.elapsed();
-        let timeline = self.session.playing() && self.session.running();
-        let animating = !self.session.scene.paused || timeline || self.recording.is_some();
         // A frame that follows the last within a refresh (an animation's, a drag's) waits for
         // its beat (app/pace.rs), rasterised meanwhile; the first after a pause goes at once.
         if let Some(hold) = self.pace.hold(Instant::now()) {
@@ -132,6 +130,8 @@ impl App {
             canvas.renderer.prime_builds();
         }
         log::trace!("frame presented");
+        let timeline = self.session.playing() && self.session.running();
+        let animating = !self.session.scene.paused || timeline || self.recording.is_some();
         // The next frame is due a lead before its beat (app/pace.rs, App::about_to_wait).
         if animating && self.pace.want(Instant::now()) {
             gl.window().request_redraw();

@@ -66,7 +66,7 @@ struct App {
     textures: Vec<TextureImage>,
     /// What the HUD shows of time (app/frame.rs).
     timing: frame::Timing,
-    /// When the animation's next frame is presented (app/pace.rs).
+    /// When the next frame is presented, and an animation's next is due (app/pace.rs).
     pace: pace::Pacer,
     /// The errors last printed to stderr, so each is printed once.
     reported: Vec<String>,

@@ -137,19 +137,22 @@ impl Pacer {
         self.recording = hz;
     }
 
+    /// The beats a second, or `None` when unpaced.
+    pub fn rate(&self) -> Option<f64> {
+        match (self.recording, self.setting) {
+            (Some(hz), _) => Some(hz),
+            (None, Setting::Off) => None,
+            (None, Setting::Auto) if !self.software => None,
+            (None, Setting::Auto | Setting::On) => {
+                Some(self.refresh_mhz.map_or(FALLBACK_HZ, |m| m as f64 / 1e3))
+            }
+            (None, Setting::Rate(hz)) => Some(hz),
+        }
+    }
+
     /// The time from one beat to the next, or `None` when unpaced.
     pub fn period(&self) -> Option<Duration> {
-        let display = || self.refresh_mhz.map_or(FALLBACK_HZ, |m| m as f64 / 1e3);
-        let hz = match (self.recording, self.setting) {
-            (Some(hz), _) => hz,
-            (None, setting) => match setting {
-                Setting::Off => return None,
-                Setting::Auto if !self.software => return None,
-                Setting::Auto | Setting::On => display(),
-                Setting::Rate(hz) => hz,
-            },
-        };
-        Some(Duration::from_secs_f64(1.0 / hz))
+        self.rate().map(|hz| Duration::from_secs_f64(1.0 / hz))
     }
 
     /// What the pacer does, and why, for the log.
@@ -161,8 +164,8 @@ impl Pacer {
             Setting::Auto => "the driver's swap waits for the display",
             _ => "RELIEF_PACE",
         };
-        match self.period() {
-            Some(p) => format!("animation paced to {:.0} Hz ({why})", 1.0 / p.as_secs_f64()),
+        match self.rate() {
+            Some(hz) => format!("animation paced to {hz:.0} Hz ({why})"),
             None => format!("animation not paced ({why})"),
         }
     }

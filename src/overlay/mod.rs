@@ -37,7 +37,7 @@ pub struct Figures<'a> {
     pub status: &'a Status,
     /// Swap to swap, smoothed (None before the second frame).
     pub frame_ms: Option<f64>,
-    /// The rate an animation's frames are held to (None: unpaced).
+    /// The frames a second the window's frames are held to (None: unpaced).
     pub pace_hz: Option<f64>,
     /// The CPU's part of the last frame, before the swap.
     pub cpu_ms: f64,

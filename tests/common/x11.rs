@@ -129,6 +129,14 @@ impl Window {
         }
     }
 
+    /// How many times relief's stderr says `what` so far.
+    pub fn logged(&self, what: &str) -> usize {
+        std::fs::read_to_string(&self.stderr_path)
+            .unwrap_or_default()
+            .matches(what)
+            .count()
+    }
+
     /// Waits until relief's stderr has a line where `matches` holds, and returns that line.
     pub fn wait_stderr(&self, what: &str, matches: impl Fn(&str) -> bool) -> String {
         self.wait_stderr_within(what, STEP_TIMEOUT, matches)

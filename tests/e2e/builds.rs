@@ -62,10 +62,9 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     let seen = |l: &str| l.contains("after the first file event");
 
     // A red surface that takes seconds to compile: meanwhile the window answers f.
-    let count = |w: &Window, what: &str| w.stderr().matches(what).count();
     let (built, from) = (
-        count(&win, "Kind(Surface): linked in"),
-        count(&win, "frame presented"),
+        win.logged("Kind(Surface): linked in"),
+        win.logged("frame presented"),
     );
     assert!(from > 0, "no frame logged{}", win.stderr());
     // Still compiling when the green save below comes, about two seconds later.
@@ -74,8 +73,8 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     // At rest with the HUD off, nothing on screen changes until the compile is done: no
     // frame is drawn meanwhile (checked only while it is still compiling).
     std::thread::sleep(Duration::from_millis(800));
-    let to = count(&win, "frame presented");
-    if count(&win, "Kind(Surface): linked in") == built {
+    let to = win.logged("frame presented");
+    if win.logged("Kind(Surface): linked in") == built {
         assert_eq!(
             to,
             from,
@@ -117,10 +116,10 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     // HUD (F1) on, the window redraws meanwhile, so that its compile time moves on.
     win.keys(&["F1"]);
     std::thread::sleep(Duration::from_millis(300));
-    let from = count(&win, "frame presented");
+    let from = win.logged("frame presented");
     save(&frag, &slow(&source, "1.0, 0.0, 0.0", 200_000));
     std::thread::sleep(Duration::from_millis(600));
-    let to = count(&win, "frame presented");
+    let to = win.logged("frame presented");
     assert!(
         to >= from + 3,
         "{} frames in 600 ms with the HUD on while a save built{}",

@@ -7,11 +7,21 @@ use super::*;
 
 /// The frames relief logged as presented so far (`RUST_LOG=relief=trace`).
 fn presented(win: &Window) -> usize {
-    std::fs::read_to_string(&win.stderr_path)
-        .unwrap_or_default()
-        .lines()
-        .filter(|l| l.ends_with("frame presented"))
-        .count()
+    win.logged("frame presented")
+}
+
+/// `frames` drawn in `seconds` at `RELIEF_PACE=10`: no more than ten a second, one more for
+/// where the span falls and one for a frame asked for by something else (the title, the
+/// overlay), or for the frame that follows the last event. A slow machine draws fewer: the
+/// bound holds on any machine; unpaced, these windows draw about a hundred a second.
+fn assert_ten_a_second(win: &Window, frames: usize, seconds: f64, what: &str) {
+    eprintln!("e2e: {what}: {frames} frames in {seconds:.2} s at RELIEF_PACE=10");
+    let most = (seconds * 10.0).ceil() as usize + 2;
+    assert!(
+        frames <= most,
+        "{what}: {frames} frames in {seconds:.2} s, more than {most} at 10 a second{}",
+        win.stderr()
+    );
 }
 
 #[test]
@@ -28,16 +38,7 @@ fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
     std::thread::sleep(Duration::from_secs(3));
     let frames = presented(&win) - first;
     let seconds = from.elapsed().as_secs_f64();
-    eprintln!("e2e: {frames} frames in {seconds:.2} s at RELIEF_PACE=10");
-    // No more than ten a second, one more for where the span falls and one for a frame
-    // asked for by something else (the title, the overlay). A slow machine draws fewer: the
-    // upper bound holds on any machine; unpaced, this window draws about a hundred a second.
-    let most = (seconds * 10.0).ceil() as usize + 2;
-    assert!(
-        frames <= most,
-        "{frames} frames in {seconds:.2} s: more than {most} at 10 a second{}",
-        win.stderr()
-    );
+    assert_ten_a_second(&win, frames, seconds, "animating");
     // It keeps animating.
     assert!(
         frames >= 3,
@@ -62,14 +63,7 @@ fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
     win.xdo(&["mouseup", "1"]);
     let frames = presented(&win) - first;
     let seconds = from.elapsed().as_secs_f64();
-    eprintln!("e2e: {frames} frames for a drag of 100 moves in {seconds:.2} s at RELIEF_PACE=10");
-    // The frame that follows the last move may come after the count: one more.
-    let most = (seconds * 10.0).ceil() as usize + 2;
-    assert!(
-        frames <= most,
-        "a drag of 100 moves drew {frames} frames in {seconds:.2} s: more than {most} at 10 a second{}",
-        win.stderr()
-    );
+    assert_ten_a_second(&win, frames, seconds, "a drag of 100 moves");
     assert!(frames >= 1, "the drag drew no frame{}", win.stderr());
     drop(win);
 
