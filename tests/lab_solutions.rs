@@ -1,17 +1,28 @@
-//! The kit's checks (checks/tp6/) against other students' work than relief's own:
+//! The kit's checks (checks/tp6/) against other students' work than relief's own, graded as a
+//! class is (docs/instructors.md, "One mistake, one requirement"): every check runs on a
+//! student's workspace, made from the starter with each TODO part written in, and the
+//! requirements lost are compared with those the work gets wrong.
 //!
-//! - correct solutions written another way pass every check: the course's own lighting
+//! - correct solutions written another way keep every point: the course's own lighting
 //!   (light directions computed per vertex, normalised and interpolated) and a normal
-//!   normalised in the fragment stage instead of the evaluation stage;
-//! - typical mistakes fail the check of the requirement they break, each named beside it.
+//!   normalised in the fragment stage instead of the evaluation stage; and so does the
+//!   reference on two stand-ins for another GPU (vertices moved by under a pixel, colours
+//!   changed by up to 1.5 levels);
+//! - a typical mistake inside a TODO part loses exactly its own requirement, even one whose
+//!   effect reaches other requirements' pictures (the splice grades each on its own);
+//! - a mistake in the given code loses at least the requirement it serves, and every
+//!   failing requirement names the given line that differs from the starter;
+//! - a student's real solution, ported, loses exactly the requirements its code gets wrong;
+//! - no failing requirement shows more than four lines, and each names its requirement.
 //!
-//! Each solution or mistake is a few exact edits of the reference shaders in a copy of the
-//! workspace, run through one in-process runner (the way tests/mutants.rs runs its mutants).
+//! Each solution or mistake is a few exact edits of the reference shaders, run through one
+//! in-process runner (the way tests/mutants.rs runs its mutants).
 
 #[allow(dead_code)] // its Mutant is the mutation suites'; the copying is shared
 mod mutation;
 
-use relief::testrun::{self, Options, Runner};
+use relief::testrun::{self, grades, Options, Report, Runner};
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 /// One edit: in `file` (under shaders/), `from` (exactly once) becomes `to`.
@@ -48,11 +59,27 @@ const NORMALISED_LATER: &[Edit] = &[(
     "return vec3(gx, gy, -1.0);",
 )];
 
+/// Another GPU's rasteriser: every vertex moved on screen by up to 0.9 pixel of the largest
+/// frame the checks draw (900 pixels wide: 2/900 in normalised device coordinates), in a
+/// direction that changes from vertex to vertex.
+const VERTICES_MOVED: &[Edit] = &[(
+    "surface.tese",
+    "gl_Position = uProj * uView * vec4(world, 1.0);",
+    "gl_Position = uProj * uView * vec4(world, 1.0);\n    float turn = fract(sin(dot(xy, vec2(12.9898, 78.233))) * 43758.5453) * 6.2831853;\n    gl_Position.xy += 0.9 * (2.0 / 900.0) * gl_Position.w * vec2(cos(turn), sin(turn));",
+)];
+
+/// Another GPU's arithmetic: every lit colour off by up to 1.5 levels of 255 per channel.
+const COLOURS_CHANGED: &[Edit] = &[(
+    "surface.frag",
+    "fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse), 1.0);",
+    "vec3 off = fract(sin(vec3(dot(vParam, vec2(12.9898, 78.233)), dot(vParam, vec2(39.3468, 11.135)), dot(vParam, vec2(73.156, 52.235)))) * 43758.5453);\n    fragColor = vec4(blinnPhong(posEye, mat3(uView) * n, diffuse) + (off * 2.0 - 1.0) * 1.5 / 255.0, 1.0);",
+)];
+
 struct Mistake {
     name: &'static str,
     edits: &'static [Edit],
-    /// The check that must fail: checks/tp6/<check>.rhai.
-    check: &'static str,
+    /// The requirements it loses, and no other.
+    loses: &'static [&'static str],
 }
 
 const MISTAKES: &[Mistake] = &[
@@ -64,18 +91,140 @@ const MISTAKES: &[Mistake] = &[
             ("surface.tesc", "gl_TessLevelOuter[2] = uTessOuter;", "gl_TessLevelOuter[2] = uTessInner;"),
             ("surface.tesc", "gl_TessLevelOuter[3] = uTessOuter;", "gl_TessLevelOuter[3] = uTessInner;"),
         ],
-        check: "e01",
+        loses: &["E1"],
     },
     Mistake {
+        name: "the model matrix left out",
+        edits: &[(
+            "surface.tese",
+            "vec2 xy = (uModel * mix(a, b, gl_TessCoord.y)).xy;",
+            "vec2 xy = mix(a, b, gl_TessCoord.y).xy;",
+        )],
+        loses: &["E3"],
+    },
+    Mistake {
+        name: "a wrong ε (0.1)",
+        edits: &[(
+            "surface_common.glsl",
+            "const float EPSILON = RELIEF_EPSILON;",
+            "const float EPSILON = 0.1;",
+        )],
+        loses: &["E4"],
+    },
+    Mistake {
+        name: "a directional light treated as positional",
+        edits: &[(
+            "lighting.glsl",
+            "vec3 L = normalize(light.w == 0.0 ? light.xyz : light.xyz - posEye);",
+            "vec3 L = normalize(light.xyz - posEye);",
+        )],
+        loses: &["E5"],
+    },
+    Mistake {
+        name: "Phong's reflection vector in place of the half vector",
+        edits: &[(
+            "lighting.glsl",
+            "pow(max(dot(N, H), 0.0), uMatShininess)",
+            "pow(max(dot(reflect(-L, N), V), 0.0), uMatShininess)",
+        )],
+        loses: &["E5"],
+    },
+    Mistake {
+        name: "one light only",
+        edits: &[(
+            "lighting.glsl",
+            "for (int i = 0; i < 2; ++i) {",
+            "for (int i = 0; i < 1; ++i) {",
+        )],
+        loses: &["E5"],
+    },
+    Mistake {
+        name: "the local viewer ignored",
+        edits: &[(
+            "lighting.glsl",
+            "vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);",
+            "vec3 V = vec3(0.0, 0.0, 1.0);",
+        )],
+        loses: &["E6"],
+    },
+    Mistake {
+        name: "texture coordinates not shifted: (x, y) instead of ((x+2)/4, (y+2)/4)",
+        edits: &[("surface_common.glsl", "return (p + 2.0) / 4.0;", "return p;")],
+        loses: &["E7"],
+    },
+    Mistake {
+        name: "the texel sum divided by 3 instead of 30",
+        edits: &[(
+            "surface_common.glsl",
+            "return uZScale * (t.r + t.g + t.b) / 30.0;",
+            "return uZScale * (t.r + t.g + t.b) / 3.0;",
+        )],
+        loses: &["E8"],
+    },
+    Mistake {
+        name: "the colour texture ignored",
+        edits: &[(
+            "surface.frag",
+            "vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;",
+            "vec3 diffuse = uMatDiffuse;",
+        )],
+        loses: &["E9"],
+    },
+    // A cascade's favourites: levels that every probe of E3, E4, E5, E8 and E9 draws with,
+    // and coordinates that E8's and E9's textures are read at.
+    Mistake {
+        name: "the inner levels left at 1",
+        edits: &[
+            ("surface.tesc", "gl_TessLevelInner[0] = uTessInner;", "gl_TessLevelInner[0] = 1.0;"),
+            ("surface.tesc", "gl_TessLevelInner[1] = uTessInner;", "gl_TessLevelInner[1] = 1.0;"),
+        ],
+        loses: &["E1"],
+    },
+];
+
+/// A mistake in the given code (outside the TODO parts): it loses at least `loses`, and every
+/// requirement it loses names the given line, `line` (file:line in the student's workspace).
+struct GivenMistake {
+    name: &'static str,
+    edits: &'static [Edit],
+    loses: &'static str,
+    line: &'static str,
+}
+
+const GIVEN_MISTAKES: &[GivenMistake] = &[
+    GivenMistake {
+        name: "the lights passed through the model matrix",
+        edits: &[(
+            "surface.tese",
+            "vLightEye[i] = uView * uLightWorld[i];",
+            "vLightEye[i] = uView * uModel * uLightWorld[i];",
+        )],
+        loses: "E5",
+        line: "surface.tese:",
+    },
+    GivenMistake {
         name: "a clip plane off by a sign",
         edits: &[(
             "surface.tese",
             "const vec4 CLIP_TOP = vec4(0.0, 0.0, -1.0, 2.0);",
             "const vec4 CLIP_TOP = vec4(0.0, 0.0, 1.0, 2.0);",
         )],
-        check: "e02",
+        loses: "E2",
+        line: "surface.tese:26 ",
     },
-    Mistake {
+    GivenMistake {
+        name: "a loose clip plane",
+        edits: &[(
+            "surface.tese",
+            "const vec4 CLIP_TOP = vec4(0.0, 0.0, -1.0, 2.0);",
+            "const vec4 CLIP_TOP = vec4(0.0, 0.0, -1.0, 2.5);",
+        )],
+        loses: "E2",
+        line: "surface.tese:26 ",
+    },
+    // The model matrix moved from the TODO part to the given line: E3's code and the
+    // given code both changed, so everything drawn from the surface may fail.
+    GivenMistake {
         name: "the model matrix applied after the displacement",
         edits: &[
             (
@@ -89,87 +238,96 @@ const MISTAKES: &[Mistake] = &[
                 "vec3 world = (uModel * vec4(surfacePoint(xy), 1.0)).xyz;",
             ),
         ],
-        check: "e03",
+        loses: "E3",
+        line: "surface.tese:",
     },
-    // E4 reads the drawn normal through relief's numeric output, which normalises it, so a
-    // normal normalised nowhere shows in the lighting, E5's pictures.
-    Mistake {
-        name: "the normal normalised nowhere",
-        edits: &[
-            NORMALISED_LATER[0],
-            ("surface.frag", "    vec3 n = normalize(vNormal);", "    vec3 n = vNormal;"),
-        ],
-        check: "e05",
-    },
-    Mistake {
-        name: "a wrong ε (0.1)",
+    GivenMistake {
+        name: "Fct taken before the model matrix",
         edits: &[(
-            "surface_common.glsl",
-            "const float EPSILON = RELIEF_EPSILON;",
-            "const float EPSILON = 0.1;",
+            "surface.tese",
+            "vec3 world = surfacePoint(xy);",
+            "vec3 world = surfacePoint(mix(a, b, gl_TessCoord.y).xy);",
         )],
-        check: "e04",
-    },
-    Mistake {
-        name: "a directional light treated as positional",
-        edits: &[(
-            "lighting.glsl",
-            "vec3 L = normalize(light.w == 0.0 ? light.xyz : light.xyz - posEye);",
-            "vec3 L = normalize(light.xyz - posEye);",
-        )],
-        check: "e05",
-    },
-    Mistake {
-        name: "Phong's reflection vector in place of the half vector",
-        edits: &[(
-            "lighting.glsl",
-            "pow(max(dot(N, H), 0.0), uMatShininess)",
-            "pow(max(dot(reflect(-L, N), V), 0.0), uMatShininess)",
-        )],
-        check: "e05",
-    },
-    Mistake {
-        name: "one light only",
-        edits: &[(
-            "lighting.glsl",
-            "for (int i = 0; i < 2; ++i) {",
-            "for (int i = 0; i < 1; ++i) {",
-        )],
-        check: "e05",
-    },
-    Mistake {
-        name: "the local viewer ignored",
-        edits: &[(
-            "lighting.glsl",
-            "vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);",
-            "vec3 V = vec3(0.0, 0.0, 1.0);",
-        )],
-        check: "e06",
-    },
-    Mistake {
-        name: "texture coordinates not shifted: (x, y) instead of ((x+2)/4, (y+2)/4)",
-        edits: &[("surface_common.glsl", "return (p + 2.0) / 4.0;", "return p;")],
-        check: "e07",
-    },
-    Mistake {
-        name: "the texel sum divided by 3 instead of 30",
-        edits: &[(
-            "surface_common.glsl",
-            "return uZScale * (t.r + t.g + t.b) / 30.0;",
-            "return uZScale * (t.r + t.g + t.b) / 3.0;",
-        )],
-        check: "e08",
-    },
-    Mistake {
-        name: "the colour texture ignored",
-        edits: &[(
-            "surface.frag",
-            "vec3 diffuse = uUseColorMap ? texture(uColorMap, textureCoord(vParam)).rgb : uMatDiffuse;",
-            "vec3 diffuse = uMatDiffuse;",
-        )],
-        check: "e09",
+        loses: "E3",
+        line: "surface.tese:",
     },
 ];
+
+/// The course's student solution (github bilal684/INF2705, TP6), each part ported into relief's TODO
+/// (TP6/tp6-surfaces/src/nuanceur{TessCtrl,TessEval,Fragments}.glsl at 3f79fa5), bugs kept:
+///
+/// - E1, E2, E3, E9: equivalent to the reference, no edit (levels from the two uniforms; the
+///   planes (0, 0, ∓1, 2) dotted with the modelled point; the model matrix before FctMath;
+///   the texel at the interpolated texture coordinate replaces the material's diffuse colour).
+/// - E4: `normalize(N);` is a statement whose result is thrown away, so the evaluation stage
+///   never normalises (the fragment stage does: correct, as NORMALISED_LATER); but with a
+///   texture (key t) the differences are taken at the *texture coordinates* ± ε, not at the
+///   point that FctText displaced, so the texture mode's normal belongs to another height
+///   field (e04 tests only the functions: uncaught, so E4 is not in PORTED_LOSES).
+/// - E5: the light direction ignores w (a directional light becomes a point at vLightEye.xyz,
+///   i.e. at the camera + its direction), and is taken from uView·uModel·(uModel·p): the model
+///   matrix applied twice, the point at 2·world (= 2·posEye − uView[3].xyz, uModel being
+///   scale 2). Per fragment here; the student's per-vertex directions are not renormalised
+///   after interpolation (a tessellation-level difference, not ported). Clamped, as theirs.
+/// - E6: the local viewer's direction from the same doubled point: normalize(-(2·posEye − t)).
+/// - E7: texture coordinates 0.5·(s − 1) of the unscaled square s = p/2, i.e. (p − 2)/4, in
+///   [-1, 0]²: invisible under the course's default GL_REPEAT, but relief's textures are
+///   CLAMP_TO_EDGE, so the square shows its corner texel.
+/// - E8: the displacement texture sampled at the modelled point p itself, in [-2, 2]²,
+///   not at textureCoord(p) (tiled 4×4 under REPEAT; under CLAMP_TO_EDGE only p in [0, 1]²).
+///
+/// The E4 edit relies on the E8 one (displacement(q) samples uDisplaceMap at q) and the E7 one
+/// (textureCoord), to differentiate FctText at coordTexture ± ε as the student does.
+/// Applied together, e09 fails too (collateral: its picture is lit by E5's lighting and
+/// coloured through E7's coordinates), although the student's own E9 code is right; and
+/// e06's pictures differ through E5's lighting whatever E6 does.
+const PORTED: &[Edit] = &[
+    // E4 (nuanceurTessEval.glsl:148-165): ε = 0.01 and -1 in z as the reference, but in
+    // texture mode the differences are taken at coordTexture, and N is never normalised here.
+    (
+        "surface_common.glsl",
+        "float gx = (displacement(p + dx) - displacement(p - dx)) / (2.0 * EPSILON);",
+        "// The student's: with a texture, differences at the texture coordinates, not at p.\n    vec2 q = uUseDisplaceMap ? textureCoord(p) : p;\n    float gx = (displacement(q + dx) - displacement(q - dx)) / (2.0 * EPSILON);",
+    ),
+    (
+        "surface_common.glsl",
+        "float gy = (displacement(p + dy) - displacement(p - dy)) / (2.0 * EPSILON);",
+        "float gy = (displacement(q + dy) - displacement(q - dy)) / (2.0 * EPSILON);",
+    ),
+    (
+        "surface_common.glsl",
+        "return normalize(vec3(gx, gy, -1.0));",
+        "return vec3(gx, gy, -1.0);  // the student's `normalize(N);` discards its result",
+    ),
+    // E5 (nuanceurTessEval.glsl:171-173, nuanceurFragments.glsl:63-95): w ignored, and the
+    // point taken as uView·uModel·(uModel·p) = 2·posEye − uView[3].xyz (uModel = scale 2).
+    (
+        "lighting.glsl",
+        "vec3 L = normalize(light.w == 0.0 ? light.xyz : light.xyz - posEye);",
+        "vec3 L = normalize(light.xyz - (2.0 * posEye - uView[3].xyz));",
+    ),
+    (
+        "lighting.glsl",
+        "    return color;",
+        "    return clamp(color, 0.0, 1.0);",
+    ),
+    // E6 (nuanceurTessEval.glsl:175): the local viewer from the same doubled point.
+    (
+        "lighting.glsl",
+        "vec3 V = uLocalViewer ? toEye : vec3(0.0, 0.0, 1.0);",
+        "vec3 V = uLocalViewer ? normalize(-(2.0 * posEye - uView[3].xyz)) : vec3(0.0, 0.0, 1.0);",
+    ),
+    // E7 (nuanceurTessEval.glsl:126-127): 0.5·(s − 1) with s = p/2 the point before uModel.
+    ("surface_common.glsl", "return (p + 2.0) / 4.0;", "return (p - 2.0) / 4.0;"),
+    // E8 (nuanceurTessEval.glsl:112-113, 138): FctText(sommet.xy), sommet after matrModel.
+    (
+        "surface_common.glsl",
+        "vec3 t = textureLod(uDisplaceMap, textureCoord(p), 0.0).rgb;",
+        "vec3 t = textureLod(uDisplaceMap, p, 0.0).rgb;",
+    ),
+];
+/// The requirements its own code gets wrong.
+const PORTED_LOSES: &[&str] = &["E5", "E6", "E7", "E8"];
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -179,7 +337,34 @@ fn checks() -> Vec<PathBuf> {
     testrun::collect(&[repo().join("checks/tp6")]).unwrap()
 }
 
-/// A copy of the repo's workspace to edit, and a runner on it.
+/// The reference's `text` as a student who wrote each part as the reference has it hands it
+/// in: the starter's marks (`// TODO Ek: …` … `// END Ek`) around the reference's lines.
+fn handed_in(text: &str) -> String {
+    let mut out = String::new();
+    let mut open: Option<String> = None;
+    for line in text.lines() {
+        let indent = &line[..line.len() - line.trim_start().len()];
+        let t = line.trim_start();
+        if let Some(rest) = t.strip_prefix("//@lab ") {
+            let (id, say) = rest.split_once(' ').unwrap();
+            if open.is_none() {
+                out.push_str(&format!("{indent}// TODO {id}: {say}\n"));
+                open = Some(id.to_string());
+            }
+        } else if t.starts_with("//@stub") {
+        } else if t.starts_with("//@end") {
+            let id = open.take().unwrap();
+            out.push_str(&format!("{indent}// END {id}\n"));
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// A student's workspace to edit: the reference's shaders handed in, the repo's scripts and
+/// textures; and a runner on it.
 fn workspace(name: &str) -> (PathBuf, Runner) {
     let ws = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
         .join("lab-solutions")
@@ -196,8 +381,10 @@ fn workspace(name: &str) -> (PathBuf, Runner) {
     (ws, runner)
 }
 
-/// Applies `edits` to the copy's shaders; each original text must be there exactly once.
-fn apply(ws: &Path, what: &str, edits: &[Edit]) {
+/// Puts the reference's shaders back, applies `edits` (each original text must be there
+/// exactly once, and the reference's marks are kept), then hands the files in.
+fn hand_in(ws: &Path, what: &str, edits: &[Edit]) {
+    mutation::copy_files(&repo().join("shaders"), &ws.join("shaders"));
     for (file, from, to) in edits {
         let path = ws.join("shaders").join(file);
         let text = std::fs::read_to_string(&path).unwrap();
@@ -208,16 +395,74 @@ fn apply(ws: &Path, what: &str, edits: &[Edit]) {
         );
         std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
     }
+    for entry in std::fs::read_dir(ws.join("shaders")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, handed_in(&text)).unwrap();
+    }
 }
 
-fn restore(ws: &Path) {
-    mutation::copy_files(&repo().join("shaders"), &ws.join("shaders"));
+/// The workspace graded by every check: the requirements lost, each with what it shows, and
+/// the points of each requirement.
+fn graded_points(runner: &mut Runner) -> (Vec<(String, String)>, BTreeMap<String, f64>) {
+    let cases = checks().iter().map(|c| runner.run_one(c)).collect();
+    let report = Report {
+        cases,
+        ..Report::default()
+    };
+    let g = grades::grade(&[(String::new(), report)]);
+    assert_eq!(g.max, 100.0, "the kit's points");
+    let lost = g
+        .requirements
+        .iter()
+        .zip(&g.rows[0].outputs)
+        .filter(|(_, output)| !output.is_empty())
+        .map(|(r, output)| (r.id.clone(), output.clone()))
+        .collect();
+    let points = g
+        .requirements
+        .iter()
+        .map(|r| (r.id.clone(), r.points))
+        .collect();
+    (lost, points)
+}
+
+fn graded(runner: &mut Runner) -> Vec<(String, String)> {
+    graded_points(runner).0
+}
+
+fn ids(lost: &[(String, String)]) -> BTreeSet<String> {
+    lost.iter().map(|(id, _)| id.clone()).collect()
+}
+
+/// What a student is shown of each lost requirement: at most four lines, each naming it.
+fn assert_actionable(what: &str, lost: &[(String, String)]) {
+    for (id, output) in lost {
+        let lines: Vec<&str> = output.lines().collect();
+        assert!(
+            lines.len() <= 4,
+            "{what}: {id} shows {} lines:\n{output}",
+            lines.len()
+        );
+        assert!(
+            output.contains(&format!("{id}:")) || output.contains(&format!("{id} ")),
+            "{what}: {id}'s failure does not name {id}:\n{output}"
+        );
+    }
+}
+
+fn shown(lost: &[(String, String)]) -> String {
+    lost.iter()
+        .map(|(id, out)| format!("  {id}: {}", out.replace('\n', "\n      ")))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 #[test]
-fn correct_solutions_written_another_way_pass_every_check() {
+fn correct_solutions_and_other_gpus_keep_every_point() {
     let (ws, mut runner) = workspace("solutions");
     for (name, edits) in [
+        ("the reference, handed in", &[][..]),
         (
             "the course's per-vertex light directions",
             PER_VERTEX_LIGHTS,
@@ -226,49 +471,92 @@ fn correct_solutions_written_another_way_pass_every_check() {
             "the normal normalised in the fragment stage",
             NORMALISED_LATER,
         ),
+        (
+            "a GPU that puts vertices up to 0.9 pixel away",
+            VERTICES_MOVED,
+        ),
+        (
+            "a GPU whose colours are up to 1.5 levels off",
+            COLOURS_CHANGED,
+        ),
     ] {
-        restore(&ws);
-        apply(&ws, name, edits);
-        let failed: Vec<String> = checks()
-            .iter()
-            .map(|check| runner.run_one(check))
-            .filter(|case| !case.failures.is_empty())
-            .map(|case| format!("{}: {}", case.file, case.failures.join("\n    ")))
-            .collect();
-        assert!(failed.is_empty(), "{name} fails:\n{}", failed.join("\n"));
+        hand_in(&ws, name, edits);
+        let lost = graded(&mut runner);
+        assert!(lost.is_empty(), "{name} loses points:\n{}", shown(&lost));
     }
 }
 
 #[test]
-fn each_typical_mistake_fails_the_check_of_its_requirement() {
+fn a_typical_mistake_loses_exactly_its_own_requirement() {
     let (ws, mut runner) = workspace("mistakes");
     let shader_dir = ws.join("shaders").display().to_string();
-    let check = |stem: &str| repo().join("checks/tp6").join(format!("{stem}.rhai"));
-    // The control, that the reference passes every check, is tests/lab.rs's.
-    let mut survivors = Vec::new();
+    let mut wrong = Vec::new();
+    let (mut taken, mut worth) = (0.0, 0.0);
     for m in MISTAKES {
-        restore(&ws);
-        apply(&ws, m.name, m.edits);
-        let case = runner.run_one(&check(m.check));
-        match case.failures.first() {
-            None => survivors.push(format!("{} (passes {})", m.name, m.check)),
-            Some(first) => {
-                assert!(
-                    !first.contains(&shader_dir),
-                    "mistake {:?} does not compile, so it tests nothing: {first}",
-                    m.name
-                );
-                eprintln!(
-                    "{:<70} {}: {}",
-                    m.name,
-                    m.check,
-                    first.chars().take(140).collect::<String>()
-                );
-            }
+        hand_in(&ws, m.name, m.edits);
+        let (lost, points) = graded_points(&mut runner);
+        let want: BTreeSet<String> = m.loses.iter().map(|s| s.to_string()).collect();
+        for (_, output) in &lost {
+            assert!(
+                !output
+                    .lines()
+                    .any(|l| l.starts_with(&shader_dir) && l.contains(": error:")),
+                "mistake {:?} does not compile, so it tests nothing: {output}",
+                m.name
+            );
+        }
+        assert_actionable(m.name, &lost);
+        eprintln!("{:<72} loses {:?}", m.name, ids(&lost));
+        let points = |set: &BTreeSet<String>| -> f64 { set.iter().map(|id| points[id]).sum() };
+        taken += points(&ids(&lost));
+        worth += points(&want);
+        if ids(&lost) != want {
+            wrong.push(format!(
+                "{} loses {:?}, not {:?}:\n{}",
+                m.name,
+                ids(&lost),
+                want,
+                shown(&lost)
+            ));
         }
     }
-    assert!(
-        survivors.is_empty(),
-        "mistakes their check lets through: {survivors:?}"
-    );
+    eprintln!("points taken / points the faulty requirements are worth: {taken} / {worth}");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn a_mistake_in_the_given_code_names_its_line() {
+    let (ws, mut runner) = workspace("given");
+    for m in GIVEN_MISTAKES {
+        hand_in(&ws, m.name, m.edits);
+        let lost = graded(&mut runner);
+        eprintln!("{:<72} loses {:?}", m.name, ids(&lost));
+        assert!(
+            ids(&lost).contains(m.loses),
+            "{} keeps {}:\n{}",
+            m.name,
+            m.loses,
+            shown(&lost)
+        );
+        assert_actionable(m.name, &lost);
+        for (id, output) in &lost {
+            let first = output.lines().next().unwrap_or_default();
+            assert!(
+                first.contains(m.line) && first.contains("differs from the starter"),
+                "{}: {id}'s first line does not name the given line {}:\n{output}",
+                m.name,
+                m.line
+            );
+        }
+    }
+}
+
+#[test]
+fn a_students_real_solution_loses_what_its_code_gets_wrong() {
+    let (ws, mut runner) = workspace("ported");
+    hand_in(&ws, "the course's student", PORTED);
+    let lost = graded(&mut runner);
+    let want: BTreeSet<String> = PORTED_LOSES.iter().map(|s| s.to_string()).collect();
+    assert_eq!(ids(&lost), want, "\n{}", shown(&lost));
+    assert_actionable("the course's student", &lost);
 }

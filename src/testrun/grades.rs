@@ -87,7 +87,7 @@ pub fn grade(graded: &[(String, Report)]) -> Grades {
                     ));
                 }
                 earned.push(if why.is_empty() { r.points } else { 0.0 });
-                outputs.push(why.join("\n"));
+                outputs.push(super::shown(&why).join("\n"));
             }
             let total = earned.iter().sum();
             Row {

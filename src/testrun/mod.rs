@@ -25,6 +25,7 @@ use crate::session::{Canvas, Session};
 use crate::textures::TextureImage;
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// The frame size when a test script does not call `size(w, h)`.
@@ -205,8 +206,14 @@ impl Runner {
             file: crate::paths::shown(script),
             ..Case::default()
         };
-        if let Err(e) = self.play(script, &mut case, trace) {
+        let mut lab = LabLines::default();
+        if let Err(e) = self.play(script, &mut case, &mut lab, trace) {
             case.failures.push(e);
+        }
+        if !case.failures.is_empty() {
+            // The given code first: a changed given line is what a student looks at first.
+            case.failures.splice(0..0, lab.given);
+            case.failures.extend(lab.notes);
         }
         case.seconds = started.elapsed().as_secs_f64();
         case
@@ -216,6 +223,7 @@ impl Runner {
         &mut self,
         script: &Path,
         case: &mut Case,
+        lab: &mut LabLines,
         trace: &mut dyn FnMut(Step),
     ) -> Result<(), String> {
         let mut workspace = self
@@ -230,24 +238,39 @@ impl Runner {
         if let Some(own) = set.scripts.last() {
             case.requirements = own.timeline.requirements.clone();
         }
+        // A lab's requirement is graded with the reference's code in the other parts.
+        let ids: Vec<String> = case.requirements.iter().map(|r| r.id.clone()).collect();
+        let graded = (!ids.is_empty())
+            .then(|| crate::lab::graded(&self.opts.root, &ids))
+            .flatten()
+            .unwrap_or_default();
+        lab.given = graded.given;
+        lab.notes = graded.marks;
+        let spliced = (!graded.overrides.is_empty()).then(|| Arc::new(graded.overrides));
         // One context for the whole run: each script only rebuilds what its surfaces change.
         trace(Step::Compiling);
-        match &mut self.canvas {
-            Some(c) => {
-                c.renderer
-                    .refresh_shaders(&c.gpu, &workspace, false)
-                    .map_err(|e| e.to_string())?;
+        let workspace = match spliced {
+            Some(overrides) => {
+                let with = workspace.clone().with_overrides(Some(overrides));
+                match self.compile(&with) {
+                    Ok(()) => with,
+                    Err(e) => {
+                        // Your own files' error, when they have one, is the failure.
+                        self.compile(&workspace)?;
+                        lab.notes.push(format!(
+                            "{}: graded on your files as they are: with the reference's code in the other parts they do not compile ({})",
+                            ids.join(", "),
+                            e.lines().next().unwrap_or_default()
+                        ));
+                        workspace
+                    }
+                }
             }
             None => {
-                let images = std::mem::take(&mut self.images);
-                let (c, refused) =
-                    Canvas::headless(&workspace, images).map_err(|e| e.to_string())?;
-                for e in refused {
-                    eprintln!("relief: {e} (skipped)");
-                }
-                self.canvas = Some(c);
+                self.compile(&workspace)?;
+                workspace
             }
-        }
+        };
         trace(Step::Playing);
         let canvas = self.canvas.take().ok_or("no off-screen context")?;
         let live = Live::new(&workspace, &canvas.renderer);
@@ -268,9 +291,80 @@ impl Runner {
     }
 }
 
+/// How many of a failure's lines a person is shown (the command line, F2, the report and
+/// the gradebooks): the first ones, then how many more there are.
+pub const SHOWN_LINES: usize = 3;
+
+/// `failures` as a person is shown them: each line once, at most [`SHOWN_LINES`], then
+/// `and N more`.
+pub fn shown(failures: &[String]) -> Vec<String> {
+    let mut lines: Vec<&str> = Vec::new();
+    for line in failures.iter().flat_map(|f| f.lines()) {
+        if !line.is_empty() && !lines.contains(&line) {
+            lines.push(line);
+        }
+    }
+    let more = lines.len().saturating_sub(SHOWN_LINES);
+    let mut out: Vec<String> = lines
+        .iter()
+        .take(SHOWN_LINES)
+        .map(|l| l.to_string())
+        .collect();
+    if more > 0 {
+        out.push(format!("and {more} more"));
+    }
+    out
+}
+
+/// A lab workspace's lines for a failing requirement: its given code that differs from the
+/// starter's (shown first), then its marks' problems and how it was graded.
+#[derive(Default)]
+struct LabLines {
+    given: Vec<String>,
+    notes: Vec<String>,
+}
+
+impl Runner {
+    /// Brings the run's context to `workspace`'s shaders: made on the first script, then
+    /// rebuilt where the assembled text changed.
+    fn compile(&mut self, workspace: &Workspace) -> Result<(), String> {
+        match &mut self.canvas {
+            Some(c) => {
+                c.renderer
+                    .refresh_shaders(&c.gpu, workspace, false)
+                    .map_err(|e| e.to_string())?;
+            }
+            None => {
+                let images = std::mem::take(&mut self.images);
+                let (c, refused) = match Canvas::headless(workspace, images.clone()) {
+                    Ok(made) => made,
+                    Err(e) => {
+                        // The images wait for the next attempt (another script's shaders).
+                        self.images = images;
+                        return Err(e.to_string());
+                    }
+                };
+                for e in refused {
+                    eprintln!("relief: {e} (skipped)");
+                }
+                self.canvas = Some(c);
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_person_is_shown_three_lines_then_how_many_more() {
+        let failures: Vec<String> = ["a", "b\nc", "a", "d", "e"].map(String::from).to_vec();
+        assert_eq!(shown(&failures), ["a", "b", "c", "and 2 more"]);
+        assert_eq!(shown(&failures[..2]), ["a", "b", "c"]);
+        assert!(shown(&[]).is_empty());
+    }
 
     #[test]
     fn goldens_live_beside_the_script() {

@@ -141,7 +141,6 @@ impl Frames for Checks<'_> {
                     .gpu()
                     .map(|g| g.info().to_string())
                     .unwrap_or_default();
-                self.case.failures.push(format!("{e} [{renderer}]"));
                 let written = |suffix| {
                     Some(golden::failure_path(out_dir, &named, suffix)).filter(|p| p.exists())
                 };
@@ -152,6 +151,16 @@ impl Frames for Checks<'_> {
                         .ok()
                         .map(|(c, _)| c)
                 });
+                let line = match (&self.case.requirements[..], &shot.comparison) {
+                    // A lab's requirement: the student is told what, not where the files went
+                    // (the report shows the pictures).
+                    ([first, ..], Some(c)) => format!(
+                        "{}: the picture {name:?} differs from the reference's: {c}: {}? (relief test --report shows both)",
+                        first.id, first.title
+                    ),
+                    _ => format!("{e} [{renderer}]"),
+                };
+                self.case.failures.push(line);
             }
         }
         self.case.shots.push(shot);

@@ -283,7 +283,7 @@ fn failed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<()
         html,
         "<section class=\"case failed\">\n<h3>FAIL {}</h3>\n<pre>{}</pre>\n",
         esc(&case.file),
-        esc(&case.failures.join("\n"))
+        esc(&super::shown(&case.failures).join("\n"))
     );
     for shot in case.shots.iter().filter(|s| !s.passed) {
         failed_shot(html, shot, copier)?;

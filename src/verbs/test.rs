@@ -263,9 +263,8 @@ fn lines(case: &Case) -> Vec<String> {
         let mut lines = vec![format!("FAIL {}", case.file)];
         // A failure of several lines (every broken script of the workspace) keeps its indent.
         lines.extend(
-            case.failures
+            crate::testrun::shown(&case.failures)
                 .iter()
-                .flat_map(|f| f.lines())
                 .map(|l| format!("     {l}")),
         );
         lines

@@ -11,6 +11,7 @@ pub use shaders::DefaultShaders;
 use crate::script::{ScriptError, ScriptSet};
 use crate::textures::{self, TextureError, TextureImage};
 use std::borrow::Cow;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -65,6 +66,9 @@ pub struct Workspace {
     generated: Option<String>,
     /// The scripts of the last successful load (their bindings run on key presses).
     scripts: Option<Arc<ScriptSet>>,
+    /// Shader texts that stand in for the files of shaders/ of the same name: a lab's
+    /// requirement graded with the reference's code in the other parts (`lab::graded`).
+    overrides: Option<Arc<BTreeMap<String, String>>>,
 }
 
 /// Shows a path the way a user typed it, in diagnostics' shape (see [`crate::paths`]).
@@ -83,7 +87,15 @@ impl Workspace {
             script: None,
             generated: None,
             scripts: None,
+            overrides: None,
         })
+    }
+
+    /// Compiles `overrides` (file name → text) in place of those files of shaders/; errors
+    /// still name the workspace's file. None: the files as they are.
+    pub fn with_overrides(mut self, overrides: Option<Arc<BTreeMap<String, String>>>) -> Workspace {
+        self.overrides = overrides;
+        self
     }
 
     /// Adds the SCRIPT argument of a verb to the workspace's own scripts.

@@ -48,6 +48,9 @@ impl Loader for Workspace {
                         reason: "outside the workspace".to_string(),
                     });
                 }
+                if let Some(text) = self.overrides.as_ref().and_then(|o| o.get(name)) {
+                    return Ok((text.clone(), shown));
+                }
                 let missing = !path.exists() && ADDED_SHADERS.contains(&name);
                 if missing {
                     warn_once(&shown);

@@ -12,8 +12,15 @@
 //! ```
 //!
 //! The starter keeps everything outside the marks. Inside, the `//@lab` lines become
-//! `// TODO E3: …`, the reference lines go, and each `//@stub` line becomes code. So starter
-//! and reference come from the same file and cannot drift; a stub must compile on its own.
+//! `// TODO E3: …`, the reference lines go, each `//@stub` line becomes code, and `//@end`
+//! becomes `// END E3`. So starter and reference come from the same file and cannot drift; a
+//! stub must compile on its own. The student's part is what stands between `// TODO E3` and
+//! `// END E3`: grading puts the reference's code in every other part ([`splice`]).
+
+pub mod splice;
+
+use std::collections::BTreeMap;
+use std::path::Path;
 
 /// The labs `relief init --lab` knows.
 pub const LABS: &[&str] = &["tp6"];
@@ -22,75 +29,124 @@ pub const LABS: &[&str] = &["tp6"];
 /// with (`checks/tp6/` in the repository), written into a starter's `checks/`. A unit test
 /// keeps this list equal to the folder.
 pub const TP6_CHECKS: &[(&str, &[u8])] = &[
-    ("e01.rhai", include_bytes!("../checks/tp6/e01.rhai")),
-    ("e02.rhai", include_bytes!("../checks/tp6/e02.rhai")),
-    ("e03.rhai", include_bytes!("../checks/tp6/e03.rhai")),
-    ("e04.rhai", include_bytes!("../checks/tp6/e04.rhai")),
-    ("e05.rhai", include_bytes!("../checks/tp6/e05.rhai")),
-    ("e06.rhai", include_bytes!("../checks/tp6/e06.rhai")),
-    ("e07.rhai", include_bytes!("../checks/tp6/e07.rhai")),
-    ("e08.rhai", include_bytes!("../checks/tp6/e08.rhai")),
-    ("e09.rhai", include_bytes!("../checks/tp6/e09.rhai")),
-    ("e10.rhai", include_bytes!("../checks/tp6/e10.rhai")),
-    ("e11.rhai", include_bytes!("../checks/tp6/e11.rhai")),
-    ("e12.rhai", include_bytes!("../checks/tp6/e12.rhai")),
+    ("e01.rhai", include_bytes!("../../checks/tp6/e01.rhai")),
+    ("e02.rhai", include_bytes!("../../checks/tp6/e02.rhai")),
+    ("e03.rhai", include_bytes!("../../checks/tp6/e03.rhai")),
+    ("e04.rhai", include_bytes!("../../checks/tp6/e04.rhai")),
+    ("e05.rhai", include_bytes!("../../checks/tp6/e05.rhai")),
+    ("e06.rhai", include_bytes!("../../checks/tp6/e06.rhai")),
+    ("e07.rhai", include_bytes!("../../checks/tp6/e07.rhai")),
+    ("e08.rhai", include_bytes!("../../checks/tp6/e08.rhai")),
+    ("e09.rhai", include_bytes!("../../checks/tp6/e09.rhai")),
+    ("e10.rhai", include_bytes!("../../checks/tp6/e10.rhai")),
+    ("e11.rhai", include_bytes!("../../checks/tp6/e11.rhai")),
+    ("e12.rhai", include_bytes!("../../checks/tp6/e12.rhai")),
     (
         "golden/e05/directional.png",
-        include_bytes!("../checks/tp6/golden/e05/directional.png"),
+        include_bytes!("../../checks/tp6/golden/e05/directional.png"),
     ),
     (
         "golden/e05/positional.png",
-        include_bytes!("../checks/tp6/golden/e05/positional.png"),
+        include_bytes!("../../checks/tp6/golden/e05/positional.png"),
     ),
     (
         "golden/e06/infinite-viewer.png",
-        include_bytes!("../checks/tp6/golden/e06/infinite-viewer.png"),
+        include_bytes!("../../checks/tp6/golden/e06/infinite-viewer.png"),
     ),
     (
         "golden/e06/local-viewer.png",
-        include_bytes!("../checks/tp6/golden/e06/local-viewer.png"),
+        include_bytes!("../../checks/tp6/golden/e06/local-viewer.png"),
     ),
     (
         "golden/e07/texture-1.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-1.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-1.png"),
     ),
     (
         "golden/e07/texture-2.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-2.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-2.png"),
     ),
     (
         "golden/e07/texture-3.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-3.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-3.png"),
     ),
     (
         "golden/e07/texture-4.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-4.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-4.png"),
     ),
     (
         "golden/e07/texture-5.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-5.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-5.png"),
     ),
     (
         "golden/e07/texture-6.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-6.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-6.png"),
     ),
     (
         "golden/e07/texture-7.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-7.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-7.png"),
     ),
     (
         "golden/e07/texture-8.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-8.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-8.png"),
     ),
     (
         "golden/e07/texture-9.png",
-        include_bytes!("../checks/tp6/golden/e07/texture-9.png"),
+        include_bytes!("../../checks/tp6/golden/e07/texture-9.png"),
     ),
     (
         "golden/e09/colour-9.png",
-        include_bytes!("../checks/tp6/golden/e09/colour-9.png"),
+        include_bytes!("../../checks/tp6/golden/e09/colour-9.png"),
     ),
 ];
+
+/// A workspace's shaders graded for some requirements ([`graded`]).
+#[derive(Debug, Default, Clone, PartialEq, Eq)]
+pub struct Graded {
+    /// The texts to compile in place of the workspace's files: the reference's code in each
+    /// marked part of another requirement. Only the files this changes.
+    pub overrides: BTreeMap<String, String>,
+    /// Marks that make no part, and the parts whose marks are gone (their code stays as
+    /// written, so it counts for every requirement): one line each.
+    pub marks: Vec<String>,
+    /// The given code's lines that differ from the starter's: one line per file.
+    pub given: Vec<String>,
+}
+
+/// The workspace `root`'s shaders as the lab grades the requirements `keep`: every marked part
+/// of another requirement holds the reference's code, `keep`'s hold the student's. None when
+/// the workspace has no shaders/ or no lab marks in it (not a lab workspace).
+pub fn graded(root: &Path, keep: &[String]) -> Option<Graded> {
+    let dir = root.join("shaders");
+    let mut out = Graded::default();
+    let mut marked = false;
+    for (name, reference) in crate::workspace::SHADERS {
+        let path = dir.join(name);
+        let Ok(student) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        // As the student finds it in their workspace, wherever the workspace is.
+        let shown = format!("shaders/{name}");
+        let s = splice::splice(&student, reference, keep);
+        marked |= !splice::blocks(&student).0.is_empty();
+        for (line, what) in &s.problems {
+            out.marks.push(format!("{shown}:{line}: {what}"));
+        }
+        for id in &s.lost {
+            out.marks.push(format!(
+                "{shown}: the marks of {id}'s part (// TODO {id}: … // END {id}) are gone or \
+                 moved, so your code there counts for every requirement: put them back as the \
+                 starter has them"
+            ));
+        }
+        if let Some(line) = splice::given_changes(&shown, &student, reference) {
+            out.given.push(line);
+        }
+        if s.text.lines().ne(student.lines()) {
+            out.overrides.insert(name.to_string(), s.text);
+        }
+    }
+    marked.then_some(out)
+}
 
 /// A mark that does not make a block, at its 1-based line.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -201,6 +257,7 @@ pub fn starter(source: &str) -> Result<(String, Vec<Part>), MarkError> {
                         format!("the {id} block opened at line {opened} has no //@stub"),
                     );
                 }
+                out.push_str(&format!("{indent}// END {id}\n"));
                 parts.push(Part {
                     requirement: id.clone(),
                     first,
@@ -243,7 +300,7 @@ mod tests {
         let (text, parts) = starter(SAMPLE).unwrap();
         assert_eq!(
             text,
-            "a\n  // TODO E3: Displace it:\n  //   by Fct.\n  fake();\nb\n"
+            "a\n  // TODO E3: Displace it:\n  //   by Fct.\n  fake();\n  // END E3\nb\n"
         );
         assert_eq!(
             parts,
