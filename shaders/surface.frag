@@ -16,12 +16,17 @@ uniform vec3 uMatDiffuse;
 #endif
 // uUseColorMap (key c: the texture replaces the diffuse colour, E9), uShowNormals: surface_common
 uniform sampler2D uColorMap;
-uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's
+uniform int uOutput;        // with RELIEF_AOV: 1 position, 2 normal, 3 and 4 the exact surface's, 5 textureCoord
 
 out vec4 fragColor;
 
 void main() {
 #if RELIEF_AOV
+    if (uOutput == 5) {
+        // The coordinates the colour texture is read at (E7), at the drawn point.
+        fragColor = vec4(textureCoord(vParam), 0.0, 1.0);
+        return;
+    }
     if (uOutput <= 2) {
         // What was drawn: the evaluation stage's outputs, interpolated over the rasterised
         // triangle and cut by its clip planes (the normal renormalised after interpolation).

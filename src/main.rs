@@ -57,6 +57,8 @@ enum Aov {
     SurfacePosition,
     /// The exact surface's normal at each pixel.
     SurfaceNormal,
+    /// The texture coordinates at the drawn point (red u, green v).
+    Texcoord,
 }
 
 /// `relief shot --view`: key r's three views, named as `scene::Compare::NAMES` names them.
@@ -240,6 +242,7 @@ impl From<Aov> for Output {
             Aov::Normal => Output::Normal,
             Aov::SurfacePosition => Output::SurfacePosition,
             Aov::SurfaceNormal => Output::SurfaceNormal,
+            Aov::Texcoord => Output::TexCoord,
         }
     }
 }

@@ -1,5 +1,5 @@
 //! The renderer's answers to a script's `probe(px, py)` and `height(x, y)`: world position,
-//! normal and colour read back from the numeric outputs, and the CPU evaluation of the same
+//! normal, texture coordinates and colour read back from the numeric outputs, and the CPU evaluation of the same
 //! surface, so scene tests can hold the GPU to the CPU.
 
 use super::render_frame;
@@ -21,11 +21,11 @@ pub struct RenderHost<'a> {
     /// The frames of the last two probed scenes, the newest first, left on the GPU: probing
     /// many pixels renders once and reads back only those pixels, and going back and forth
     /// between two states (a key pressed and pressed again) renders each once. Position,
-    /// normal, surface position and surface normal, then colour.
+    /// normal, surface position, surface normal and texture coordinates, then colour.
     cache: Vec<Probed>,
 }
 
-type Probed = (Scene, [Framebuffer; 5]);
+type Probed = (Scene, [Framebuffer; 6]);
 
 /// How many probed scenes [`RenderHost`] keeps.
 const KEPT: usize = 2;
@@ -67,6 +67,7 @@ impl<'a> RenderHost<'a> {
                 render(Output::Normal)?,
                 render(Output::SurfacePosition)?,
                 render(Output::SurfaceNormal)?,
+                render(Output::TexCoord)?,
                 render(Output::Color)?,
             ];
             self.cache.insert(0, (scene.clone(), frames));
@@ -99,8 +100,8 @@ impl Host for RenderHost<'_> {
             ((px * s) as u32).min(scene.viewport.0 - 1),
             ((py * s) as u32).min(scene.viewport.1 - 1),
         );
-        let (_, [p, n, sp, sn, c]) = self.frames(scene)?;
-        let [p, n, sp, sn] = [p, n, sp, sn].map(|fb| fb.pixel_rgba32f(x, y));
+        let (_, [p, n, sp, sn, t, c]) = self.frames(scene)?;
+        let [p, n, sp, sn, t] = [p, n, sp, sn, t].map(|fb| fb.pixel_rgba32f(x, y));
         let c = c.pixel_rgba8(x, y);
         Ok(Probe {
             hit: p[3] > 0.0,
@@ -108,6 +109,7 @@ impl Host for RenderHost<'_> {
             normal: [n[0], n[1], n[2]],
             surface_position: [sp[0], sp[1], sp[2]],
             surface_normal: [sn[0], sn[1], sn[2]],
+            texcoord: [t[0], t[1]],
             color: [
                 c[0] as f32 / 255.0,
                 c[1] as f32 / 255.0,

@@ -58,42 +58,6 @@ pub const TP6_CHECKS: &[(&str, &[u8])] = &[
         include_bytes!("../../checks/tp6/golden/e06/local-viewer.png"),
     ),
     (
-        "golden/e07/texture-1.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-1.png"),
-    ),
-    (
-        "golden/e07/texture-2.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-2.png"),
-    ),
-    (
-        "golden/e07/texture-3.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-3.png"),
-    ),
-    (
-        "golden/e07/texture-4.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-4.png"),
-    ),
-    (
-        "golden/e07/texture-5.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-5.png"),
-    ),
-    (
-        "golden/e07/texture-6.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-6.png"),
-    ),
-    (
-        "golden/e07/texture-7.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-7.png"),
-    ),
-    (
-        "golden/e07/texture-8.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-8.png"),
-    ),
-    (
-        "golden/e07/texture-9.png",
-        include_bytes!("../../checks/tp6/golden/e07/texture-9.png"),
-    ),
-    (
         "golden/e09/colour-9.png",
         include_bytes!("../../checks/tp6/golden/e09/colour-9.png"),
     ),

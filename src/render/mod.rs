@@ -44,6 +44,9 @@ pub enum Output {
     SurfacePosition,
     /// The exact surface's numerical normal at each pixel's (x, y).
     SurfaceNormal,
+    /// The texture coordinates the shaders' `textureCoord` gives the drawn point's (x, y),
+    /// in red and green (the lab's E7, read as it was drawn); needs a float target.
+    TexCoord,
 }
 
 #[derive(Debug, thiserror::Error)]

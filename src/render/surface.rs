@@ -115,6 +115,7 @@ pub(super) fn draw_surface(
             Output::Normal => 2,
             Output::SurfacePosition => 3,
             Output::SurfaceNormal => 4,
+            Output::TexCoord => 5,
         },
     );
     let w = if scene.light_positional { 1.0 } else { 0.0 };

@@ -21,6 +21,8 @@ pub struct Probe {
     /// The exact surface at the pixel's (x, y) (`--aov surface-position`, `surface-normal`).
     pub surface_position: [f32; 3],
     pub surface_normal: [f32; 3],
+    /// The texture coordinates at the drawn point (`--aov texcoord`).
+    pub texcoord: [f32; 2],
     pub color: [f32; 3],
 }
 

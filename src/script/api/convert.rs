@@ -118,6 +118,8 @@ pub(super) fn probe_map(p: &Probe) -> Map {
             Dynamic::from_float(p.surface_normal[i] as f64),
         );
     }
+    m.insert("u".into(), Dynamic::from_float(p.texcoord[0] as f64));
+    m.insert("v".into(), Dynamic::from_float(p.texcoord[1] as f64));
     for (i, c) in ["r", "g", "b"].iter().enumerate() {
         m.insert((*c).into(), Dynamic::from_float(p.color[i] as f64));
     }
