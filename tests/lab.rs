@@ -1,4 +1,4 @@
-//! The lab kit's starter (`relief init --lab tp6`, src/lab.rs): it is the reference with the
+//! The lab kit's starter (`relief init --lab tp6`, src/lab/mod.rs): it is the reference with the
 //! student's parts cut out, it compiles, and it draws what the course's base code shows, a
 //! flat square at level 1, whatever the keys ask; the reference on the same scene does not.
 
@@ -328,7 +328,8 @@ fn bad_declarations_and_bad_grade_files_are_one_line_each() {
 fn the_reference_passes_every_check_and_the_starter_fails_exactly_what_it_cut() {
     let dir = class("kit", &[]);
     let checks = dir.join("stu/checks");
-    assert!(checks.join("e01.rhai").is_file() && checks.join("golden").is_dir());
+    // The checks measure numbers: no goldens come with them.
+    assert!(checks.join("e01.rhai").is_file() && !checks.join("golden").exists());
     let o = Command::new(env!("CARGO_BIN_EXE_relief"))
         .args([
             "test",
@@ -372,4 +373,73 @@ fn the_reference_passes_every_check_and_the_starter_fails_exactly_what_it_cut() 
         .collect();
     assert_eq!(rows[2][0], "stu");
     assert_eq!(failed, cut, "{csv}\n{}", text(&o));
+}
+
+/// The lab's CPU references in a check: `shade` and `texel` agree with the reference's drawn
+/// pixel to the 8-bit rounding, and a bad call is one line at its place.
+#[test]
+fn shade_and_texel_answer_in_a_check_and_refuse_bad_calls_with_a_line() {
+    let dir = fresh("cpu");
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let check = |name: &str, body: &str| {
+        let path = dir.join(format!("{name}.rhai"));
+        std::fs::write(&path, body).unwrap();
+        relief(&["test", "--root", root, path.to_str().unwrap()])
+    };
+    let o = check(
+        "agrees",
+        r#"set("decorations", false);
+set("function", 0);
+set("camera_phi", 20);
+set("color_texture", 9);
+at(0, || {
+    for px in [300, 450, 600] {
+        let p = probe(px, 300);
+        let t = texel(9, p.u, p.v);
+        let s = shade(p, t);
+        assert(abs(p.g - s.g) <= 0.5 / 255.0 + 1e-6, `at ${px}: drawn ${p.g}, shade ${s.g}`);
+        // The plain material is brighter than the texture's greens here.
+        assert(shade(p).g > s.g, `plain ${shade(p).g} against ${s.g}`);
+    }
+});
+"#,
+    );
+    assert!(o.status.success(), "{}", text(&o));
+    for (name, body, said) in [
+        (
+            "texel0",
+            "at(0, || { texel(0, 0.5, 0.5); });\n",
+            "texel(0, …): textures are numbered from 1",
+        ),
+        (
+            "texel99",
+            "at(0, || { texel(99, 0.5, 0.5); });\n",
+            "texture 99 is not loaded",
+        ),
+        (
+            "shadey",
+            "at(0, || { shade(#{x: 1.0}); });\n",
+            "shade(): the probe has no `y` (pass what probe() returns)",
+        ),
+        (
+            "shadergb",
+            "at(0, || { shade(probe(450, 300), [1.0, 0.5]); });\n",
+            "shade(): a colour is [r, g, b], got 2 values",
+        ),
+        (
+            "toplevel",
+            "shade(#{x: 0.0, y: 0.0, z: 0.0, nx: 0.0, ny: 0.0, nz: -1.0});\nassert(true);\n",
+            "shade() works inside at() and bind() closures",
+        ),
+    ] {
+        let o = check(name, body);
+        let out = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: {out}");
+        assert!(
+            out.lines()
+                .any(|l| l.contains(&format!("{name}.rhai:")) && l.contains(said)),
+            "{name}: no line saying {said:?}:\n{out}"
+        );
+    }
 }

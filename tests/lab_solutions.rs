@@ -104,11 +104,20 @@ const MISTAKES: &[Mistake] = &[
     },
     Mistake {
         name: "a wrong ε (0.1)",
-        edits: &[(
-            "surface_common.glsl",
-            "const float EPSILON = RELIEF_EPSILON;",
-            "const float EPSILON = 0.1;",
-        )],
+        edits: &[
+            ("surface_common.glsl", "vec2 dx = vec2(EPSILON, 0.0);", "vec2 dx = vec2(0.1, 0.0);"),
+            ("surface_common.glsl", "vec2 dy = vec2(0.0, EPSILON);", "vec2 dy = vec2(0.0, 0.1);"),
+            (
+                "surface_common.glsl",
+                "float gx = (displacement(p + dx) - displacement(p - dx)) / (2.0 * EPSILON);",
+                "float gx = (displacement(p + dx) - displacement(p - dx)) / (2.0 * 0.1);",
+            ),
+            (
+                "surface_common.glsl",
+                "float gy = (displacement(p + dy) - displacement(p - dy)) / (2.0 * EPSILON);",
+                "float gy = (displacement(p + dy) - displacement(p - dy)) / (2.0 * 0.1);",
+            ),
+        ],
         loses: &["E4"],
     },
     Mistake {
@@ -201,6 +210,16 @@ const GIVEN_MISTAKES: &[GivenMistake] = &[
         )],
         loses: "E5",
         line: "surface.tese:",
+    },
+    GivenMistake {
+        name: "the given ε changed to 0.1",
+        edits: &[(
+            "surface_common.glsl",
+            "const float EPSILON = RELIEF_EPSILON;",
+            "const float EPSILON = 0.1;",
+        )],
+        loses: "E4",
+        line: "surface_common.glsl:",
     },
     GivenMistake {
         name: "a clip plane off by a sign",
@@ -507,6 +526,9 @@ fn a_typical_mistake_loses_exactly_its_own_requirement() {
         }
         assert_actionable(m.name, &lost);
         eprintln!("{:<72} loses {:?}", m.name, ids(&lost));
+        for (_, output) in &lost {
+            eprintln!("    {}", output.lines().next().unwrap_or_default());
+        }
         let points = |set: &BTreeSet<String>| -> f64 { set.iter().map(|id| points[id]).sum() };
         taken += points(&ids(&lost));
         worth += points(&want);

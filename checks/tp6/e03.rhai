@@ -4,6 +4,11 @@
 // facteurZ·Fct at the corners of its cell (height() gives facteurZ·Fct on the CPU).
 requirement("E3", "Displacement by the functions Fct (key f)", 15);
 
+// A number as a failure line shows it: 3 decimals.
+fn r3(x) {
+    (x * 1000.0).round() / 1000.0
+}
+
 // The range of height() over the corners of the level-L cell holding (x, y).
 fn cell_range(x, y, level) {
     let h = 4.0 / level;
@@ -33,12 +38,12 @@ fn check_function(f, k) {
                 let r = cell_range(p.x, p.y, 64);
                 let want = height(p.x, p.y);
                 assert(p.z >= r[0] - 1e-3 && p.z <= r[1] + 1e-3,
-                    `E3: function ${f}, facteurZ ${k}: at (${p.x}, ${p.y}) the surface is at z = ${p.z}, facteurZ·Fct gives ${want}: is z = uZScale·Fct(uFunction, p) taken after the model matrix?`);
+                    `E3: function ${f}, facteurZ ${k}: at pixel (${px}, ${py}), world (${r3(p.x)}, ${r3(p.y)}), the surface is at z = ${r3(p.z)}, facteurZ·Fct gives ${r3(want)}: is z = uZScale·Fct(uFunction, p) taken after the model matrix?`);
             }
         }
     }
-    assert(hits >= 10, `E3: function ${f}: only ${hits} probes hit the surface`);
-    assert(reach > 1.2, `E3: function ${f}: the drawn square reaches only |x|, |y| = ${reach}, not [-2, 2]²: is the model matrix applied before Fct?`);
+    assert(hits >= 10, `E3: function ${f}: only ${hits} of 30 probes near the middle of the frame hit the surface, which spans [-2, 2]²: is the model matrix applied to the corner before Fct?`);
+    assert(reach > 1.2, `E3: function ${f}: the drawn square reaches only |x|, |y| = ${r3(reach)}, not [-2, 2]²: is the model matrix applied before Fct?`);
 }
 
 set("camera_phi", 40);

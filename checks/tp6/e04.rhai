@@ -8,6 +8,11 @@
 // ~0.001°), which also tells ε = 0.1 from ε = 0.01.
 requirement("E4", "Numerical normals, normalised", 10);
 
+// A number as a failure line shows it: 3 decimals.
+fn r3(x) {
+    (x * 1000.0).round() / 1000.0
+}
+
 // The lab's normal before normalisation: (∂F/∂x, ∂F/∂y, −1) by central differences.
 fn lab_gradient(x, y) {
     let e = 0.01;
@@ -84,7 +89,7 @@ fn check_function(f, k) {
                 let n = lab_normal(p.x, p.y);
                 let off = nearest_blend(p.x, p.y, [p.nx, p.ny, p.nz], 64);
                 assert(off <= 0.01,
-                    `E4: function ${f}: at (${p.x}, ${p.y}) the normal is (${p.nx}, ${p.ny}, ${p.nz}), ${off}° from the numerical normal blended over its triangle (here about (${n[0]}, ${n[1]}, ${n[2]})): central differences of facteurZ·Fct with ε = 0.01, −1 in z, normalised?`);
+                    `E4: function ${f}: at pixel (${px}, ${py}), world (${r3(p.x)}, ${r3(p.y)}), the normal is (${r3(p.nx)}, ${r3(p.ny)}, ${r3(p.nz)}), ${r3(off)}° from the numerical normal blended over its triangle (about (${r3(n[0])}, ${r3(n[1])}, ${r3(n[2])})): central differences of facteurZ·Fct with ε = 0.01, −1 in z, normalised?`);
             }
         }
     }

@@ -1,30 +1,61 @@
-// E5: Blinn-Phong with both lights, positional or directional (key p). On the flat square a
-// positional light lights the near and the far side unevenly, a directional one evenly; and
-// the lit pictures, finely tessellated so any correct per-pixel or per-vertex lighting agrees
-// with them, match the reference's.
+// E5: Blinn-Phong with both lights, positional (w = 1) or directional (w = 0, key p). On what
+// was drawn: at each probed pixel, the drawn colour against Blinn-Phong computed on the CPU
+// (shade()) from the drawn point and normal, the lights and the material. relief's own
+// lighting agrees within half a level (the 8-bit rounding). The bound, 2.5 levels plus the
+// specular's slope times 2e-4 of N·H, leaves room for another GPU's rounding (1.5 levels)
+// and for light directions computed per vertex and interpolated (over a level-64 cell they
+// move N·H by less than 2e-4); one light missing, a directional light taken as positional or
+// Phong's reflection vector move whole regions by far more.
 requirement("E5", "Blinn-Phong lighting, positional and directional", 15);
 
 size(450, 300);
-tolerance(#{min_score: 0.97, pixel_threshold: 0.1, max_bad_fraction: 0.01});
 set("tess_inner", 64);
 set("tess_outer", 64);
-at(0, || {
-    set("function", 0);
-    set("camera_phi", 30);
-    let near = probe(225, 120);
-    let far = probe(225, 225);
-    press("p");
-    let dnear = probe(225, 120);
-    let dfar = probe(225, 225);
-    press("p");
-    assert(near.hit && far.hit, "E5: the probes are on the square");
-    let spread = abs(near.r - far.r);
-    assert(spread > 0.01,
-        `E5: a positional light lights the square evenly (red ${near.r} near, ${far.r} far): is the light direction taken from the light to the point (w = 1)?`);
-    assert(abs(dnear.r - dfar.r) < spread,
-        `E5: a directional light is not more even than a positional one (${dnear.r} vs ${dfar.r}, positional ${near.r} vs ${far.r}): with w = 0 the direction is the light's own?`);
-});
+set("decorations", false);
 set("function", 3);
-screenshot("positional");
-press("p");
-screenshot("directional");
+
+// The probed pixel whose drawn colour is furthest beyond its bound, as a failure line, or
+// "" when every one is within it.
+// How a failure line shows a colour (0-255) and a point (3 decimals).
+fn levels(r, g, b) {
+    `(${(r * 255.0).round().to_int()}, ${(g * 255.0).round().to_int()}, ${(b * 255.0).round().to_int()})`
+}
+
+fn point(p) {
+    `(${(p.x * 1000.0).round() / 1000.0}, ${(p.y * 1000.0).round() / 1000.0}, ${(p.z * 1000.0).round() / 1000.0})`
+}
+
+fn worst(state, hint) {
+    let hits = 0;
+    let over = 0.0;
+    let line = "";
+    for py in range(8, 300, 14) {
+        for px in range(8, 450, 14) {
+            let p = probe(px, py);
+            if p.hit {
+                hits += 1;
+                let s = shade(p);
+                let bound = 2.5 / 255.0 + s.slope * 2e-4;
+                let off = max(abs(p.r - s.r), max(abs(p.g - s.g), abs(p.b - s.b)));
+                if off - bound > over {
+                    over = off - bound;
+                    line = `E5: ${state}: at pixel (${px}, ${py}), world ${point(p)}, the colour is ${levels(p.r, p.g, p.b)} of 255, Blinn-Phong gives ${levels(s.r, s.g, s.b)}: ${hint}`;
+                }
+            }
+        }
+    }
+    if hits < 200 { return `E5: ${state}: only ${hits} probes hit the surface`; }
+    line
+}
+
+at(0, || {
+    let line = worst("two positional lights (w = 1)",
+        "for each of the two lights, L = normalize(light.xyz - posEye), then ambient + diffuse·max(N·L, 0) + specular·max(N·H, 0)^shininess with H = normalize(L + V)?");
+    assert(line == "", line);
+});
+at(0, || {
+    press("p");
+    let line = worst("two directional lights (w = 0, key p)",
+        "a directional light (w = 0): the direction to it is its xyz, not xyz - posEye?");
+    assert(line == "", line);
+});

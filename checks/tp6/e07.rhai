@@ -5,6 +5,11 @@
 // (1e-7), and 1e-4 leaves room for any way of writing it.
 requirement("E7", "Texture coordinates: each texture once over the square", 10);
 
+// A number as a failure line shows it: 3 decimals.
+fn r3(x) {
+    (x * 1000.0).round() / 1000.0
+}
+
 size(200, 200);
 set("function", 0);
 set("camera_phi", 20);
@@ -23,12 +28,12 @@ at(0, || {
                 low = [min(low[0], u), min(low[1], v)];
                 high = [max(high[0], u), max(high[1], v)];
                 assert(abs(p.u - u) < 1e-4 && abs(p.v - v) < 1e-4,
-                    `E7: at pixel (${px}, ${py}), the point (${p.x}, ${p.y}) is given texture coordinates (${p.u}, ${p.v}), expected ((x + 2)/4, (y + 2)/4) = (${u}, ${v}): (0, 0) at the corner (-2, -2), (1, 1) at (2, 2)?`);
+                    `E7: at pixel (${px}, ${py}), the point (${r3(p.x)}, ${r3(p.y)}) is given texture coordinates (${r3(p.u)}, ${r3(p.v)}), expected ((x + 2)/4, (y + 2)/4) = (${r3(u)}, ${r3(v)}): (0, 0) at the corner (-2, -2), (1, 1) at (2, 2)?`);
             }
         }
     }
     assert(hits >= 12, `E7: only ${hits} of 36 probes hit the square`);
     // The probes span most of the square, so a mapping right only near one point fails.
     assert(high[0] - low[0] > 0.6 && high[1] - low[1] > 0.6,
-        `E7: the probes cover only u in [${low[0]}, ${high[0]}], v in [${low[1]}, ${high[1]}]`);
+        `E7: the probes cover only u in [${r3(low[0])}, ${r3(high[0])}], v in [${r3(low[1])}, ${r3(high[1])}]`);
 });

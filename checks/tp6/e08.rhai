@@ -3,6 +3,11 @@
 // highest heights at its level-64 cell's corners (height() samples the texture on the CPU).
 requirement("E8", "Displacement by a texture (key t)", 10);
 
+// A number as a failure line shows it: 3 decimals.
+fn r3(x) {
+    (x * 1000.0).round() / 1000.0
+}
+
 fn cell_range(x, y) {
     let h = 4.0 / 64;
     let x0 = floor((x + 2.0) / h) * h - 2.0;
@@ -30,12 +35,12 @@ fn check_texture(t) {
                 reach = max(reach, abs(want));
                 let r = cell_range(p.x, p.y);
                 assert(p.z >= r[0] - 2e-3 && p.z <= r[1] + 2e-3,
-                    `E8: texture ${t}: at (${p.x}, ${p.y}) the surface is at z = ${p.z}, facteurZ·(r+g+b)/30 gives ${want}: the texel at ((x+2)/4, (y+2)/4), divided by 30?`);
+                    `E8: texture ${t}: at pixel (${px}, ${py}), world (${r3(p.x)}, ${r3(p.y)}), the surface is at z = ${r3(p.z)}, facteurZ·(r+g+b)/30 gives ${r3(want)}: the texel at ((x+2)/4, (y+2)/4), divided by 30?`);
             }
         }
     }
     assert(hits >= 12, `E8: texture ${t}: only ${hits} probes hit the surface`);
-    assert(reach > 0.1, `E8: texture ${t}: the texture hardly displaces anything here (${reach})`);
+    assert(reach > 0.1, `E8: texture ${t}: the texture hardly displaces anything here (${r3(reach)})`);
 }
 
 set("camera_phi", 45);

@@ -118,6 +118,17 @@ impl Host for RenderHost<'_> {
         })
     }
 
+    fn texel(&mut self, t: usize, u: f64, v: f64) -> Result<[f32; 3], String> {
+        let texture = self
+            .textures
+            .get(t.wrapping_sub(1))
+            .ok_or_else(|| format!("texel({t}, …): texture {t} is not loaded"))?;
+        let [r, g, b, _] = texture
+            .sample(u as f32, v as f32)
+            .map_err(|e| e.to_string())?;
+        Ok([r, g, b])
+    }
+
     fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, String> {
         if !scene.displace {
             return Ok(0.0);

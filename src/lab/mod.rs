@@ -25,9 +25,9 @@ use std::path::Path;
 /// The labs `relief init --lab` knows.
 pub const LABS: &[&str] = &["tp6"];
 
-/// The tp6 kit's checks, one script per requirement E1–E12 with the goldens they compare
-/// with (`checks/tp6/` in the repository), written into a starter's `checks/`. A unit test
-/// keeps this list equal to the folder.
+/// The tp6 kit's checks, one script per requirement E1–E12 (`checks/tp6/` in the
+/// repository), written into a starter's `checks/`. A unit test keeps this list equal to the
+/// folder.
 pub const TP6_CHECKS: &[(&str, &[u8])] = &[
     ("e01.rhai", include_bytes!("../../checks/tp6/e01.rhai")),
     ("e02.rhai", include_bytes!("../../checks/tp6/e02.rhai")),
@@ -41,26 +41,6 @@ pub const TP6_CHECKS: &[(&str, &[u8])] = &[
     ("e10.rhai", include_bytes!("../../checks/tp6/e10.rhai")),
     ("e11.rhai", include_bytes!("../../checks/tp6/e11.rhai")),
     ("e12.rhai", include_bytes!("../../checks/tp6/e12.rhai")),
-    (
-        "golden/e05/directional.png",
-        include_bytes!("../../checks/tp6/golden/e05/directional.png"),
-    ),
-    (
-        "golden/e05/positional.png",
-        include_bytes!("../../checks/tp6/golden/e05/positional.png"),
-    ),
-    (
-        "golden/e06/infinite-viewer.png",
-        include_bytes!("../../checks/tp6/golden/e06/infinite-viewer.png"),
-    ),
-    (
-        "golden/e06/local-viewer.png",
-        include_bytes!("../../checks/tp6/golden/e06/local-viewer.png"),
-    ),
-    (
-        "golden/e09/colour-9.png",
-        include_bytes!("../../checks/tp6/golden/e09/colour-9.png"),
-    ),
 ];
 
 /// A workspace's shaders graded for some requirements ([`graded`]).

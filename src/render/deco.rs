@@ -17,6 +17,9 @@ impl Renderer {
         let Ok(d) = self.programs[Kind::Deco as usize].program.get() else {
             return;
         };
+        if !scene.decorations {
+            return;
+        }
         d.bind();
         d.set_mat4("uView", &view);
         d.set_mat4("uProj", &proj);

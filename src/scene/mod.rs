@@ -11,6 +11,7 @@ pub mod keys;
 pub mod props;
 mod screen;
 mod setup;
+pub mod shading;
 pub mod tess;
 
 use camera::{Camera, Eye};
@@ -186,6 +187,9 @@ pub struct Scene {
     pub show_normals: bool,
     pub wireframe: bool,
     pub axes: bool,
+    /// The box, the axes, the light spheres and rays drawn over the surface (no key: a
+    /// script's or `--set`'s, for a frame of the surface alone).
+    pub decorations: bool,
     pub stereo: Stereo,
     pub lights: [Vec3; 2],
     /// The light that the keys and the mouse move.
@@ -228,6 +232,7 @@ impl Default for Scene {
             show_normals: false,
             wireframe: false,
             axes: true,
+            decorations: true,
             stereo: Stereo::Mono,
             lights: LIGHT_DEFAULTS,
             light: 0,

@@ -36,6 +36,8 @@ pub trait Host {
     /// The GPU's counters for a frame of `scene`, by the names `get()` reads them
     /// ([`COUNTERS`]).
     fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, String>;
+    /// Texture `t` (from 1) sampled as GL_LINEAR samples its level 0 at (u, v): rgb.
+    fn texel(&mut self, t: usize, u: f64, v: f64) -> Result<[f32; 3], String>;
 }
 
 /// What `get(name)` reads from the renderer instead of the scene: the counters of a frame
@@ -51,6 +53,8 @@ pub(crate) enum Request {
     Probe(Scene, f64, f64),
     Height(Scene, f64, f64),
     Counters(Scene),
+    /// A colour texture's bilinear sample at level 0: texture (from 1), u, v.
+    Texel(usize, f64, f64),
     /// The closure returned.
     Done,
 }
@@ -59,6 +63,7 @@ pub(crate) enum Reply {
     Probe(Result<Probe, String>),
     Height(Result<f64, String>),
     Counters(Result<Vec<(&'static str, f64)>, String>),
+    Texel(Result<[f32; 3], String>),
 }
 
 /// The channel pair a closure thread talks to the host through.
@@ -122,6 +127,7 @@ impl Script {
                                 Reply::Height(host.height(&scene, x, y))
                             }
                             Request::Counters(scene) => Reply::Counters(host.counters(&scene)),
+                            Request::Texel(t, u, v) => Reply::Texel(host.texel(t, u, v)),
                             Request::Done => break,
                         };
                         if answer.send(reply).is_err() {

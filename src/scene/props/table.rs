@@ -187,6 +187,13 @@ pub(super) const PROPS: &[Prop] = &[
         },
     },
     Prop {
+        name: "decorations",
+        access: Access::Bool {
+            get: |s| s.decorations,
+            set: |s, b| s.decorations = b,
+        },
+    },
+    Prop {
         name: "stereo",
         access: Access::Choice {
             names: &Stereo::NAMES,

@@ -88,6 +88,7 @@ fn each_property_reads_back_what_was_set_and_changes_only_itself() {
         ("show_normals", "true"),
         ("wireframe", "true"),
         ("axes", "false"),
+        ("decorations", "false"),
         ("stereo", "double"),
         ("light", "1"),
         ("light_positional", "false"),

@@ -10,6 +10,7 @@
 
 mod builtins;
 mod convert;
+mod shading;
 
 pub use super::bridge::{Host, Probe};
 use super::bridge::{Link, Reply, Request};
