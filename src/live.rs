@@ -293,7 +293,7 @@ impl Live {
                 self.status.shader_errors.clear();
             }
             Err(e) => {
-                self.status.shader_errors = e.to_string().lines().map(str::to_string).collect();
+                self.status.shader_errors = crate::panels::error_lines(&e.to_string());
                 outcome.shaders_failed = true;
             }
         }

@@ -19,6 +19,19 @@ pub struct Status {
     pub compiling: Option<(String, std::time::Duration)>,
 }
 
+/// The lines of an error's text, each distinct line once, in order: a file that several
+/// stages include fails in each of them with the same `file:line:col: error: message`, and
+/// the error panel shows it once.
+pub fn error_lines(text: &str) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for line in text.lines() {
+        if !lines.iter().any(|l| l == line) {
+            lines.push(line.to_string());
+        }
+    }
+    lines
+}
+
 /// One requirement as the panel shows it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Item {
@@ -53,4 +66,19 @@ pub struct State {
     pub note: Option<String>,
     /// Runs finished since start.
     pub runs: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_error_repeated_by_several_stages_is_one_line_in_order() {
+        let common = "shaders/surface_common.glsl:40:1: error: syntax error, unexpected '}'";
+        let other = "shaders/surface.frag:9:5: error: `x' undeclared";
+        let near = "shaders/surface_common.glsl:41:1: error: syntax error, unexpected '}'";
+        let text = [common, other, common, near, common].join("\n");
+        assert_eq!(error_lines(&text), vec![common, other, near]);
+        assert!(error_lines("").is_empty());
+    }
 }

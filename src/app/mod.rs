@@ -216,7 +216,7 @@ impl App {
                 Err(e @ (RenderError::Source(_) | RenderError::Program(_))) => {
                     let fallback = self.workspace.default_shaders();
                     let r = Renderer::new(&gl.gpu, &fallback).map_err(|e| e.to_string())?;
-                    (r, e.to_string().lines().map(str::to_string).collect())
+                    (r, crate::panels::error_lines(&e.to_string()))
                 }
                 Err(e) => return Err(e.to_string()),
             };

@@ -131,6 +131,18 @@ fn error(file: &str, message: String) -> ProgramError {
     }
 }
 
+/// Each diagnostic once, in order: a file that several stages include (surface_common.glsl)
+/// fails in each of them with the same message at the same place.
+fn distinct(diagnostics: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    let mut once: Vec<Diagnostic> = Vec::with_capacity(diagnostics.len());
+    for d in diagnostics {
+        if !once.contains(&d) {
+            once.push(d);
+        }
+    }
+    once
+}
+
 impl Program {
     pub fn new(gpu: &Gpu, stages: &[StageSource]) -> Result<Program, ProgramError> {
         let gl = gpu.gl.clone();
@@ -191,7 +203,9 @@ impl Program {
             }
             if !diagnostics.is_empty() {
                 gl.delete_program(program);
-                return Err(ProgramError { diagnostics });
+                return Err(ProgramError {
+                    diagnostics: distinct(diagnostics),
+                });
             }
             Ok(Program::wrap(gpu, program))
         }
@@ -287,5 +301,30 @@ impl Drop for Program {
         }
         // SAFETY: deleting our own program; the owner keeps the context current until then.
         unsafe { self.gl.delete_program(self.raw) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_message_of_an_included_file_is_kept_once_per_program() {
+        let at = |line: u32, message: &str| Diagnostic {
+            file: "shaders/surface_common.glsl".into(),
+            line: Some(line),
+            col: Some(1),
+            severity: "error".into(),
+            message: message.into(),
+        };
+        let (a, b) = (at(40, "syntax error"), at(40, "another message"));
+        let repeated = vec![
+            a.clone(),
+            b.clone(),
+            a.clone(),
+            at(41, "syntax error"),
+            b.clone(),
+        ];
+        assert_eq!(distinct(repeated), vec![a, b, at(41, "syntax error")]);
     }
 }
