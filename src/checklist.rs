@@ -237,7 +237,8 @@ impl Worker {
         if self.superseded(generation) {
             return;
         }
-        let results = results(report, request.asked.elapsed().as_secs_f64());
+        let seconds = request.asked.elapsed().as_secs_f64();
+        let results = results(report, seconds, &self.root, out_dir);
         (self.send)(generation, Update::Finished(results));
     }
 }
@@ -258,13 +259,20 @@ fn no_checks(dir: &Path) -> String {
     )
 }
 
-/// The report graded per requirement, as `relief test --grades` grades one workspace.
-pub fn results(report: Report, seconds: f64) -> Results {
+/// The report graded per requirement, as `relief test --grades` grades one workspace, with
+/// each failure line as the panel shows it ([`panel_line`]).
+pub fn results(report: Report, seconds: f64, root: &Path, out_dir: &Path) -> Results {
+    let lines = |text: &[String]| -> Vec<String> {
+        text.iter()
+            .flat_map(|t| t.lines())
+            .map(|l| panel_line(l, root, out_dir))
+            .collect()
+    };
     let unlisted = report
         .cases
         .iter()
         .filter(|c| c.requirements.is_empty())
-        .map(|c| (c.file.clone(), c.failures.first().cloned()))
+        .map(|c| (panel_line(&c.file, root, out_dir), lines(&c.failures)))
         .collect();
     let g = grades::grade(&[(String::new(), report)]);
     let row = &g.rows[0];
@@ -277,7 +285,7 @@ pub fn results(report: Report, seconds: f64) -> Results {
             title: r.title.clone(),
             points: r.points,
             passed: output.is_empty(),
-            failure: output.lines().next().map(str::to_string),
+            failures: lines(std::slice::from_ref(output)),
         })
         .collect();
     Results {
@@ -286,5 +294,154 @@ pub fn results(report: Report, seconds: f64) -> Results {
         max: g.max,
         unlisted,
         seconds,
+    }
+}
+
+/// A failure line as the panel shows it: the workspace's files named relative to it
+/// (`checks/golden/e05/directional.png`), and none of the worker's temporary folder, where
+/// a failed comparison leaves its pictures for `relief test --report` to show. A clause
+/// (`; `-separated) that names that folder is left out, but for a trailing `[renderer]`;
+/// a line that is nothing else keeps the names below the folder.
+pub fn panel_line(line: &str, root: &Path, out_dir: &Path) -> String {
+    let out = prefix(out_dir);
+    let mut kept: Vec<&str> = Vec::new();
+    let mut tail = None;
+    for clause in line.split("; ") {
+        if out.as_ref().is_some_and(|o| clause.contains(o.as_str())) {
+            // `see A and B [OpenGL … on llvmpipe]`: what drew the frame stays.
+            tail = clause
+                .rfind(" [")
+                .filter(|_| clause.ends_with(']'))
+                .map(|at| &clause[at..]);
+        } else {
+            kept.push(clause);
+            tail = None;
+        }
+    }
+    let mut text = if kept.is_empty() {
+        line.to_string()
+    } else {
+        kept.join("; ") + tail.unwrap_or_default()
+    };
+    for dir in [out, prefix(root)].into_iter().flatten() {
+        text = strip_at_starts(&text, &dir);
+    }
+    text
+}
+
+/// `dir` as a displayed path's start, with its separator (`/tmp/st/`); None for a folder
+/// that is no prefix worth cutting (an empty path, the root).
+fn prefix(dir: &Path) -> Option<String> {
+    let shown = dir.join("").display().to_string();
+    (!shown.is_empty() && shown != std::path::MAIN_SEPARATOR_STR).then_some(shown)
+}
+
+/// `text` without `prefix` wherever a word starts with it.
+fn strip_at_starts(text: &str, prefix: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    let mut at_start = true;
+    while let Some(c) = rest.chars().next() {
+        if at_start && rest.starts_with(prefix) {
+            rest = &rest[prefix.len()..];
+            at_start = false;
+            continue;
+        }
+        at_start = c.is_whitespace() || matches!(c, '(' | '"' | '\'' | '`');
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::script::requirement::Requirement;
+    use crate::testrun::Case;
+
+    const RENDERER: &str = "[OpenGL 4.5 (Core Profile) Mesa on llvmpipe]";
+
+    fn golden_line(root: &str, out: &str) -> String {
+        format!(
+            "e05/directional: differs from {root}/checks/golden/e05/directional.png: score 0.93408, 18963 of 135000 pixels differ (14.047%); see {out}/e05/directional.actual.png and {out}/e05/directional.diff.png {RENDERER}"
+        )
+    }
+
+    #[test]
+    fn the_panel_names_goldens_in_the_workspace_and_no_temporary_path() {
+        let (root, out) = ("/home/ana/tp6", "/tmp/relief-checklist-42");
+        let shown = |line: &str| panel_line(line, Path::new(root), Path::new(out));
+        assert_eq!(
+            shown(&golden_line(root, out)),
+            format!("e05/directional: differs from checks/golden/e05/directional.png: score 0.93408, 18963 of 135000 pixels differ (14.047%) {RENDERER}")
+        );
+        let unread = format!("{root}/checks/golden/e02/flat.png: cannot read golden (No such file); the actual image is {out}/e02/flat.actual.png; write it with --bless");
+        assert_eq!(
+            shown(&unread),
+            "checks/golden/e02/flat.png: cannot read golden (No such file); write it with --bless"
+        );
+        // Nothing but the folder: the picture's name below it stays.
+        assert_eq!(
+            shown(&format!("F12: cannot write {out}/e01/relief-001.png")),
+            "F12: cannot write e01/relief-001.png"
+        );
+        let script = format!("{root}/checks/e05.rhai:24:5: error: E5: the light's w is 0?");
+        assert_eq!(
+            shown(&script),
+            "checks/e05.rhai:24:5: error: E5: the light's w is 0?"
+        );
+        // The root's name inside a word is no path of the workspace.
+        let inside = "x/home/ana/tp6/y and (/home/ana/tp6/z)";
+        assert_eq!(shown(inside), "x/home/ana/tp6/y and (z)");
+        // A workspace given as `.`.
+        let dot = panel_line("see ./checks/golden/a.png", Path::new("."), Path::new(out));
+        assert_eq!(dot, "see checks/golden/a.png");
+    }
+
+    #[test]
+    fn a_failing_requirement_keeps_every_line_as_the_panel_shows_it() {
+        let (root, out) = (Path::new("/ws"), Path::new("/tmp/relief-checklist-7"));
+        let requirement = |id: &str| vec![Requirement::new(id, "a title", 5.0, 1).unwrap()];
+        let case = |file: &str, id: Option<&str>, failures: Vec<String>| Case {
+            file: file.into(),
+            failures,
+            requirements: id.map(requirement).unwrap_or_default(),
+            ..Case::default()
+        };
+        let report = Report {
+            cases: vec![
+                case(
+                    "/ws/checks/e05.rhai",
+                    Some("E5"),
+                    vec![
+                        "/ws/checks/e05.rhai:3:1: error: first".into(),
+                        golden_line("/ws", "/tmp/relief-checklist-7"),
+                        "and 2 more".into(),
+                    ],
+                ),
+                case("/ws/checks/e10.rhai", Some("E10"), vec![]),
+                case("/ws/checks/extra.rhai", None, vec!["one\ntwo".into()]),
+            ],
+            ..Report::default()
+        };
+        let r = results(report, 1.5, root, out);
+        let e5 = &r.items[0];
+        assert_eq!((e5.id.as_str(), e5.passed), ("E5", false));
+        assert_eq!(e5.failures.len(), 3, "{:?}", e5.failures);
+        assert_eq!(e5.failures[0], "checks/e05.rhai:3:1: error: first");
+        assert!(
+            e5.failures[1].starts_with("e05/directional: differs from checks/golden/")
+                && !e5.failures[1].contains("/tmp/"),
+            "{}",
+            e5.failures[1]
+        );
+        assert_eq!(e5.failures[2], "and 2 more");
+        assert!(r.items[1].passed && r.items[1].failures.is_empty());
+        assert_eq!(
+            r.unlisted,
+            vec![("checks/extra.rhai".into(), vec!["one".into(), "two".into()])]
+        );
+        assert_eq!((r.earned, r.max), (5.0, 10.0));
     }
 }

@@ -39,8 +39,9 @@ pub struct Item {
     pub title: String,
     pub points: f64,
     pub passed: bool,
-    /// The first failure line of a failing requirement.
-    pub failure: Option<String>,
+    /// A failing requirement's failure lines, as the panel shows them (empty when it
+    /// passed).
+    pub failures: Vec<String>,
 }
 
 /// The last complete run.
@@ -49,8 +50,8 @@ pub struct Results {
     pub items: Vec<Item>,
     pub earned: f64,
     pub max: f64,
-    /// Scripts that declare no requirement, with their first failure if they failed.
-    pub unlisted: Vec<(String, Option<String>)>,
+    /// Scripts that declare no requirement, with their failure lines (none: it passed).
+    pub unlisted: Vec<(String, Vec<String>)>,
     /// Wall time from the request to the last result.
     pub seconds: f64,
 }

@@ -77,8 +77,14 @@ fn grades_the_workspace_per_requirement_and_follows_its_files() {
         ]
     );
     assert_eq!((r.earned, r.max), (10.0, 20.0));
-    let e1 = r.items[0].failure.as_deref().unwrap_or_default();
+    let e1 = r.items[0].failures.join("\n");
     assert!(e1.contains("e01.rhai") && e1.contains("E1"), "{e1}");
+    // Named in the workspace, and nothing of the worker's temporary folder.
+    let root = dir.display().to_string();
+    assert!(
+        !e1.contains(&root) && !e1.contains("relief-checklist-"),
+        "{e1}"
+    );
     assert!(r.unlisted.is_empty());
 
     // The student writes E1 (the reference's tessellation control stage): the next run
@@ -115,7 +121,7 @@ fn only_the_newest_request_is_shown() {
     let r = list.state.results.clone().unwrap();
     assert!(r.items.iter().all(|i| i.id != "E1"), "{r:?}");
     let e01 = r.unlisted.iter().find(|(f, _)| f.ends_with("e01.rhai"));
-    assert!(e01.is_some_and(|(_, why)| why.is_some()), "{r:?}");
+    assert!(e01.is_some_and(|(_, why)| !why.is_empty()), "{r:?}");
 }
 
 #[test]

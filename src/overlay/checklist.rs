@@ -1,6 +1,6 @@
 //! The checklist panel (F2): each requirement of the workspace's checks with ✓ or ✗, its
-//! points and the first line of its failure, the total, and the run in progress
-//! ([`crate::checklist`] runs them).
+//! points and the lines of its failure (wrapped to the panel's width), the total, and the
+//! run in progress ([`crate::checklist`] runs them).
 
 use crate::panels::State;
 use egui::{Align2, Color32, RichText};
@@ -10,6 +10,11 @@ const FAIL: Color32 = Color32::from_rgb(255, 120, 110);
 /// Logical points: the panel keeps one width, so its place at the right edge holds while
 /// its lines change.
 const WIDTH: f32 = 420.0;
+/// Logical points: a failure's lines start under the requirement's title.
+const INDENT: f32 = 18.0;
+/// Logical points of the window's height that the list leaves to the panel's other lines
+/// and margins.
+const RESERVED: f32 = 100.0;
 
 pub(super) fn window(ctx: &egui::Context, state: &State) {
     egui::Area::new(egui::Id::unique("relief-checklist"))
@@ -19,13 +24,22 @@ pub(super) fn window(ctx: &egui::Context, state: &State) {
                 .fill(Color32::from_black_alpha(225))
                 .show(ui, |ui| {
                     ui.set_width(WIDTH);
-                    contents(ui, state);
+                    header(ui, state);
+                    // The lines scroll (the mouse wheel over the panel) rather than run
+                    // off the window's bottom.
+                    let tall = ctx.content_rect().height() - RESERVED;
+                    egui::ScrollArea::vertical()
+                        .max_height(tall.max(RESERVED))
+                        .min_scrolled_height(tall.max(RESERVED))
+                        .auto_shrink([false, true])
+                        .show(ui, |ui| list(ui, state));
                     ui.label(RichText::new("F2 hides this").small());
                 });
         });
 }
 
-fn contents(ui: &mut egui::Ui, state: &State) {
+/// The total, the run's state and the note.
+fn header(ui: &mut egui::Ui, state: &State) {
     let heading = match (&state.results, state.running) {
         (Some(r), _) => format!("checks   {} of {} points", r.earned, r.max),
         (None, _) => "checks".to_string(),
@@ -49,6 +63,10 @@ fn contents(ui: &mut egui::Ui, state: &State) {
     if let Some(note) = &state.note {
         ui.label(RichText::new(note).monospace());
     }
+}
+
+/// Each requirement and its failure's lines.
+fn list(ui: &mut egui::Ui, state: &State) {
     let Some(results) = &state.results else {
         return;
     };
@@ -60,16 +78,29 @@ fn contents(ui: &mut egui::Ui, state: &State) {
         };
         let text = format!("{:<4}{points:>6}  {}", item.id, item.title);
         row(ui, item.passed, &text);
-        if let Some(why) = &item.failure {
-            ui.label(RichText::new(format!("     {why}")).small().color(FAIL));
-        }
+        failures(ui, &item.failures);
     }
-    for (file, failure) in &results.unlisted {
-        row(ui, failure.is_none(), &format!("{file} (no requirement)"));
-        if let Some(why) = failure {
-            ui.label(RichText::new(format!("     {why}")).small().color(FAIL));
-        }
+    for (file, lines) in &results.unlisted {
+        row(ui, lines.is_empty(), &format!("{file} (no requirement)"));
+        failures(ui, lines);
     }
+}
+
+/// A failing requirement's lines under its row, indented, each wrapped to the panel's width
+/// (a line is a sentence to read whole: a hint at its end must not be cut off).
+fn failures(ui: &mut egui::Ui, lines: &[String]) {
+    if lines.is_empty() {
+        return;
+    }
+    ui.horizontal_top(|ui| {
+        ui.add_space(INDENT);
+        ui.vertical(|ui| {
+            for line in lines {
+                let text = RichText::new(line).small().color(FAIL);
+                ui.add(egui::Label::new(text).wrap());
+            }
+        });
+    });
 }
 
 /// ✓ or ✗ (drawn: egui's built-in fonts have neither glyph) and `text`, cut to the panel.
