@@ -1,4 +1,4 @@
-//! The live checklist (F2, src/checklist.rs) on its worker thread: it grades the workspace's
+//! The live checklist (F2, src/checklist/) on its worker thread: it grades the workspace's
 //! checks per requirement as `relief test --grades` does, runs again on request with the
 //! files as they are then, keeps only the newest request's results, and says so when a
 //! workspace has no checks. Three of the lab's checks keep the runs short: E1 (the starter
