@@ -67,6 +67,40 @@ pub struct State {
     pub note: Option<String>,
     /// Runs finished since start.
     pub runs: u32,
+    /// The workspace's last reload failed: no check runs until a good save, and the
+    /// results shown are the last good save's.
+    pub broken: Option<Broken>,
+}
+
+/// What a reload left failing in the workspace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Broken {
+    Shaders,
+    Scripts,
+    Both,
+}
+
+impl Broken {
+    /// From the reload's errors; None when there are none.
+    pub fn of(shaders_failed: bool, scripts_failed: bool) -> Option<Broken> {
+        match (shaders_failed, scripts_failed) {
+            (true, true) => Some(Broken::Both),
+            (true, false) => Some(Broken::Shaders),
+            (false, true) => Some(Broken::Scripts),
+            (false, false) => None,
+        }
+    }
+
+    /// The checklist's status line while it lasts.
+    pub fn status(self) -> &'static str {
+        match self {
+            Broken::Shaders => "the shaders do not compile: the checks wait for a good save",
+            Broken::Scripts => "a script does not load: the checks wait for a good save",
+            Broken::Both => {
+                "the shaders do not compile and a script does not load: the checks wait for a good save"
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -81,5 +115,22 @@ mod tests {
         let text = [common, other, common, near, common].join("\n");
         assert_eq!(error_lines(&text), vec![common, other, near]);
         assert!(error_lines("").is_empty());
+    }
+
+    #[test]
+    fn what_a_reload_left_failing() {
+        assert_eq!(Broken::of(false, false), None);
+        assert_eq!(Broken::of(true, false), Some(Broken::Shaders));
+        assert_eq!(Broken::of(false, true), Some(Broken::Scripts));
+        assert_eq!(Broken::of(true, true), Some(Broken::Both));
+        for b in [Broken::Shaders, Broken::Scripts, Broken::Both] {
+            assert!(
+                b.status().ends_with("the checks wait for a good save"),
+                "{b:?}"
+            );
+        }
+        assert!(Broken::Shaders
+            .status()
+            .starts_with("the shaders do not compile"));
     }
 }

@@ -4,7 +4,7 @@
 //! The worker's updates arrive as [`UserEvent::Checklist`].
 
 use super::{App, UserEvent};
-use crate::checklist::Checklist;
+use crate::checklist::{Broken, Checklist};
 use crate::live::Outcome;
 
 impl App {
@@ -25,30 +25,55 @@ impl App {
             }));
         }
         // Every F2 that shows the panel runs the checks: a check script edited meanwhile
-        // (checks/ is not watched) is run as it is now.
+        // (checks/ is not watched) is run as it is now; while the workspace is broken, at the
+        // next good save.
         let textures = std::mem::take(&mut self.checks_textures);
+        let broken = self.broken();
         if let Some(list) = &mut self.checklist {
-            list.request(textures);
+            list.after_reload(broken, Some(textures));
         }
         self.redraw();
     }
 
-    /// After a reload: a good one that changed something runs the checks now if the panel is
-    /// shown (else the next F2 runs them).
+    /// What the workspace's current errors leave broken: the shaders (the build of the
+    /// last save failed, or the window started on the defaults) or a script.
+    fn broken(&self) -> Option<Broken> {
+        let status = &self.live.as_ref()?.status;
+        Broken::of(
+            !status.shader_errors.is_empty(),
+            !status.script_errors.is_empty(),
+        )
+    }
+
+    /// After a reload: a good one that changed something, or the first good one after a
+    /// broken one, runs the checks now if the panel is shown (else the next F2 runs them); a
+    /// broken one makes the panel say so, and the checks wait for the next good save.
     pub(super) fn checks_after_reload(&mut self, outcome: &Outcome) {
-        let good = !outcome.shaders_failed && !outcome.scripts_failed;
         let changed = outcome
             .shaders
             .is_some_and(|r| matches!(r, crate::render::Refresh::Rebuilt { .. }))
             || outcome.surfaces.is_some()
             || outcome.textures_changed;
-        if !good || !changed || self.checklist.is_none() {
-            return;
-        }
-        self.checks_textures |= outcome.textures_changed;
+        let broken = self.broken();
         let shown = self.overlay.as_ref().is_some_and(|o| o.checklist);
-        if let (true, Some(list)) = (shown, &mut self.checklist) {
-            list.request(std::mem::take(&mut self.checks_textures));
+        let Some(list) = &mut self.checklist else {
+            return;
+        };
+        if changed {
+            self.checks_textures |= outcome.textures_changed;
+        }
+        // The first good save after a broken one runs them, even one that puts back the
+        // sources of the results on screen: the panel then says they are up to date.
+        let was = list.state.broken;
+        let fixed = was.is_some() && broken.is_none();
+        let run = ((changed || fixed) && shown).then(|| std::mem::take(&mut self.checks_textures));
+        list.after_reload(broken, run);
+        if list.state.broken != was {
+            match list.state.broken {
+                Some(b) => log::info!("checklist: {}", b.status()),
+                None => log::info!("checklist: the workspace is good again"),
+            }
+            self.redraw();
         }
     }
 

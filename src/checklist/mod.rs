@@ -19,7 +19,7 @@ use std::time::Instant;
 /// The folder of a workspace that the checklist runs.
 pub const CHECKS_DIR: &str = "checks";
 
-pub use crate::panels::{Item, Results, State};
+pub use crate::panels::{Broken, Item, Results, State};
 pub use lines::panel_line;
 
 mod lines;
@@ -46,6 +46,9 @@ pub struct Checklist {
     /// The newest request's number; the worker stops a run that is no longer the newest.
     latest: Arc<AtomicU64>,
     pub state: State,
+    /// A request made while the workspace was broken, sent at the next good save: whether
+    /// the textures changed.
+    deferred: Option<bool>,
     worker: Option<std::thread::JoinHandle<()>>,
 }
 
@@ -91,13 +94,20 @@ impl Checklist {
                 note,
                 ..State::default()
             },
+            deferred: None,
             worker,
         }
     }
 
     /// Runs the checks again on the workspace as it is on disk now, superseding any run
     /// still going. `textures`: the textures changed since the last request.
+    /// While the workspace is broken ([`Checklist::after_reload`]) the request waits for
+    /// the next good save: the checks would only fail on the compile error.
     pub fn request(&mut self, textures: bool) {
+        if self.state.broken.is_some() {
+            self.deferred = Some(self.deferred.unwrap_or(false) | textures);
+            return;
+        }
         let generation = self.latest.fetch_add(1, Ordering::SeqCst) + 1;
         if let Some(tx) = &self.requests {
             let asked = Instant::now();
@@ -106,6 +116,29 @@ impl Checklist {
                 textures,
                 asked,
             });
+        }
+    }
+
+    /// After a reload: `broken`, what it left failing (None: all good), and `run`, whether
+    /// it changed what the checks see (and if the textures changed). A broken workspace stops
+    /// the run in progress (it would read the broken files) and holds every request back
+    /// until the next good save, which sends the one held back.
+    pub fn after_reload(&mut self, broken: Option<Broken>, run: Option<bool>) {
+        if broken.is_some() {
+            self.state.broken = broken;
+            if self.state.running.take().is_some() {
+                self.latest.fetch_add(1, Ordering::SeqCst);
+                self.deferred = Some(self.deferred.unwrap_or(false));
+            }
+        }
+        if let Some(textures) = run {
+            self.request(textures);
+        }
+        if broken.is_none() {
+            self.state.broken = None;
+            if let Some(textures) = self.deferred.take() {
+                self.request(textures);
+            }
         }
     }
 
@@ -358,5 +391,41 @@ pub(crate) mod tests {
             vec![("checks/extra.rhai".into(), vec!["one".into(), "two".into()])]
         );
         assert_eq!((r.earned, r.max), (5.0, 10.0));
+    }
+
+    #[test]
+    fn a_broken_workspace_holds_the_checks_back_until_a_good_save() {
+        // No checks/: the worker answers with a note and never makes a context.
+        let dir = std::env::temp_dir().join(format!("relief-unit-broken-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut list = Checklist::start(&dir, || {});
+        let sent = |l: &Checklist| l.latest.load(Ordering::SeqCst);
+        list.after_reload(None, Some(false));
+        assert_eq!((sent(&list), list.state.broken), (1, None));
+        // The save breaks the shaders during a run: the run stops, the panel says so.
+        list.state.running = Some((1, 12));
+        list.after_reload(Some(Broken::Shaders), None);
+        assert_eq!(list.state.broken, Some(Broken::Shaders));
+        assert_eq!(list.state.running, None);
+        assert_eq!(sent(&list), 2, "the run in progress is superseded");
+        // F2, or a save that breaks the scripts too: nothing runs, the textures are kept.
+        list.after_reload(Some(Broken::Both), Some(true));
+        list.request(false);
+        assert_eq!((sent(&list), list.deferred), (2, Some(true)));
+        assert_eq!(list.state.broken, Some(Broken::Both));
+        // The good save runs what was held back, once, even if it changed nothing.
+        list.after_reload(None, None);
+        assert_eq!(
+            (sent(&list), list.deferred, list.state.broken),
+            (3, None, None)
+        );
+        list.after_reload(None, None);
+        assert_eq!(sent(&list), 3, "nothing held back, nothing changed: no run");
+        // Broken and fixed with no run in between: the fix's change runs once.
+        list.after_reload(Some(Broken::Scripts), None);
+        list.after_reload(None, Some(false));
+        assert_eq!(sent(&list), 4);
+        drop(list);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -40,11 +40,19 @@ pub(super) fn window(ctx: &egui::Context, state: &State) {
 
 /// The total, the run's state and the note.
 fn header(ui: &mut egui::Ui, state: &State) {
-    let heading = match (&state.results, state.running) {
-        (Some(r), _) => format!("checks   {} of {} points", r.earned, r.max),
+    let heading = match (&state.results, state.broken) {
+        (Some(r), None) => format!("checks   {} of {} points", r.earned, r.max),
+        (Some(r), Some(_)) => format!(
+            "checks   {} of {} points at the last good save",
+            r.earned, r.max
+        ),
         (None, _) => "checks".to_string(),
     };
     ui.label(RichText::new(heading).strong().monospace());
+    if let Some(broken) = state.broken {
+        ui.add(egui::Label::new(RichText::new(broken.status()).monospace().color(FAIL)).wrap());
+        return note(ui, state);
+    }
     match state.running {
         Some((done, total)) => ui.label(
             RichText::new(format!("checking… {done} of {total} scripts"))
@@ -60,6 +68,10 @@ fn header(ui: &mut egui::Ui, state: &State) {
             None => ui.label(RichText::new("not run yet").monospace().weak()),
         },
     };
+    note(ui, state);
+}
+
+fn note(ui: &mut egui::Ui, state: &State) {
     if let Some(note) = &state.note {
         ui.label(RichText::new(note).monospace());
     }

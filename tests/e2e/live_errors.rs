@@ -185,3 +185,75 @@ fn a_workspace_broken_at_start_up_opens_the_window_and_goes_live_on_the_first_go
     let status = win.quit("q");
     assert_eq!(status.code(), Some(0));
 }
+
+/// F2 under a broken save: a missing `;` in surface_common.glsl (which several stages
+/// include) is one error line; the checklist says the shaders do not compile and runs no
+/// check until the fix, which runs them again.
+#[test]
+fn under_a_broken_save_f2_says_the_checks_wait_and_the_error_shows_once() {
+    require_tools();
+    let x = Xvfb::start();
+    let ws = TempWorkspace::init("f2-broken");
+    // The lab's checks on the reference's shaders (`init --lab` keeps the files there), two
+    // of them to keep the runs short.
+    let o = Command::new(relief_bin())
+        .args(["init", "--lab", "tp6"])
+        .arg(&ws.0)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for entry in std::fs::read_dir(ws.0.join("checks")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_file() && !["e10.rhai", "e11.rhai"].iter().any(|k| path.ends_with(k)) {
+            std::fs::remove_file(path).unwrap();
+        }
+    }
+    let env = [("RUST_LOG", "relief::app=info")];
+    let mut win = Window::open_env(&x, &ws.0, "f2-broken", &[], &env);
+    let good = win.settle(None, "good");
+    win.keys(&["F2"]);
+    let run = |l: &str| l.contains("checklist: 10 of 10 points");
+    win.wait_stderr_within("the first run", Duration::from_secs(60), run);
+    let shown = win.settle(Some(&good), "f2-shown");
+
+    let common = ws.0.join("shaders/surface_common.glsl");
+    let source = std::fs::read_to_string(&common).unwrap();
+    let broken = source.replacen("(p + 2.0) / 4.0;", "(p + 2.0) / 4.0", 1);
+    assert_ne!(broken, source, "the break applies to surface_common.glsl");
+    std::fs::write(&common, &broken).unwrap();
+    let says = "checklist: the shaders do not compile: the checks wait for a good save";
+    win.wait_stderr_within("the checklist waiting", Duration::from_secs(60), |l| {
+        l.contains(says)
+    });
+    let error = |l: &str| l.contains("surface_common.glsl:") && l.contains("error");
+    let line = win.wait_stderr("the compile error", error);
+    let text = std::fs::read_to_string(&win.stderr_path).unwrap();
+    assert_eq!(
+        text.lines().filter(|l| error(l)).count(),
+        1,
+        "the error is one line: {line}{}",
+        win.stderr()
+    );
+    let _ = win.settle(Some(&shown), "f2-broken");
+    assert_eq!(
+        win.logged("checklist: 10 of 10"),
+        1,
+        "no run under the broken save"
+    );
+
+    std::fs::write(&common, &source).unwrap();
+    win.wait_stderr_within("the run after the fix", Duration::from_secs(60), |l| {
+        l.contains("checklist: the workspace is good again")
+    });
+    let started = Instant::now();
+    while win.logged("checklist: 10 of 10") < 2 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the fix runs the checks again{}",
+            win.stderr()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let status = win.quit("q");
+    assert_eq!(status.code(), Some(0));
+}
