@@ -19,6 +19,19 @@ pub struct Status {
     pub compiling: Option<(String, std::time::Duration)>,
 }
 
+/// The lines of an error's text, each distinct line once, in order: a file that several
+/// stages include fails in each of them with the same `file:line:col: error: message`, and
+/// the error panel shows it once.
+pub fn error_lines(text: &str) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for line in text.lines() {
+        if !lines.iter().any(|l| l == line) {
+            lines.push(line.to_string());
+        }
+    }
+    lines
+}
+
 /// One requirement as the panel shows it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Item {
@@ -26,8 +39,9 @@ pub struct Item {
     pub title: String,
     pub points: f64,
     pub passed: bool,
-    /// The first failure line of a failing requirement.
-    pub failure: Option<String>,
+    /// A failing requirement's failure lines, as the panel shows them (empty when it
+    /// passed).
+    pub failures: Vec<String>,
 }
 
 /// The last complete run.
@@ -36,8 +50,8 @@ pub struct Results {
     pub items: Vec<Item>,
     pub earned: f64,
     pub max: f64,
-    /// Scripts that declare no requirement, with their first failure if they failed.
-    pub unlisted: Vec<(String, Option<String>)>,
+    /// Scripts that declare no requirement, with their failure lines (none: it passed).
+    pub unlisted: Vec<(String, Vec<String>)>,
     /// Wall time from the request to the last result.
     pub seconds: f64,
 }
@@ -53,4 +67,70 @@ pub struct State {
     pub note: Option<String>,
     /// Runs finished since start.
     pub runs: u32,
+    /// The workspace's last reload failed: no check runs until a good save, and the
+    /// results shown are the last good save's.
+    pub broken: Option<Broken>,
+}
+
+/// What a reload left failing in the workspace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Broken {
+    Shaders,
+    Scripts,
+    Both,
+}
+
+impl Broken {
+    /// From the reload's errors; None when there are none.
+    pub fn of(shaders_failed: bool, scripts_failed: bool) -> Option<Broken> {
+        match (shaders_failed, scripts_failed) {
+            (true, true) => Some(Broken::Both),
+            (true, false) => Some(Broken::Shaders),
+            (false, true) => Some(Broken::Scripts),
+            (false, false) => None,
+        }
+    }
+
+    /// The checklist's status line while it lasts.
+    pub fn status(self) -> &'static str {
+        match self {
+            Broken::Shaders => "the shaders do not compile: the checks wait for a good save",
+            Broken::Scripts => "a script does not load: the checks wait for a good save",
+            Broken::Both => {
+                "the shaders do not compile and a script does not load: the checks wait for a good save"
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_error_repeated_by_several_stages_is_one_line_in_order() {
+        let common = "shaders/surface_common.glsl:40:1: error: syntax error, unexpected '}'";
+        let other = "shaders/surface.frag:9:5: error: `x' undeclared";
+        let near = "shaders/surface_common.glsl:41:1: error: syntax error, unexpected '}'";
+        let text = [common, other, common, near, common].join("\n");
+        assert_eq!(error_lines(&text), vec![common, other, near]);
+        assert!(error_lines("").is_empty());
+    }
+
+    #[test]
+    fn what_a_reload_left_failing() {
+        assert_eq!(Broken::of(false, false), None);
+        assert_eq!(Broken::of(true, false), Some(Broken::Shaders));
+        assert_eq!(Broken::of(false, true), Some(Broken::Scripts));
+        assert_eq!(Broken::of(true, true), Some(Broken::Both));
+        for b in [Broken::Shaders, Broken::Scripts, Broken::Both] {
+            assert!(
+                b.status().ends_with("the checks wait for a good save"),
+                "{b:?}"
+            );
+        }
+        assert!(Broken::Shaders
+            .status()
+            .starts_with("the shaders do not compile"));
+    }
 }

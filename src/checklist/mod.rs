@@ -19,7 +19,10 @@ use std::time::Instant;
 /// The folder of a workspace that the checklist runs.
 pub const CHECKS_DIR: &str = "checks";
 
-pub use crate::panels::{Item, Results, State};
+pub use crate::panels::{Broken, Item, Results, State};
+pub use lines::panel_line;
+
+mod lines;
 
 /// A request: its number, and whether the textures changed (the worker then decodes them
 /// again).
@@ -43,6 +46,9 @@ pub struct Checklist {
     /// The newest request's number; the worker stops a run that is no longer the newest.
     latest: Arc<AtomicU64>,
     pub state: State,
+    /// A request made while the workspace was broken, sent at the next good save: whether
+    /// the textures changed.
+    deferred: Option<bool>,
     worker: Option<std::thread::JoinHandle<()>>,
 }
 
@@ -88,13 +94,20 @@ impl Checklist {
                 note,
                 ..State::default()
             },
+            deferred: None,
             worker,
         }
     }
 
     /// Runs the checks again on the workspace as it is on disk now, superseding any run
     /// still going. `textures`: the textures changed since the last request.
+    /// While the workspace is broken ([`Checklist::after_reload`]) the request waits for
+    /// the next good save: the checks would only fail on the compile error.
     pub fn request(&mut self, textures: bool) {
+        if self.state.broken.is_some() {
+            self.deferred = Some(self.deferred.unwrap_or(false) | textures);
+            return;
+        }
         let generation = self.latest.fetch_add(1, Ordering::SeqCst) + 1;
         if let Some(tx) = &self.requests {
             let asked = Instant::now();
@@ -103,6 +116,29 @@ impl Checklist {
                 textures,
                 asked,
             });
+        }
+    }
+
+    /// After a reload: `broken`, what it left failing (None: all good), and `run`, whether
+    /// it changed what the checks see (and if the textures changed). A broken workspace stops
+    /// the run in progress (it would read the broken files) and holds every request back
+    /// until the next good save, which sends the one held back.
+    pub fn after_reload(&mut self, broken: Option<Broken>, run: Option<bool>) {
+        if broken.is_some() {
+            self.state.broken = broken;
+            if self.state.running.take().is_some() {
+                self.latest.fetch_add(1, Ordering::SeqCst);
+                self.deferred = Some(self.deferred.unwrap_or(false));
+            }
+        }
+        if let Some(textures) = run {
+            self.request(textures);
+        }
+        if broken.is_none() {
+            self.state.broken = None;
+            if let Some(textures) = self.deferred.take() {
+                self.request(textures);
+            }
         }
     }
 
@@ -237,7 +273,8 @@ impl Worker {
         if self.superseded(generation) {
             return;
         }
-        let results = results(report, request.asked.elapsed().as_secs_f64());
+        let seconds = request.asked.elapsed().as_secs_f64();
+        let results = results(report, seconds, &self.root, out_dir);
         (self.send)(generation, Update::Finished(results));
     }
 }
@@ -258,13 +295,20 @@ fn no_checks(dir: &Path) -> String {
     )
 }
 
-/// The report graded per requirement, as `relief test --grades` grades one workspace.
-pub fn results(report: Report, seconds: f64) -> Results {
+/// The report graded per requirement, as `relief test --grades` grades one workspace, with
+/// each failure line as the panel shows it ([`panel_line`]).
+pub fn results(report: Report, seconds: f64, root: &Path, out_dir: &Path) -> Results {
+    let lines = |text: &[String]| -> Vec<String> {
+        text.iter()
+            .flat_map(|t| t.lines())
+            .map(|l| panel_line(l, root, out_dir))
+            .collect()
+    };
     let unlisted = report
         .cases
         .iter()
         .filter(|c| c.requirements.is_empty())
-        .map(|c| (c.file.clone(), c.failures.first().cloned()))
+        .map(|c| (panel_line(&c.file, root, out_dir), lines(&c.failures)))
         .collect();
     let g = grades::grade(&[(String::new(), report)]);
     let row = &g.rows[0];
@@ -277,7 +321,7 @@ pub fn results(report: Report, seconds: f64) -> Results {
             title: r.title.clone(),
             points: r.points,
             passed: output.is_empty(),
-            failure: output.lines().next().map(str::to_string),
+            failures: lines(std::slice::from_ref(output)),
         })
         .collect();
     Results {
@@ -286,5 +330,102 @@ pub fn results(report: Report, seconds: f64) -> Results {
         max: g.max,
         unlisted,
         seconds,
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::script::requirement::Requirement;
+    use crate::testrun::Case;
+
+    pub(crate) const RENDERER: &str = "[OpenGL 4.5 (Core Profile) Mesa on llvmpipe]";
+
+    pub(crate) fn golden_line(root: &str, out: &str) -> String {
+        format!(
+            "e05/directional: differs from {root}/checks/golden/e05/directional.png: score 0.93408, 18963 of 135000 pixels differ (14.047%); see {out}/e05/directional.actual.png and {out}/e05/directional.diff.png {RENDERER}"
+        )
+    }
+
+    #[test]
+    fn a_failing_requirement_keeps_every_line_as_the_panel_shows_it() {
+        let (root, out) = (Path::new("/ws"), Path::new("/tmp/relief-checklist-7"));
+        let requirement = |id: &str| vec![Requirement::new(id, "a title", 5.0, 1).unwrap()];
+        let case = |file: &str, id: Option<&str>, failures: Vec<String>| Case {
+            file: file.into(),
+            failures,
+            requirements: id.map(requirement).unwrap_or_default(),
+            ..Case::default()
+        };
+        let report = Report {
+            cases: vec![
+                case(
+                    "/ws/checks/e05.rhai",
+                    Some("E5"),
+                    vec![
+                        "/ws/checks/e05.rhai:3:1: error: first".into(),
+                        golden_line("/ws", "/tmp/relief-checklist-7"),
+                        "and 2 more".into(),
+                    ],
+                ),
+                case("/ws/checks/e10.rhai", Some("E10"), vec![]),
+                case("/ws/checks/extra.rhai", None, vec!["one\ntwo".into()]),
+            ],
+            ..Report::default()
+        };
+        let r = results(report, 1.5, root, out);
+        let e5 = &r.items[0];
+        assert_eq!((e5.id.as_str(), e5.passed), ("E5", false));
+        assert_eq!(e5.failures.len(), 3, "{:?}", e5.failures);
+        assert_eq!(e5.failures[0], "checks/e05.rhai:3:1: error: first");
+        assert!(
+            e5.failures[1].starts_with("e05/directional: differs from checks/golden/")
+                && !e5.failures[1].contains("/tmp/"),
+            "{}",
+            e5.failures[1]
+        );
+        assert_eq!(e5.failures[2], "and 2 more");
+        assert!(r.items[1].passed && r.items[1].failures.is_empty());
+        assert_eq!(
+            r.unlisted,
+            vec![("checks/extra.rhai".into(), vec!["one".into(), "two".into()])]
+        );
+        assert_eq!((r.earned, r.max), (5.0, 10.0));
+    }
+
+    #[test]
+    fn a_broken_workspace_holds_the_checks_back_until_a_good_save() {
+        // No checks/: the worker answers with a note and never makes a context.
+        let dir = std::env::temp_dir().join(format!("relief-unit-broken-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut list = Checklist::start(&dir, || {});
+        let sent = |l: &Checklist| l.latest.load(Ordering::SeqCst);
+        list.after_reload(None, Some(false));
+        assert_eq!((sent(&list), list.state.broken), (1, None));
+        // The save breaks the shaders during a run: the run stops, the panel says so.
+        list.state.running = Some((1, 12));
+        list.after_reload(Some(Broken::Shaders), None);
+        assert_eq!(list.state.broken, Some(Broken::Shaders));
+        assert_eq!(list.state.running, None);
+        assert_eq!(sent(&list), 2, "the run in progress is superseded");
+        // F2, or a save that breaks the scripts too: nothing runs, the textures are kept.
+        list.after_reload(Some(Broken::Both), Some(true));
+        list.request(false);
+        assert_eq!((sent(&list), list.deferred), (2, Some(true)));
+        assert_eq!(list.state.broken, Some(Broken::Both));
+        // The good save runs what was held back, once, even if it changed nothing.
+        list.after_reload(None, None);
+        assert_eq!(
+            (sent(&list), list.deferred, list.state.broken),
+            (3, None, None)
+        );
+        list.after_reload(None, None);
+        assert_eq!(sent(&list), 3, "nothing held back, nothing changed: no run");
+        // Broken and fixed with no run in between: the fix's change runs once.
+        list.after_reload(Some(Broken::Scripts), None);
+        list.after_reload(None, Some(false));
+        assert_eq!(sent(&list), 4);
+        drop(list);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }
