@@ -283,7 +283,7 @@ impl Live {
         match result {
             Ok(Refresh::Building) => {}
             Ok(refresh) => {
-                if let Refresh::Rebuilt { compile_ms } = refresh {
+                if let Refresh::Rebuilt { compile_ms, .. } = refresh {
                     self.status.compiles += 1;
                     self.status.last_compile_ms = Some(compile_ms);
                     self.status.last_reload = Some(Instant::now());

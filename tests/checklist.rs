@@ -137,3 +137,49 @@ fn a_workspace_without_checks_says_how_to_get_them() {
     assert!(note.contains("checks"), "{note}");
     assert!(list.state.results.is_none());
 }
+
+/// A run switches between the texts of its requirements (src/lab/splice.rs), and after a
+/// save the checklist meets again every text the save did not change: a program whose text
+/// comes back is the one kept from before, not compiled again, and it draws what it drew.
+#[test]
+fn a_text_that_comes_back_is_not_compiled_again() {
+    use relief::render::Refresh;
+    use std::collections::BTreeMap;
+    use std::sync::Arc;
+    let mut o = common::offscreen();
+    let mut ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).unwrap();
+    ws.load_scripts().unwrap();
+    let frag = include_str!("../shaders/surface.frag");
+    let with = |to: &str| {
+        let mut texts = BTreeMap::new();
+        texts.insert(
+            "surface.frag".to_string(),
+            frag.replace("out vec4 fragColor;", &format!("out vec4 fragColor;\n{to}")),
+        );
+        ws.clone().with_overrides(Some(Arc::new(texts)))
+    };
+    let s = common::scene(300, 200, "f f", &[]);
+    let before = common::color(&o, &s);
+    let linked = |o: &mut relief::capture::Offscreen, loader: &Workspace| match o
+        .renderer
+        .refresh_shaders(&o.headless.gpu, loader, false)
+        .unwrap()
+    {
+        Refresh::Rebuilt { linked, .. } => linked,
+        other => panic!("{other:?}"),
+    };
+    let b = with("const float B = 1.0;");
+    let first = linked(&mut o, &b);
+    assert!(
+        first >= 2,
+        "the colour and numeric surfaces include surface.frag: {first}"
+    );
+    assert_eq!(linked(&mut o, &ws), 0, "the first text came back");
+    assert_eq!(common::color(&o, &s), before, "and draws as before");
+    assert_eq!(linked(&mut o, &b), 0, "so did the second");
+    assert_eq!(
+        linked(&mut o, &with("const float C = 2.0;")),
+        first,
+        "a new text is compiled"
+    );
+}

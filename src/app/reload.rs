@@ -96,7 +96,7 @@ impl App {
             }
             self.reported = errors;
         }
-        if let Some(crate::render::Refresh::Rebuilt { compile_ms }) = outcome.shaders {
+        if let Some(crate::render::Refresh::Rebuilt { compile_ms, .. }) = outcome.shaders {
             eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
             // An include from a folder not watched yet: saves there reload from now on.
             if let Some(watcher) = &mut self.watcher {

@@ -66,8 +66,9 @@ pub enum RenderError {
 pub enum Refresh {
     /// The assembled sources are the ones already live: nothing was compiled.
     Unchanged,
-    /// New programs are live; compile + link took this long.
-    Rebuilt { compile_ms: f64 },
+    /// New programs are live: `linked` of them compiled and linked, in `compile_ms` (the
+    /// others were kept from before, their text back).
+    Rebuilt { compile_ms: f64, linked: usize },
     /// The changed programs are building in the background
     /// ([`Renderer::build_in_background`]); [`Renderer::poll_builds`] says when they are live.
     Building,
@@ -95,6 +96,10 @@ pub struct Renderer {
     builds: RefCell<Option<builds::Builds>>,
     /// The save building in the background.
     pending: Option<refresh::Pending>,
+    /// Programs swapped out by a refresh here and now, the newest last, kept for their
+    /// sources' return: a grading run goes back and forth between the texts of its
+    /// requirements (`lab::graded`), and an undone edit brings back the text before it.
+    kept: Vec<(Kind, LiveProgram)>,
 }
 
 /// Which colour frames draw with a surface program that has the scene's state built in
@@ -164,6 +169,7 @@ impl Renderer {
             baking: Baking::default(),
             builds: RefCell::new(None),
             pending: None,
+            kept: Vec::new(),
         })
     }
 

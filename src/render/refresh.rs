@@ -11,6 +11,10 @@ use std::rc::Rc;
 use std::sync::Arc;
 use std::time::Instant;
 
+/// How many swapped-out programs a renderer keeps: every kind of program for each of a
+/// lab's requirements graded on its own texts (twelve in tp6), with room to spare.
+const KEPT: usize = 64;
+
 /// A save building in the background: what it compiles (for the HUD), since when, what it
 /// swaps in once the programs linked now are all back, and their time so far.
 pub(super) struct Pending {
@@ -18,6 +22,8 @@ pub(super) struct Pending {
     started: Instant,
     later: Vec<(Kind, Arc<Sources>)>,
     compile_ms: f64,
+    /// The programs the save compiles.
+    linked: usize,
 }
 
 impl Renderer {
@@ -118,6 +124,7 @@ impl Renderer {
                     self.pending = Some(Pending {
                         label,
                         started: Instant::now(),
+                        linked: items.len(),
                         later,
                         compile_ms: 0.0,
                     });
@@ -140,29 +147,67 @@ impl Renderer {
     ) -> Result<Refresh, RenderError> {
         let started = Instant::now();
         let mut linked = Vec::new();
+        let mut reused = Vec::new();
         for (kind, sources) in items {
+            if let Some(live) = self.take_kept(kind, sources.hash) {
+                reused.push((kind, live));
+                continue;
+            }
             let program = sources.link(gpu)?;
             linked.push((kind, sources, programs::Linked::now(program)));
         }
         let compile_ms = started.elapsed().as_secs_f64() * 1e3;
+        let mut count = linked.len();
         // Everything asked for linked: swap the new programs in.
         for (kind, sources) in later {
-            let program = programs::Linked::later(gpu, sources.clone());
-            linked.push((kind, sources, program));
+            match self.take_kept(kind, sources.hash) {
+                Some(live) => reused.push((kind, live)),
+                None => {
+                    let program = programs::Linked::later(gpu, sources.clone());
+                    linked.push((kind, sources, program));
+                    count += 1;
+                }
+            }
         }
         for (kind, sources, program) in linked {
             self.swap(kind, sources, program);
         }
-        Ok(Refresh::Rebuilt { compile_ms })
+        for (kind, live) in reused {
+            self.swap_live(kind, live);
+        }
+        Ok(Refresh::Rebuilt {
+            compile_ms,
+            linked: count,
+        })
+    }
+
+    /// A kept program of `kind` linked from the sources of `hash`, taken out of the keep.
+    fn take_kept(&mut self, kind: Kind, hash: u64) -> Option<LiveProgram> {
+        let at = self
+            .kept
+            .iter()
+            .position(|(k, p)| *k == kind && p.hash == hash)?;
+        Some(self.kept.remove(at).1)
     }
 
     fn swap(&mut self, kind: Kind, sources: Arc<Sources>, program: programs::Linked) {
-        self.programs[kind as usize] = LiveProgram {
+        let live = LiveProgram {
             program,
             hash: sources.hash,
             files: sources.files(),
             sources,
         };
+        self.swap_live(kind, live);
+    }
+
+    /// `live` goes live; the program it replaces is kept (the oldest kept one goes past
+    /// [`KEPT`]).
+    fn swap_live(&mut self, kind: Kind, live: LiveProgram) {
+        let old = std::mem::replace(&mut self.programs[kind as usize], live);
+        self.kept.push((kind, old));
+        if self.kept.len() > KEPT {
+            self.kept.remove(0);
+        }
         // Variants of the old sources are stale (but for the one the save made first).
         if kind == Kind::Surface {
             self.fixed.get_mut().renew();
@@ -238,12 +283,16 @@ impl Renderer {
         }
         let busy = self.builds.get_mut().as_ref().is_some_and(|b| b.busy());
         if let (false, Some(pending)) = (busy, &self.pending) {
-            let compile_ms = pending.compile_ms;
+            let (compile_ms, linked) = (pending.compile_ms, pending.linked);
             let later = self.pending.take().map(|p| p.later).unwrap_or_default();
+            let count = later.len();
             for (kind, sources) in later {
                 self.swap(kind, sources.clone(), programs::Linked::later(gpu, sources));
             }
-            finished = Some(Ok(Refresh::Rebuilt { compile_ms }));
+            finished = Some(Ok(Refresh::Rebuilt {
+                compile_ms,
+                linked: linked + count,
+            }));
         }
         finished
     }
