@@ -6,7 +6,9 @@
 //! - idle: the window with the panel up to date and no run going;
 //! - checking: saves of `shaders/surface.frag` back to back, each as soon as the checklist
 //!   of the one before is up to date. Each save declares a constant with a new value, so
-//!   Mesa's disk cache has never seen the source (a user's edit is new too).
+//!   Mesa's disk cache has never seen the source (a user's edit is new too): in the given
+//!   code, which every requirement's text holds, or (a second starter run) inside E9's
+//!   part, as a student's edits go, which only E9's text holds.
 //!
 //! The reference runs a third time with the window at rest (no timeline: it draws when
 //! something changes), the usual state while a student edits.
@@ -37,13 +39,15 @@ struct Measured {
 
 pub fn run(x: &Xvfb) {
     println!("live checklist, 12 checks, 900x600 window on Xvfb, GALLIUM_HUD frametime:");
+    // (name, the starter, the window redrawing, saves inside E9's part)
     let runs = [
-        ("starter", true, true),
-        ("reference", false, true),
-        ("reference, window at rest", false, false),
+        ("starter", true, true, false),
+        ("starter, saves in E9's part", true, true, true),
+        ("reference", false, true, false),
+        ("reference, window at rest", false, false, false),
     ];
-    for (name, starter, redraw) in runs {
-        let m = workspace(x, starter, redraw);
+    for (name, starter, redraw, part) in runs {
+        let m = workspace(x, starter, redraw, part);
         let list: Vec<String> = m.latencies.iter().map(|s| format!("{s:.2}")).collect();
         println!(
             "  {name:<9} F2 -> first checklist {:.2} s; save -> up to date: median {:.2} s, max {:.2} s ({} saves: {})",
@@ -67,7 +71,7 @@ pub fn run(x: &Xvfb) {
 /// One workspace's run; `redraw`: a timeline keeps the window drawing (else it draws only
 /// when something changes, as when a user edits with the scene at rest, and no frame time is
 /// measured).
-fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
+fn workspace(x: &Xvfb, starter: bool, redraw: bool, part: bool) -> Measured {
     let root = std::env::temp_dir().join(format!("relief-checklist-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     // The reference gets the lab's checks from a starter beside it.
@@ -80,7 +84,11 @@ fn workspace(x: &Xvfb, starter: bool, redraw: bool) -> Measured {
         copy_dir(&from, &root.join("reference/checks"));
         root.join("reference")
     };
-    let mut saves = Saves::of(&ws);
+    let mut saves = if part {
+        Saves::in_part(&ws)
+    } else {
+        Saves::of(&ws)
+    };
     let dump = root.join("hud");
     let started = Instant::now();
     let mut child = relief_env(x, &ws, &dump, redraw, &[("RELIEF_PACE", "off")]);

@@ -26,6 +26,9 @@ pub struct Saves {
     frag: PathBuf,
     original: String,
     next: u64,
+    /// Where the nonce goes: None at the end of the file (given code), else inside E9's
+    /// part, after the part's line that takes the diffuse colour (`Saves::in_part`).
+    part_line: Option<usize>,
 }
 
 impl Saves {
@@ -41,17 +44,40 @@ impl Saves {
             frag,
             original,
             next,
+            part_line: None,
         }
+    }
+
+    /// Saves that edit inside E9's part of surface.frag (the code between its lab marks), as
+    /// a student's edits do, instead of the given code: a lab graded on its own code then
+    /// compiles E9's text alone again.
+    pub fn in_part(workspace: &Path) -> Saves {
+        let mut saves = Saves::of(workspace);
+        let at = saves
+            .original
+            .lines()
+            .position(|l| l.trim_start().starts_with("vec3 diffuse ="))
+            .expect("surface.frag takes the diffuse colour in E9's part");
+        saves.part_line = Some(at + 1);
+        saves
     }
 
     /// Writes the next save whole and renames it into place, as editors save; returns when
     /// the rename began.
     pub fn save(&mut self) -> Instant {
-        let text = format!(
-            "{}\nconst float reliefBenchNonce = {}.0;\n",
-            self.original,
+        let nonce = format!(
+            "const float reliefBenchNonce = {}.0;",
             self.next % 1_000_000
         );
+        let text = match self.part_line {
+            None => format!("{}\n{nonce}\n", self.original),
+            Some(at) => {
+                let mut lines: Vec<&str> = self.original.lines().collect();
+                let indented = format!("    {nonce}");
+                lines.insert(at, &indented);
+                lines.join("\n") + "\n"
+            }
+        };
         self.next += 1;
         let tmp = self.dir.join("surface.frag.tmp");
         std::fs::write(&tmp, text).unwrap();

@@ -20,6 +20,7 @@ pub use shard::Shard;
 
 use crate::capture::golden;
 use crate::live::Live;
+use crate::render::programs::Kind;
 use crate::scene::Effect;
 use crate::session::{Canvas, Session};
 use crate::textures::TextureImage;
@@ -316,6 +317,11 @@ pub fn shown(failures: &[String]) -> Vec<String> {
     out
 }
 
+/// The programs a script's frames and probes draw with, linked (and their errors reported)
+/// before it plays. The heat view's links when a script first draws it: a lab graded on its
+/// own code compiles a text per requirement, and no check looks at the heat view.
+const LINKED_NOW: [Kind; 4] = [Kind::Surface, Kind::SurfaceAov, Kind::Deco, Kind::DecoWide];
+
 /// A lab workspace's lines for a failing requirement: its given code that differs from the
 /// starter's (shown first), then its marks' problems and how it was graded.
 #[derive(Default)]
@@ -331,7 +337,7 @@ impl Runner {
         match &mut self.canvas {
             Some(c) => {
                 c.renderer
-                    .refresh_shaders(&c.gpu, workspace, false)
+                    .refresh_shaders_for(&c.gpu, workspace, false, &LINKED_NOW)
                     .map_err(|e| e.to_string())?;
             }
             None => {
