@@ -147,6 +147,7 @@ fn a_text_that_comes_back_is_not_compiled_again() {
     use std::collections::BTreeMap;
     use std::sync::Arc;
     let mut o = common::offscreen();
+    o.renderer.keep_programs(8);
     let mut ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).unwrap();
     ws.load_scripts().unwrap();
     let frag = include_str!("../shaders/surface.frag");

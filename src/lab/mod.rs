@@ -65,6 +65,10 @@ pub fn graded(root: &Path, keep: &[String]) -> Option<Graded> {
     let mut marked = false;
     for (name, reference) in crate::workspace::SHADERS {
         let path = dir.join(name);
+        // A file that leaves the workspace (a link) is the loader's error, never read here.
+        if !crate::confine::within(&path, root) {
+            continue;
+        }
         let Ok(student) = std::fs::read_to_string(&path) else {
             continue;
         };
@@ -285,6 +289,65 @@ mod tests {
             assert_eq!(e.line, line, "{source:?}: {e}");
             assert!(e.to_string().contains(what), "{source:?}: {e}");
         }
+    }
+
+    /// A workspace of the starter's shaders in a temporary folder.
+    fn starter_workspace(tag: &str) -> std::path::PathBuf {
+        let root = std::env::temp_dir().join(format!("relief-lab-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(root.join("shaders")).unwrap();
+        for (name, text) in crate::workspace::SHADERS {
+            let (cut, _) = starter(text).unwrap();
+            std::fs::write(root.join("shaders").join(name), cut).unwrap();
+        }
+        root
+    }
+
+    #[test]
+    fn grading_splices_the_other_parts_and_names_changed_given_lines() {
+        let root = starter_workspace("graded");
+        let tese = root.join("shaders/surface.tese");
+        let text = std::fs::read_to_string(&tese).unwrap();
+        let changed = text.replace(
+            "vec3 world = surfacePoint(xy);",
+            "vec3 world = surfacePoint(-xy);",
+        );
+        std::fs::write(&tese, changed).unwrap();
+        let g = graded(&root, &["E2".to_string()]).expect("a lab workspace");
+        // E2's part stays the stub; E3's part in the same file gets the reference's code.
+        let spliced = &g.overrides["surface.tese"];
+        assert!(spliced.contains("gl_ClipDistance[0] = 1.0;"), "{spliced}");
+        assert!(spliced.contains("vec2 xy = (uModel * mix(a, b, gl_TessCoord.y)).xy;"));
+        assert_eq!(g.given.len(), 1, "{:?}", g.given);
+        assert!(
+            g.given[0].starts_with("shaders/surface.tese:"),
+            "{}",
+            g.given[0]
+        );
+        assert!(g.given[0].contains("surfacePoint(-xy)"), "{}", g.given[0]);
+        assert!(g.marks.is_empty(), "{:?}", g.marks);
+        // No marks anywhere: not a lab workspace.
+        let plain = root.join("plain");
+        std::fs::create_dir_all(plain.join("shaders")).unwrap();
+        std::fs::write(plain.join("shaders/surface.tese"), "void main() {}\n").unwrap();
+        assert_eq!(graded(&plain, &["E2".to_string()]), None);
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_shader_linked_from_outside_the_workspace_is_never_read() {
+        let root = starter_workspace("linked");
+        let outside = root.with_extension("secret");
+        std::fs::write(&outside, "secret();\n").unwrap();
+        let tese = root.join("shaders/surface.tese");
+        std::fs::remove_file(&tese).unwrap();
+        std::os::unix::fs::symlink(&outside, &tese).unwrap();
+        let g = graded(&root, &["E2".to_string()]).expect("the other files are marked");
+        let said = format!("{:?}", g);
+        assert!(!said.contains("secret"), "{said}");
+        let _ = std::fs::remove_dir_all(&root);
+        let _ = std::fs::remove_file(&outside);
     }
 
     #[test]

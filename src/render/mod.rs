@@ -97,9 +97,11 @@ pub struct Renderer {
     /// The save building in the background.
     pending: Option<refresh::Pending>,
     /// Programs swapped out by a refresh here and now, the newest last, kept for their
-    /// sources' return: a grading run goes back and forth between the texts of its
-    /// requirements (`lab::graded`), and an undone edit brings back the text before it.
+    /// sources' return ([`Renderer::keep_programs`]): a grading run goes back and forth
+    /// between the texts of its requirements (`lab::graded`).
     kept: Vec<(Kind, LiveProgram)>,
+    /// How many it keeps: none unless asked (a window keeps only its live programs).
+    keep: usize,
 }
 
 /// Which colour frames draw with a surface program that has the scene's state built in
@@ -170,6 +172,7 @@ impl Renderer {
             builds: RefCell::new(None),
             pending: None,
             kept: Vec::new(),
+            keep: 0,
         })
     }
 

@@ -11,10 +11,6 @@ use std::rc::Rc;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// How many swapped-out programs a renderer keeps: every kind of program for each of a
-/// lab's requirements graded on its own texts (twelve in tp6), with room to spare.
-const KEPT: usize = 64;
-
 /// A save building in the background: what it compiles (for the HUD), since when, what it
 /// swaps in once the programs linked now are all back, and their time so far.
 pub(super) struct Pending {
@@ -200,13 +196,24 @@ impl Renderer {
         self.swap_live(kind, live);
     }
 
-    /// `live` goes live; the program it replaces is kept (the oldest kept one goes past
-    /// [`KEPT`]).
+    /// From now on, keeps the newest `n` programs that a refresh here and now swaps out, and
+    /// swaps one back in instead of compiling when its text returns (what a test run asks,
+    /// whose scripts each compile their requirement's text).
+    pub fn keep_programs(&mut self, n: usize) {
+        self.keep = n;
+        let over = self.kept.len().saturating_sub(n);
+        self.kept.drain(..over);
+    }
+
+    /// `live` goes live; the program it replaces is kept, if programs are (the oldest kept
+    /// one goes past the number kept).
     fn swap_live(&mut self, kind: Kind, live: LiveProgram) {
         let old = std::mem::replace(&mut self.programs[kind as usize], live);
-        self.kept.push((kind, old));
-        if self.kept.len() > KEPT {
-            self.kept.remove(0);
+        if self.keep > 0 {
+            self.kept.push((kind, old));
+            if self.kept.len() > self.keep {
+                self.kept.remove(0);
+            }
         }
         // Variants of the old sources are stale (but for the one the save made first).
         if kind == Kind::Surface {

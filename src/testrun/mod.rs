@@ -322,6 +322,12 @@ pub fn shown(failures: &[String]) -> Vec<String> {
 /// own code compiles a text per requirement, and no check looks at the heat view.
 const LINKED_NOW: [Kind; 4] = [Kind::Surface, Kind::SurfaceAov, Kind::Deco, Kind::DecoWide];
 
+/// How many swapped-out programs a run keeps for their text's return: the two programs a
+/// requirement's text changes (colour and numeric surface) for each of a lab's requirements
+/// graded on its own code (twelve in tp6), with room to spare. After a save, the checklist's
+/// next run compiles only the texts the save changed.
+const KEPT: usize = 48;
+
 /// A lab workspace's lines for a failing requirement: its given code that differs from the
 /// starter's (shown first), then its marks' problems and how it was graded.
 #[derive(Default)]
@@ -342,7 +348,7 @@ impl Runner {
             }
             None => {
                 let images = std::mem::take(&mut self.images);
-                let (c, refused) = match Canvas::headless(workspace, images.clone()) {
+                let (mut c, refused) = match Canvas::headless(workspace, images.clone()) {
                     Ok(made) => made,
                     Err(e) => {
                         // The images wait for the next attempt (another script's shaders).
@@ -353,6 +359,7 @@ impl Runner {
                 for e in refused {
                     eprintln!("relief: {e} (skipped)");
                 }
+                c.renderer.keep_programs(KEPT);
                 self.canvas = Some(c);
             }
         }
