@@ -272,7 +272,10 @@ fn slow_shaders_of_each_shape_and_stage_stop_at_the_time_limit() {
         slow(&dir.join(name), file, shape);
     }
     let e01 = scripts()[0].clone();
-    let mut args = vec!["test", "--timeout", "3", "--jobs", "2"];
+    // The time limit is under test here (the memory limit is the test above's): the chain of
+    // calls takes Mesa's inliner past the default 2048 MB within 3 s on an idle machine, so
+    // the limit is raised out of its way (two children at a time, on a 24 GB machine).
+    let mut args = vec!["test", "--timeout", "3", "--memory", "6144", "--jobs", "2"];
     for name in &names {
         args.extend(["--root", name]);
     }
