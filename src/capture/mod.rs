@@ -48,6 +48,17 @@ impl Frame {
                     reason,
                 })
             }
+            // JPEG has no alpha channel, and the frame is opaque: its colour alone.
+            Frame::Color(img)
+                if matches!(
+                    image::ImageFormat::from_path(path),
+                    Ok(image::ImageFormat::Jpeg)
+                ) =>
+            {
+                image::DynamicImage::ImageRgba8(img.clone())
+                    .to_rgb8()
+                    .save(path)
+            }
             Frame::Color(img) => img.save(path),
             Frame::Float(img) => img.save_with_format(path, image::ImageFormat::OpenExr),
         };

@@ -163,6 +163,36 @@ fn shot_writes_a_png_of_the_requested_size() {
     let img = image::open(&out).unwrap().into_rgba8();
     assert_eq!(img.dimensions(), (320, 200));
     assert!(img.pixels().any(|p| p[0] > 100), "something lit is drawn");
+    // A JPEG of the same frame: its colours (JPEG has no alpha), within its compression.
+    let jpg = dir.join("f.jpg");
+    let args = [
+        "shot",
+        "-o",
+        jpg.to_str().unwrap(),
+        "--size",
+        "320x200",
+        "--keys",
+        "f f",
+    ];
+    let o = relief(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lossy = image::open(&jpg).unwrap().into_rgba8();
+    assert_eq!(lossy.dimensions(), (320, 200));
+    let off: f64 = img
+        .pixels()
+        .zip(lossy.pixels())
+        .map(|(a, b)| {
+            (0..3)
+                .map(|i| (a[i] as f64 - b[i] as f64).abs())
+                .sum::<f64>()
+                / 3.0
+        })
+        .sum::<f64>()
+        / (320.0 * 200.0);
+    assert!(
+        off < 3.0,
+        "the JPEG is {off:.2} levels from the PNG on average"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
