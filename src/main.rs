@@ -2,7 +2,7 @@
 //! runs it from [`relief::verbs`], and turns its failure into lines on stderr and the exit
 //! code. Everything a verb does is in the library.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use relief::verbs::{self, Failure, Output, SceneOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -156,10 +156,19 @@ enum Verb {
         /// The folder to create or fill (existing files are kept).
         dir: PathBuf,
         /// A student's starter instead of the finished lab: the parts the lab asks for are
-        /// cut out, each left as a `// TODO E3: …` stub that compiles (labs: tp6).
+        /// cut out, each left as a stub that compiles between `// TODO E3: …` and
+        /// `// END E3` (labs: tp6).
         #[arg(long, value_name = "LAB")]
         lab: Option<String>,
     },
+    /// Print the completions of relief's verbs and options for a shell, e.g.
+    /// `relief completions bash > ~/.local/share/bash-completion/completions/relief`.
+    Completions {
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print relief's man page (roff), e.g. `relief man > relief.1`.
+    Man,
 }
 
 fn parse_seconds(text: &str) -> Result<f64, String> {
@@ -360,7 +369,29 @@ fn run(cli: Cli) -> Result<(), Failure> {
         }
         Some(Verb::Transpile { script }) => verbs::transpile(&script, out),
         Some(Verb::Init { dir, lab }) => verbs::init(&dir, lab.as_deref(), out),
+        Some(Verb::Completions { shell }) => {
+            let mut text = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "relief", &mut text);
+            write_out(out, &text)
+        }
+        Some(Verb::Man) => {
+            let mut text = Vec::new();
+            // The release alone, not the commit: the page the archives ship (share/man/) is
+            // the same at every commit of a release.
+            let command = Cli::command().version(env!("CARGO_PKG_VERSION"));
+            clap_mangen::Man::new(command)
+                .render(&mut text)
+                .map_err(|e| verbs::usage(format!("man: {e}")))?;
+            write_out(out, &text)
+        }
     }
+}
+
+/// `text` on standard output; a closed or full output is one line, not a panic.
+fn write_out(out: &mut dyn std::io::Write, text: &[u8]) -> Result<(), Failure> {
+    out.write_all(text)
+        .and_then(|()| out.flush())
+        .map_err(|e| verbs::usage(format!("cannot write to standard output: {e}")))
 }
 
 fn main() -> ExitCode {

@@ -69,3 +69,51 @@ fn an_unpacked_release_draws_the_repositorys_frame_from_an_empty_folder() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The completions and the man page that the archives ship (share/) are what this relief
+/// prints, so they cannot drift from its options; and bash's completes a verb from its
+/// first letters.
+#[test]
+fn the_shipped_completions_and_man_page_are_what_relief_prints() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let shipped = [
+        (vec!["completions", "bash"], "share/completions/relief.bash"),
+        (vec!["completions", "zsh"], "share/completions/_relief"),
+        (vec!["completions", "fish"], "share/completions/relief.fish"),
+        (
+            vec!["completions", "powershell"],
+            "share/completions/_relief.ps1",
+        ),
+        (vec!["man"], "share/man/man1/relief.1"),
+    ];
+    for (args, file) in shipped {
+        let o = relief(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let on_disk = std::fs::read(repo.join(file)).unwrap();
+        assert!(
+            o.stdout == on_disk,
+            "{file} is not what `relief {}` prints: run it again into the file",
+            args.join(" ")
+        );
+    }
+    // bash, given `relief sh` and asked to complete the second word: shot.
+    let script = format!(
+        "source {}; COMP_WORDS=(relief sh); COMP_CWORD=1; _relief relief sh relief; echo \"${{COMPREPLY[@]}}\"",
+        repo.join("share/completions/relief.bash").display()
+    );
+    let o = Command::new("bash").args(["-c", &script]).output().unwrap();
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        "shot",
+        "{}",
+        stderr(&o)
+    );
+    // A shell relief does not know is one line.
+    let o = relief(&["completions", "tcsh"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).starts_with("relief: invalid value 'tcsh' for '<SHELL>'"),
+        "{}",
+        stderr(&o)
+    );
+}
