@@ -1,6 +1,6 @@
 //! What a mutant is, for both mutation suites (tests/mutants.rs: shader lines in a copy of the
 //! workspace; tests/mutants_rust.rs: source lines in a copy of the crate), and the copying
-//! that tests/mutants.rs and tests/lab_solutions.rs share.
+//! that tests/mutants.rs and tests/lab_solutions/ share.
 
 use std::path::Path;
 
