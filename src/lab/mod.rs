@@ -75,7 +75,7 @@ pub fn graded(root: &Path, keep: &[String]) -> Option<Graded> {
         // As the student finds it in their workspace, wherever the workspace is.
         let shown = format!("shaders/{name}");
         let s = splice::splice(&student, reference, keep);
-        marked |= !splice::blocks(&student).0.is_empty();
+        marked |= s.parts > 0;
         for (line, what) in &s.problems {
             out.marks.push(format!("{shown}:{line}: {what}"));
         }

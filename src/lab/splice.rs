@@ -111,6 +111,8 @@ pub struct Spliced {
     pub lost: Vec<String>,
     /// The marks that make no part: `line: what`.
     pub problems: Vec<(usize, String)>,
+    /// How many well-formed parts the student's file has.
+    pub parts: usize,
 }
 
 /// `student` with the code of each of its parts whose requirement is not in `keep` replaced
@@ -179,6 +181,7 @@ pub fn splice(student: &str, reference: &str, keep: &[String]) -> Spliced {
         text,
         lost,
         problems,
+        parts: found.len(),
     }
 }
 

@@ -66,8 +66,8 @@ pub enum RenderError {
 pub enum Refresh {
     /// The assembled sources are the ones already live: nothing was compiled.
     Unchanged,
-    /// New programs are live: `linked` of them compiled and linked, in `compile_ms` (the
-    /// others were kept from before, their text back).
+    /// New programs are live: `linked` of them new (linked in `compile_ms`, or to be linked
+    /// on first use), the others kept from before ([`Renderer::keep_programs`]).
     Rebuilt { compile_ms: f64, linked: usize },
     /// The changed programs are building in the background
     /// ([`Renderer::build_in_background`]); [`Renderer::poll_builds`] says when they are live.

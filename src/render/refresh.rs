@@ -142,29 +142,37 @@ impl Renderer {
         later: Vec<(Kind, Arc<Sources>)>,
     ) -> Result<Refresh, RenderError> {
         let started = Instant::now();
+        // A kept program whose text came back is swapped in as it is, once every program
+        // asked for has linked: a failed refresh leaves the keep as it was.
+        let kept = |r: &Renderer, kind: Kind, s: &Sources| {
+            r.kept.iter().any(|(k, p)| *k == kind && p.hash == s.hash)
+        };
         let mut linked = Vec::new();
         let mut reused = Vec::new();
         for (kind, sources) in items {
-            if let Some(live) = self.take_kept(kind, sources.hash) {
-                reused.push((kind, live));
+            if kept(self, kind, &sources) {
+                reused.push((kind, sources.hash));
                 continue;
             }
             let program = sources.link(gpu)?;
             linked.push((kind, sources, programs::Linked::now(program)));
         }
         let compile_ms = started.elapsed().as_secs_f64() * 1e3;
-        let mut count = linked.len();
         // Everything asked for linked: swap the new programs in.
         for (kind, sources) in later {
-            match self.take_kept(kind, sources.hash) {
-                Some(live) => reused.push((kind, live)),
-                None => {
-                    let program = programs::Linked::later(gpu, sources.clone());
-                    linked.push((kind, sources, program));
-                    count += 1;
-                }
+            if kept(self, kind, &sources) {
+                reused.push((kind, sources.hash));
+            } else {
+                let program = programs::Linked::later(gpu, sources.clone());
+                linked.push((kind, sources, program));
             }
         }
+        let count = linked.len();
+        // Out of the keep before the swaps below push to it (and may drop its oldest).
+        let reused: Vec<(Kind, LiveProgram)> = reused
+            .into_iter()
+            .filter_map(|(kind, hash)| Some((kind, self.take_kept(kind, hash)?)))
+            .collect();
         for (kind, sources, program) in linked {
             self.swap(kind, sources, program);
         }
