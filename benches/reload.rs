@@ -106,12 +106,17 @@ fn main() {
         let (batch, delivered) = rx
             .recv_timeout(Duration::from_secs(5))
             .expect("the watcher saw the save");
-        let outcome = live.on_batch(&batch, &off.headless.gpu, &mut off.renderer, &mut ws);
+        let outcome = live.on_batch(
+            &batch,
+            &off.headless.gpu,
+            (&mut off.builder, &mut off.renderer),
+            &mut ws,
+        );
         let compiled = Instant::now();
         assert!(
             matches!(
                 outcome.shaders,
-                Some(relief::render::Refresh::Rebuilt { .. })
+                Some(relief::build::Refresh::Rebuilt { .. })
             ),
             "{outcome:?}"
         );

@@ -6,6 +6,7 @@
 //! ([`capture`]). GL lives in [`gpu`] only.
 
 pub mod app;
+pub mod build;
 pub mod caption;
 pub mod capture;
 pub mod check;

@@ -5,8 +5,9 @@
 //! good programs and textures stay, and [`Status`] carries the messages until the next good
 //! build dismisses them.
 
+use crate::build::{Builder, Refresh};
 use crate::gpu::Gpu;
-use crate::render::{Kind, Refresh, Renderer};
+use crate::render::{Kind, Renderer};
 use crate::watch::{Batch, Timing, WatchError, Watcher};
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -34,13 +35,13 @@ pub struct Outcome {
 pub struct Live {
     paths: Watched,
     /// The programs a reload links before it goes live (the others link on first use; see
-    /// `Renderer::refresh_shaders_for`): all of them, unless the window says otherwise.
+    /// `Builder::refresh_for`): all of them, unless the window says otherwise.
     link_now: Vec<Kind>,
     pub status: Status,
 }
 
-fn compiling(renderer: &Renderer) -> Option<(String, std::time::Duration)> {
-    renderer
+fn compiling(builder: &Builder) -> Option<(String, std::time::Duration)> {
+    builder
         .building()
         .map(|(label, time)| (label.to_string(), time))
 }
@@ -197,7 +198,7 @@ impl Live {
         &mut self,
         batch: &Batch,
         gpu: &Gpu,
-        renderer: &mut Renderer,
+        (builder, renderer): (&mut Builder, &mut Renderer),
         workspace: &mut Workspace,
     ) -> Outcome {
         let scripts = batch.paths.iter().any(|p| self.paths.is_script_path(p));
@@ -205,7 +206,7 @@ impl Live {
         let textures = batch.paths.iter().any(|p| self.paths.is_texture_path(p));
         self.reload(
             gpu,
-            renderer,
+            (builder, renderer),
             workspace,
             [scripts, shaders, textures],
             false,
@@ -216,16 +217,16 @@ impl Live {
     pub fn force(
         &mut self,
         gpu: &Gpu,
-        renderer: &mut Renderer,
+        (builder, renderer): (&mut Builder, &mut Renderer),
         workspace: &mut Workspace,
     ) -> Outcome {
-        self.reload(gpu, renderer, workspace, [true; 3], true)
+        self.reload(gpu, (builder, renderer), workspace, [true; 3], true)
     }
 
     fn reload(
         &mut self,
         gpu: &Gpu,
-        renderer: &mut Renderer,
+        (builder, renderer): (&mut Builder, &mut Renderer),
         workspace: &mut Workspace,
         [scripts, shaders, textures]: [bool; 3],
         force: bool,
@@ -253,10 +254,8 @@ impl Live {
         }
         let workspace: &Workspace = workspace;
         if shaders {
-            match renderer.refresh_shaders_for(gpu, workspace, force, &self.link_now) {
-                Ok(refresh) => self.built(Ok(refresh), renderer, &mut outcome),
-                Err(e) => self.built(Err(e), renderer, &mut outcome),
-            }
+            let result = builder.refresh_for(gpu, renderer, workspace, force, &self.link_now);
+            self.built(result, builder, renderer, &mut outcome);
         }
         if textures {
             if let Some(dir) = &self.paths.texture_dir {
@@ -273,13 +272,14 @@ impl Live {
     fn built(
         &mut self,
         result: Result<Refresh, crate::render::RenderError>,
+        builder: &Builder,
         renderer: &Renderer,
         outcome: &mut Outcome,
     ) {
         if let Ok(refresh) = &result {
             outcome.shaders = Some(*refresh);
         }
-        self.status.compiling = compiling(renderer);
+        self.status.compiling = compiling(builder);
         match result {
             Ok(Refresh::Building) => {}
             Ok(refresh) => {
@@ -299,14 +299,18 @@ impl Live {
         }
     }
 
-    /// The background builds' news (see `Renderer::build_in_background`): Some when the
+    /// The background builds' news (see `Builder::build_in_background`): Some when the
     /// save building is done, live or failed, like a reload's outcome.
-    pub fn poll(&mut self, gpu: &Gpu, renderer: &mut Renderer) -> Option<Outcome> {
-        let result = renderer.poll_builds(gpu);
-        self.status.compiling = compiling(renderer);
+    pub fn poll(
+        &mut self,
+        gpu: &Gpu,
+        (builder, renderer): (&mut Builder, &mut Renderer),
+    ) -> Option<Outcome> {
+        let result = builder.poll(gpu, renderer);
+        self.status.compiling = compiling(builder);
         let result = result?;
         let mut outcome = Outcome::default();
-        self.built(result, renderer, &mut outcome);
+        self.built(result, builder, renderer, &mut outcome);
         Some(outcome)
     }
 }

@@ -7,6 +7,7 @@
 mod common;
 
 use common::*;
+use relief::gpu::{Framebuffer, PixelFormat, Target};
 use relief::render::Baking;
 use relief::scene::functions;
 
@@ -52,14 +53,22 @@ fn a_baked_program_draws_the_general_programs_pixels_in_every_state() {
         o.renderer.set_baking(Baking::Window);
         let general = color(&o, &s);
         o.renderer.set_baking(Baking::Always);
-        let before = o.renderer.baked_variants();
-        let baked = color(&o, &s);
-        // The frame drew with a variant of its own, not the general program again.
+        let before = o.builder.baked_variants();
+        let fb = Framebuffer::new(o.gpu(), 360, 240, PixelFormat::Rgba8).unwrap();
+        let target = Target::Offscreen(&fb);
+        o.builder
+            .prepare(&o.headless.gpu, &mut o.renderer, &s, &target);
+        // The frame draws with a variant of its own, not the general program again.
         assert_eq!(
-            o.renderer.baked_variants(),
+            o.builder.baked_variants(),
             before + 1,
             "{sets:?}: no variant was linked for this state"
         );
+        assert!(
+            o.renderer.baked_for(&s, &target).is_some(),
+            "{sets:?}: the frame does not draw with the variant linked for it"
+        );
+        let baked = color(&o, &s);
         let differing = general
             .pixels()
             .zip(baked.pixels())

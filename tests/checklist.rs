@@ -143,11 +143,11 @@ fn a_workspace_without_checks_says_how_to_get_them() {
 /// comes back is the one kept from before, not compiled again, and it draws what it drew.
 #[test]
 fn a_text_that_comes_back_is_not_compiled_again() {
-    use relief::render::Refresh;
+    use relief::build::Refresh;
     use std::collections::BTreeMap;
     use std::sync::Arc;
     let mut o = common::offscreen();
-    o.renderer.keep_programs(8);
+    o.builder.keep_programs(8);
     let mut ws = Workspace::open(env!("CARGO_MANIFEST_DIR")).unwrap();
     ws.load_scripts().unwrap();
     let frag = include_str!("../shaders/surface.frag");
@@ -162,8 +162,8 @@ fn a_text_that_comes_back_is_not_compiled_again() {
     let s = common::scene(300, 200, "f f", &[]);
     let before = common::color(&o, &s);
     let linked = |o: &mut relief::capture::Offscreen, loader: &Workspace| match o
-        .renderer
-        .refresh_shaders(&o.headless.gpu, loader, false)
+        .builder
+        .refresh(&o.headless.gpu, &mut o.renderer, loader, false)
         .unwrap()
     {
         Refresh::Rebuilt { linked, .. } => linked,

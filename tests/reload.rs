@@ -84,8 +84,12 @@ impl Harness {
             match self.rx.recv_timeout(left) {
                 Ok(batch) => {
                     let gpu = &self.o.headless.gpu;
-                    self.live
-                        .on_batch(&batch, gpu, &mut self.o.renderer, &mut self.ws);
+                    self.live.on_batch(
+                        &batch,
+                        gpu,
+                        (&mut self.o.builder, &mut self.o.renderer),
+                        &mut self.ws,
+                    );
                     // As the window does after a reload (app/reload.rs).
                     assert!(self.live.follow(&mut self.watcher).is_empty());
                     self.batches += 1;

@@ -282,8 +282,8 @@ fn adaptive_and_deviation_patches_leave_no_crack_at_the_seams() {
         from: "float right = tcsEdge[2];",
         to: "float right = tcsEdge[2] + 1.0;",
     };
-    o.renderer
-        .refresh_shaders(&o.headless.gpu, &mutated, false)
+    o.builder
+        .refresh(&o.headless.gpu, &mut o.renderer, &mutated, false)
         .expect("the control's shaders build");
     let broken: usize = VIEWS
         .iter()

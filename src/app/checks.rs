@@ -51,7 +51,7 @@ impl App {
     pub(super) fn checks_after_reload(&mut self, outcome: &Outcome) {
         let changed = outcome
             .shaders
-            .is_some_and(|r| matches!(r, crate::render::Refresh::Rebuilt { .. }))
+            .is_some_and(|r| matches!(r, crate::build::Refresh::Rebuilt { .. }))
             || outcome.surfaces.is_some()
             || outcome.textures_changed;
         let broken = self.broken();

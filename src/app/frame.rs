@@ -127,7 +127,7 @@ impl App {
         self.pace.presented(swap.elapsed());
         self.timing.presented(Instant::now(), cpu);
         if let Some(canvas) = self.session.canvas_mut() {
-            canvas.renderer.prime_builds();
+            canvas.builder.prime(&canvas.renderer);
         }
         log::trace!("frame presented");
         let timeline = self.session.playing() && self.session.running();

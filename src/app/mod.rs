@@ -220,14 +220,6 @@ impl App {
                 }
                 Err(e) => return Err(e.to_string()),
             };
-        // Saves compile on a context of their own, unless asked not to (the hitch bench's
-        // baseline); the window keeps drawing meanwhile (app/reload.rs).
-        if std::env::var_os("RELIEF_BUILD").is_none_or(|v| v != "inline") {
-            let proxy = self.proxy.clone();
-            r.build_in_background(gl.sharer(), move || {
-                let _ = proxy.send_event(UserEvent::Built);
-            });
-        }
         for e in r.set_textures(&gl.gpu, &self.textures) {
             eprintln!("relief: {e} (skipped)");
         }
@@ -245,8 +237,16 @@ impl App {
         }
         self.live = Some(live);
         let textures = std::mem::take(&mut self.textures);
-        self.session
-            .attach(Canvas::new(&gl.gpu, r, textures, &self.workspace));
+        let mut canvas = Canvas::new(&gl.gpu, r, textures, &self.workspace);
+        // Saves compile on a context of their own, unless asked not to (the hitch bench's
+        // baseline); the window keeps drawing meanwhile (app/reload.rs).
+        if std::env::var_os("RELIEF_BUILD").is_none_or(|v| v != "inline") {
+            let proxy = self.proxy.clone();
+            canvas.builder.build_in_background(gl.sharer(), move || {
+                let _ = proxy.send_event(UserEvent::Built);
+            });
+        }
+        self.session.attach(canvas);
         match Overlay::new(&gl.gpu, gl.window()) {
             Ok(o) => self.overlay = Some(o),
             Err(e) => eprintln!("relief: {e} (running without the overlay)"),
@@ -334,7 +334,7 @@ impl ApplicationHandler<UserEvent> for App {
 
     /// The loop wakes when the animation's next frame is due (app/pace.rs), and every 100 ms
     /// while a save builds: the HUD's compile time moves on, and a worker stuck in a
-    /// superseded compile is replaced (render/builds.rs).
+    /// superseded compile is replaced (build/background.rs).
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
         if self.pace.take_due(now) {
@@ -354,7 +354,7 @@ impl ApplicationHandler<UserEvent> for App {
         self.checklist = None;
         // An idle build worker is joined; one stuck in a compile is left to the process's end.
         if let Some(c) = self.session.canvas_mut() {
-            c.renderer.end_builds(std::time::Duration::from_millis(300));
+            c.builder.end(std::time::Duration::from_millis(300));
         }
         if self.recording.is_some() {
             self.toggle_recording();

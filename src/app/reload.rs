@@ -56,7 +56,10 @@ impl App {
         let (Some(live), Some(canvas)) = (&mut self.live, self.session.canvas_mut()) else {
             return;
         };
-        let outcome = live.poll(&canvas.gpu.clone(), &mut canvas.renderer);
+        let outcome = live.poll(
+            &canvas.gpu.clone(),
+            (&mut canvas.builder, &mut canvas.renderer),
+        );
         if let Some(outcome) = outcome {
             self.after_reload(outcome);
         }
@@ -96,7 +99,7 @@ impl App {
             }
             self.reported = errors;
         }
-        if let Some(crate::render::Refresh::Rebuilt { compile_ms, .. }) = outcome.shaders {
+        if let Some(crate::build::Refresh::Rebuilt { compile_ms, .. }) = outcome.shaders {
             eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
             // An include from a folder not watched yet: saves there reload from now on.
             if let Some(watcher) = &mut self.watcher {
@@ -118,7 +121,7 @@ impl App {
         // compile line: a frame now would only take the cores from the compile.
         let started_building = outcome
             == Outcome {
-                shaders: Some(crate::render::Refresh::Building),
+                shaders: Some(crate::build::Refresh::Building),
                 ..Outcome::default()
             };
         if !started_building || self.hud_shown() {

@@ -6,6 +6,7 @@ pub mod golden;
 pub mod host;
 pub mod record;
 
+use crate::build::Builder;
 use crate::caption::CaptionPainter;
 use crate::gpu::headless::Headless;
 use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
@@ -139,6 +140,8 @@ pub enum OffscreenError {
 /// A headless context with a renderer: what `shot`, `record` and the tests draw with.
 pub struct Offscreen {
     pub renderer: Renderer,
+    /// What rebuilds the renderer's programs when its shaders change (`build`).
+    pub builder: Builder,
     pub headless: Headless,
 }
 
@@ -169,7 +172,12 @@ impl Offscreen {
         log::debug!("+ programs at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let errors = renderer.set_textures(&headless.gpu, textures);
         log::debug!("+ textures at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-        Ok((Offscreen { renderer, headless }, errors))
+        let offscreen = Offscreen {
+            renderer,
+            builder: Builder::default(),
+            headless,
+        };
+        Ok((offscreen, errors))
     }
 
     /// A default scene of `width`×`height` that knows this renderer's textures.

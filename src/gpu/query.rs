@@ -8,6 +8,7 @@
 
 use super::{Context, Gpu};
 use glow::HasContext;
+use std::cell::RefCell;
 use std::rc::Rc;
 
 /// A pass of a frame, as timed.
@@ -42,7 +43,13 @@ struct Slot {
     pending: bool,
 }
 
+/// The ring, used through `&self` like the GL objects it holds: a frame is drawn through
+/// `&Renderer`, which stamps its passes as it goes.
 pub struct FrameQueries {
+    ring: RefCell<Ring>,
+}
+
+struct Ring {
     gl: Rc<Context>,
     slots: Vec<Slot>,
     /// The slot the open frame records into (None: no frame open, or this one is untimed).
@@ -58,23 +65,50 @@ const DEPTH: usize = 4;
 impl FrameQueries {
     pub fn new(gpu: &Gpu) -> FrameQueries {
         FrameQueries {
-            gl: gpu.gl.clone(),
-            slots: (0..DEPTH).map(|_| Slot::default()).collect(),
-            open: None,
-            frame_open: false,
-            next: 0,
-            latest: None,
+            ring: RefCell::new(Ring {
+                gl: gpu.gl.clone(),
+                slots: (0..DEPTH).map(|_| Slot::default()).collect(),
+                open: None,
+                frame_open: false,
+                next: 0,
+                latest: None,
+            }),
         }
     }
 
     /// The newest frame whose results have come back.
     pub fn latest(&self) -> Option<FrameStats> {
-        self.latest
+        self.ring.borrow().latest
     }
 
     /// Closes the open frame (if any) and starts the next: collects what has come back, then
     /// takes a free slot and stamps the frame's start.
-    pub fn begin_frame(&mut self) {
+    pub fn begin_frame(&self) {
+        self.ring.borrow_mut().begin_frame();
+    }
+
+    /// Stamps the end of `pass` (None: the frame's start).
+    pub fn stamp(&self, ended: Option<Pass>) {
+        self.ring.borrow_mut().stamp(ended);
+    }
+
+    /// Counts the primitives of the draws until [`FrameQueries::end_primitives`].
+    pub fn begin_primitives(&self) {
+        self.ring.borrow_mut().begin_primitives();
+    }
+
+    pub fn end_primitives(&self) {
+        self.ring.borrow_mut().end_primitives();
+    }
+
+    /// Closes the open frame and waits for its results (for one-off frames).
+    pub fn wait(&self) -> Option<FrameStats> {
+        self.ring.borrow_mut().wait()
+    }
+}
+
+impl Ring {
+    fn begin_frame(&mut self) {
         self.end_frame();
         self.collect(false);
         let free = (0..DEPTH)
@@ -92,8 +126,7 @@ impl FrameQueries {
         }
     }
 
-    /// Stamps the end of `pass` (None: the frame's start).
-    pub fn stamp(&mut self, ended: Option<Pass>) {
+    fn stamp(&mut self, ended: Option<Pass>) {
         let Some(i) = self.open else { return };
         let gl = &self.gl;
         let slot = &mut self.slots[i];
@@ -124,8 +157,7 @@ impl FrameQueries {
         slot.used += 1;
     }
 
-    /// Counts the primitives of the draws until [`FrameQueries::end_primitives`].
-    pub fn begin_primitives(&mut self) {
+    fn begin_primitives(&mut self) {
         let Some(i) = self.open else { return };
         let gl = &self.gl;
         let slot = &mut self.slots[i];
@@ -141,7 +173,7 @@ impl FrameQueries {
         slot.prims_used += 1;
     }
 
-    pub fn end_primitives(&mut self) {
+    fn end_primitives(&mut self) {
         let Some(i) = self.open else { return };
         if self.slots[i].prims_used > 0 {
             // SAFETY: ends the query begun by begin_primitives.
@@ -160,8 +192,7 @@ impl FrameQueries {
         self.open = None;
     }
 
-    /// Closes the open frame and waits for its results (for one-off frames).
-    pub fn wait(&mut self) -> Option<FrameStats> {
+    fn wait(&mut self) -> Option<FrameStats> {
         let waited = self.open;
         self.end_frame();
         self.collect(true);
@@ -228,7 +259,7 @@ fn ms(nanoseconds: u64) -> f64 {
     nanoseconds as f64 / 1e6
 }
 
-impl Drop for FrameQueries {
+impl Drop for Ring {
     fn drop(&mut self) {
         for slot in &self.slots {
             for &q in slot.stamps.iter().chain(&slot.prims) {

@@ -1,14 +1,14 @@
 //! The one renderer: draws a [`Scene`] into any [`Target`] (window or off-screen), in colour
 //! or as numeric outputs. The window, `relief shot` and the tests all call [`Renderer::draw`].
+//! It draws with the programs it is given: `build` makes them (here and now or on a worker)
+//! and installs them ([`Renderer::install`], [`Renderer::set_baked`]).
 
-mod builds;
 mod deco;
-mod fixed;
 pub mod geometry;
 pub mod programs;
-mod refresh;
 mod surface;
 mod texture_cycle;
+mod warm;
 
 use crate::gpu::query::{FrameQueries, FrameStats, Pass};
 use crate::gpu::texture::Texture;
@@ -17,14 +17,14 @@ use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo, View};
 use crate::shader_pp::{Loader, PpError};
 
-use fixed::FixedPrograms;
 pub use programs::{
-    BakedFlags, Kind, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
+    BakedFlags, Kind, Linked, LiveProgram, Sources, DECO_STAGES, DECO_WIDE_STAGES, SURFACE_STAGES,
 };
-use std::cell::RefCell;
+use std::cell::OnceCell;
 use std::rc::Rc;
 use std::time::Instant;
 use texture_cycle::LiveTexture;
+pub use warm::warm_up;
 
 /// What a frame writes into its target.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -61,19 +61,6 @@ pub enum RenderError {
     Texture(String),
 }
 
-/// What a shader refresh did.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Refresh {
-    /// The assembled sources are the ones already live: nothing was compiled.
-    Unchanged,
-    /// New programs are live: `linked` of them new (linked in `compile_ms`, or to be linked
-    /// on first use), the others kept from before ([`Renderer::keep_programs`]).
-    Rebuilt { compile_ms: f64, linked: usize },
-    /// The changed programs are building in the background
-    /// ([`Renderer::build_in_background`]); [`Renderer::poll_builds`] says when they are live.
-    Building,
-}
-
 pub struct Renderer {
     /// Indexed by [`Kind`]: colour surface, numeric-output surface, decorations.
     programs: Vec<LiveProgram>,
@@ -88,33 +75,23 @@ pub struct Renderer {
     /// Bound to the texture units a frame does not sample (see [`Texture::placeholder`]).
     placeholder: Texture,
     /// GPU counters per frame, once [`Renderer::enable_stats`] asked for them.
-    queries: RefCell<Option<FrameQueries>>,
-    /// Colour surface programs with the scene's state built in, and when frames use them.
-    fixed: RefCell<FixedPrograms>,
+    queries: OnceCell<FrameQueries>,
+    /// The colour surface program with a scene's state built in, for the frames of that
+    /// state ([`Renderer::set_baked`]), and which targets draw with it.
+    baked: Option<(BakedFlags, Rc<Program>)>,
     baking: Baking,
-    /// The window's background builds, once [`Renderer::build_in_background`] asked.
-    builds: RefCell<Option<builds::Builds>>,
-    /// The save building in the background.
-    pending: Option<refresh::Pending>,
-    /// Programs swapped out by a refresh here and now, the newest last, kept for their
-    /// sources' return ([`Renderer::keep_programs`]): a grading run goes back and forth
-    /// between the texts of its requirements (`lab::graded`).
-    kept: Vec<(Kind, LiveProgram)>,
-    /// How many it keeps: none unless asked (a window keeps only its live programs).
-    keep: usize,
 }
 
 /// Which colour frames draw with a surface program that has the scene's state built in
 /// ([`BakedFlags`]): the same pixels as the general program, sooner.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Baking {
-    /// Window frames, once a state has held for a few frames (built in the background when
-    /// the window builds there); off-screen frames (shot, record, test) use the general
-    /// program, which needs no second compile.
+    /// Window frames (`build` bakes a state once it has held for a few frames); off-screen
+    /// frames (shot, record, test) use the general program, which needs no second compile.
     #[default]
     Window,
-    /// Every colour frame, its variant linked on the first frame that needs it: what
-    /// tests/baked.rs compares with the general program, pixel for pixel.
+    /// Every colour frame, off-screen too: what tests/baked.rs compares with the general
+    /// program, pixel for pixel.
     Always,
 }
 
@@ -166,13 +143,9 @@ impl Renderer {
             ray: mesh(Primitive::Lines, &geometry::unit_ray(), &[3, 3], None)?,
             textures: Vec::new(),
             placeholder: Texture::placeholder(gpu).map_err(RenderError::Texture)?,
-            queries: RefCell::new(None),
-            fixed: RefCell::default(),
+            queries: OnceCell::new(),
+            baked: None,
             baking: Baking::default(),
-            builds: RefCell::new(None),
-            pending: None,
-            kept: Vec::new(),
-            keep: 0,
         })
     }
 
@@ -194,29 +167,76 @@ impl Renderer {
         self.programs[kind as usize].hash
     }
 
+    /// The live program of `kind`: what frames draw with, and its sources.
+    pub fn live(&self, kind: Kind) -> &LiveProgram {
+        &self.programs[kind as usize]
+    }
+
+    /// `live` becomes the program of `kind` that frames draw with; the one it replaces comes
+    /// back. A new colour surface program drops the baked variant of the old one.
+    pub fn install(&mut self, kind: Kind, live: LiveProgram) -> LiveProgram {
+        if kind == Kind::Surface {
+            self.baked = None;
+        }
+        std::mem::replace(&mut self.programs[kind as usize], live)
+    }
+
+    /// The baked variant that the colour frames of its state draw with (see [`Baking`]);
+    /// a frame of another state draws with the general program.
+    pub fn set_baked(&mut self, baked: Option<(BakedFlags, Rc<Program>)>) {
+        self.baked = baked;
+    }
+
+    /// The state of `scene` that a baked variant would have built in.
+    pub fn baked_flags(&self, scene: &Scene) -> BakedFlags {
+        BakedFlags {
+            show_normals: scene.show_normals,
+            color_map: self.texture(scene.color_texture).is_some(),
+            local_viewer: scene.local_viewer,
+            function: scene.active_function(),
+            displace: scene.displace,
+            displace_map: self.texture(scene.displace_texture).is_some(),
+            tess_mode: scene.tess_mode as u32,
+        }
+    }
+
+    /// Whether a colour frame into `target` draws with the baked variant of its state, when
+    /// there is one ([`Baking`]).
+    pub fn bakes(&self, target: &Target) -> bool {
+        match self.baking {
+            Baking::Window => matches!(target, Target::Window { .. }),
+            Baking::Always => true,
+        }
+    }
+
+    /// Whether every colour frame bakes ([`Baking::Always`]): a variant is linked on the
+    /// first frame of its state.
+    pub fn bakes_everything(&self) -> bool {
+        self.baking == Baking::Always
+    }
+
+    /// The baked variant a colour frame of `scene` into `target` draws with, if any. The heat
+    /// view has a program of its own, with no baked variants.
+    pub fn baked_for(&self, scene: &Scene, target: &Target) -> Option<&Program> {
+        let (flags, program) = self.baked.as_ref()?;
+        let drawn = scene.view == View::Shaded && self.bakes(target);
+        (drawn && *flags == self.baked_flags(scene)).then_some(program.as_ref())
+    }
+
     /// From now on, every frame counts its primitives and times its passes on the GPU
     /// (non-blocking timer queries, read a frame or two late).
     pub fn enable_stats(&self, gpu: &Gpu) {
-        let mut q = self.queries.borrow_mut();
-        if q.is_none() {
-            *q = Some(FrameQueries::new(gpu));
-        }
+        self.queries.get_or_init(|| FrameQueries::new(gpu));
     }
 
     /// The newest frame whose counters have come back (None before any, or when disabled).
     pub fn stats(&self) -> Option<FrameStats> {
-        self.queries
-            .borrow()
-            .as_ref()
-            .and_then(FrameQueries::latest)
+        self.queries.get().and_then(FrameQueries::latest)
     }
 
     /// Waits for the counters of the last frame drawn (for one-off frames such as a shot).
     pub fn wait_stats(&self) -> Option<FrameStats> {
-        self.queries
-            .borrow_mut()
-            .as_mut()
-            .and_then(FrameQueries::wait)
+        self.queries.get().and_then(FrameQueries::wait)
     }
 
     /// Marks the end of a pass drawn by someone else after [`Renderer::draw`] in the same
@@ -226,14 +246,14 @@ impl Renderer {
     }
 
     fn stamp(&self, pass: Option<Pass>) {
-        if let Some(q) = self.queries.borrow_mut().as_mut() {
+        if let Some(q) = self.queries.get() {
             q.stamp(pass);
         }
     }
 
     /// Draws one frame of `scene` into `target`.
     pub fn draw(&self, gpu: &Gpu, scene: &Scene, target: &Target, output: Output) {
-        if let Some(q) = self.queries.borrow_mut().as_mut() {
+        if let Some(q) = self.queries.get() {
             q.begin_frame();
         }
         let (w, h) = target.size();
@@ -245,17 +265,8 @@ impl Renderer {
         });
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
-        // The heat view has a program of its own: no shaded variant is held or built for it.
-        let baked = match self.baking {
-            Baking::Window => matches!(target, Target::Window { .. }),
-            Baking::Always => true,
-        };
-        let fixed = match (output, scene.view) {
-            (Output::Color, View::Shaded) if baked => self.fixed_program(gpu, scene),
-            (Output::Color, View::Heat) if baked => {
-                self.fixed.borrow_mut().not_drawn();
-                None
-            }
+        let baked = match output {
+            Output::Color => self.baked_for(scene, target),
             _ => None,
         };
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
@@ -282,7 +293,7 @@ impl Renderer {
             // in logical pixels: a HiDPI target shows the scale-1 picture, sharper.
             let (lw, lh) = scene.logical_size(w, h);
             let proj = camera::projection(lw, lh, eye);
-            if let Some(q) = self.queries.borrow_mut().as_mut() {
+            if let Some(q) = self.queries.get() {
                 q.begin_primitives();
             }
             let frame = surface::EyeFrame {
@@ -291,8 +302,8 @@ impl Renderer {
                 viewport,
                 target: (w, h),
             };
-            self.draw_surface(gpu, scene, &frame, output, fixed.as_deref());
-            if let Some(q) = self.queries.borrow_mut().as_mut() {
+            self.draw_surface(gpu, scene, &frame, output, baked);
+            if let Some(q) = self.queries.get() {
                 q.end_primitives();
                 q.stamp(Some(Pass::Surface));
             }
@@ -318,30 +329,5 @@ impl Renderer {
     /// Which colour frames draw with the scene's state built in (the default: [`Baking::Window`]).
     pub fn set_baking(&mut self, baking: Baking) {
         self.baking = baking;
-    }
-
-    /// How many variants with a scene's state built in are linked and ready to draw.
-    pub fn baked_variants(&self) -> usize {
-        self.fixed.borrow().linked()
-    }
-
-    /// The colour surface program with this scene's flags built in, once they have held
-    /// (see [`FixedPrograms`]), or at once with [`Baking::Always`].
-    fn fixed_program(&self, gpu: &Gpu, scene: &Scene) -> Option<Rc<Program>> {
-        let key = BakedFlags {
-            show_normals: scene.show_normals,
-            color_map: self.texture(scene.color_texture).is_some(),
-            local_viewer: scene.local_viewer,
-            function: scene.active_function(),
-            displace: scene.displace,
-            displace_map: self.texture(scene.displace_texture).is_some(),
-            tess_mode: scene.tess_mode as u32,
-        };
-        let general = &self.programs[Kind::Surface as usize].sources;
-        let mut builds = self.builds.borrow_mut();
-        let now = self.baking == Baking::Always;
-        self.fixed
-            .borrow_mut()
-            .get(gpu, key, general, builds.as_mut(), now)
     }
 }

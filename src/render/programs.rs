@@ -86,15 +86,16 @@ impl Kind {
     }
 }
 
-/// Scene state a colour surface program can have built in as constants (`RELIEF_FIXED 1`)
-/// instead of reading uniforms: the fragment stage's flags, and what the evaluation and
+/// Scene state a baked variant of the colour surface program has built in as constants
+/// instead of reading uniforms (the define `RELIEF_FIXED 1`, a name that the shaders of every
+/// workspace already made test, and their given code with it, docs/instructors.md): the fragment stage's flags, and what the evaluation and
 /// control stages evaluate (which function, or a texture, displaces the square, and the
 /// tessellation mode); the lights' and material's colours, constants of relief, come with
 /// them (see `lines`). llvmpipe runs both sides of a branch on a uniform, so the general
 /// program evaluates every function of the f cycle at each of a vertex's five samples, and
 /// lights every pixel both ways; a program without the branches the frame does not take is
 /// cheaper and draws the same pixels (docs/performance.md, tests/baked.rs). The window uses
-/// one once a state has held (`super::fixed`).
+/// one once a state has held (`build`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct BakedFlags {
     pub show_normals: bool,
@@ -114,9 +115,9 @@ pub struct BakedFlags {
 
 impl BakedFlags {
     /// The define lines; every program has all of them (`RELIEF_FIXED 0` for the general
-    /// one), so that a fixed variant has the same line numbers.
-    fn lines(fixed: Option<BakedFlags>) -> Vec<(String, String)> {
-        let f = fixed.unwrap_or(BakedFlags {
+    /// one), so that a baked variant has the same line numbers.
+    fn lines(baked: Option<BakedFlags>) -> Vec<(String, String)> {
+        let f = baked.unwrap_or(BakedFlags {
             show_normals: false,
             color_map: false,
             local_viewer: false,
@@ -127,7 +128,7 @@ impl BakedFlags {
         });
         let bit = |b: bool| if b { "1" } else { "0" }.to_string();
         let mut lines = vec![
-            ("RELIEF_FIXED".to_string(), bit(fixed.is_some())),
+            ("RELIEF_FIXED".to_string(), bit(baked.is_some())),
             ("RELIEF_SHOW_NORMALS".to_string(), bit(f.show_normals)),
             ("RELIEF_COLOR_MAP".to_string(), bit(f.color_map)),
             ("RELIEF_LOCAL_VIEWER".to_string(), bit(f.local_viewer)),
@@ -154,14 +155,14 @@ impl BakedFlags {
     /// `sources` (the general colour surface program's) with these flags built in.
     pub fn apply(self, sources: &Sources) -> Sources {
         let general = BakedFlags::lines(None);
-        let fixed = BakedFlags::lines(Some(self));
+        let baked = BakedFlags::lines(Some(self));
         let mut hasher = std::collections::hash_map::DefaultHasher::new();
         let stages = sources
             .stages
             .iter()
             .map(|(stage, assembled, file)| {
                 let mut text = assembled.source.clone();
-                for ((name, from), (_, to)) in general.iter().zip(&fixed) {
+                for ((name, from), (_, to)) in general.iter().zip(&baked) {
                     text = text.replacen(
                         &format!("#define {name} {from}\n"),
                         &format!("#define {name} {to}\n"),
@@ -291,7 +292,7 @@ pub struct LiveProgram {
     pub program: Linked,
     pub hash: u64,
     pub files: Vec<String>,
-    /// What it was linked from (fixed variants are made from it).
+    /// What it was linked from (baked variants are made from it).
     pub sources: Arc<Sources>,
 }
 
@@ -323,11 +324,11 @@ mod tests {
     use super::{BakedFlags, Kind, Sources};
 
     #[test]
-    fn a_fixed_variant_changes_only_its_define_lines() {
+    fn a_baked_variant_changes_only_its_define_lines() {
         let mut ws = crate::workspace::Workspace::open(env!("CARGO_MANIFEST_DIR")).unwrap();
         ws.load_scripts().unwrap();
         let general = Sources::assemble(&ws, Kind::Surface).unwrap();
-        let fixed = BakedFlags {
+        let baked = BakedFlags {
             show_normals: true,
             color_map: false,
             local_viewer: true,
@@ -337,8 +338,8 @@ mod tests {
             tess_mode: 2,
         }
         .apply(&general);
-        assert_ne!(fixed.hash, general.hash);
-        for ((_, g, _), (_, f, _)) in general.stages.iter().zip(&fixed.stages) {
+        assert_ne!(baked.hash, general.hash);
+        for ((_, g, _), (_, f, _)) in general.stages.iter().zip(&baked.stages) {
             let (g, f): (Vec<&str>, Vec<&str>) =
                 (g.source.lines().collect(), f.source.lines().collect());
             // Same line numbers, so diagnostics map the same way.

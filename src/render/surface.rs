@@ -31,7 +31,7 @@ impl Renderer {
         scene: &Scene,
         eye: &EyeFrame,
         output: Output,
-        fixed: Option<&Program>,
+        baked: Option<&Program>,
     ) {
         let heat = output == Output::Color && scene.view == View::Heat;
         let kind = match output {
@@ -40,7 +40,7 @@ impl Renderer {
             _ => Kind::SurfaceAov,
         };
         // A program whose link failed (logged once) draws nothing.
-        let Some(p) = fixed.or_else(|| self.programs[kind as usize].program.get().ok()) else {
+        let Some(p) = baked.or_else(|| self.programs[kind as usize].program.get().ok()) else {
             return;
         };
         let inputs = SurfaceInputs {

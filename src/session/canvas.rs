@@ -5,6 +5,7 @@
 //! over it at the scene's scale, so the window, F12, `shot`, `record` and `test` see the same
 //! pixels (ARCHITECTURE.md, "One session").
 
+use crate::build::Builder;
 use crate::caption::CaptionPainter;
 use crate::capture::difference::difference;
 use crate::capture::host::RenderHost;
@@ -22,6 +23,8 @@ use image::RgbaImage;
 pub struct Canvas {
     pub gpu: Gpu,
     pub renderer: Renderer,
+    /// What makes and installs the renderer's programs (reloads, baked variants).
+    pub builder: Builder,
     /// The decoded textures, in the renderer's order (texture displacement on the CPU).
     pub textures: Vec<TextureImage>,
     views: Views,
@@ -34,8 +37,9 @@ pub(super) struct Views {
     captions: Option<CaptionPainter>,
     /// The workspace whose generated surfaces (scripts) the reference draws too.
     workspace: Workspace,
-    /// The built-in reference solution: the embedded shaders, with the same textures.
-    reference: Option<Renderer>,
+    /// The built-in reference solution: the embedded shaders, with the same textures, and
+    /// its baked variants.
+    reference: Option<(Renderer, Builder)>,
 }
 
 impl Views {
@@ -48,16 +52,20 @@ impl Views {
     }
 
     /// The reference renderer, made now if need be.
-    fn reference(&mut self, gpu: &Gpu, textures: &[TextureImage]) -> Result<&Renderer, String> {
+    fn reference(
+        &mut self,
+        gpu: &Gpu,
+        textures: &[TextureImage],
+    ) -> Result<&mut (Renderer, Builder), String> {
         if self.reference.is_none() {
             let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
                 .map_err(|e| format!("the reference view: {e}"))?;
             for e in r.set_textures(gpu, textures) {
                 log::warn!("the reference view: {e} (skipped)");
             }
-            self.reference = Some(r);
+            self.reference = Some((r, Builder::default()));
         }
-        self.reference.as_ref().ok_or_else(|| "no reference".into())
+        self.reference.as_mut().ok_or_else(|| "no reference".into())
     }
 
     /// Makes the caption painter now if a frame with `captions` or a legend needs it; true
@@ -90,6 +98,7 @@ impl Canvas {
         Canvas {
             gpu: gpu.clone(),
             renderer,
+            builder: Builder::default(),
             textures,
             views: Views::new(workspace),
         }
@@ -127,9 +136,14 @@ impl Canvas {
         refused: Vec<String>,
         workspace: &Workspace,
     ) -> (Canvas, Vec<String>) {
-        let Offscreen { renderer, headless } = offscreen;
+        let Offscreen {
+            renderer,
+            builder,
+            headless,
+        } = offscreen;
         // The context lives as long as the Gpu (and every GL object made with it).
-        let canvas = Canvas::new(&headless.gpu, renderer, textures, workspace);
+        let mut canvas = Canvas::new(&headless.gpu, renderer, textures, workspace);
+        canvas.builder = builder;
         (canvas, refused)
     }
 
@@ -147,6 +161,11 @@ impl Canvas {
         captions: &[&str],
         target: &Target,
     ) -> Result<(), String> {
+        // The frame's baked variant, if it draws with one (the reference's is made in `draw`).
+        if scene.compare == Compare::Yours {
+            self.builder
+                .prepare(&self.gpu, &mut self.renderer, scene, target);
+        }
         let (gpu, renderer, textures, views) = self.parts();
         draw(gpu, renderer, textures, views, scene, captions, target)
     }
@@ -197,13 +216,14 @@ pub(super) fn draw(
             None
         }
         Compare::Reference => {
-            let reference = views.reference(gpu, textures)?;
+            let (reference, builder) = views.reference(gpu, textures)?;
+            builder.prepare(gpu, reference, scene, target);
             reference.draw(gpu, scene, target, Output::Color);
             None
         }
         Compare::Difference => {
             let yours = color(render_frame(gpu, renderer, scene, Output::Color))?;
-            let reference = views.reference(gpu, textures)?;
+            let (reference, _) = views.reference(gpu, textures)?;
             let theirs = color(render_frame(gpu, reference, scene, Output::Color))?;
             let (heat, differs) = difference(&yours, &theirs);
             blit_image(gpu, &heat, target).map_err(|e| e.to_string())?;

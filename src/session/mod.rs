@@ -165,8 +165,10 @@ impl Session {
             return Outcome::default();
         };
         let outcome = match batch {
-            Some(batch) => live.on_batch(batch, &c.gpu, &mut c.renderer, workspace),
-            None => live.force(&c.gpu, &mut c.renderer, workspace),
+            Some(batch) => {
+                live.on_batch(batch, &c.gpu, (&mut c.builder, &mut c.renderer), workspace)
+            }
+            None => live.force(&c.gpu, (&mut c.builder, &mut c.renderer), workspace),
         };
         if outcome.textures_changed || outcome.surfaces.is_some() {
             c.reload_reference(workspace);

@@ -342,8 +342,8 @@ impl Runner {
     fn compile(&mut self, workspace: &Workspace) -> Result<(), String> {
         match &mut self.canvas {
             Some(c) => {
-                c.renderer
-                    .refresh_shaders_for(&c.gpu, workspace, false, &LINKED_NOW)
+                c.builder
+                    .refresh_for(&c.gpu, &mut c.renderer, workspace, false, &LINKED_NOW)
                     .map_err(|e| e.to_string())?;
             }
             None => {
@@ -359,7 +359,7 @@ impl Runner {
                 for e in refused {
                     eprintln!("relief: {e} (skipped)");
                 }
-                c.renderer.keep_programs(KEPT);
+                c.builder.keep_programs(KEPT);
                 self.canvas = Some(c);
             }
         }

@@ -94,9 +94,12 @@ impl Harness {
             let received = Instant::now();
             self.debounce.push(received - batch.first_event);
             let gpu = &self.o.headless.gpu;
-            let outcome = self
-                .live
-                .on_batch(&batch, gpu, &mut self.o.renderer, &mut self.ws);
+            let outcome = self.live.on_batch(
+                &batch,
+                gpu,
+                (&mut self.o.builder, &mut self.o.renderer),
+                &mut self.ws,
+            );
             self.handle.push(received.elapsed());
             if done(&outcome, &self.live) {
                 return batches;

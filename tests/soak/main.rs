@@ -32,11 +32,12 @@ mod saves;
 
 use harness::*;
 use memory::*;
+use relief::build::Refresh;
 use relief::capture::Offscreen;
 use relief::gpu::{program, texture};
 use relief::live::{Live, Outcome};
 use relief::paths::shown;
-use relief::render::{Kind, Refresh, Sources};
+use relief::render::{Kind, Sources};
 use relief::scene::Scene;
 use relief::watch::{Batch, Timing, Watcher};
 use relief::workspace::Workspace;

@@ -6,15 +6,9 @@
 //! what is left of it and its results are dropped. A worker stuck in a compile that a newer
 //! save superseded is abandoned, and a new one takes the newer save.
 
-use super::programs::{BakedFlags, Kind, Sources};
-use super::surface::{self, EyeFrame, SurfaceInputs};
-use super::{geometry, Output, RenderError};
-use crate::gpu::framebuffer::{Framebuffer, PixelFormat};
 use crate::gpu::share::{SharedContext, SharedProgram, Worker};
-use crate::gpu::texture::Texture;
-use crate::gpu::{Gpu, GpuError, Mesh, Primitive, Program, Target};
-use crate::scene::camera::{self, Eye};
-use crate::scene::{Command, Scene};
+use crate::gpu::{Gpu, GpuError, Program};
+use crate::render::{warm_up, BakedFlags, Kind, Output, RenderError, Sources};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc;
 use std::sync::Arc;
@@ -26,8 +20,8 @@ const ABANDON_AFTER: Duration = Duration::from_millis(300);
 /// memory its compile takes, so beyond this a newer save waits for one of them to end.
 const MAX_ABANDONED: usize = 2;
 
-/// What a background build makes: one of the renderer's programs, or a fixed-flags variant
-/// of the colour surface program.
+/// What a background build makes: one of the renderer's programs, or a baked variant of the
+/// colour surface program.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Slot {
     Kind(Kind),
@@ -41,7 +35,7 @@ pub(super) struct Built {
     pub program: Result<Program, RenderError>,
     /// Compile, link and warm-up, on the worker.
     pub ms: f64,
-    /// One of the newest save's programs (not a fixed-flags variant asked on its own).
+    /// One of the newest save's programs (not a baked variant asked on its own).
     pub for_save: bool,
 }
 
@@ -64,7 +58,7 @@ struct Request {
     moved: Arc<AtomicBool>,
 }
 
-pub(super) struct Builds {
+pub(super) struct Background {
     share: Box<dyn Fn() -> Result<SharedContext, GpuError>>,
     wake: Arc<dyn Fn() + Send + Sync>,
     worker: Option<Worker>,
@@ -78,15 +72,15 @@ pub(super) struct Builds {
     primed: bool,
 }
 
-impl Builds {
+impl Background {
     /// Builds on workers with contexts from `share`; `wake` is called from the worker when
     /// a program is ready (the window then polls).
     pub(super) fn new(
         share: Box<dyn Fn() -> Result<SharedContext, GpuError>>,
         wake: Arc<dyn Fn() + Send + Sync>,
-    ) -> Builds {
+    ) -> Background {
         let (sent, done) = mpsc::channel();
-        Builds {
+        Background {
             share,
             wake,
             worker: None,
@@ -111,7 +105,7 @@ impl Builds {
         self.worker()?.run(Box::new(move |gpu: &Gpu| {
             let started = Instant::now();
             if let Ok(program) = sources.link(gpu) {
-                warm_up(gpu, &program, Slot::Kind(Kind::Surface));
+                warm(gpu, &program, Slot::Kind(Kind::Surface));
             }
             log::debug!(
                 "build context primed in {:.1} ms",
@@ -122,7 +116,7 @@ impl Builds {
     }
 
     /// Builds `items` (in this order) for a new save, superseding any save still building.
-    /// A fixed-flags variant among them that fails to link does not end the save.
+    /// A baked variant among them that fails to link does not end the save.
     pub(super) fn request(&mut self, items: Vec<(Slot, Arc<Sources>)>) -> Result<(), GpuError> {
         let epoch = self.epoch.fetch_add(1, Ordering::SeqCst) + 1;
         self.request = Some(Request {
@@ -134,8 +128,8 @@ impl Builds {
         self.send()
     }
 
-    /// A fixed-flags variant, built after whatever the worker has queued; dropped if a save
-    /// comes first.
+    /// A baked variant, built after whatever the worker has queued; dropped if a save comes
+    /// first.
     pub(super) fn variant(
         &mut self,
         key: BakedFlags,
@@ -191,7 +185,7 @@ impl Builds {
                 let started = Instant::now();
                 let program = sources.link(gpu).map(|p| {
                     let linked = started.elapsed();
-                    warm_up(gpu, &p, slot);
+                    warm(gpu, &p, slot);
                     let p = p.share();
                     log::debug!(
                         "{slot:?}: linked in {:.1} ms, warmed up and finished in {:.1} ms",
@@ -213,7 +207,7 @@ impl Builds {
                     return;
                 }
                 wake();
-                // A fixed-flags variant that fails leaves the general program to draw; the
+                // A baked variant that fails leaves the general program to draw; the
                 // save's own failure is that program's.
                 if failed && matches!(slot, Slot::Kind(_)) {
                     return;
@@ -298,61 +292,14 @@ impl Builds {
     }
 }
 
-/// The warm-up draw's size (at most the pbuffer's, in `gpu::window`).
-const SIDE: u32 = 64;
-
-/// One small draw with a new surface program, so that the driver compiles its code for a
-/// draw (llvmpipe does so on the first draw, and keeps the result in its disk cache, where
-/// the window's first draw finds it) on the worker rather than in the window's next frame.
-fn warm_up(gpu: &Gpu, program: &Program, slot: Slot) {
-    let output = match slot {
-        Slot::Kind(Kind::Surface | Kind::SurfaceHeat) | Slot::Baked(_) => Output::Color,
-        Slot::Kind(Kind::SurfaceAov) => Output::Position,
+/// The warm-up draw of a program just linked on the worker (see [`warm_up`]): the output and
+/// view its slot draws.
+fn warm(gpu: &Gpu, program: &Program, slot: Slot) {
+    let (output, heat) = match slot {
+        Slot::Kind(Kind::Surface) | Slot::Baked(_) => (Output::Color, false),
+        Slot::Kind(Kind::SurfaceHeat) => (Output::Color, true),
+        Slot::Kind(Kind::SurfaceAov) => (Output::Position, false),
         Slot::Kind(Kind::Deco | Kind::DecoWide) => return,
     };
-    let format = match output {
-        Output::Color => PixelFormat::Rgba8,
-        _ => PixelFormat::Rgba32F,
-    };
-    let (Ok(fb), Ok(patch), Ok(placeholder)) = (
-        Framebuffer::new(gpu, SIDE, SIDE, format),
-        Mesh::new(gpu, Primitive::Patches4, &geometry::PATCH, &[2], None),
-        Texture::placeholder(gpu),
-    ) else {
-        return;
-    };
-    let mut scene = Scene::default();
-    scene.apply(Command::Resize {
-        width: SIDE,
-        height: SIDE,
-    });
-    if slot == Slot::Kind(Kind::SurfaceHeat) {
-        scene.view = crate::scene::View::Heat;
-    }
-    // Colour goes where the window's frames go, in its formats: the context's own surface
-    // (a pbuffer of the window's config, see `gpu::window`), if it has one.
-    let target = match (output, gpu.has_default_framebuffer()) {
-        (Output::Color, true) => Target::Window {
-            width: SIDE,
-            height: SIDE,
-        },
-        _ => Target::Offscreen(&fb),
-    };
-    gpu.bind_target(&target);
-    gpu.frame_state();
-    gpu.clear([0.0; 4]);
-    let (lw, lh) = scene.logical_size(SIDE, SIDE);
-    let eye = EyeFrame {
-        view: scene.view(),
-        proj: camera::projection(lw, lh, Eye::Mono),
-        viewport: (SIDE, SIDE),
-        target: (SIDE, SIDE),
-    };
-    let inputs = SurfaceInputs {
-        patch: &patch,
-        displace_map: None,
-        color_map: None,
-        placeholder: &placeholder,
-    };
-    surface::draw_surface(gpu, program, &scene, &eye, output, &inputs);
+    warm_up(gpu, program, output, heat);
 }

@@ -1,25 +1,25 @@
-//! Which colour surface program a window frame draws with: the general one, or a variant
-//! with the scene's state built in ([`BakedFlags`]), made once a state has held, and made
-//! first of all by a save (ARCHITECTURE.md, "Contexts and threads").
+//! Which colour surface program a window frame draws with: the general one, or a baked
+//! variant with the scene's state built in ([`BakedFlags`]), made once a state has held, and
+//! made first of all by a save (ARCHITECTURE.md, "Contexts and threads").
 
-use super::builds::Builds;
-use super::programs::{BakedFlags, Sources};
+use super::background::Background;
 use crate::gpu::{Gpu, Program};
+use crate::render::{BakedFlags, Sources};
 use std::collections::HashMap;
 use std::rc::Rc;
 use std::sync::Arc;
 
 /// Window frames draw with a colour surface program that has the scene's flags built in
-/// ([`BakedFlags`]) once the same flags have held for [`FIXED_AFTER`] frames: a key press
+/// ([`BakedFlags`]) once the same flags have held for [`HOLD_FRAMES`] frames: a key press
 /// keeps the general program meanwhile, so it does not wait for a compile, and off-screen
 /// frames (shot, record, test) always use the general one. A save building in the
-/// background builds the variant of the state the window draws first ([`FixedPrograms::drawn`]):
+/// background builds the variant of the state the window draws first ([`Baked::drawn`]):
 /// that is what the next frame draws, and it comes back sooner than the general program, so
-/// it goes on screen at once ([`FixedPrograms::early`]) and stays when the rest of the save
-/// goes live ([`FixedPrograms::renew`]). None as a program: that variant failed to link (the
+/// it goes on screen at once ([`Baked::early`]) and stays when the rest of the save
+/// goes live ([`Baked::renew`]). None as a program: that variant failed to link (the
 /// general program draws the same picture, only slower).
 #[derive(Default)]
-pub(super) struct FixedPrograms {
+pub(super) struct Baked {
     last: Option<BakedFlags>,
     held: u32,
     built: HashMap<BakedFlags, Option<Rc<Program>>>,
@@ -29,21 +29,21 @@ pub(super) struct FixedPrograms {
     early: Option<(BakedFlags, Option<Rc<Program>>)>,
 }
 
-const FIXED_AFTER: u32 = 30;
+const HOLD_FRAMES: u32 = 30;
 
-impl FixedPrograms {
+impl Baked {
     /// The variant for `key` (made from `general`, the general program's sources), once
-    /// `key` has been asked for on [`FIXED_AFTER`] frames in a row; None before, or if it
+    /// `key` has been asked for on [`HOLD_FRAMES`] frames in a row; None before, or if it
     /// failed to link. With `builds`, the variant is built in the background (not while a
     /// save builds, whose sources it would not have) and comes back through
-    /// [`FixedPrograms::insert`]. `now`: linked here on the first frame that asks, without
+    /// [`Baked::insert`]. `now`: linked here on the first frame that asks, without
     /// waiting for the state to hold and without the background builds.
     pub(super) fn get(
         &mut self,
         gpu: &Gpu,
         key: BakedFlags,
         general: &Sources,
-        builds: Option<&mut Builds>,
+        builds: Option<&mut Background>,
         now: bool,
     ) -> Option<Rc<Program>> {
         if self.last == Some(key) {
@@ -58,25 +58,25 @@ impl FixedPrograms {
         if let Some(program) = self.built.get(&key) {
             return program.clone();
         }
-        if self.held < FIXED_AFTER && !now {
+        if self.held < HOLD_FRAMES && !now {
             return None;
         }
         if let Some(builds) = builds.filter(|_| !now) {
             if !builds.busy() && !self.asked.contains(&key) {
                 self.asked.push(key);
                 if let Err(e) = builds.variant(key, Arc::new(key.apply(general))) {
-                    log::info!("no fixed variant for {key:?}: {e}");
+                    log::info!("no baked variant for {key:?}: {e}");
                 }
             }
             return None;
         }
         let program = match key.apply(general).link(gpu) {
             Ok(p) => {
-                log::debug!("fixed variant {key:?} linked");
+                log::debug!("baked variant {key:?} linked");
                 Some(Rc::new(p))
             }
             Err(e) => {
-                log::info!("no fixed variant for {key:?}: {e}");
+                log::info!("no baked variant for {key:?}: {e}");
                 None
             }
         };
@@ -122,9 +122,9 @@ impl FixedPrograms {
     /// once a state holds again, except the one its save made first.
     pub(super) fn renew(&mut self) {
         let early = self.early.take();
-        *self = FixedPrograms {
+        *self = Baked {
             built: early.into_iter().collect(),
-            ..FixedPrograms::default()
+            ..Baked::default()
         };
     }
 }
