@@ -32,7 +32,7 @@ fn main() {
     let (canvas, _) =
         Canvas::headless(&ws, images).unwrap_or_else(|e| panic!("no headless GL: {e}"));
     let frames = record::frame_count(seconds, FPS);
-    let scene0 = set.scene(SIZE.0, SIZE.1, canvas.renderer.texture_count());
+    let scene0 = set.scene(SIZE.0, SIZE.1, canvas.textures.len());
 
     // The session's own drawing (scene + captions) into one target, without readback.
     let render_only = |canvas: &mut Canvas| {

@@ -8,6 +8,8 @@
 use crate::build::{Builder, Refresh};
 use crate::gpu::Gpu;
 use crate::render::{Kind, Renderer};
+use crate::script::ScriptSet;
+use crate::textures::{self, TextureImage};
 use crate::watch::{Batch, Timing, WatchError, Watcher};
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -17,19 +19,45 @@ use std::time::Instant;
 pub use crate::panels::Status;
 
 /// What a batch or a forced reload changed.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 pub struct Outcome {
-    /// The new surface names after a good script reload.
-    pub surfaces: Option<Vec<String>>,
-    /// The new params after a good script reload.
-    pub params: Option<Vec<crate::scene::ParamValue>>,
-    /// The keys the scripts bind after a good script reload.
-    pub bindings: Option<Vec<crate::scene::Key>>,
+    /// The new scripts after a good script reload: the one way a new set reaches the session
+    /// (its surfaces, params, bound keys and timeline).
+    pub scripts: Option<Arc<ScriptSet>>,
     pub shaders: Option<Refresh>,
     pub shaders_failed: bool,
     /// A script failed to load (its error is in [`Status::script_errors`]).
     pub scripts_failed: bool,
-    pub textures_changed: bool,
+    /// The new texture cycle, decoded and checked against the driver, when it changed: the
+    /// renderer has it already; the session's CPU copies and the scene's count follow it.
+    pub textures: Option<Vec<TextureImage>>,
+}
+
+impl Outcome {
+    /// Nothing changed, and nothing failed.
+    pub fn is_nothing(&self) -> bool {
+        let Outcome {
+            scripts,
+            shaders,
+            shaders_failed,
+            scripts_failed,
+            textures,
+        } = self;
+        scripts.is_none()
+            && shaders.is_none()
+            && !shaders_failed
+            && !scripts_failed
+            && textures.is_none()
+    }
+
+    /// A save that has only started building in the background, and nothing else.
+    pub fn only_started_building(&self) -> bool {
+        let building = Outcome {
+            shaders: None,
+            ..self.clone()
+        };
+        self.shaders == Some(Refresh::Building) && building.is_nothing()
+    }
 }
 
 pub struct Live {
@@ -237,12 +265,10 @@ impl Live {
             match workspace.load_scripts_all() {
                 Ok(set) => {
                     self.status.script_errors.clear();
-                    outcome.params = Some(set.param_values());
-                    outcome.bindings = Some(set.bound_keys());
                     for w in set.warnings() {
                         eprintln!("{w}");
                     }
-                    outcome.surfaces = Some(set.names.clone());
+                    outcome.scripts = Some(set);
                     // The surfaces are shader code: rebuild what changed.
                     shaders = true;
                 }
@@ -259,9 +285,12 @@ impl Live {
         }
         if textures {
             if let Some(dir) = &self.paths.texture_dir {
-                let (changed, errors) = renderer.refresh_textures(gpu, dir);
+                let (images, changed, errors) = reread(gpu, dir, &renderer.images());
                 self.status.texture_errors = errors;
-                outcome.textures_changed = changed;
+                if changed {
+                    renderer.set_textures(gpu, &images);
+                    outcome.textures = Some(images);
+                }
             }
         }
         outcome
@@ -313,4 +342,53 @@ impl Live {
         self.built(result, builder, renderer, &mut outcome);
         Some(outcome)
     }
+}
+
+/// Re-reads a textures/ folder against the cycle's `previous` images: a file whose bytes did
+/// not change keeps its image, a changed one is decoded (once: the renderer and the session
+/// share it) and checked against the driver, and a file that fails keeps its previous
+/// version. Returns the new cycle, whether it changed, and one line per problem.
+fn reread(
+    gpu: &Gpu,
+    dir: &Path,
+    previous: &[TextureImage],
+) -> (Vec<TextureImage>, bool, Vec<String>) {
+    let files = match textures::list_dir(dir) {
+        Ok(f) => f,
+        Err(e) => return (previous.to_vec(), false, vec![e.to_string()]),
+    };
+    let mut old: std::collections::HashMap<&str, &TextureImage> =
+        previous.iter().map(|t| (t.name.as_str(), t)).collect();
+    let (mut changed, mut errors, mut next) = (false, Vec::new(), Vec::new());
+    for path in files {
+        let name = crate::paths::shown(&path);
+        let before = old.remove(name.as_str());
+        let loaded = std::fs::read(&path)
+            .map_err(|e| format!("{name}: {e}"))
+            .and_then(|bytes| {
+                let hash = textures::hash_bytes(&bytes);
+                if before.is_some_and(|p| p.hash == hash) {
+                    return Ok(None);
+                }
+                let mut image = textures::load_bytes(&name, &bytes).map_err(|e| e.to_string())?;
+                image.hash = hash;
+                crate::gpu::texture::Texture::fits(gpu, &image)?;
+                Ok(Some(image))
+            });
+        match (loaded, before) {
+            (Ok(None), Some(prev)) => next.push(prev.clone()),
+            (Ok(Some(fresh)), _) => {
+                changed = true;
+                next.push(fresh);
+            }
+            (Err(e), Some(prev)) => {
+                errors.push(format!("{e} (the previous version stays)"));
+                next.push(prev.clone());
+            }
+            (Err(e), None) => errors.push(format!("{e} (skipped)")),
+            (Ok(None), None) => {}
+        }
+    }
+    changed |= !old.is_empty();
+    (next, changed, errors)
 }

@@ -65,7 +65,7 @@ fn shot_writes_the_sessions_frame_with_its_captions_and_prints_the_state_to_out(
     let (images, _) = ws.load_textures();
     let (canvas, refused) = Canvas::headless(&ws, images).unwrap();
     assert!(refused.is_empty(), "{refused:?}");
-    let scene = set.scene(320, 200, canvas.renderer.texture_count());
+    let scene = set.scene(320, 200, canvas.textures.len());
     let mut session = Session::new(set, scene).with_canvas(canvas);
     assert_eq!(session.play(2.0, &mut Log::default()), Played::Reached);
     assert_eq!(session.captions(), vec!["the session's caption"]);

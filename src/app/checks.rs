@@ -52,15 +52,15 @@ impl App {
         let changed = outcome
             .shaders
             .is_some_and(|r| matches!(r, crate::build::Refresh::Rebuilt { .. }))
-            || outcome.surfaces.is_some()
-            || outcome.textures_changed;
+            || outcome.scripts.is_some()
+            || outcome.textures.is_some();
         let broken = self.broken();
         let shown = self.overlay.as_ref().is_some_and(|o| o.checklist);
         let Some(list) = &mut self.checklist else {
             return;
         };
         if changed {
-            self.checks_textures |= outcome.textures_changed;
+            self.checks_textures |= outcome.textures.is_some();
         }
         // The first good save after a broken one runs them, even one that puts back the
         // sources of the results on screen: the panel then says they are up to date.

@@ -51,9 +51,6 @@ impl App {
             Some(_) => 1.0 / super::recording::RECORD_FPS,
             None => dt.min(0.1),
         };
-        if let Some(set) = self.workspace.scripts() {
-            self.session.follow(set);
-        }
         // Programs built in the background go live on the first frame after they are ready.
         self.poll_builds();
         if self.gl.is_none() || self.session.canvas().is_none() {

@@ -20,7 +20,7 @@ use crate::capture::record::Recorder;
 use crate::gpu::window::WindowGl;
 use crate::live::Live;
 use crate::overlay::Overlay;
-use crate::render::{Kind, RenderError, Renderer};
+use crate::render::{fitting, Kind, RenderError, Renderer};
 use crate::scene::{Command, Effect};
 use crate::session::{Canvas, Played, Session};
 use crate::textures::TextureImage;
@@ -220,11 +220,13 @@ impl App {
                 }
                 Err(e) => return Err(e.to_string()),
             };
-        for e in r.set_textures(&gl.gpu, &self.textures) {
+        let (textures, refused) = fitting(&gl.gpu, std::mem::take(&mut self.textures));
+        for e in refused {
             eprintln!("relief: {e} (skipped)");
         }
+        r.set_textures(&gl.gpu, &textures);
         let scene = &mut self.session.scene;
-        scene.apply(Command::TextureCount(r.texture_count()));
+        scene.apply(Command::TextureCount(textures.len()));
         let mut live = Live::new(&self.workspace, &r).linking_now(&Kind::WINDOW);
         live.status.shader_errors = shader_errors;
         live.status.script_errors = std::mem::take(&mut self.startup_script_errors);
@@ -236,7 +238,6 @@ impl App {
             Err(e) => eprintln!("relief: {e}; saves will not reload by themselves (press v)"),
         }
         self.live = Some(live);
-        let textures = std::mem::take(&mut self.textures);
         let mut canvas = Canvas::new(&gl.gpu, r, textures, &self.workspace);
         // Saves compile on a context of their own, unless asked not to (the hitch bench's
         // baseline); the window keeps drawing meanwhile (app/reload.rs).

@@ -21,7 +21,7 @@ impl App {
             return;
         };
         let outcome = self.session.reload(live, &mut self.workspace, Some(&batch));
-        if outcome != Outcome::default() {
+        if !outcome.is_nothing() {
             log::info!(
                 "reload {:.1} ms after the first file event",
                 batch.first_event.elapsed().as_secs_f64() * 1e3
@@ -75,10 +75,6 @@ impl App {
     /// Reports the reload on stderr (each error once) and in the title, and redraws.
     pub(super) fn after_reload(&mut self, outcome: Outcome) {
         self.checks_after_reload(&outcome);
-        // A good script reload: the timeline follows it (bound keys press the new scripts).
-        if let Some(set) = self.workspace.scripts() {
-            self.session.follow(set);
-        }
         let (Some(gl), Some(live)) = (&self.gl, &self.live) else {
             return;
         };
@@ -119,11 +115,7 @@ impl App {
         gl.window().set_title(&title);
         // A save that has only started building changes nothing on screen but the HUD's
         // compile line: a frame now would only take the cores from the compile.
-        let started_building = outcome
-            == Outcome {
-                shaders: Some(crate::build::Refresh::Building),
-                ..Outcome::default()
-            };
+        let started_building = outcome.only_started_building();
         if !started_building || self.hud_shown() {
             gl.window().request_redraw();
         }

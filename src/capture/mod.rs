@@ -10,7 +10,7 @@ use crate::build::Builder;
 use crate::caption::CaptionPainter;
 use crate::gpu::headless::Headless;
 use crate::gpu::{Framebuffer, Gpu, GpuError, PixelFormat, Target};
-use crate::render::{Kind, Output, RenderError, Renderer};
+use crate::render::{fitting, Kind, Output, RenderError, Renderer};
 use crate::scene::Command;
 use crate::scene::Scene;
 use crate::shader_pp::Loader;
@@ -143,6 +143,8 @@ pub struct Offscreen {
     /// What rebuilds the renderer's programs when its shaders change (`build`).
     pub builder: Builder,
     pub headless: Headless,
+    /// The renderer's texture cycle, as decoded (the driver's refusals left out).
+    pub textures: Vec<TextureImage>,
 }
 
 impl Offscreen {
@@ -170,12 +172,14 @@ impl Offscreen {
         let t = std::time::Instant::now();
         let mut renderer = Renderer::new_for(&headless.gpu, loader, kinds)?;
         log::debug!("+ programs at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
-        let errors = renderer.set_textures(&headless.gpu, textures);
+        let (textures, errors) = fitting(&headless.gpu, textures.to_vec());
+        renderer.set_textures(&headless.gpu, &textures);
         log::debug!("+ textures at {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
         let offscreen = Offscreen {
             renderer,
             builder: Builder::default(),
             headless,
+            textures,
         };
         Ok((offscreen, errors))
     }
@@ -184,7 +188,7 @@ impl Offscreen {
     pub fn scene(&self, width: u32, height: u32) -> Scene {
         let mut scene = Scene::default();
         scene.apply(Command::Resize { width, height });
-        scene.apply(Command::TextureCount(self.renderer.texture_count()));
+        scene.apply(Command::TextureCount(self.textures.len()));
         scene
     }
 

@@ -23,6 +23,7 @@ pub use programs::{
 use std::cell::OnceCell;
 use std::rc::Rc;
 use std::time::Instant;
+pub use texture_cycle::fitting;
 use texture_cycle::LiveTexture;
 pub use warm::warm_up;
 

@@ -1,7 +1,7 @@
-//! The renderer's textures: the cycle the scene's 1-based indices pick from, checked when
-//! given and uploaded on the first frame that samples them, refreshed from the workspace's
-//! textures/ folder when a file changes (a file that no longer decodes keeps its last good
-//! version).
+//! The renderer's textures: the cycle the scene's 1-based indices pick from, checked against
+//! the driver before they are given ([`fitting`]) and uploaded on the first frame that
+//! samples them. A reload decodes the workspace's changed files once (`textures::reread`)
+//! and gives the renderer the new cycle.
 //!
 //! The upload waits for a frame that samples the texture because most frames sample none:
 //! the default scene draws without textures, and uploading the nine defaults (every mipmap
@@ -11,7 +11,7 @@
 use super::Renderer;
 use crate::gpu::texture::Texture;
 use crate::gpu::Gpu;
-use crate::textures::{self, TextureImage};
+use crate::textures::TextureImage;
 use std::cell::OnceCell;
 
 /// A texture of the cycle: the decoded file, checked against the driver's limits, and its GL
@@ -27,16 +27,15 @@ pub(super) struct LiveTexture {
 }
 
 impl LiveTexture {
-    /// Checks `image` against the driver (its size); uploads nothing yet.
-    fn new(gpu: &Gpu, image: &TextureImage) -> Result<LiveTexture, String> {
-        Texture::fits(gpu, image)?;
-        Ok(LiveTexture {
+    /// Uploads nothing yet.
+    fn new(gpu: &Gpu, image: &TextureImage) -> LiveTexture {
+        LiveTexture {
             name: image.name.clone(),
             hash: image.hash,
             image: image.clone(),
             gpu: gpu.clone(),
             texture: OnceCell::new(),
-        })
+        }
     }
 
     /// The GL texture, uploaded now if this is the first frame that samples it.
@@ -53,73 +52,51 @@ impl LiveTexture {
     }
 }
 
-impl Renderer {
-    /// Sets the texture cycle (1-based in the scene); each texture is uploaded on the first
-    /// frame that samples it. Returns one error line per texture the driver refuses (too
-    /// large); those are left out and the others keep their order.
-    pub fn set_textures(&mut self, gpu: &Gpu, images: &[TextureImage]) -> Vec<String> {
-        let mut errors = Vec::new();
-        let mut textures = Vec::new();
-        for image in images {
-            match LiveTexture::new(gpu, image) {
-                Ok(texture) => textures.push(texture),
-                Err(e) => errors.push(e),
+/// The images of `images` that the driver can hold (their size), in order, and one error
+/// line per image it refuses (too large): what a renderer's texture cycle, a session's CPU
+/// copies and the scene's texture count are all made from.
+pub fn fitting(gpu: &Gpu, images: Vec<TextureImage>) -> (Vec<TextureImage>, Vec<String>) {
+    let mut errors = Vec::new();
+    let fit = images
+        .into_iter()
+        .filter(|image| match Texture::fits(gpu, image) {
+            Ok(()) => true,
+            Err(e) => {
+                errors.push(e);
+                false
             }
-        }
-        self.textures = textures;
-        errors
-    }
+        })
+        .collect();
+    (fit, errors)
+}
 
-    /// Re-reads a textures/ folder: unchanged files keep their texture, changed ones are
-    /// decoded and uploaded, and a file that fails keeps its previous texture. Returns
-    /// whether the cycle changed and one line per problem.
-    pub fn refresh_textures(&mut self, gpu: &Gpu, dir: &std::path::Path) -> (bool, Vec<String>) {
-        let files = match textures::list_dir(dir) {
-            Ok(f) => f,
-            Err(e) => return (false, vec![e.to_string()]),
-        };
-        let mut old: std::collections::HashMap<String, LiveTexture> = self
+impl Renderer {
+    /// Sets the texture cycle (1-based in the scene) to `images`, which [`fitting`] has
+    /// checked; each texture is uploaded on the first frame that samples it, and one whose
+    /// file did not change (same name and bytes) keeps its upload.
+    pub fn set_textures(&mut self, gpu: &Gpu, images: &[TextureImage]) {
+        let mut old: std::collections::HashMap<(String, u64), LiveTexture> = self
             .textures
             .drain(..)
-            .map(|t| (t.name.clone(), t))
+            .map(|t| ((t.name.clone(), t.hash), t))
             .collect();
-        let (mut changed, mut errors, mut next) = (false, Vec::new(), Vec::new());
-        for path in files {
-            let name = crate::paths::shown(&path);
-            let previous = old.remove(&name);
-            let loaded = std::fs::read(&path)
-                .map_err(|e| format!("{name}: {e}"))
-                .and_then(|bytes| {
-                    let hash = textures::hash_bytes(&bytes);
-                    if previous.as_ref().is_some_and(|p| p.hash == hash) {
-                        return Ok(None);
-                    }
-                    let mut image =
-                        textures::load_bytes(&name, &bytes).map_err(|e| e.to_string())?;
-                    image.hash = hash;
-                    LiveTexture::new(gpu, &image).map(Some)
-                });
-            match (loaded, previous) {
-                (Ok(None), Some(prev)) => next.push(prev),
-                (Ok(Some(fresh)), _) => {
-                    changed = true;
-                    next.push(fresh);
-                }
-                (Err(e), Some(prev)) => {
-                    errors.push(format!("{e} (the previous version stays)"));
-                    next.push(prev);
-                }
-                (Err(e), None) => errors.push(format!("{e} (skipped)")),
-                (Ok(None), None) => {}
-            }
-        }
-        changed |= !old.is_empty();
-        self.textures = next;
-        (changed, errors)
+        self.textures = images
+            .iter()
+            .map(|image| {
+                old.remove(&(image.name.clone(), image.hash))
+                    .unwrap_or_else(|| LiveTexture::new(gpu, image))
+            })
+            .collect();
     }
 
+    /// How many textures the cycle has.
     pub fn texture_count(&self) -> usize {
         self.textures.len()
+    }
+
+    /// The images of the cycle, in order (what a reload compares the files with).
+    pub fn images(&self) -> Vec<TextureImage> {
+        self.textures.iter().map(|t| t.image.clone()).collect()
     }
 
     /// The texture files in cycle order (for the HUD).

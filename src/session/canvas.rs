@@ -60,9 +60,7 @@ impl Views {
         if self.reference.is_none() {
             let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
                 .map_err(|e| format!("the reference view: {e}"))?;
-            for e in r.set_textures(gpu, textures) {
-                log::warn!("the reference view: {e} (skipped)");
-            }
+            r.set_textures(gpu, textures);
             self.reference = Some((r, Builder::default()));
         }
         self.reference.as_mut().ok_or_else(|| "no reference".into())
@@ -111,9 +109,7 @@ impl Canvas {
         textures: Vec<TextureImage>,
     ) -> Result<(Canvas, Vec<String>), OffscreenError> {
         let (offscreen, refused) = Offscreen::new(workspace, &textures)?;
-        Ok(Canvas::from_offscreen(
-            offscreen, textures, refused, workspace,
-        ))
+        Ok(Canvas::from_offscreen(offscreen, refused, workspace))
     }
 
     /// [`Canvas::headless`] on a context made beforehand, linking the programs of `kinds`
@@ -125,14 +121,11 @@ impl Canvas {
         kinds: &[Kind],
     ) -> Result<(Canvas, Vec<String>), OffscreenError> {
         let (offscreen, refused) = Offscreen::on(headless, workspace, &textures, kinds)?;
-        Ok(Canvas::from_offscreen(
-            offscreen, textures, refused, workspace,
-        ))
+        Ok(Canvas::from_offscreen(offscreen, refused, workspace))
     }
 
     fn from_offscreen(
         offscreen: Offscreen,
-        textures: Vec<TextureImage>,
         refused: Vec<String>,
         workspace: &Workspace,
     ) -> (Canvas, Vec<String>) {
@@ -140,6 +133,7 @@ impl Canvas {
             renderer,
             builder,
             headless,
+            textures,
         } = offscreen;
         // The context lives as long as the Gpu (and every GL object made with it).
         let mut canvas = Canvas::new(&headless.gpu, renderer, textures, workspace);

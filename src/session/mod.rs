@@ -170,22 +170,19 @@ impl Session {
             }
             None => live.force(&c.gpu, (&mut c.builder, &mut c.renderer), workspace),
         };
-        if outcome.textures_changed || outcome.surfaces.is_some() {
+        if outcome.textures.is_some() || outcome.scripts.is_some() {
             c.reload_reference(workspace);
         }
-        if outcome.textures_changed {
-            c.textures = workspace.load_textures().0;
-            self.scene
-                .apply(Command::TextureCount(c.renderer.texture_count()));
+        if let Some(images) = &outcome.textures {
+            c.textures = images.clone();
+            self.scene.apply(Command::TextureCount(images.len()));
         }
-        if let Some(names) = &outcome.surfaces {
-            self.scene.apply(Command::Surfaces(names.clone()));
-        }
-        if let Some(params) = &outcome.params {
-            self.scene.apply(Command::Params(params.clone()));
-        }
-        if let Some(keys) = &outcome.bindings {
-            self.scene.apply(Command::Bindings(keys.clone()));
+        if let Some(set) = &outcome.scripts {
+            self.scene.apply(Command::Surfaces(set.names.clone()));
+            self.scene.apply(Command::Params(set.param_values()));
+            self.scene.apply(Command::Bindings(set.bound_keys()));
+            // The timeline follows it (bound keys press the new scripts).
+            self.follow(set);
         }
         outcome
     }

@@ -276,7 +276,7 @@ impl Runner {
         let canvas = self.canvas.take().ok_or("no off-screen context")?;
         let live = Live::new(&workspace, &canvas.renderer);
         let (w, h) = set.size().unwrap_or(DEFAULT_SIZE);
-        let scene = set.scene(w, h, canvas.renderer.texture_count());
+        let scene = set.scene(w, h, canvas.textures.len());
         let mut session = Session::new(set, scene).with_canvas(canvas);
         let play = play::Play {
             script,

@@ -166,7 +166,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     }
     if !refused.is_empty() {
         // Fewer textures made it to the GPU: re-apply the options against the real cycle.
-        let count = canvas.renderer.texture_count();
+        let count = canvas.textures.len();
         session.scene = scene_from(args, options.size, count, &surfaces)?;
     }
     if options.stats {

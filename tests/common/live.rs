@@ -48,7 +48,7 @@ pub fn start_timed(dir: &Path, size: u32, timing: Timing) -> Rig {
         width: size,
         height: size,
     });
-    scene.apply(Command::TextureCount(o.renderer.texture_count()));
+    scene.apply(Command::TextureCount(o.textures.len()));
     Rig {
         ws,
         o,

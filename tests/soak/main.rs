@@ -125,7 +125,7 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
             if !script_broken {
                 save(&h.dir, &script_path, good_script(k).as_bytes(), cycle);
                 batches =
-                    h.handle_until("the good script", |o, _| o.surfaces.is_some() && rebuilt(o));
+                    h.handle_until("the good script", |o, _| o.scripts.is_some() && rebuilt(o));
                 let names = h.ws.scripts().unwrap().names.clone();
                 assert_eq!(names.last().map(String::as_str), Some("soak"), "{names:?}");
                 assert!(h.live.status.script_errors.is_empty());
@@ -141,7 +141,7 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
                 let (source, line, col, message) = broken_script(k);
                 save(&h.dir, &script_path, source.as_bytes(), cycle);
                 batches = h.handle_until("the script error", |o, live| {
-                    o.surfaces.is_none() && !live.status.script_errors.is_empty()
+                    o.scripts.is_none() && !live.status.script_errors.is_empty()
                 });
                 let error = h.live.status.script_errors.join("\n");
                 let at = format!("{}:{line}:", shown(&script_path));
@@ -162,7 +162,7 @@ fn a_thousand_reloads_leak_nothing_and_every_good_save_goes_live() {
             if !texture_broken {
                 save(&h.dir, &texture_path, &png(colour(cycle)), cycle);
                 batches = h.handle_until("the new texture", |o, live| {
-                    o.textures_changed && live.status.texture_errors.is_empty()
+                    o.textures.is_some() && live.status.texture_errors.is_empty()
                 });
             } else {
                 save(&h.dir, &texture_path, b"\x89PNG but not really", cycle);
