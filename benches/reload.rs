@@ -5,7 +5,7 @@
 //! the real renderer linking what the window links, headless at 900×600 on the default
 //! scene. Each of the saves changes the surface shader (a real recompile) with a constant of
 //! a new value in every run, so that Mesa's disk cache has never seen it; saves are 250 ms
-//! apart so each is a lone save, not a burst. After each, the bare-GL baseline (`relief::gpu::baseline`, the same assembled
+//! apart so each is a lone save, not a burst. After each, the bare-GL baseline (`relief::gpu::bench::baseline`, the same assembled
 //! sources) rebuilds its surface program from the same edit with another new constant and
 //! draws its first frame: the least any program pays for that save on this driver.
 //! Prints the median and p95 of the watcher delay (write → batch delivered, debounce
@@ -18,7 +18,7 @@
 mod baseline;
 
 use relief::capture::Offscreen;
-use relief::gpu::baseline::Baseline;
+use relief::gpu::bench::baseline::Baseline;
 use relief::gpu::{Framebuffer, PixelFormat, Stage, Target};
 use relief::live::Live;
 use relief::render::{Kind, Output};

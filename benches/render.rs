@@ -8,7 +8,7 @@
 mod baseline;
 
 use relief::capture::Offscreen;
-use relief::gpu::baseline::Baseline;
+use relief::gpu::bench::baseline::Baseline;
 use relief::gpu::{Framebuffer, PixelFormat, Target};
 use relief::render::Output;
 use relief::scene::{Command, Scene};

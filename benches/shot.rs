@@ -4,11 +4,11 @@
 //! Both floors are this bench's own binary, each making the same headless EGL context as
 //! relief (relief::gpu::headless) and writing the PNG with relief's encoder:
 //! - `--bare-frame OUT` draws relief's default frame with bare GL calls (the render bench's
-//!   baseline, src/gpu/baseline.rs: the same assembled shaders, uniforms and geometry, the
+//!   baseline, src/gpu/bench/baseline.rs: the same assembled shaders, uniforms and geometry, the
 //!   scripts loaded as relief loads them), so what it saves is relief's own structure; the
 //!   two PNGs must be the same picture;
 //! - `--bare OUT` is the least a tessellated screenshot takes: four small stages
-//!   (benches/shot/), one patch at level 40 at 900×600, one draw (src/gpu/prototype.rs).
+//!   (benches/shot/), one patch at level 40 at 900×600, one draw (src/gpu/bench/prototype.rs).
 //!
 //! All three end alike, with `relief::gpu::exit_now` and their context alive.
 //! All three are timed from spawn to exit, alternating in rounds so that a busy moment hits
@@ -16,9 +16,10 @@
 
 mod baseline;
 
-use relief::gpu::baseline::Baseline;
+use relief::gpu::bench::baseline::Baseline;
+use relief::gpu::bench::prototype;
 use relief::gpu::headless::Headless;
-use relief::gpu::{prototype, Framebuffer, PixelFormat, Stage, Target};
+use relief::gpu::{Framebuffer, PixelFormat, Stage, Target};
 use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -1,9 +1,9 @@
 //! What the bare-GL baseline draws, prepared as the renderer would: the same assembled shader
 //! files, the scene's uniforms and the renderer's geometry. The GL calls themselves are in
-//! `relief::gpu::baseline` (all unsafe GL stays in src/gpu).
+//! `relief::gpu::bench::baseline` (all unsafe GL stays in src/gpu).
 
 use glam::{Mat4, Vec3, Vec4};
-use relief::gpu::baseline::{Geometry, Pass, Setup, Uniform};
+use relief::gpu::bench::baseline::{Geometry, Pass, Setup, Uniform};
 use relief::gpu::Stage;
 use relief::render::{geometry, Kind, AXES_WIDTH};
 use relief::scene::{self, camera::Eye, Scene};

@@ -1,4 +1,4 @@
-//! `cargo bench --bench window -- --hitch`: what a save costs the running window, with the
+//! `cargo bench --bench window --features bench -- --hitch`: what a save costs the running window, with the
 //! save building in the background (the default), on the window's thread
 //! (`RELIEF_BUILD=inline`, the path before background builds), and in the background with
 //! the window's frames unpaced (`RELIEF_PACE=off`: drawn as fast as the driver allows rather
@@ -93,6 +93,12 @@ const ROUTES: [Route; 3] = [
 const UNPACED: usize = 2;
 
 pub fn run(x: &Xvfb, anchor: Option<&Path>) {
+    // The window reads RELIEF_BUILD only in a build with the bench feature (the relief this
+    // bench runs is built with the bench's own features).
+    if !cfg!(feature = "bench") {
+        eprintln!("--hitch compares with RELIEF_BUILD=inline: run it with --features bench");
+        std::process::exit(2);
+    }
     // Each path redrawing without pause; at rest (no timeline: the window draws when
     // something changes, as while a student edits); at rest with two sources saved in turn,
     // which Mesa's disk cache knows after the first two saves. `--redrawing`: only the runs

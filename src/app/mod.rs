@@ -239,9 +239,9 @@ impl App {
         }
         self.live = Some(live);
         let mut canvas = Canvas::new(&gl.gpu, r, textures, &self.workspace);
-        // Saves compile on a context of their own, unless asked not to (the hitch bench's
-        // baseline); the window keeps drawing meanwhile (app/reload.rs).
-        if std::env::var_os("RELIEF_BUILD").is_none_or(|v| v != "inline") {
+        // Saves compile on a context of their own, unless the hitch bench asks not to; the
+        // window keeps drawing meanwhile (app/reload.rs).
+        if !crate::build::inline_for_bench() {
             let proxy = self.proxy.clone();
             canvas.builder.build_in_background(gl.sharer(), move || {
                 let _ = proxy.send_event(UserEvent::Built);

@@ -32,6 +32,12 @@ pub enum Refresh {
     Building,
 }
 
+/// Whether the window builds its saves on its own thread: `RELIEF_BUILD=inline`, the hitch
+/// bench's baseline (docs/performance.md), read only in a build with the `bench` feature.
+pub fn inline_for_bench() -> bool {
+    cfg!(feature = "bench") && std::env::var_os("RELIEF_BUILD").is_some_and(|v| v == "inline")
+}
+
 /// What makes a renderer's programs: owns the background builds, the baked variants and the
 /// save still building, and installs each program in the renderer once it is ready.
 #[derive(Default)]

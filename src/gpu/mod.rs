@@ -5,15 +5,14 @@
 //! the safe types defined here.
 
 mod ask;
+/// The bench-only renderers, built only with the `bench` feature (ARCHITECTURE.md, "Layers").
 #[cfg(feature = "bench")]
-pub mod baseline;
+pub mod bench;
 pub mod framebuffer;
 pub mod headless;
 mod loader;
 pub mod mesh;
 pub mod program;
-#[cfg(feature = "bench")]
-pub mod prototype;
 pub mod query;
 pub mod readback;
 pub mod share;

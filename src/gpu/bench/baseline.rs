@@ -6,7 +6,7 @@
 //! Every uniform is set once up front and the loop issues only the draw calls.
 //! `benches/render.rs` times this against `Renderer::draw` to price the renderer's structure.
 
-use super::{Gpu, Stage, Target};
+use crate::gpu::{Gpu, Mesh, Primitive, Stage, Target};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
 
@@ -57,16 +57,14 @@ pub struct Setup {
     pub lights: [Vec3; 2],
 }
 
-/// GL objects of the baseline; freed by [`Baseline::destroy`].
+/// GL objects of the baseline; its programs are freed by [`Baseline::destroy`], its meshes
+/// (uploaded as the renderer's are, `gpu::Mesh`) when it drops.
 pub struct Baseline {
     surface: glow::Program,
     deco: glow::Program,
     deco_wide: glow::Program,
-    vaos: Vec<glow::VertexArray>,
-    buffers: Vec<glow::Buffer>,
-    box_count: i32,
-    axes_count: i32,
-    sphere_count: i32,
+    /// The patch, the box, the axes and the light sphere.
+    meshes: [Mesh; 4],
     deco_model: Option<glow::UniformLocation>,
     deco_mode: Option<glow::UniformLocation>,
     deco_color: Option<glow::UniformLocation>,
@@ -147,46 +145,6 @@ unsafe fn set_uniform(gl: &glow::Context, program: glow::Program, name: &str, va
     }
 }
 
-/// Uploads `g`; returns its vertex array, its buffers and how many vertices it has.
-unsafe fn upload(
-    gl: &glow::Context,
-    g: &Geometry,
-) -> Result<(glow::VertexArray, Vec<glow::Buffer>, i32), String> {
-    let vao = gl.create_vertex_array()?;
-    gl.bind_vertex_array(Some(vao));
-    let vbo = gl.create_buffer()?;
-    gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
-    gl.buffer_data_u8_slice(
-        glow::ARRAY_BUFFER,
-        bytemuck::cast_slice::<f32, u8>(&g.data),
-        glow::STATIC_DRAW,
-    );
-    let stride: i32 = g.layout.iter().sum();
-    let mut offset = 0;
-    for (i, size) in g.layout.iter().enumerate() {
-        gl.enable_vertex_attrib_array(i as u32);
-        gl.vertex_attrib_pointer_f32(i as u32, *size, glow::FLOAT, false, stride * 4, offset * 4);
-        offset += size;
-    }
-    let mut buffers = vec![vbo];
-    if let Some(idx) = &g.indices {
-        let ebo = gl.create_buffer()?;
-        gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(ebo));
-        gl.buffer_data_u8_slice(
-            glow::ELEMENT_ARRAY_BUFFER,
-            bytemuck::cast_slice(idx),
-            glow::STATIC_DRAW,
-        );
-        buffers.push(ebo);
-    }
-    gl.bind_vertex_array(None);
-    let count = match &g.indices {
-        Some(idx) => idx.len(),
-        None => g.data.len() / stride.max(1) as usize,
-    };
-    Ok((vao, buffers, count as i32))
-}
-
 impl Baseline {
     /// Compiles the programs, sets every uniform once and uploads the geometry.
     pub fn new(gpu: &Gpu, setup: &Setup) -> Result<Baseline, String> {
@@ -204,24 +162,20 @@ impl Baseline {
                 };
                 set_uniform(gl, program, name, *value);
             }
-            let mut vaos = Vec::new();
-            let mut buffers = Vec::new();
-            let mut counts = Vec::new();
-            for g in [&setup.patch, &setup.box_lines, &setup.axes, &setup.sphere] {
-                let (vao, b, count) = upload(gl, g)?;
-                vaos.push(vao);
-                buffers.extend(b);
-                counts.push(count);
-            }
+            let mesh = |primitive, g: &Geometry| {
+                Mesh::new(gpu, primitive, &g.data, &g.layout, g.indices.as_deref())
+            };
+            let meshes = [
+                mesh(Primitive::Patches4, &setup.patch)?,
+                mesh(Primitive::Lines, &setup.box_lines)?,
+                mesh(Primitive::Lines, &setup.axes)?,
+                mesh(Primitive::Triangles, &setup.sphere)?,
+            ];
             Ok(Baseline {
                 surface,
                 deco,
                 deco_wide,
-                vaos,
-                buffers,
-                box_count: counts[1],
-                axes_count: counts[2],
-                sphere_count: counts[3],
+                meshes,
                 deco_model: gl.get_uniform_location(deco, "uModel"),
                 deco_mode: gl.get_uniform_location(deco, "uMode"),
                 deco_color: gl.get_uniform_location(deco, "uColor"),
@@ -261,9 +215,7 @@ impl Baseline {
             gl.use_program(Some(self.surface));
             gl.enable(glow::CLIP_DISTANCE0);
             gl.enable(glow::CLIP_DISTANCE1);
-            gl.bind_vertex_array(Some(self.vaos[0]));
-            gl.patch_parameter_i32(glow::PATCH_VERTICES, 4);
-            gl.draw_arrays(glow::PATCHES, 0, 4);
+            self.meshes[0].draw();
             gl.disable(glow::CLIP_DISTANCE0);
             gl.disable(glow::CLIP_DISTANCE1);
             gl.use_program(Some(self.deco));
@@ -273,19 +225,16 @@ impl Baseline {
                 &Mat4::IDENTITY.to_cols_array(),
             );
             gl.uniform_1_i32(self.deco_mode.as_ref(), 0);
-            gl.bind_vertex_array(Some(self.vaos[1]));
-            gl.draw_arrays(glow::LINES, 0, self.box_count);
+            self.meshes[1].draw();
             gl.use_program(Some(self.deco_wide));
-            gl.bind_vertex_array(Some(self.vaos[2]));
-            gl.draw_arrays(glow::LINES, 0, self.axes_count);
+            self.meshes[2].draw();
             gl.use_program(Some(self.deco));
             gl.uniform_1_i32(self.deco_mode.as_ref(), 1);
             gl.uniform_3_f32(self.deco_color.as_ref(), 1.0, 1.0, 0.5);
-            gl.bind_vertex_array(Some(self.vaos[3]));
             for light in self.lights {
                 let m = Mat4::from_translation(light) * Mat4::from_scale(Vec3::splat(0.1));
                 gl.uniform_matrix_4_f32_slice(self.deco_model.as_ref(), false, &m.to_cols_array());
-                gl.draw_elements(glow::TRIANGLES, self.sphere_count, glow::UNSIGNED_INT, 0);
+                self.meshes[3].draw();
             }
         }
     }
@@ -297,12 +246,6 @@ impl Baseline {
             gl.delete_program(self.surface);
             gl.delete_program(self.deco);
             gl.delete_program(self.deco_wide);
-            for v in self.vaos {
-                gl.delete_vertex_array(v);
-            }
-            for b in self.buffers {
-                gl.delete_buffer(b);
-            }
         }
     }
 }
