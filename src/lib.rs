@@ -4,6 +4,11 @@
 //! [`scene::Scene`] (plain data) →
 //! [`render::Renderer::draw`] into a window or an off-screen target → readback
 //! ([`capture`]). GL lives in [`gpu`] only.
+//!
+//! So does all `unsafe` code (ARCHITECTURE.md, "Layers"): the crate denies it, and [`gpu`]
+//! alone is allowed it.
+
+#![deny(unsafe_code)]
 
 pub mod app;
 pub mod build;
@@ -12,6 +17,7 @@ pub mod capture;
 pub mod check;
 pub mod checklist;
 pub mod confine;
+#[allow(unsafe_code)]
 pub mod gpu;
 pub mod lab;
 pub mod live;
