@@ -1,8 +1,11 @@
-//! The GL layer: the only place with `unsafe` and raw `glow` calls.
+//! The GL layer: the only place with `unsafe` and raw `glow` calls (the crate denies
+//! `unsafe_code` elsewhere).
 //!
-//! It owns context creation ([`headless`] through an EGL device, [`window`] through
-//! glutin-winit), programs, meshes, framebuffers and readback. Everything above it speaks in
-//! the safe types defined here.
+//! It owns context creation ([`headless`]: an EGL device where there is one, else a context
+//! of the window system, GLX, a hidden Win32 window with WGL, or CGL; [`window`]: the real
+//! window through glutin-winit; [`share`]: a worker's context in the window's share group),
+//! programs, meshes, textures, framebuffers, readback and GPU counters. Everything above it
+//! speaks in the safe types defined here.
 
 mod ask;
 /// The bench-only renderers, built only with the `bench` feature (ARCHITECTURE.md, "Layers").
