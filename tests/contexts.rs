@@ -3,7 +3,7 @@
 //! hundred times in all, and the process holds no more OS objects afterwards than before.
 //!
 //! The test runs through whichever backend `RELIEF_HEADLESS` picks: EGL in a plain
-//! `cargo test`, WGL's hidden windows under Wine (scripts/windows-wine.sh runs this binary
+//! `cargo test`, WGL's hidden windows under Wine (.ci/windows-wine.sh runs this binary
 //! there). On Linux a second test runs the first again in a child process through the
 //! window-system backend (GLX, one X connection per context) on an Xvfb of its own.
 

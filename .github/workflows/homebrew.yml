@@ -1,7 +1,7 @@
 # The release's Homebrew publish job, which dist's release workflow calls
 # (publish-jobs = ["./homebrew"] in dist-workspace.toml): dist's own job, plus the man page
 # and the shell completions installed where Homebrew looks for them
-# (scripts/homebrew-formula.sh; dist's formula leaves them in pkgshare). Written by hand, not
+# (.ci/homebrew-formula.sh; dist's formula leaves them in pkgshare). Written by hand, not
 # by dist; .ci/release checks the script on the formula dist builds.
 name: Publish the Homebrew formula
 
@@ -46,7 +46,7 @@ jobs:
             filename=$(echo "$release" | jq '.artifacts[] | select(endswith(".rb"))' --raw-output)
             name=$(echo "$filename" | sed "s/\.rb$//")
             version=$(echo "$release" | jq .app_version --raw-output)
-            bash ../relief/scripts/homebrew-formula.sh "Formula/${filename}"
+            bash ../relief/.ci/homebrew-formula.sh "Formula/${filename}"
             export PATH="/home/linuxbrew/.linuxbrew/bin:$PATH"
             brew update
             brew style --except-cops FormulaAudit/Homepage,FormulaAudit/Desc,FormulaAuditStrict --fix "Formula/${filename}" || true

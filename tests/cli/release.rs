@@ -3,7 +3,7 @@
 //! folder with no cargo on the PATH and a HOME of its own. The binary embeds its shaders,
 //! scripts, textures and the lab's checks, so it draws the repository's frame and writes a
 //! workspace. The binary here is the test build's, not dist's release build; the Wine check
-//! (scripts/windows-wine.sh) does the same for relief.exe.
+//! (.ci/windows-wine.sh) does the same for relief.exe.
 
 use super::*;
 

@@ -6,10 +6,10 @@
 # (drawn, quits on q). Every check prints PASS or FAIL; the exit code is 1 if one failed.
 # See docs/windows.md.
 #
-#   bash scripts/windows-wine.sh                             # build, then the checks
-#   RELIEF_WINE_PROFILE=release bash scripts/windows-wine.sh # the exe users get
-#   RELIEF_WINE_BUILD_ONLY=1 bash scripts/windows-wine.sh    # install and build, no checks
-#   RELIEF_LINUX=target/debug/relief bash scripts/windows-wine.sh   # that Linux relief, as built
+#   bash .ci/windows-wine.sh                             # build, then the checks
+#   RELIEF_WINE_PROFILE=release bash .ci/windows-wine.sh # the exe users get
+#   RELIEF_WINE_BUILD_ONLY=1 bash .ci/windows-wine.sh    # install and build, no checks
+#   RELIEF_LINUX=target/debug/relief bash .ci/windows-wine.sh   # that Linux relief, as built
 #
 # .ci/run builds first, in its own CARGO_TARGET_DIR while the Linux tests run, then runs the
 # checks with RELIEF_LINUX set to the relief `cargo test` built.
@@ -110,7 +110,7 @@ t=$(now)
 # forwards it to RtlGenRandom (see the comment in the C file). The loader looks beside the
 # exe first.
 x86_64-w64-mingw32-gcc -shared -O2 -Wall -o "$OUT/bcryptprimitives.dll" \
-    scripts/windows/bcryptprimitives.c -ladvapi32
+    .ci/windows/bcryptprimitives.c -ladvapi32
 # The test binaries live in deps/ of the debug profile.
 mkdir -p "$TARGET_DIR/$TRIPLE/debug/deps"
 cp "$OUT/bcryptprimitives.dll" "$TARGET_DIR/$TRIPLE/debug/deps/"

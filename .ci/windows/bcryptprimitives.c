@@ -5,7 +5,7 @@
  * it imports from bcryptprimitives.dll. Windows 10 and later have that DLL; Wine 8 (Debian
  * 12's wine64) does not, so relief.exe fails to load before main. This DLL exports the one
  * function and forwards it to RtlGenRandom (SystemFunction036 in advapi32), which Wine has.
- * scripts/windows-wine.sh builds it with `x86_64-w64-mingw32-gcc -shared` and puts it
+ * .ci/windows-wine.sh builds it with `x86_64-w64-mingw32-gcc -shared` and puts it
  * beside relief.exe, where the loader finds it first. Never ship it to real Windows.
  */
 #include <windows.h>

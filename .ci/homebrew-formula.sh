@@ -6,7 +6,7 @@
 # (.github/workflows/homebrew.yml) and checked by .ci/release. Fails, changing nothing, when
 # the formula lacks the line it anchors on; running it twice changes nothing more.
 set -euo pipefail
-formula=${1:?usage: scripts/homebrew-formula.sh FORMULA}
+formula=${1:?usage: .ci/homebrew-formula.sh FORMULA}
 anchor='    install_binary_aliases!'
 grep -qx "$anchor" "$formula" || {
     echo "homebrew-formula: $formula has no line '$anchor' to add the installs after" >&2
