@@ -35,7 +35,7 @@ use x11rb::protocol::xproto::{ConnectionExt, ImageFormat};
 const SAVES: usize = 13;
 const APART: Duration = Duration::from_millis(1500);
 const ROUNDS: usize = 2;
-/// Start-up's own work (the fixed-flags variant after 30 frames, first-use decoding) is done
+/// Start-up's own work (the baked variant after 30 frames, first-use decoding) is done
 /// before the first save.
 const SETTLE: Duration = Duration::from_millis(5000);
 /// Inside the default scene's surface in a 900×600 window.

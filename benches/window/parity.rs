@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 const TURN: Duration = Duration::from_millis(250);
 const ROUNDS: usize = 20;
 /// Frames of the first second after the state is reached are dropped (shader JIT, the
-/// fixed-flags variant going live, first allocations).
+/// baked variant going live, first allocations).
 const SETTLE: Duration = Duration::from_millis(1500);
 
 /// SIGSTOP or SIGCONT to a process, by kill(1): the bench needs no unsafe code.

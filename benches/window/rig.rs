@@ -155,7 +155,7 @@ pub fn relief_env(x: &Xvfb, root: &Path, dump: &Path, redraw: bool, env: &[(&str
 /// swap's own time after the spawn (start-up, a few hundred ms) is then no error.
 ///
 /// Every context of the process gets a HUD, and each opens the dump anew: the first build
-/// worker's context (made for the fixed-flags variant, during the settle) truncates the
+/// worker's context (made for the baked variant, during the settle) truncates the
 /// file while the window's HUD goes on writing at its own offset, so the frames before it
 /// read back as NUL bytes. They are skipped; the frames after them keep their place, since
 /// the clock is set by the end.
