@@ -27,6 +27,8 @@ impl<'a> Translator<'a> {
         }
     }
 
+    /// One expression, typed: constants and names here, each other kind GLSL has in its own
+    /// function, the rest errors.
     pub(super) fn expr(&mut self, b: &mut Body, e: &Expr) -> Result<(String, Ty), TranslateError> {
         match e {
             Expr::FloatConstant(f, pos) => {
@@ -40,78 +42,65 @@ impl<'a> Translator<'a> {
             }
             Expr::IntegerConstant(i, _) => Ok((float_literal(*i as f64), Ty::Float)),
             Expr::BoolConstant(v, _) => Ok((v.to_string(), Ty::Bool)),
-            Expr::Variable(v, _, pos) => {
-                let name = v.1.as_str();
-                if let Some(ty) = b.lookup(name) {
-                    return Ok((local_name(name), ty));
-                }
-                if self.params.contains(name) {
-                    return Ok((uniforms::param_uniform(name), Ty::Float));
-                }
-                match name {
-                    "PI" => Ok((float_literal(std::f64::consts::PI), Ty::Float)),
-                    "E" => Ok((float_literal(std::f64::consts::E), Ty::Float)),
-                    "time" => Ok((uniforms::TIME.to_string(), Ty::Float)),
-                    _ => Err(err(*pos, format!("unknown variable `{name}`"))),
-                }
-            }
-            Expr::And(list, _) | Expr::Or(list, _) => {
-                let op = if matches!(e, Expr::And(..)) {
-                    "&&"
-                } else {
-                    "||"
-                };
-                let parts = list
-                    .iter()
-                    .map(|x| self.bool_expr(b, x))
-                    .collect::<Result<Vec<_>, _>>()?;
-                Ok((format!("({})", parts.join(&format!(" {op} "))), Ty::Bool))
-            }
-            Expr::Stmt(block) => {
-                // An `if` used as a value (or a block with a final value): hoist into a temp.
-                match block.statements() {
-                    [s @ Stmt::If(..)] => {
-                        let t = b.temp();
-                        b.line(&format!("float {t};"));
-                        self.if_value(b, s, &t)?;
-                        Ok((t, Ty::Float))
-                    }
-                    _ => Err(err(
-                        e.position(),
-                        "this block can't be used as a value in GLSL",
-                    )),
-                }
-            }
+            Expr::Variable(v, _, pos) => self.variable(b, v.1.as_str(), *pos),
+            Expr::And(list, _) => self.logic(b, list, "&&"),
+            Expr::Or(list, _) => self.logic(b, list, "||"),
+            Expr::Stmt(block) => self.block_value(b, block.statements(), e.position()),
             Expr::FnCall(call, pos) => self.call(b, call, *pos),
-            Expr::MethodCall(call, pos) => Err(err(
-                *pos,
-                format!("`.{}()` can't be translated to GLSL", call.name),
-            )),
-            Expr::StringConstant(_, pos)
-            | Expr::InterpolatedString(_, pos)
-            | Expr::CharConstant(_, pos) => Err(err(*pos, "strings can't be translated to GLSL")),
-            Expr::Array(_, pos) => Err(err(*pos, "arrays can't be translated to GLSL")),
-            Expr::Map(_, pos) => Err(err(*pos, "object maps can't be translated to GLSL")),
-            Expr::Index(_, _, pos) => Err(err(*pos, "indexing can't be translated to GLSL")),
-            Expr::Dot(bin, _, pos) => match &bin.rhs {
-                Expr::MethodCall(call, _) => {
-                    let target = match &bin.lhs {
-                        Expr::Variable(v, _, _) => v.1.to_string(),
-                        _ => "…".to_string(),
-                    };
-                    Err(err(
-                        *pos,
-                        format!("`{target}.{}()` can't be translated to GLSL", call.name),
-                    ))
-                }
-                _ => Err(err(*pos, "properties can't be translated to GLSL")),
-            },
-            Expr::Property(_, pos) => Err(err(*pos, "properties can't be translated to GLSL")),
-            Expr::Unit(pos) => Err(err(*pos, "`()` has no value in GLSL")),
-            other => Err(err(
-                other.position(),
-                "this expression can't be translated to GLSL",
-            )),
+            other => Err(untranslatable(other)),
+        }
+    }
+
+    /// A local, a param's uniform, `PI`, `E` or `time`.
+    fn variable(
+        &mut self,
+        b: &mut Body,
+        name: &str,
+        pos: Position,
+    ) -> Result<(String, Ty), TranslateError> {
+        if let Some(ty) = b.lookup(name) {
+            return Ok((local_name(name), ty));
+        }
+        if self.params.contains(name) {
+            return Ok((uniforms::param_uniform(name), Ty::Float));
+        }
+        match name {
+            "PI" => Ok((float_literal(std::f64::consts::PI), Ty::Float)),
+            "E" => Ok((float_literal(std::f64::consts::E), Ty::Float)),
+            "time" => Ok((uniforms::TIME.to_string(), Ty::Float)),
+            _ => Err(err(pos, format!("unknown variable `{name}`"))),
+        }
+    }
+
+    /// `a && b && ...` or `a || b || ...` over conditions.
+    fn logic(
+        &mut self,
+        b: &mut Body,
+        list: &[Expr],
+        op: &str,
+    ) -> Result<(String, Ty), TranslateError> {
+        let parts = list
+            .iter()
+            .map(|x| self.bool_expr(b, x))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((format!("({})", parts.join(&format!(" {op} "))), Ty::Bool))
+    }
+
+    /// A block used as a value: only an `if`, hoisted into a temp.
+    fn block_value(
+        &mut self,
+        b: &mut Body,
+        stmts: &[Stmt],
+        at: Position,
+    ) -> Result<(String, Ty), TranslateError> {
+        match stmts {
+            [s @ Stmt::If(..)] => {
+                let t = b.temp();
+                b.line(&format!("float {t};"));
+                self.if_value(b, s, &t)?;
+                Ok((t, Ty::Float))
+            }
+            _ => Err(err(at, "this block can't be used as a value in GLSL")),
         }
     }
 
@@ -191,4 +180,39 @@ pub(super) fn is_operator(name: &str) -> bool {
             | "&&"
             | "||"
     )
+}
+
+/// The error for an expression GLSL has no counterpart of.
+fn untranslatable(e: &Expr) -> TranslateError {
+    match e {
+        Expr::MethodCall(call, pos) => err(
+            *pos,
+            format!("`.{}()` can't be translated to GLSL", call.name),
+        ),
+        Expr::StringConstant(_, pos)
+        | Expr::InterpolatedString(_, pos)
+        | Expr::CharConstant(_, pos) => err(*pos, "strings can't be translated to GLSL"),
+        Expr::Array(_, pos) => err(*pos, "arrays can't be translated to GLSL"),
+        Expr::Map(_, pos) => err(*pos, "object maps can't be translated to GLSL"),
+        Expr::Index(_, _, pos) => err(*pos, "indexing can't be translated to GLSL"),
+        Expr::Dot(bin, _, pos) => match &bin.rhs {
+            Expr::MethodCall(call, _) => {
+                let target = match &bin.lhs {
+                    Expr::Variable(v, _, _) => v.1.to_string(),
+                    _ => "…".to_string(),
+                };
+                err(
+                    *pos,
+                    format!("`{target}.{}()` can't be translated to GLSL", call.name),
+                )
+            }
+            _ => err(*pos, "properties can't be translated to GLSL"),
+        },
+        Expr::Property(_, pos) => err(*pos, "properties can't be translated to GLSL"),
+        Expr::Unit(pos) => err(*pos, "`()` has no value in GLSL"),
+        other => err(
+            other.position(),
+            "this expression can't be translated to GLSL",
+        ),
+    }
 }

@@ -4,7 +4,7 @@
 use super::calls::nested_runs;
 use super::glsl::{local_name, Body};
 use super::{err, TranslateError, Translator, Ty};
-use rhai::{Expr, Position, Stmt};
+use rhai::{BinaryExpr, Expr, FlowControl, Ident, OpAssignment, Position, Stmt};
 
 impl<'a> Translator<'a> {
     /// Translates a block; with `value`, its last statement is the function's result.
@@ -115,117 +115,20 @@ impl<'a> Translator<'a> {
         Ok(())
     }
 
+    /// One statement: each kind GLSL has goes to its own function; the rest are errors.
     pub(super) fn stmt(&mut self, b: &mut Body, s: &Stmt) -> Result<(), TranslateError> {
         match s {
             Stmt::Noop(_) => Ok(()),
             Stmt::Var(x, _, pos) => {
                 let (ident, init, _) = &**x;
-                let name = ident.name.to_string();
-                let (v, ty) = self.expr(b, init)?;
-                if b.scopes
-                    .last()
-                    .is_some_and(|s| s.iter().any(|(n, _)| *n == name))
-                {
-                    return Err(err(
-                        *pos,
-                        format!(
-                            "`{name}` is declared twice in one block (GLSL can't shadow there)"
-                        ),
-                    ));
-                }
-                b.line(&format!("{} {} = {v};", ty.glsl(), local_name(&name)));
-                b.declare(&name, ty);
-                Ok(())
+                self.let_stmt(b, &ident.name, init, *pos)
             }
             Stmt::Assignment(x) => {
                 let (op, bin) = &**x;
-                let Expr::Variable(v, _, pos) = &bin.lhs else {
-                    return Err(err(
-                        bin.lhs.position(),
-                        "only plain variables can be assigned to",
-                    ));
-                };
-                let name = v.1.to_string();
-                let Some(ty) = b.lookup(&name) else {
-                    return Err(err(
-                        *pos,
-                        format!("`{name}` is not a local variable (params and time are read-only)"),
-                    ));
-                };
-                let (rhs, rty) = self.expr(b, &bin.rhs)?;
-                let target = local_name(&name);
-                match op.get_op_assignment_info() {
-                    None => {
-                        if rty != ty {
-                            return Err(err(
-                                bin.rhs.position(),
-                                format!("`{name}` holds a {}, not a {}", ty.glsl(), rty.glsl()),
-                            ));
-                        }
-                        b.line(&format!("{target} = {rhs};"));
-                    }
-                    Some((_, _, _, _, _, op_syntax)) => {
-                        if ty != Ty::Float || rty != Ty::Float {
-                            return Err(err(
-                                op.position(),
-                                format!("`{op_syntax}=` works on numbers only"),
-                            ));
-                        }
-                        let e = match op_syntax {
-                            "+" | "-" | "*" | "/" => format!("{target} {op_syntax}= {rhs};"),
-                            "**" => format!("{target} = pow({target}, {rhs});"),
-                            "%" => format!("{target} = relief_mod({target}, {rhs});"),
-                            other => {
-                                return Err(err(
-                                    op.position(),
-                                    format!("`{other}=` can't be translated to GLSL"),
-                                ))
-                            }
-                        };
-                        b.line(&e);
-                    }
-                }
-                Ok(())
+                self.assign_stmt(b, op, bin)
             }
-            Stmt::If(flow, _) => {
-                let c = self.bool_expr(b, &flow.expr)?;
-                b.line(&format!("if ({c}) {{"));
-                self.nested(b, flow.body.statements())?;
-                if !flow.branch.statements().is_empty() {
-                    b.line("} else {");
-                    self.nested(b, flow.branch.statements())?;
-                }
-                b.line("}");
-                Ok(())
-            }
-            Stmt::For(x, pos) => {
-                let (var, counter, flow) = &**x;
-                if counter.is_some() {
-                    return Err(err(
-                        *pos,
-                        "`for (x, i) in ...` can't be translated to GLSL; use one loop variable",
-                    ));
-                }
-                let (lo, hi, inclusive) = const_range(&flow.expr)?;
-                let trips = (hi - lo + inclusive as i64).max(1) as u64;
-                let outer = b.loop_scale;
-                b.loop_scale = nested_runs(outer, trips, *pos)?;
-                b.loop_runs = b.loop_runs.max(b.loop_scale);
-                let i = b.temp();
-                let cmp = if inclusive { "<=" } else { "<" };
-                b.line(&format!("for (int {i} = {lo}; {i} {cmp} {hi}; ++{i}) {{"));
-                b.indent += 1;
-                b.scopes.push(vec![(var.name.to_string(), Ty::Float)]);
-                b.line(&format!("float {} = float({i});", local_name(&var.name)));
-                for s in flow.body.statements() {
-                    self.stmt(b, s)?;
-                }
-                b.loop_scale = outer;
-                b.scopes.pop();
-                b.indent -= 1;
-                b.line("}");
-                Ok(())
-            }
+            Stmt::If(flow, _) => self.if_stmt(b, flow),
+            Stmt::For(x, pos) => self.for_stmt(b, x, *pos),
             Stmt::Block(block) => {
                 b.line("{");
                 self.nested(b, block.statements())?;
@@ -247,23 +150,133 @@ impl<'a> Translator<'a> {
                 let _ = self.expr(b, &Expr::FnCall(call.clone(), *pos))?;
                 Ok(())
             }
-            Stmt::While(_, pos) | Stmt::Do(_, _, pos) => Err(err(
-                *pos,
-                "`while`/`do`/`loop` can't be translated to GLSL; use `for i in 0..N`",
-            )),
-            Stmt::BreakLoop(_, _, pos) => {
-                Err(err(*pos, "`break`/`continue` can't be translated to GLSL"))
-            }
-            Stmt::Switch(_, pos) => Err(err(
-                *pos,
-                "`switch` can't be translated to GLSL; use if/else",
-            )),
-            Stmt::TryCatch(_, pos) => Err(err(*pos, "`try`/`catch` can't be translated to GLSL")),
-            other => Err(err(
-                other.position(),
-                "this statement can't be translated to GLSL",
-            )),
+            other => Err(untranslatable(other)),
         }
+    }
+
+    /// `let name = init;`, refused when the block already declares `name`.
+    fn let_stmt(
+        &mut self,
+        b: &mut Body,
+        name: &str,
+        init: &Expr,
+        pos: Position,
+    ) -> Result<(), TranslateError> {
+        let name = name.to_string();
+        let (v, ty) = self.expr(b, init)?;
+        if b.scopes
+            .last()
+            .is_some_and(|s| s.iter().any(|(n, _)| *n == name))
+        {
+            return Err(err(
+                pos,
+                format!("`{name}` is declared twice in one block (GLSL can't shadow there)"),
+            ));
+        }
+        b.line(&format!("{} {} = {v};", ty.glsl(), local_name(&name)));
+        b.declare(&name, ty);
+        Ok(())
+    }
+
+    /// `x = e` or `x op= e` on a local variable of the same type.
+    fn assign_stmt(
+        &mut self,
+        b: &mut Body,
+        op: &OpAssignment,
+        bin: &BinaryExpr,
+    ) -> Result<(), TranslateError> {
+        let Expr::Variable(v, _, pos) = &bin.lhs else {
+            return Err(err(
+                bin.lhs.position(),
+                "only plain variables can be assigned to",
+            ));
+        };
+        let name = v.1.to_string();
+        let Some(ty) = b.lookup(&name) else {
+            return Err(err(
+                *pos,
+                format!("`{name}` is not a local variable (params and time are read-only)"),
+            ));
+        };
+        let (rhs, rty) = self.expr(b, &bin.rhs)?;
+        let target = local_name(&name);
+        let Some((_, _, _, _, _, op_syntax)) = op.get_op_assignment_info() else {
+            if rty != ty {
+                return Err(err(
+                    bin.rhs.position(),
+                    format!("`{name}` holds a {}, not a {}", ty.glsl(), rty.glsl()),
+                ));
+            }
+            b.line(&format!("{target} = {rhs};"));
+            return Ok(());
+        };
+        if ty != Ty::Float || rty != Ty::Float {
+            return Err(err(
+                op.position(),
+                format!("`{op_syntax}=` works on numbers only"),
+            ));
+        }
+        let e = match op_syntax {
+            "+" | "-" | "*" | "/" => format!("{target} {op_syntax}= {rhs};"),
+            "**" => format!("{target} = pow({target}, {rhs});"),
+            "%" => format!("{target} = relief_mod({target}, {rhs});"),
+            other => {
+                return Err(err(
+                    op.position(),
+                    format!("`{other}=` can't be translated to GLSL"),
+                ))
+            }
+        };
+        b.line(&e);
+        Ok(())
+    }
+
+    /// `if` as a statement: its branches produce no value.
+    fn if_stmt(&mut self, b: &mut Body, flow: &FlowControl) -> Result<(), TranslateError> {
+        let c = self.bool_expr(b, &flow.expr)?;
+        b.line(&format!("if ({c}) {{"));
+        self.nested(b, flow.body.statements())?;
+        if !flow.branch.statements().is_empty() {
+            b.line("} else {");
+            self.nested(b, flow.branch.statements())?;
+        }
+        b.line("}");
+        Ok(())
+    }
+
+    /// `for x in a..b` over a constant range, counted into the loop budget.
+    fn for_stmt(
+        &mut self,
+        b: &mut Body,
+        x: &(Ident, Option<Ident>, FlowControl),
+        pos: Position,
+    ) -> Result<(), TranslateError> {
+        let (var, counter, flow) = x;
+        if counter.is_some() {
+            return Err(err(
+                pos,
+                "`for (x, i) in ...` can't be translated to GLSL; use one loop variable",
+            ));
+        }
+        let (lo, hi, inclusive) = const_range(&flow.expr)?;
+        let trips = (hi - lo + inclusive as i64).max(1) as u64;
+        let outer = b.loop_scale;
+        b.loop_scale = nested_runs(outer, trips, pos)?;
+        b.loop_runs = b.loop_runs.max(b.loop_scale);
+        let i = b.temp();
+        let cmp = if inclusive { "<=" } else { "<" };
+        b.line(&format!("for (int {i} = {lo}; {i} {cmp} {hi}; ++{i}) {{"));
+        b.indent += 1;
+        b.scopes.push(vec![(var.name.to_string(), Ty::Float)]);
+        b.line(&format!("float {} = float({i});", local_name(&var.name)));
+        for s in flow.body.statements() {
+            self.stmt(b, s)?;
+        }
+        b.loop_scale = outer;
+        b.scopes.pop();
+        b.indent -= 1;
+        b.line("}");
+        Ok(())
     }
 
     pub(super) fn nested(&mut self, b: &mut Body, stmts: &[Stmt]) -> Result<(), TranslateError> {
@@ -275,6 +288,23 @@ impl<'a> Translator<'a> {
         b.scopes.pop();
         b.indent -= 1;
         Ok(())
+    }
+}
+
+/// The error for a statement GLSL has no counterpart of, naming what to write instead.
+fn untranslatable(s: &Stmt) -> TranslateError {
+    match s {
+        Stmt::While(_, pos) | Stmt::Do(_, _, pos) => err(
+            *pos,
+            "`while`/`do`/`loop` can't be translated to GLSL; use `for i in 0..N`",
+        ),
+        Stmt::BreakLoop(_, _, pos) => err(*pos, "`break`/`continue` can't be translated to GLSL"),
+        Stmt::Switch(_, pos) => err(*pos, "`switch` can't be translated to GLSL; use if/else"),
+        Stmt::TryCatch(_, pos) => err(*pos, "`try`/`catch` can't be translated to GLSL"),
+        other => err(
+            other.position(),
+            "this statement can't be translated to GLSL",
+        ),
     }
 }
 
