@@ -75,72 +75,13 @@ enum ViewArg {
 #[derive(Subcommand)]
 enum Verb {
     /// Render one frame headless to a PNG (or, with --aov position|normal, a float32 EXR).
-    Shot {
-        /// A Rhai script whose surfaces join the f cycle (after scripts/*.rhai).
-        script: Option<PathBuf>,
-        /// Where to write the image.
-        #[arg(short = 'o', long = "output", value_name = "OUT")]
-        output: Option<PathBuf>,
-        /// Image size in pixels.
-        #[arg(long, value_name = "WxH", default_value = "900x600", value_parser = parse_size)]
-        size: (u32, u32),
-        /// What to write: the lit colour image, or world position/normal per pixel.
-        #[arg(long, value_enum, default_value = "color")]
-        aov: Aov,
-        /// Which of key r's views to draw (the same as --set compare=VIEW).
-        #[arg(long, value_enum, value_name = "VIEW")]
-        view: Option<ViewArg>,
-        /// Print the scene state (name=value lines) after the keys and sets.
-        #[arg(long)]
-        print_state: bool,
-        /// Print the frame's GPU counters: primitives=, gpu_surface_ms=, gpu_deco_ms=,
-        /// gpu_frame_ms= (renders even without -o).
-        #[arg(long)]
-        stats: bool,
-        #[command(flatten)]
-        scene: SceneArgs,
-    },
+    Shot(ShotArgs),
     /// Render a script's timeline headless, with a fixed timestep, to numbered PNGs in DIR or
     /// to a video (OUT.mp4, OUT.webm: needs ffmpeg).
     Record(RecordArgs),
     /// Run test scripts headless: compare each screenshot(name) with
     /// golden/<script>/<name>.png beside the script and check every assert (exit 1 on failure).
-    Test {
-        /// Test scripts, or folders of them (default: tests/scenes).
-        paths: Vec<PathBuf>,
-        /// Write the goldens (new or differing) instead of failing.
-        #[arg(long)]
-        bless: bool,
-        /// Also write the results as JUnit XML to FILE.
-        #[arg(long, value_name = "FILE")]
-        junit: Option<PathBuf>,
-        /// Run the K-th of N disjoint slices of the scripts, ordered by path (a CI matrix).
-        #[arg(long, value_name = "K/N")]
-        shard: Option<verbs::Shard>,
-        /// Also write a self-contained HTML report (index.html and its images) into DIR.
-        #[arg(long, value_name = "DIR")]
-        report: Option<PathBuf>,
-        /// Also write the points per workspace and requirement: FILE.csv (a gradebook's
-        /// import) or FILE.json (Gradescope's results.json, one per workspace); repeatable.
-        #[arg(long, value_name = "FILE")]
-        grades: Vec<PathBuf>,
-        /// Fail a script still running after S seconds (default 120). Given, or with several
-        /// --root, each workspace runs in child processes.
-        #[arg(long, value_name = "S", value_parser = parse_seconds)]
-        timeout: Option<f64>,
-        /// Kill a workspace's child over MB megabytes resident (default 2048; Linux, macOS).
-        #[arg(long, value_name = "MB", value_parser = clap::value_parser!(u64).range(1..))]
-        memory: Option<u64>,
-        /// Isolated workspaces run N side by side (default 2, or 1 on a one-core machine).
-        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]
-        jobs: Option<u64>,
-        /// A grading run's child: steps as JSON lines on stdout.
-        #[arg(long, hide = true)]
-        child: bool,
-        /// Where failure images go (a grading run's child).
-        #[arg(long, hide = true, value_name = "DIR")]
-        out_dir: Option<PathBuf>,
-    },
+    Test(TestArgs),
     /// Print the GLSL that relief generates from a script's surfaces.
     Transpile {
         /// The Rhai script.
@@ -257,6 +198,71 @@ impl From<Aov> for Output {
 }
 
 #[derive(Args)]
+struct ShotArgs {
+    /// A Rhai script whose surfaces join the f cycle (after scripts/*.rhai).
+    script: Option<PathBuf>,
+    /// Where to write the image.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// Image size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "900x600", value_parser = parse_size)]
+    size: (u32, u32),
+    /// What to write: the lit colour image, or world position/normal per pixel.
+    #[arg(long, value_enum, default_value = "color")]
+    aov: Aov,
+    /// Which of key r's views to draw (the same as --set compare=VIEW).
+    #[arg(long, value_enum, value_name = "VIEW")]
+    view: Option<ViewArg>,
+    /// Print the scene state (name=value lines) after the keys and sets.
+    #[arg(long)]
+    print_state: bool,
+    /// Print the frame's GPU counters: primitives=, gpu_surface_ms=, gpu_deco_ms=,
+    /// gpu_frame_ms= (renders even without -o).
+    #[arg(long)]
+    stats: bool,
+    #[command(flatten)]
+    scene: SceneArgs,
+}
+
+#[derive(Args)]
+struct TestArgs {
+    /// Test scripts, or folders of them (default: tests/scenes).
+    paths: Vec<PathBuf>,
+    /// Write the goldens (new or differing) instead of failing.
+    #[arg(long)]
+    bless: bool,
+    /// Also write the results as JUnit XML to FILE.
+    #[arg(long, value_name = "FILE")]
+    junit: Option<PathBuf>,
+    /// Run the K-th of N disjoint slices of the scripts, ordered by path (a CI matrix).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<verbs::Shard>,
+    /// Also write a self-contained HTML report (index.html and its images) into DIR.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
+    /// Also write the points per workspace and requirement: FILE.csv (a gradebook's
+    /// import) or FILE.json (Gradescope's results.json, one per workspace); repeatable.
+    #[arg(long, value_name = "FILE")]
+    grades: Vec<PathBuf>,
+    /// Fail a script still running after S seconds (default 120). Given, or with several
+    /// --root, each workspace runs in child processes.
+    #[arg(long, value_name = "S", value_parser = parse_seconds)]
+    timeout: Option<f64>,
+    /// Kill a workspace's child over MB megabytes resident (default 2048; Linux, macOS).
+    #[arg(long, value_name = "MB", value_parser = clap::value_parser!(u64).range(1..))]
+    memory: Option<u64>,
+    /// Isolated workspaces run N side by side (default 2, or 1 on a one-core machine).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]
+    jobs: Option<u64>,
+    /// A grading run's child: steps as JSON lines on stdout.
+    #[arg(long, hide = true)]
+    child: bool,
+    /// Where failure images go (a grading run's child).
+    #[arg(long, hide = true, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+}
+
+#[derive(Args)]
 struct RecordArgs {
     /// The Rhai script whose timeline plays.
     script: PathBuf,
@@ -278,7 +284,7 @@ struct RecordArgs {
 
 fn run(cli: Cli) -> Result<(), Failure> {
     let roots = cli.common.root;
-    let testing = matches!(cli.verb, Some(Verb::Test { .. }));
+    let testing = matches!(cli.verb, Some(Verb::Test(_)));
     if roots.len() > 1 && !testing {
         return Err(verbs::usage(
             "--root given more than once: only relief test takes several workspaces",
@@ -288,84 +294,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
     let out = &mut std::io::stdout();
     match cli.verb {
         None => verbs::window(&root, cli.script, &cli.scene.options()),
-        Some(Verb::Shot {
-            script,
-            output,
-            size,
-            aov,
-            view,
-            print_state,
-            stats,
-            scene,
-        }) => verbs::shot(
-            &verbs::ShotOptions {
-                root,
-                script,
-                output,
-                size,
-                aov: aov.into(),
-                print_state,
-                stats,
-                scene: view_options(scene.options(), view, aov)?,
-            },
-            out,
-        )
         // The process ends right after (exit_now in main), context and all.
-        .map(std::mem::forget),
+        Some(Verb::Shot(args)) => verbs::shot(&args.options(root)?, out).map(std::mem::forget),
         Some(Verb::Check { paths }) => verbs::check(&root, &paths, out),
-        Some(Verb::Record(args)) => verbs::record(&verbs::RecordOptions {
-            root,
-            script: args.script,
-            output: args.output,
-            fps: args.fps,
-            duration: args.duration,
-            size: args.size,
-            scene: args.scene.options(),
-        }),
-        Some(Verb::Test {
-            paths,
-            bless,
-            junit,
-            shard,
-            report,
-            grades,
-            timeout,
-            memory,
-            jobs,
-            child,
-            out_dir,
-        }) => {
+        Some(Verb::Record(args)) => verbs::record(&args.options(root)),
+        Some(Verb::Test(args)) => {
             let roots = if roots.is_empty() { vec![root] } else { roots };
-            let limited = timeout.is_some() || memory.is_some() || jobs.is_some();
-            let isolation = if (roots.len() > 1 || limited) && !child {
-                let exe = std::env::current_exe()
-                    .map_err(|e| verbs::usage(format!("cannot find relief's executable: {e}")))?;
-                let mut iso = verbs::Isolation::new(exe);
-                iso.timeout_s = timeout.unwrap_or(iso.timeout_s);
-                iso.memory_mb = memory.or(iso.memory_mb);
-                if memory.is_some() && cfg!(windows) {
-                    eprintln!("relief: --memory is not enforced on Windows (--timeout is)");
-                }
-                Some(iso)
-            } else {
-                None
-            };
-            verbs::test(
-                &verbs::TestOptions {
-                    roots,
-                    paths,
-                    bless,
-                    junit,
-                    shard,
-                    report,
-                    grades,
-                    isolation,
-                    jobs: jobs.map_or_else(verbs::default_jobs, |n| n as usize),
-                    child,
-                    out_dir,
-                },
-                out,
-            )
+            verbs::test(&args.options(roots)?, out)
         }
         Some(Verb::Transpile { script }) => verbs::transpile(&script, out),
         Some(Verb::Init { dir, lab }) => verbs::init(&dir, lab.as_deref(), out),
@@ -384,6 +319,58 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .map_err(|e| verbs::usage(format!("man: {e}")))?;
             write_out(out, &text)
         }
+    }
+}
+
+impl ShotArgs {
+    fn options(self, root: PathBuf) -> Result<verbs::ShotOptions, Failure> {
+        Ok(verbs::ShotOptions {
+            root,
+            script: self.script,
+            output: self.output,
+            size: self.size,
+            aov: self.aov.into(),
+            print_state: self.print_state,
+            stats: self.stats,
+            scene: view_options(self.scene.options(), self.view, self.aov)?,
+        })
+    }
+}
+
+impl RecordArgs {
+    fn options(self, root: PathBuf) -> verbs::RecordOptions {
+        verbs::RecordOptions {
+            root,
+            script: self.script,
+            output: self.output,
+            fps: self.fps,
+            duration: self.duration,
+            size: self.size,
+            scene: self.scene.options(),
+        }
+    }
+}
+
+impl TestArgs {
+    fn options(self, roots: Vec<PathBuf>) -> Result<verbs::TestOptions, Failure> {
+        let limits = verbs::Limits {
+            timeout_s: self.timeout,
+            memory_mb: self.memory,
+            jobs: self.jobs,
+        };
+        verbs::TestOptions {
+            roots,
+            paths: self.paths,
+            bless: self.bless,
+            junit: self.junit,
+            shard: self.shard,
+            report: self.report,
+            grades: self.grades,
+            child: self.child,
+            out_dir: self.out_dir,
+            ..verbs::TestOptions::default()
+        }
+        .limited(limits)
     }
 }
 

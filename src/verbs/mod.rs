@@ -18,7 +18,7 @@ pub use test::{test, TestOptions};
 pub use crate::gpu::{exit_now, keep_driver_heap};
 pub use crate::render::Output;
 pub use crate::script::timeline::MAX_SECONDS;
-pub use crate::testrun::isolate::{default_jobs, Isolation};
+pub use crate::testrun::isolate::{default_jobs, Isolation, Limits};
 pub use crate::testrun::Shard;
 pub use crate::version::VERSION;
 

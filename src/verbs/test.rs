@@ -7,7 +7,8 @@
 //! ([`testrun::isolate`]); one workspace with no limit runs in this process.
 
 use super::{failed, usage, Failure};
-use crate::testrun::{self, isolate::Isolation, Case, Report};
+use crate::testrun::isolate::{default_jobs, Isolation, Limits};
+use crate::testrun::{self, Case, Report};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -40,6 +41,25 @@ pub struct TestOptions {
     pub out_dir: Option<PathBuf>,
 }
 
+impl TestOptions {
+    /// How these options run under the limits given (docs/instructors.md, "Isolation and limits"):
+    /// several workspaces, or any limit given, run in child processes of this executable,
+    /// bounded by the limits given and the defaults for the others; one workspace with no
+    /// limit, and a grading run's child itself, run in this process.
+    pub fn limited(mut self, limits: Limits) -> Result<TestOptions, Failure> {
+        self.jobs = limits.jobs.map_or_else(default_jobs, |n| n as usize);
+        if (self.roots.len() > 1 || limits.given()) && !self.child {
+            let exe = std::env::current_exe()
+                .map_err(|e| usage(format!("cannot find relief's executable: {e}")))?;
+            self.isolation = Some(Isolation::within(exe, &limits));
+            if limits.memory_mb.is_some() && cfg!(windows) {
+                eprintln!("relief: --memory is not enforced on Windows (--timeout is)");
+            }
+        }
+        Ok(self)
+    }
+}
+
 /// A workspace's short name: its folder's name (for output lines, files and the report).
 fn name_of(root: &Path) -> String {
     root.canonicalize()
@@ -53,39 +73,64 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         .roots
         .first()
         .ok_or_else(|| usage("test: no workspace"))?;
-    let paths = if options.paths.is_empty() {
-        let default = first.join("tests").join("scenes");
-        if !default.is_dir() {
-            return Err(usage(format!(
-                "test: give test scripts or folders (there is no {})",
-                default.display()
-            )));
-        }
-        vec![default]
-    } else {
-        options.paths.clone()
-    };
-    let options_for = |root: &Path, name: &str| {
-        let mut opts = testrun::Options {
-            bless: options.bless,
-            ..testrun::Options::new(root)
-        };
-        if let Some(dir) = &options.out_dir {
-            opts.out_dir = dir.clone();
-        }
-        if options.roots.len() > 1 {
-            // Each workspace's failure images apart from the others'.
-            opts.out_dir = opts.out_dir.join(name);
-        }
-        opts
-    };
+    let paths = test_paths(options, first)?;
     if options.child {
         let scripts = testrun::collect(&paths).map_err(usage)?;
-        testrun::isolate::serve(&scripts, &options_for(first, ""), out);
+        testrun::isolate::serve(&scripts, &workspace_options(options, first, ""), out);
         return Ok(());
     }
-    // Bad --grades files fail before anything runs.
-    for path in &options.grades {
+    check_grades_paths(&options.grades)?;
+    let scripts = pick_scripts(options, &paths, out)?;
+    let names: Vec<String> = options.roots.iter().map(|r| name_of(r)).collect();
+    let reports = run_workspaces(options, &scripts, &names, out)?;
+    let graded = write_junit(options, names, reports)?;
+    let grades = testrun::grades::grade(&graded);
+    report_grades(options, &graded, &grades, out)?;
+    let all = testrun::Report {
+        cases: graded.into_iter().flat_map(|(_, r)| r.cases).collect(),
+        ..testrun::Report::default()
+    };
+    let _ = writeln!(out, "{}", all.summary());
+    if all.failed() > 0 || !grades.conflicts.is_empty() {
+        return Err(failed(""));
+    }
+    Ok(())
+}
+
+/// The scripts or folders given, else the first workspace's tests/scenes.
+fn test_paths(options: &TestOptions, first: &Path) -> Result<Vec<PathBuf>, Failure> {
+    if !options.paths.is_empty() {
+        return Ok(options.paths.clone());
+    }
+    let default = first.join("tests").join("scenes");
+    if !default.is_dir() {
+        return Err(usage(format!(
+            "test: give test scripts or folders (there is no {})",
+            default.display()
+        )));
+    }
+    Ok(vec![default])
+}
+
+/// The runner's options for one workspace.
+fn workspace_options(options: &TestOptions, root: &Path, name: &str) -> testrun::Options {
+    let mut opts = testrun::Options {
+        bless: options.bless,
+        ..testrun::Options::new(root)
+    };
+    if let Some(dir) = &options.out_dir {
+        opts.out_dir = dir.clone();
+    }
+    if options.roots.len() > 1 {
+        // Each workspace's failure images apart from the others'.
+        opts.out_dir = opts.out_dir.join(name);
+    }
+    opts
+}
+
+/// Bad --grades files fail before anything runs.
+fn check_grades_paths(grades: &[PathBuf]) -> Result<(), Failure> {
+    for path in grades {
         testrun::grades::Format::of(path).map_err(usage)?;
         let missing = path
             .parent()
@@ -98,16 +143,34 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
             )));
         }
     }
-    let mut scripts = testrun::collect(&paths).map_err(usage)?;
+    Ok(())
+}
+
+/// The scripts under `paths`, only the shard's when one is given.
+fn pick_scripts(
+    options: &TestOptions,
+    paths: &[PathBuf],
+    out: &mut dyn Write,
+) -> Result<Vec<PathBuf>, Failure> {
+    let mut scripts = testrun::collect(paths).map_err(usage)?;
     if let Some(shard) = options.shard {
         let all = scripts.len();
         scripts = shard.pick(&scripts);
         let _ = writeln!(out, "shard {shard}: {} of {all} script(s)", scripts.len());
     }
+    Ok(scripts)
+}
+
+/// Each workspace's report, isolated or in this process, printing lines as cases finish.
+fn run_workspaces(
+    options: &TestOptions,
+    scripts: &[PathBuf],
+    names: &[String],
+    out: &mut dyn Write,
+) -> Result<Vec<Report>, Failure> {
     let grading = options.roots.len() > 1;
-    let names: Vec<String> = options.roots.iter().map(|r| name_of(r)).collect();
-    let workspaces: Vec<testrun::Options> = (options.roots.iter().zip(&names))
-        .map(|(root, name)| options_for(root, name))
+    let workspaces: Vec<testrun::Options> = (options.roots.iter().zip(names))
+        .map(|(root, name)| workspace_options(options, root, name))
         .collect();
     let header = |i: usize| {
         if grading {
@@ -116,18 +179,32 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
             String::new()
         }
     };
-    let reports = match &options.isolation {
-        Some(iso) => isolated(iso, &scripts, &workspaces, options.jobs, &header, out),
-        None => {
-            let mut reports = Vec::new();
-            for (i, opts) in workspaces.iter().enumerate() {
-                print(out, &[header(i)]);
-                let report = testrun::run(&scripts, opts, &mut |case| print(out, &lines(case)));
-                reports.push(report.map_err(usage)?);
-            }
-            reports
-        }
-    };
+    if let Some(iso) = &options.isolation {
+        return Ok(isolated(
+            iso,
+            scripts,
+            &workspaces,
+            options.jobs,
+            &header,
+            out,
+        ));
+    }
+    let mut reports = Vec::new();
+    for (i, opts) in workspaces.iter().enumerate() {
+        print(out, &[header(i)]);
+        let report = testrun::run(scripts, opts, &mut |case| print(out, &lines(case)));
+        reports.push(report.map_err(usage)?);
+    }
+    Ok(reports)
+}
+
+/// Names each report, marks it with the shard, and writes its JUnit XML when asked.
+fn write_junit(
+    options: &TestOptions,
+    names: Vec<String>,
+    reports: Vec<Report>,
+) -> Result<Vec<(String, Report)>, Failure> {
+    let grading = options.roots.len() > 1;
     let mut graded = Vec::new();
     for (name, report) in names.into_iter().zip(reports) {
         let report = testrun::Report {
@@ -145,11 +222,20 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         }
         graded.push((name, report));
     }
-    let grades = testrun::grades::grade(&graded);
+    Ok(graded)
+}
+
+/// The HTML report, the conflicts and points, the --grades files and the step summary.
+fn report_grades(
+    options: &TestOptions,
+    graded: &[(String, Report)],
+    grades: &testrun::grades::Grades,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
     if let Some(dir) = &options.report {
-        match graded.as_slice() {
+        match graded {
             [(_, one)] => testrun::write_report(dir, one),
-            many => testrun::write_grades(dir, many, &grades),
+            many => testrun::write_grades(dir, many, grades),
         }
         .map_err(usage)?;
     }
@@ -166,33 +252,29 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         }
     }
     for path in &options.grades {
-        testrun::grades::write(path, &grades, grading).map_err(usage)?;
+        testrun::grades::write(path, grades, options.roots.len() > 1).map_err(usage)?;
     }
-    if let Some(summary) =
+    step_summary(grades)
+}
+
+/// On GitHub Actions, the grades as Markdown in the job's step summary.
+fn step_summary(grades: &testrun::grades::Grades) -> Result<(), Failure> {
+    let Some(summary) =
         std::env::var_os("GITHUB_STEP_SUMMARY").filter(|_| !grades.requirements.is_empty())
-    {
-        use std::io::Write as _;
-        let appended = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&summary)
-            .and_then(|mut f| f.write_all(grades.markdown().as_bytes()));
-        appended.map_err(|e| {
-            usage(format!(
-                "GITHUB_STEP_SUMMARY={}: {e}",
-                Path::new(&summary).display()
-            ))
-        })?;
-    }
-    let all = testrun::Report {
-        cases: graded.into_iter().flat_map(|(_, r)| r.cases).collect(),
-        ..testrun::Report::default()
+    else {
+        return Ok(());
     };
-    let _ = writeln!(out, "{}", all.summary());
-    if all.failed() > 0 || !grades.conflicts.is_empty() {
-        return Err(failed(""));
-    }
-    Ok(())
+    let appended = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&summary)
+        .and_then(|mut f| f.write_all(grades.markdown().as_bytes()));
+    appended.map_err(|e| {
+        usage(format!(
+            "GITHUB_STEP_SUMMARY={}: {e}",
+            Path::new(&summary).display()
+        ))
+    })
 }
 
 /// The workspaces in child processes, `jobs` at a time. Their lines come out in the order of

@@ -47,8 +47,35 @@ impl Isolation {
         }
     }
 
+    /// Children of `exe` bounded by the limits given, the defaults for the others.
+    pub fn within(exe: PathBuf, limits: &Limits) -> Isolation {
+        let iso = Isolation::new(exe);
+        Isolation {
+            timeout_s: limits.timeout_s.unwrap_or(iso.timeout_s),
+            memory_mb: limits.memory_mb.or(iso.memory_mb),
+            ..iso
+        }
+    }
+
     fn timeout(&self) -> Duration {
         Duration::from_secs_f64(self.timeout_s)
+    }
+}
+
+/// The limits a grading run is given (`relief test --timeout --memory --jobs`); None: not
+/// given.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Limits {
+    pub timeout_s: Option<f64>,
+    pub memory_mb: Option<u64>,
+    /// How many workspaces run side by side.
+    pub jobs: Option<u64>,
+}
+
+impl Limits {
+    /// Whether any limit was given: then even one workspace runs isolated.
+    pub fn given(&self) -> bool {
+        self.timeout_s.is_some() || self.memory_mb.is_some() || self.jobs.is_some()
     }
 }
 
