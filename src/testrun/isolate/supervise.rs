@@ -5,9 +5,10 @@ use super::{failed, Doing, Isolation, Message};
 use crate::testrun::{Case, Options, Report};
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitStatus, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{mpsc, Mutex};
+use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 /// How often the parent looks at the clock and the child's memory between its lines.
@@ -127,6 +128,25 @@ fn child(
     opts: &Options,
     done: &mut dyn FnMut(Case),
 ) -> Ended {
+    let mut child = match spawn(iso, scripts, opts) {
+        Ok(child) => child,
+        Err(e) => return Ended::Refused(format!("cannot start {}: {e}", iso.exe.display())),
+    };
+    let (from_child, reader) = read_lines(&mut child);
+    let mut watch = Watch::new(scripts);
+    let stopped = supervise(iso, &mut child, &from_child, &mut watch, done);
+    // The script's time ends here, before the wait: a killed child's gigabytes take the
+    // kernel a while to free, and that is not the script's time.
+    let seconds = watch.started.elapsed().as_secs_f64();
+    let status = child.wait();
+    if let Some(reader) = reader {
+        let _ = reader.join();
+    }
+    watch.ended(stopped, status, seconds)
+}
+
+/// `relief test --child` over `scripts` in `opts`'s workspace, its steps on a pipe.
+fn spawn(iso: &Isolation, scripts: &[PathBuf], opts: &Options) -> std::io::Result<Child> {
     let mut command = Command::new(&iso.exe);
     command
         .arg("test")
@@ -139,15 +159,16 @@ fn child(
         command.arg("--bless");
     }
     command.arg("--").args(scripts);
-    let spawned = command
+    command
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit())
-        .spawn();
-    let mut child = match spawned {
-        Ok(child) => child,
-        Err(e) => return Ended::Refused(format!("cannot start {}: {e}", iso.exe.display())),
-    };
+        .spawn()
+}
+
+/// The child's stdout as lines on a channel, read by a thread of their own so that the
+/// parent can look at the clock while the child is silent.
+fn read_lines(child: &mut Child) -> (mpsc::Receiver<String>, Option<JoinHandle<()>>) {
     let (lines, from_child) = mpsc::channel();
     let reader = child.stdout.take().map(|stdout| {
         std::thread::spawn(move || {
@@ -159,85 +180,123 @@ fn child(
             }
         })
     });
-    let mut finished = 0;
-    let mut doing = Doing::Loading;
-    let mut started = Instant::now();
-    let mut renderer = None;
-    let mut refused = None;
-    let where_ = |finished: usize, doing: &Doing| {
-        let script = scripts
-            .get(finished)
-            .map_or(Path::new("?"), |p| p.as_path());
-        format!("in {} {doing}", crate::paths::shown(script))
-    };
-    let mut stopped = None;
+    (from_child, reader)
+}
+
+/// Follows the child's lines until its stdout closes, or until it breaks a limit: then it
+/// is killed, and the reason comes back.
+fn supervise(
+    iso: &Isolation,
+    child: &mut Child,
+    from_child: &mpsc::Receiver<String>,
+    watch: &mut Watch,
+    done: &mut dyn FnMut(Case),
+) -> Option<String> {
     loop {
         match from_child.recv_timeout(TICK) {
-            Ok(line) => match serde_json::from_str::<Message>(&line) {
-                Ok(Message::Start) => {
-                    doing = Doing::Loading;
-                    started = Instant::now();
-                }
-                Ok(Message::Compiling) => doing = Doing::Compiling,
-                Ok(Message::Playing) => doing = Doing::Playing,
-                Ok(Message::Screenshot { name }) => doing = Doing::Screenshot(name),
-                Ok(Message::Done { case }) => {
-                    done(case);
-                    finished += 1;
-                    doing = Doing::Loading;
-                    started = Instant::now();
-                }
-                Ok(Message::Renderer { info }) => renderer = Some(info),
-                Ok(Message::Refused { message }) => refused = Some(message),
-                // Not the protocol's: a library's print; the child's stderr shows it.
-                Err(_) => log::debug!("child: {line}"),
-            },
+            Ok(line) => watch.line(&line, done),
             Err(mpsc::RecvTimeoutError::Timeout) => {}
-            Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            Err(mpsc::RecvTimeoutError::Disconnected) => return None,
         }
-        if started.elapsed() > iso.timeout() {
-            stopped = Some(format!(
+        if let Some(why) = watch.over_limit(iso, child.id()) {
+            let _ = child.kill();
+            return Some(why);
+        }
+    }
+}
+
+/// What the parent knows of a child from its lines.
+struct Watch<'s> {
+    scripts: &'s [PathBuf],
+    /// How many of the scripts it finished.
+    finished: usize,
+    doing: Doing,
+    /// When the script it is in started.
+    started: Instant,
+    renderer: Option<String>,
+    refused: Option<String>,
+}
+
+impl<'s> Watch<'s> {
+    fn new(scripts: &'s [PathBuf]) -> Self {
+        Watch {
+            scripts,
+            finished: 0,
+            doing: Doing::Loading,
+            started: Instant::now(),
+            renderer: None,
+            refused: None,
+        }
+    }
+
+    /// One line of the child's stdout.
+    fn line(&mut self, line: &str, done: &mut dyn FnMut(Case)) {
+        match serde_json::from_str::<Message>(line) {
+            Ok(Message::Start) => {
+                self.doing = Doing::Loading;
+                self.started = Instant::now();
+            }
+            Ok(Message::Compiling) => self.doing = Doing::Compiling,
+            Ok(Message::Playing) => self.doing = Doing::Playing,
+            Ok(Message::Screenshot { name }) => self.doing = Doing::Screenshot(name),
+            Ok(Message::Done { case }) => {
+                done(case);
+                self.finished += 1;
+                self.doing = Doing::Loading;
+                self.started = Instant::now();
+            }
+            Ok(Message::Renderer { info }) => self.renderer = Some(info),
+            Ok(Message::Refused { message }) => self.refused = Some(message),
+            // Not the protocol's: a library's print; the child's stderr shows it.
+            Err(_) => log::debug!("child: {line}"),
+        }
+    }
+
+    /// Why the child must stop now, if it is over the time or the memory limit.
+    fn over_limit(&self, iso: &Isolation, pid: u32) -> Option<String> {
+        if self.started.elapsed() > iso.timeout() {
+            return Some(format!(
                 "timed out after {} s {}",
                 iso.timeout_s,
-                where_(finished, &doing)
+                self.where_()
             ));
-        } else if let Some(limit) = iso.memory_mb {
-            if resident_mb(child.id()).is_some_and(|mb| mb > limit) {
-                stopped = Some(format!(
-                    "killed: over the {limit} MB memory limit {}",
-                    where_(finished, &doing)
-                ));
-            }
         }
-        if stopped.is_some() {
-            let _ = child.kill();
-            break;
+        let limit = iso.memory_mb?;
+        resident_mb(pid)
+            .is_some_and(|mb| mb > limit)
+            .then(|| format!("killed: over the {limit} MB memory limit {}", self.where_()))
+    }
+
+    /// Which script the child is in, and doing what.
+    fn where_(&self) -> String {
+        let script = self
+            .scripts
+            .get(self.finished)
+            .map_or(Path::new("?"), |p| p.as_path());
+        format!("in {} {}", crate::paths::shown(script), self.doing)
+    }
+
+    /// How the child ended, from why it was stopped, its exit status and what it said.
+    fn ended(
+        mut self,
+        stopped: Option<String>,
+        status: std::io::Result<ExitStatus>,
+        seconds: f64,
+    ) -> Ended {
+        if let Some(why) = stopped {
+            return Ended::Stopped(why, seconds);
         }
-    }
-    // The script's time ends here, before the wait: a killed child's gigabytes take the
-    // kernel a while to free, and that is not the script's time.
-    let seconds = started.elapsed().as_secs_f64();
-    let status = child.wait();
-    if let Some(reader) = reader {
-        let _ = reader.join();
-    }
-    if let Some(why) = stopped {
-        return Ended::Stopped(why, seconds);
-    }
-    if let Some(message) = refused {
-        return Ended::Refused(message);
-    }
-    match (status, renderer) {
-        (Ok(status), Some(renderer)) if status.success() => Ended::All { renderer },
-        (Ok(status), _) => Ended::Stopped(
-            format!(
-                "crashed: {} {}",
-                described(status),
-                where_(finished, &doing)
+        if let Some(message) = self.refused.take() {
+            return Ended::Refused(message);
+        }
+        match (status, self.renderer.take()) {
+            (Ok(status), Some(renderer)) if status.success() => Ended::All { renderer },
+            (Ok(status), _) => Ended::Stopped(
+                format!("crashed: {} {}", described(status), self.where_()),
+                seconds,
             ),
-            seconds,
-        ),
-        (Err(e), _) => Ended::Stopped(format!("lost the child process: {e}"), seconds),
+            (Err(e), _) => Ended::Stopped(format!("lost the child process: {e}"), seconds),
+        }
     }
 }
 
