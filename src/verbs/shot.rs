@@ -4,12 +4,17 @@
 
 use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
 use crate::gpu::headless::Headless;
+use crate::gpu::GpuError;
 use crate::render::{Kind, Output};
 use crate::scene::{Scene, View};
 use crate::script::ScriptError;
+use crate::script::ScriptSet;
 use crate::session::{Canvas, Frames, Session};
+use crate::textures::TextureImage;
+use crate::workspace::Workspace;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 pub struct ShotOptions {
     /// The workspace folder.
@@ -82,32 +87,10 @@ impl Drawn {
 }
 
 pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure> {
-    let started = std::time::Instant::now();
-    let since = |what: &str| {
-        log::info!(
-            "shot: {what} at {:.1} ms",
-            started.elapsed().as_secs_f64() * 1e3
-        )
-    };
+    let since = Since(std::time::Instant::now());
     let output = options.output.as_ref();
     let draws = options.stats || output.is_some_and(|o| check_extension(o, options.aov).is_ok());
-    // The context is made on this thread (it is current where it was made) while a helper
-    // loads the scripts and decodes the textures: the driver's start-up and that work
-    // overlap (docs/performance.md).
-    let (loaded, headless) = std::thread::scope(|s| {
-        let loading = s.spawn(|| {
-            let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
-            let images = textures(&workspace);
-            since("scripts and textures loaded");
-            Ok::<_, Failure>((workspace, surfaces, images))
-        });
-        let headless = draws.then(Headless::new);
-        since("context made");
-        let loaded = loading
-            .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (loaded, headless)
-    });
+    let (loaded, headless) = load(options, draws, &since);
     let (workspace, surfaces, images) = loaded?;
     let mut session = Session::new(surfaces.clone(), Scene::default());
     // A script's timeline plays to --time (timeline seconds) instead of the clock jumping.
@@ -118,21 +101,8 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
         ..options.scene.clone()
     };
     session.scene = scene_from(args, options.size, images.len(), &surfaces)?;
-    let mut print = |scene: &Scene| {
-        for line in scene.state_lines() {
-            let _ = writeln!(out, "{line}");
-        }
-    };
     if output.is_none() && !options.stats {
-        if options.print_state {
-            if timeline {
-                // No renderer: probe() in the timeline reports that it needs one.
-                play_to(&mut session, time);
-            }
-            print(&session.scene);
-            return Ok(Drawn(None));
-        }
-        return Err(usage("shot: give -o OUT.png (or --print-state, --stats)"));
+        return state_only(options, session, timeline, time, out);
     }
     if let Some(output) = output {
         check_extension(output, options.aov)?;
@@ -140,27 +110,9 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     let headless = headless
         .expect("a context is made whenever a frame is drawn")
         .map_err(usage)?;
-    // The programs this shot draws with are linked now, so their errors fail it as before;
-    // the others only if a timeline's frame needs them (docs/performance.md).
-    // A timeline may change the view, the axes or the output on the way to --time: it gets
-    // every program up front, so a broken one fails the shot rather than a frame.
-    let kinds = match options.aov {
-        _ if timeline => Kind::ALL.to_vec(),
-        Output::Color => {
-            let mut kinds = vec![Kind::Deco];
-            kinds.push(match session.scene.view {
-                View::Shaded => Kind::Surface,
-                View::Heat => Kind::SurfaceHeat,
-            });
-            if session.scene.axes {
-                kinds.push(Kind::DecoWide);
-            }
-            kinds
-        }
-        _ => vec![Kind::SurfaceAov],
-    };
+    let kinds = kinds_for(options.aov, timeline, &session.scene);
     let (canvas, refused) = Canvas::on(headless, &workspace, images, &kinds).map_err(usage)?;
-    since("context, programs and textures ready");
+    since.log("context, programs and textures ready");
     for e in &refused {
         eprintln!("relief: {e} (skipped)");
     }
@@ -176,20 +128,9 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     if timeline {
         play_to(&mut session, time);
     }
-    let frame = match (options.aov, session.canvas()) {
-        // The scene with the timeline's captions, as the window and `record` show it.
-        (Output::Color, _) => session.frame().map(crate::capture::Frame::Color),
-        (aov, Some(canvas)) => canvas.render(&session.scene, aov),
-        (_, None) => Err("no renderer".into()),
-    }
-    .map_err(usage)?;
-    since("frame read back");
-    if let Some(output) = output {
-        frame.save(output).map_err(usage)?;
-        since("image written");
-    }
+    write_frame(options, &mut session, &since)?;
     if options.print_state {
-        print(&session.scene);
+        print_state(&session.scene, out);
     }
     if options.stats {
         let stats = session.canvas().and_then(|c| c.renderer.wait_stats());
@@ -198,6 +139,112 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
         }
     }
     Ok(Drawn(Some(session)))
+}
+
+/// Logs when each of a shot's steps is done, from its start.
+struct Since(std::time::Instant);
+
+impl Since {
+    fn log(&self, what: &str) {
+        log::info!(
+            "shot: {what} at {:.1} ms",
+            self.0.elapsed().as_secs_f64() * 1e3
+        )
+    }
+}
+
+/// The workspace, its scripts' surfaces and its textures.
+type Loaded = (Workspace, Arc<ScriptSet>, Vec<TextureImage>);
+
+/// The workspace loaded and, when the shot `draws`, the context made.
+fn load(
+    options: &ShotOptions,
+    draws: bool,
+    since: &Since,
+) -> (Result<Loaded, Failure>, Option<Result<Headless, GpuError>>) {
+    // The context is made on this thread (it is current where it was made) while a helper
+    // loads the scripts and decodes the textures: the driver's start-up and that work
+    // overlap (docs/performance.md).
+    std::thread::scope(|s| {
+        let loading = s.spawn(|| {
+            let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
+            let images = textures(&workspace);
+            since.log("scripts and textures loaded");
+            Ok::<_, Failure>((workspace, surfaces, images))
+        });
+        let headless = draws.then(Headless::new);
+        since.log("context made");
+        let loaded = loading
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (loaded, headless)
+    })
+}
+
+/// `--print-state` without a frame: the properties after the timeline, if any.
+fn state_only(
+    options: &ShotOptions,
+    mut session: Session,
+    timeline: bool,
+    time: f64,
+    out: &mut dyn Write,
+) -> Result<Drawn, Failure> {
+    if !options.print_state {
+        return Err(usage("shot: give -o OUT.png (or --print-state, --stats)"));
+    }
+    if timeline {
+        // No renderer: probe() in the timeline reports that it needs one.
+        play_to(&mut session, time);
+    }
+    print_state(&session.scene, out);
+    Ok(Drawn(None))
+}
+
+/// The programs a shot links up front, so that their errors fail it. The programs this
+/// shot draws with are linked now; the others only if a timeline's frame needs them
+/// (docs/performance.md). A timeline may change the view, the axes or the output on the
+/// way to --time: it gets every program up front, so a broken one fails the shot rather
+/// than a frame.
+fn kinds_for(aov: Output, timeline: bool, scene: &Scene) -> Vec<Kind> {
+    match aov {
+        _ if timeline => Kind::ALL.to_vec(),
+        Output::Color => {
+            let mut kinds = vec![Kind::Deco];
+            kinds.push(match scene.view {
+                View::Shaded => Kind::Surface,
+                View::Heat => Kind::SurfaceHeat,
+            });
+            if scene.axes {
+                kinds.push(Kind::DecoWide);
+            }
+            kinds
+        }
+        _ => vec![Kind::SurfaceAov],
+    }
+}
+
+/// Draws and reads back the frame, and writes it to `-o` when given.
+fn write_frame(options: &ShotOptions, session: &mut Session, since: &Since) -> Result<(), Failure> {
+    let frame = match (options.aov, session.canvas()) {
+        // The scene with the timeline's captions, as the window and `record` show it.
+        (Output::Color, _) => session.frame().map(crate::capture::Frame::Color),
+        (aov, Some(canvas)) => canvas.render(&session.scene, aov),
+        (_, None) => Err("no renderer".into()),
+    }
+    .map_err(usage)?;
+    since.log("frame read back");
+    if let Some(output) = &options.output {
+        frame.save(output).map_err(usage)?;
+        since.log("image written");
+    }
+    Ok(())
+}
+
+/// Every property as `name=value`, a line each.
+fn print_state(scene: &Scene, out: &mut dyn Write) {
+    for line in scene.state_lines() {
+        let _ = writeln!(out, "{line}");
+    }
 }
 
 /// `--stats`: the counters of the frame just drawn, one `name=value` a line; the times are
