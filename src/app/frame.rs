@@ -18,14 +18,14 @@ use winit::event_loop::ActiveEventLoop;
 /// The HUD's clock: swap-to-swap frame time (what a user waits per frame), the CPU's share
 /// of it before the swap, and when the last swap returned.
 #[derive(Default)]
-pub(super) struct Timing {
+pub(super) struct FrameTimes {
     last_present: Option<Instant>,
     /// Smoothed over about ten frames, so the number can be read.
     frame_ms: Option<f64>,
     cpu_ms: f64,
 }
 
-impl Timing {
+impl FrameTimes {
     fn presented(&mut self, at: Instant, cpu: Duration) {
         self.cpu_ms = cpu.as_secs_f64() * 1e3;
         if let Some(last) = self.last_present {
@@ -40,17 +40,12 @@ impl Timing {
 }
 
 impl App {
+    /// One frame: the clock, the timeline's tick, the recording's frame, the scene, the
+    /// panels, the swap, then what the timeline asked of the window.
     pub(super) fn draw(&mut self, event_loop: &ActiveEventLoop) {
         let now = Instant::now();
         self.pace.began();
-        let dt = now.duration_since(self.last_frame).as_secs_f64();
-        self.last_frame = now;
-        // Long stalls (a dragged window, a debugger) should not make the animation jump. While
-        // F9 records, each frame is one frame of the recording (app/recording.rs).
-        let dt = match self.recording {
-            Some(_) => 1.0 / super::recording::RECORD_FPS,
-            None => dt.min(0.1),
-        };
+        let dt = self.step(now);
         if let Some(set) = self.workspace.scripts() {
             self.session.follow(set);
         }
@@ -69,51 +64,81 @@ impl App {
             effects, errors, ..
         } = frames;
         let stop_recording = !self.record_frame();
-        let Some(gl) = &self.gl else {
+        let Some((width, height)) = self.gl.as_ref().map(|gl| gl.size()) else {
             return;
         };
-        let (width, height) = gl.size();
         if let Err(e) = self.session.draw(&Target::Window { width, height }) {
             log::warn!("{e}");
         }
-        if let (Some(overlay), Some(live)) = (&mut self.overlay, &self.live) {
-            let canvas = self.session.canvas();
-            let names = canvas
-                .map(|c| c.renderer.texture_names())
-                .unwrap_or_default();
-            if overlay.hud {
-                // GPU counters from the first F1 on: non-blocking queries, read late.
-                if let Some(c) = canvas {
-                    c.renderer.enable_stats(&c.gpu);
-                }
-            }
-            let workspace = self.workspace.describe();
-            let figures = Figures {
-                status: &live.status,
-                frame_ms: self.timing.frame_ms,
-                pace_hz: self.pace.rate(),
-                cpu_ms: self.timing.cpu_ms,
-                gpu: canvas.and_then(|c| c.renderer.stats()),
-                texture_names: &names,
-                workspace: &workspace,
-                checklist: self.checklist.as_ref().map(|c| &c.state),
-            };
-            let painted =
-                overlay.paint(gl.window(), (width, height), &self.session.scene, &figures);
+        self.paint_overlay((width, height));
+        self.present(now);
+        self.request_next();
+        if stop_recording {
+            self.toggle_recording();
+        }
+        self.after_timeline(event_loop, played, effects, errors);
+    }
+
+    /// The seconds the session's clock moves on by this frame.
+    fn step(&mut self, now: Instant) -> f64 {
+        let dt = now.duration_since(self.last_frame).as_secs_f64();
+        self.last_frame = now;
+        // Long stalls (a dragged window, a debugger) should not make the animation jump. While
+        // F9 records, each frame is one frame of the recording (app/recording.rs).
+        match self.recording {
+            Some(_) => 1.0 / super::recording::RECORD_FPS,
+            None => dt.min(0.1),
+        }
+    }
+
+    /// The overlay's panels over the scene; a slider moved sets its property.
+    fn paint_overlay(&mut self, size: (u32, u32)) {
+        let (Some(gl), Some(overlay), Some(live)) = (&self.gl, &mut self.overlay, &self.live)
+        else {
+            return;
+        };
+        let canvas = self.session.canvas();
+        let names = canvas
+            .map(|c| c.renderer.texture_names())
+            .unwrap_or_default();
+        if overlay.hud {
+            // GPU counters from the first F1 on: non-blocking queries, read late.
             if let Some(c) = canvas {
-                c.renderer.stamp_overlay();
-            }
-            if painted.repaint || !painted.changes.is_empty() {
-                gl.window().request_redraw();
-            }
-            for (name, v) in painted.changes {
-                let value = crate::scene::props::Value::Float(v);
-                if let Err(e) = self.session.scene.set(&name, value) {
-                    log::warn!("{e}");
-                }
+                c.renderer.enable_stats(&c.gpu);
             }
         }
-        let cpu = now.elapsed();
+        let workspace = self.workspace.describe();
+        let figures = Figures {
+            status: &live.status,
+            frame_ms: self.frame_times.frame_ms,
+            pace_hz: self.pace.rate(),
+            cpu_ms: self.frame_times.cpu_ms,
+            gpu: canvas.and_then(|c| c.renderer.stats()),
+            texture_names: &names,
+            workspace: &workspace,
+            checklist: self.checklist.as_ref().map(|c| &c.state),
+        };
+        let painted = overlay.paint(gl.window(), size, &self.session.scene, &figures);
+        if let Some(c) = canvas {
+            c.renderer.stamp_overlay();
+        }
+        if painted.repaint || !painted.changes.is_empty() {
+            gl.window().request_redraw();
+        }
+        for (name, v) in painted.changes {
+            let value = crate::scene::props::Value::Float(v);
+            if let Err(e) = self.session.scene.set(&name, value) {
+                log::warn!("{e}");
+            }
+        }
+    }
+
+    /// Swaps the frame begun at `began` onto the screen, on its beat, and times it.
+    fn present(&mut self, began: Instant) {
+        let Some(gl) = &self.gl else {
+            return;
+        };
+        let cpu = began.elapsed();
         // A frame that follows the last within a refresh (an animation's, a drag's) waits for
         // its beat (app/pace.rs), rasterised meanwhile; the first after a pause goes at once.
         if let Some(hold) = self.pace.hold(Instant::now()) {
@@ -125,21 +150,24 @@ impl App {
             log::warn!("{e}");
         }
         self.pace.presented(swap.elapsed());
-        self.timing.presented(Instant::now(), cpu);
+        self.frame_times.presented(Instant::now(), cpu);
         if let Some(canvas) = self.session.canvas_mut() {
             canvas.renderer.prime_builds();
         }
         log::trace!("frame presented");
+    }
+
+    /// Asks for the next frame while the scene animates, a timeline plays or F9 records.
+    fn request_next(&mut self) {
+        let Some(gl) = &self.gl else {
+            return;
+        };
         let timeline = self.session.playing() && self.session.running();
         let animating = !self.session.scene.paused || timeline || self.recording.is_some();
         // The next frame is due a lead before its beat (app/pace.rs, App::about_to_wait).
         if animating && self.pace.want(Instant::now()) {
             gl.window().request_redraw();
         }
-        if stop_recording {
-            self.toggle_recording();
-        }
-        self.after_timeline(event_loop, played, effects, errors);
     }
 }
 

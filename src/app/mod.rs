@@ -65,7 +65,7 @@ struct App {
     /// Decoded textures, handed to the session's canvas once the context exists.
     textures: Vec<TextureImage>,
     /// What the HUD shows of time (app/frame.rs).
-    timing: frame::Timing,
+    frame_times: frame::FrameTimes,
     /// When the next frame is presented, and an animation's next is due (app/pace.rs).
     pace: pace::Pacer,
     /// The errors last printed to stderr, so each is printed once.
@@ -114,7 +114,7 @@ pub fn run(
         mouse: Mouse::default(),
         last_frame: Instant::now(),
         textures,
-        timing: frame::Timing::default(),
+        frame_times: frame::FrameTimes::default(),
         pace: pace::Pacer::new(pace::Setting::from_env()),
         reported: Vec::new(),
         recording: None,
