@@ -114,13 +114,16 @@ pub struct Part {
 
 enum State {
     Outside,
-    /// In a block: its id, the `//@lab` line, whether reference lines have started.
-    Lab {
-        id: String,
-        opened: usize,
-        reference: Option<(usize, usize)>,
-        stubs: usize,
-    },
+    Lab(Block),
+}
+
+/// A `//@lab` block being read: its id, the `//@lab` line, the reference lines' span once
+/// they have started, and how many `//@stub` lines followed them.
+struct Block {
+    id: String,
+    opened: usize,
+    reference: Option<(usize, usize)>,
+    stubs: usize,
 }
 
 fn mark(line: &str) -> Option<(&str, &str)> {
@@ -129,105 +132,131 @@ fn mark(line: &str) -> Option<(&str, &str)> {
     Some((word, text))
 }
 
+fn fail(line: usize, what: impl Into<String>) -> MarkError {
+    MarkError {
+        line,
+        what: what.into(),
+    }
+}
+
 /// The starter's text of `source`, and the parts it cut. The marks' indentation is kept.
 pub fn starter(source: &str) -> Result<(String, Vec<Part>), MarkError> {
-    let mut out = String::with_capacity(source.len());
-    let mut parts = Vec::new();
-    let mut state = State::Outside;
-    let fail = |line, what: String| Err(MarkError { line, what });
+    let mut cut = Cutter {
+        out: String::with_capacity(source.len()),
+        parts: Vec::new(),
+        state: State::Outside,
+    };
     for (i, line) in source.lines().enumerate() {
-        let n = i + 1;
+        cut.line(i + 1, line)?;
+    }
+    if let State::Lab(Block { id, opened, .. }) = cut.state {
+        return Err(fail(
+            opened,
+            format!("the {id} block is never closed with //@end"),
+        ));
+    }
+    Ok((cut.out, cut.parts))
+}
+
+/// The starter as it is written, a line of the reference at a time.
+struct Cutter {
+    out: String,
+    parts: Vec<Part>,
+    state: State,
+}
+
+impl Cutter {
+    /// Line `n`: kept outside a block, cut inside one, a mark turned into the starter's.
+    fn line(&mut self, n: usize, line: &str) -> Result<(), MarkError> {
         let indent = &line[..line.len() - line.trim_start().len()];
-        match (mark(line), &mut state) {
+        match (mark(line), &mut self.state) {
             (None, State::Outside) => {
-                out.push_str(line);
-                out.push('\n');
+                self.out.push_str(line);
+                self.out.push('\n');
             }
-            (
-                None,
-                State::Lab {
-                    reference, stubs, ..
-                },
-            ) => {
-                if *stubs > 0 {
-                    return fail(n, "a reference line after the //@stub lines".into());
+            (None, State::Lab(block)) => {
+                if block.stubs > 0 {
+                    return Err(fail(n, "a reference line after the //@stub lines"));
                 }
-                *reference = Some(reference.map_or((n, n), |(first, _)| (first, n)));
+                block.reference = Some(block.reference.map_or((n, n), |(first, _)| (first, n)));
             }
             (Some(("lab", text)), State::Outside) => {
                 let Some((id, say)) = text.split_once(' ').filter(|(id, _)| is_id(id)) else {
-                    return fail(
+                    return Err(fail(
                         n,
-                        "//@lab needs a requirement (E1…E12) and what to write".into(),
-                    );
+                        "//@lab needs a requirement (E1…E12) and what to write",
+                    ));
                 };
-                out.push_str(&format!("{indent}// TODO {id}: {say}\n"));
-                state = State::Lab {
+                self.out.push_str(&format!("{indent}// TODO {id}: {say}\n"));
+                self.state = State::Lab(Block {
                     id: id.to_string(),
                     opened: n,
                     reference: None,
                     stubs: 0,
-                };
-            }
-            (Some(("lab", text)), State::Lab { id, reference, .. }) => match text.split_once(' ') {
-                Some((more, say)) if more == id && reference.is_none() => {
-                    out.push_str(&format!("{indent}//   {say}\n"));
-                }
-                _ => {
-                    return fail(
-                        n,
-                        format!("//@lab inside the {id} block (close it with //@end)"),
-                    )
-                }
-            },
-            (Some(("stub", code)), State::Lab { stubs, .. }) => {
-                *stubs += 1;
-                out.push_str(&format!("{indent}{code}\n"));
-            }
-            (
-                Some(("end", _)),
-                State::Lab {
-                    id,
-                    opened,
-                    reference,
-                    stubs,
-                },
-            ) => {
-                let Some((first, last)) = *reference else {
-                    return fail(
-                        n,
-                        format!("the {id} block opened at line {opened} has no reference lines"),
-                    );
-                };
-                if *stubs == 0 {
-                    return fail(
-                        n,
-                        format!("the {id} block opened at line {opened} has no //@stub"),
-                    );
-                }
-                out.push_str(&format!("{indent}// END {id}\n"));
-                parts.push(Part {
-                    requirement: id.clone(),
-                    first,
-                    last,
                 });
-                state = State::Outside;
+            }
+            (Some(("lab", text)), State::Lab(block)) => {
+                let say = block.todo_more(n, text)?;
+                self.out.push_str(&format!("{indent}//   {say}\n"));
+            }
+            (Some(("stub", code)), State::Lab(block)) => {
+                block.stubs += 1;
+                self.out.push_str(&format!("{indent}{code}\n"));
+            }
+            (Some(("end", _)), State::Lab(block)) => {
+                let part = block.close(n)?;
+                self.out
+                    .push_str(&format!("{indent}// END {}\n", part.requirement));
+                self.parts.push(part);
+                self.state = State::Outside;
             }
             (Some((word, _)), State::Outside) if word == "stub" || word == "end" => {
-                return fail(n, format!("//@{word} outside a //@lab block"));
+                return Err(fail(n, format!("//@{word} outside a //@lab block")));
             }
             (Some((word, _)), _) => {
-                return fail(n, format!("//@{word}: expected //@lab, //@stub or //@end"))
+                return Err(fail(
+                    n,
+                    format!("//@{word}: expected //@lab, //@stub or //@end"),
+                ))
             }
         }
+        Ok(())
     }
-    if let State::Lab { id, opened, .. } = state {
-        return fail(
-            opened,
-            format!("the {id} block is never closed with //@end"),
-        );
+}
+
+impl Block {
+    /// A further `//@lab` line of the block's TODO, before its reference lines: its text.
+    fn todo_more<'t>(&self, n: usize, text: &'t str) -> Result<&'t str, MarkError> {
+        match text.split_once(' ') {
+            Some((more, say)) if more == self.id && self.reference.is_none() => Ok(say),
+            _ => Err(fail(
+                n,
+                format!("//@lab inside the {} block (close it with //@end)", self.id),
+            )),
+        }
     }
-    Ok((out, parts))
+
+    /// The part the block cut, closed by the `//@end` at line `n`.
+    fn close(&self, n: usize) -> Result<Part, MarkError> {
+        let (id, opened) = (&self.id, self.opened);
+        let Some((first, last)) = self.reference else {
+            return Err(fail(
+                n,
+                format!("the {id} block opened at line {opened} has no reference lines"),
+            ));
+        };
+        if self.stubs == 0 {
+            return Err(fail(
+                n,
+                format!("the {id} block opened at line {opened} has no //@stub"),
+            ));
+        }
+        Ok(Part {
+            requirement: id.clone(),
+            first,
+            last,
+        })
+    }
 }
 
 /// E1 … E12.
