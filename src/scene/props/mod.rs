@@ -16,6 +16,88 @@ enum Resolved {
     Param(usize),
 }
 
+/// A value given for a property, checked against the property's type and range.
+struct Given<'a> {
+    name: &'a str,
+    value: &'a Value,
+}
+
+impl Given<'_> {
+    fn type_error(&self, expected: &str) -> PropError {
+        PropError::Type {
+            name: self.name.to_string(),
+            expected: expected.to_string(),
+            got: self.value.to_string(),
+        }
+    }
+
+    fn range_error(&self, min: &dyn fmt::Display, max: &dyn fmt::Display) -> PropError {
+        PropError::Range {
+            name: self.name.to_string(),
+            got: self.value.to_string(),
+            min: min.to_string(),
+            max: max.to_string(),
+        }
+    }
+
+    /// A finite number in `min..=max`; an integer counts.
+    fn float(&self, (min, max): (f64, f64)) -> Result<f64, PropError> {
+        let v = match *self.value {
+            Value::Int(i) => i as f64,
+            Value::Float(x) if x.is_finite() => x,
+            _ => return Err(self.type_error("a number")),
+        };
+        if v < min || v > max {
+            return Err(self.range_error(&min, &max));
+        }
+        Ok(v)
+    }
+
+    /// An integer in `min..=max`; a whole number counts.
+    fn int(&self, (min, max): (i64, i64)) -> Result<i64, PropError> {
+        let v = match *self.value {
+            Value::Int(i) => i,
+            Value::Float(x) if x.fract() == 0.0 => x as i64,
+            _ => return Err(self.type_error("an integer")),
+        };
+        if v < min || v > max {
+            return Err(self.range_error(&min, &max));
+        }
+        Ok(v)
+    }
+
+    /// A surface: its index in the f cycle, or its name.
+    fn function(&self, names: &[String]) -> Result<i64, PropError> {
+        let max = names.len().max(1) as i64 - 1;
+        let index = match self.value {
+            Value::Str(s) => names
+                .iter()
+                .position(|n| n == s)
+                .ok_or_else(|| PropError::Type {
+                    name: self.name.to_string(),
+                    expected: format!("a surface index or name ({})", names.join(", ")),
+                    got: s.clone(),
+                })? as i64,
+            Value::Int(i) => *i,
+            Value::Float(x) if x.fract() == 0.0 => *x as i64,
+            _ => return Err(self.type_error("a surface index or name")),
+        };
+        if index < 0 || index > max {
+            return Err(self.range_error(&0, &max));
+        }
+        Ok(index)
+    }
+
+    /// One of `names`, in any case: its index.
+    fn choice(&self, names: &[&str], expected: &str) -> Result<usize, PropError> {
+        let found = match self.value {
+            Value::Str(s) => names.iter().position(|n| n.eq_ignore_ascii_case(s)),
+            _ => None,
+        };
+        found.ok_or_else(|| self.type_error(expected))
+    }
+}
+
 /// A property value, as typed by a script or parsed from the command line.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
@@ -117,77 +199,30 @@ impl Scene {
     /// Sets a property from a typed value; integers are accepted where numbers are expected.
     pub fn set(&mut self, name: &str, value: Value) -> Result<(), PropError> {
         let resolved = self.resolve(name)?;
-        let type_error = |expected: &str| PropError::Type {
-            name: name.to_string(),
-            expected: expected.to_string(),
-            got: value.to_string(),
-        };
-        let range_error = |min: &dyn fmt::Display, max: &dyn fmt::Display| PropError::Range {
-            name: name.to_string(),
-            got: value.to_string(),
-            min: min.to_string(),
-            max: max.to_string(),
-        };
-        let float = |(min, max): (f64, f64)| -> Result<f64, PropError> {
-            let v = match value {
-                Value::Int(i) => i as f64,
-                Value::Float(x) if x.is_finite() => x,
-                _ => return Err(type_error("a number")),
-            };
-            if v < min || v > max {
-                return Err(range_error(&min, &max));
-            }
-            Ok(v)
+        let given = Given {
+            name,
+            value: &value,
         };
         match resolved {
             Resolved::Prop(Access::Function { set, .. }) => {
-                let max = self.function_names.len().max(1) as i64 - 1;
-                let index = match &value {
-                    Value::Str(s) => {
-                        self.function_names
-                            .iter()
-                            .position(|n| n == s)
-                            .ok_or_else(|| PropError::Type {
-                                name: name.to_string(),
-                                expected: format!(
-                                    "a surface index or name ({})",
-                                    self.function_names.join(", ")
-                                ),
-                                got: s.clone(),
-                            })? as i64
-                    }
-                    Value::Int(i) => *i,
-                    Value::Float(x) if x.fract() == 0.0 => *x as i64,
-                    _ => return Err(type_error("a surface index or name")),
-                };
-                if index < 0 || index > max {
-                    return Err(range_error(&0, &max));
-                }
+                let index = given.function(&self.function_names)?;
                 set(self, index);
             }
             Resolved::Prop(Access::Int { range, set, .. }) => {
-                let (min, max) = range(self);
-                let v = match value {
-                    Value::Int(i) => i,
-                    Value::Float(x) if x.fract() == 0.0 => x as i64,
-                    _ => return Err(type_error("an integer")),
-                };
-                if v < min || v > max {
-                    return Err(range_error(&min, &max));
-                }
+                let v = given.int(range(self))?;
                 set(self, v);
             }
             Resolved::Prop(Access::Float { range, set, .. }) => {
-                let v = float(range)?;
+                let v = given.float(range)?;
                 set(self, v);
             }
             Resolved::Param(i) => {
-                let v = float((self.params[i].min, self.params[i].max))?;
+                let v = given.float((self.params[i].min, self.params[i].max))?;
                 self.params[i].value = v;
             }
             Resolved::Prop(Access::Bool { set, .. }) => {
                 let Value::Bool(b) = value else {
-                    return Err(type_error("true or false"));
+                    return Err(given.type_error("true or false"));
                 };
                 set(self, b);
             }
@@ -197,13 +232,7 @@ impl Scene {
                 set,
                 ..
             }) => {
-                let found = match &value {
-                    Value::Str(s) => names.iter().position(|n| n.eq_ignore_ascii_case(s)),
-                    _ => None,
-                };
-                let Some(index) = found else {
-                    return Err(type_error(expected));
-                };
+                let index = given.choice(names, expected)?;
                 set(self, index);
             }
         }
