@@ -132,92 +132,107 @@ fn hud_window(ctx: &egui::Context, scene: &Scene, f: &Figures, changes: &mut Vec
         .anchor(Align2::LEFT_TOP, [8.0, 8.0])
         .show(ctx, |ui| {
             egui::Frame::popup(ui.style()).show(ui, |ui| {
-                let texture = |i: usize| match i {
-                    0 => "none".to_string(),
-                    i => f
-                        .texture_names
-                        .get(i - 1)
-                        .map(|n| format!("{i} {}", n.rsplit('/').next().unwrap_or(n)))
-                        .unwrap_or_else(|| i.to_string()),
-                };
-                let function = scene
-                    .function_names
-                    .get(scene.function)
-                    .map_or("?", String::as_str);
-                let lines = [
-                    format!("function    {} {function}", scene.function),
-                    format!(
-                        "displace    {}{}",
-                        texture(scene.displace_texture),
-                        if scene.displace { "" } else { " (z off)" }
-                    ),
-                    format!("colour      {}", texture(scene.color_texture)),
-                    tessellation_line(scene),
-                    format!("facteurZ    {:.2}", scene.z_scale),
-                    format!(
-                        "lights      {}, light {} selected, local viewer {}",
-                        if scene.light_positional {
-                            "positional"
-                        } else {
-                            "directional"
-                        },
-                        scene.light,
-                        if scene.local_viewer { "on" } else { "off" }
-                    ),
-                    format!("stereo      {}", scene.stereo.name()),
-                    format!("view        {}", View::NAMES[scene.view as usize]),
-                    format!(
-                        "compare     {} (r: yours, reference, difference)",
-                        scene.compare.name()
-                    ),
-                    format!(
-                        "frame       {} swap to swap{}, cpu {:.1} ms",
-                        f.frame_ms.map_or("-".into(), |ms| format!("{ms:.1} ms")),
-                        f.pace_hz
-                            .map_or(String::new(), |hz| format!(" (paced to {hz:.0} Hz)")),
-                        f.cpu_ms
-                    ),
-                    match f.gpu {
-                        Some(g) => format!(
-                            "gpu         surface {:.2} ms, deco {:.2} ms, overlay {:.2} ms",
-                            g.surface_ms, g.deco_ms, g.overlay_ms
-                        ),
-                        None => "gpu         n/a".to_string(),
-                    },
-                    match f.gpu {
-                        Some(g) => format!("triangles   {}", g.primitives),
-                        None => "triangles   n/a".to_string(),
-                    },
-                    compile_line(f.status),
-                    format!(
-                        "reload      {} ({} builds, watching {})",
-                        if f.status.shader_errors.is_empty() {
-                            "ok"
-                        } else {
-                            "ERROR"
-                        },
-                        f.status.compiles,
-                        f.workspace
-                    ),
-                ];
-                for line in lines {
+                for line in scene_lines(scene, f).into_iter().chain(figure_lines(f)) {
                     ui.label(RichText::new(line).monospace());
                 }
                 if scene.view == View::Heat {
                     heat_legend(ui);
                 }
-                for p in &scene.params {
-                    let mut v = p.value;
-                    if ui
-                        .add(egui::Slider::new(&mut v, p.min..=p.max).text(&p.name))
-                        .changed()
-                    {
-                        changes.push((p.name.clone(), v));
-                    }
-                }
+                sliders(ui, scene, changes);
                 ui.label(RichText::new("F1 hides this").small());
             });
         });
+}
+
+/// The HUD's lines of the scene: what is drawn and how.
+fn scene_lines(scene: &Scene, f: &Figures) -> Vec<String> {
+    let texture = |i: usize| match i {
+        0 => "none".to_string(),
+        i => f
+            .texture_names
+            .get(i - 1)
+            .map(|n| format!("{i} {}", n.rsplit('/').next().unwrap_or(n)))
+            .unwrap_or_else(|| i.to_string()),
+    };
+    let function = scene
+        .function_names
+        .get(scene.function)
+        .map_or("?", String::as_str);
+    vec![
+        format!("function    {} {function}", scene.function),
+        format!(
+            "displace    {}{}",
+            texture(scene.displace_texture),
+            if scene.displace { "" } else { " (z off)" }
+        ),
+        format!("colour      {}", texture(scene.color_texture)),
+        tessellation_line(scene),
+        format!("facteurZ    {:.2}", scene.z_scale),
+        format!(
+            "lights      {}, light {} selected, local viewer {}",
+            if scene.light_positional {
+                "positional"
+            } else {
+                "directional"
+            },
+            scene.light,
+            if scene.local_viewer { "on" } else { "off" }
+        ),
+        format!("stereo      {}", scene.stereo.name()),
+        format!("view        {}", View::NAMES[scene.view as usize]),
+        format!(
+            "compare     {} (r: yours, reference, difference)",
+            scene.compare.name()
+        ),
+    ]
+}
+
+/// The HUD's lines of the figures: frame and GPU times, triangles, the builds.
+fn figure_lines(f: &Figures) -> Vec<String> {
+    vec![
+        format!(
+            "frame       {} swap to swap{}, cpu {:.1} ms",
+            f.frame_ms.map_or("-".into(), |ms| format!("{ms:.1} ms")),
+            f.pace_hz
+                .map_or(String::new(), |hz| format!(" (paced to {hz:.0} Hz)")),
+            f.cpu_ms
+        ),
+        match f.gpu {
+            Some(g) => format!(
+                "gpu         surface {:.2} ms, deco {:.2} ms, overlay {:.2} ms",
+                g.surface_ms, g.deco_ms, g.overlay_ms
+            ),
+            None => "gpu         n/a".to_string(),
+        },
+        match f.gpu {
+            Some(g) => format!("triangles   {}", g.primitives),
+            None => "triangles   n/a".to_string(),
+        },
+        compile_line(f.status),
+        format!(
+            "reload      {} ({} builds, watching {})",
+            if f.status.shader_errors.is_empty() {
+                "ok"
+            } else {
+                "ERROR"
+            },
+            f.status.compiles,
+            f.workspace
+        ),
+    ]
+}
+
+/// A slider per script param; a moved one goes into `changes`.
+fn sliders(ui: &mut egui::Ui, scene: &Scene, changes: &mut Vec<(String, f64)>) {
+    for p in &scene.params {
+        let mut v = p.value;
+        if ui
+            .add(egui::Slider::new(&mut v, p.min..=p.max).text(&p.name))
+            .changed()
+        {
+            changes.push((p.name.clone(), v));
+        }
+    }
 }
 
 /// The levels as the key table sets them: fixed inner/outer, adaptive with its target edge
