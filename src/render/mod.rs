@@ -245,74 +245,81 @@ impl Renderer {
         });
         check_pass(gpu, format_args!("a GL call before Renderer::draw"));
         let view = scene.view();
-        // The heat view has a program of its own: no shaded variant is held or built for it.
-        let baked = match self.baking {
-            Baking::Window => matches!(target, Target::Window { .. }),
-            Baking::Always => true,
-        };
-        let fixed = match (output, scene.view) {
-            (Output::Color, View::Shaded) if baked => self.fixed_program(gpu, scene),
-            (Output::Color, View::Heat) if baked => {
-                self.fixed.borrow_mut().not_drawn();
-                None
-            }
-            _ => None,
-        };
+        let fixed = self.surface_variant(gpu, scene, target, output);
         for (index, &eye) in scene.stereo.eyes().iter().enumerate() {
-            // The eye's viewport size in pixels.
-            let mut viewport = (w, h);
-            match scene.stereo {
-                Stereo::Mono | Stereo::Left | Stereo::Right => {}
-                Stereo::Anaglyph => {
-                    if index == 1 {
-                        gpu.clear_depth();
-                    }
-                    let left = eye == Eye::Left;
-                    gpu.color_mask(left, !left, !left);
-                }
-                Stereo::Double => {
-                    let half = w / 2;
-                    let x = if eye == Eye::Left { 0 } else { half };
-                    let width = if eye == Eye::Left { half } else { w - half };
-                    gpu.viewport(x, 0, width, h);
-                    viewport = (width, h);
-                }
-            }
+            let viewport = eye_viewport(gpu, scene, index, eye, (w, h));
             // Each eye keeps the full-target frustum (half side-by-side squeezes the image),
             // in logical pixels: a HiDPI target shows the scale-1 picture, sharper.
             let (lw, lh) = scene.logical_size(w, h);
             let proj = camera::projection(lw, lh, eye);
-            if let Some(q) = self.queries.borrow_mut().as_mut() {
-                q.begin_primitives();
-            }
             let frame = surface::EyeFrame {
                 view,
                 proj,
                 viewport,
                 target: (w, h),
             };
-            self.draw_surface(gpu, scene, &frame, output, fixed.as_deref());
-            if let Some(q) = self.queries.borrow_mut().as_mut() {
-                q.end_primitives();
-                q.stamp(Some(Pass::Surface));
-            }
-            check_pass(
-                gpu,
-                format_args!("the surface pass ({eye:?} eye, {output:?})"),
-            );
-            if output == Output::Color {
-                // Stereo: the raster threads draw this eye's surface while this thread goes
-                // on. A mono frame has nothing to overlap but its decorations, and they then
-                // compete with the raster threads for the cores: its swap is its only flush.
-                if scene.stereo.eyes().len() > 1 {
-                    gpu.flush();
-                }
-                self.draw_decorations(scene, view, proj, viewport);
-                self.stamp(Some(Pass::Deco));
-                check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
-            }
+            self.draw_eye(gpu, scene, eye, &frame, output, fixed.as_deref());
         }
         gpu.color_mask(true, true, true);
+    }
+
+    /// The surface program with the scene's state built in that this frame draws with, if
+    /// any.
+    fn surface_variant(
+        &self,
+        gpu: &Gpu,
+        scene: &Scene,
+        target: &Target,
+        output: Output,
+    ) -> Option<Rc<Program>> {
+        // The heat view has a program of its own: no shaded variant is held or built for it.
+        let baked = match self.baking {
+            Baking::Window => matches!(target, Target::Window { .. }),
+            Baking::Always => true,
+        };
+        match (output, scene.view) {
+            (Output::Color, View::Shaded) if baked => self.fixed_program(gpu, scene),
+            (Output::Color, View::Heat) if baked => {
+                self.fixed.borrow_mut().not_drawn();
+                None
+            }
+            _ => None,
+        }
+    }
+
+    /// One eye's passes: the surface, then (in colour) the decorations.
+    fn draw_eye(
+        &self,
+        gpu: &Gpu,
+        scene: &Scene,
+        eye: Eye,
+        frame: &surface::EyeFrame,
+        output: Output,
+        fixed: Option<&Program>,
+    ) {
+        if let Some(q) = self.queries.borrow_mut().as_mut() {
+            q.begin_primitives();
+        }
+        self.draw_surface(gpu, scene, frame, output, fixed);
+        if let Some(q) = self.queries.borrow_mut().as_mut() {
+            q.end_primitives();
+            q.stamp(Some(Pass::Surface));
+        }
+        check_pass(
+            gpu,
+            format_args!("the surface pass ({eye:?} eye, {output:?})"),
+        );
+        if output == Output::Color {
+            // Stereo: the raster threads draw this eye's surface while this thread goes
+            // on. A mono frame has nothing to overlap but its decorations, and they then
+            // compete with the raster threads for the cores: its swap is its only flush.
+            if scene.stereo.eyes().len() > 1 {
+                gpu.flush();
+            }
+            self.draw_decorations(scene, frame.view, frame.proj, frame.viewport);
+            self.stamp(Some(Pass::Deco));
+            check_pass(gpu, format_args!("the decoration pass ({eye:?} eye)"));
+        }
     }
 
     /// Which colour frames draw with the scene's state built in (the default: [`Baking::Window`]).
@@ -343,5 +350,34 @@ impl Renderer {
         self.fixed
             .borrow_mut()
             .get(gpu, key, general, builds.as_mut(), now)
+    }
+}
+
+/// The `index`-th eye's viewport size in pixels within a `(w, h)` target, its viewport and
+/// colour mask set for the stereo mode.
+fn eye_viewport(
+    gpu: &Gpu,
+    scene: &Scene,
+    index: usize,
+    eye: Eye,
+    (w, h): (u32, u32),
+) -> (u32, u32) {
+    match scene.stereo {
+        Stereo::Mono | Stereo::Left | Stereo::Right => (w, h),
+        Stereo::Anaglyph => {
+            if index == 1 {
+                gpu.clear_depth();
+            }
+            let left = eye == Eye::Left;
+            gpu.color_mask(left, !left, !left);
+            (w, h)
+        }
+        Stereo::Double => {
+            let half = w / 2;
+            let x = if eye == Eye::Left { 0 } else { half };
+            let width = if eye == Eye::Left { half } else { w - half };
+            gpu.viewport(x, 0, width, h);
+            (width, h)
+        }
     }
 }

@@ -67,20 +67,7 @@ pub(super) fn draw_surface(
     p.bind();
     set_tessellation(p, scene, eye);
     if heat {
-        let (lw, lh) = scene.logical_size(eye.viewport.0, eye.viewport.1);
-        p.set_vec2("uViewport", lw, lh);
-        let (lo, hi) = tess::HEAT_RANGE_LOG2;
-        p.set_vec2("uHeatRange", lo, hi);
-        const STOPS: [&str; 5] = [
-            "uHeatStops[0]",
-            "uHeatStops[1]",
-            "uHeatStops[2]",
-            "uHeatStops[3]",
-            "uHeatStops[4]",
-        ];
-        for (name, c) in STOPS.iter().zip(tess::HEAT_STOPS) {
-            p.set_vec3(name, Vec3::from(c));
-        }
+        set_heat(p, scene, eye);
     }
     p.set_mat4("uModel", &Mat4::from_scale(Vec3::splat(2.0)));
     p.set_mat4("uView", &view);
@@ -96,6 +83,38 @@ pub(super) fn draw_surface(
     }
     p.set_bool("uDisplace", scene.displace);
     p.set_bool("uShowNormals", scene.show_normals);
+    set_maps(p, inputs);
+    p.set_bool("uLocalViewer", scene.local_viewer);
+    p.set_i32("uOutput", output_index(output));
+    set_lighting(p, scene, view);
+    gpu.clip_planes(true);
+    gpu.wireframe(scene.wireframe);
+    inputs.patch.draw_instanced(scene.patches * scene.patches);
+    gpu.wireframe(false);
+    gpu.clip_planes(false);
+}
+
+/// The heat view's uniforms: the viewport its edge lengths are measured in, the range and
+/// the colour stops of its scale.
+fn set_heat(p: &Program, scene: &Scene, eye: &EyeFrame) {
+    let (lw, lh) = scene.logical_size(eye.viewport.0, eye.viewport.1);
+    p.set_vec2("uViewport", lw, lh);
+    let (lo, hi) = tess::HEAT_RANGE_LOG2;
+    p.set_vec2("uHeatRange", lo, hi);
+    const STOPS: [&str; 5] = [
+        "uHeatStops[0]",
+        "uHeatStops[1]",
+        "uHeatStops[2]",
+        "uHeatStops[3]",
+        "uHeatStops[4]",
+    ];
+    for (name, c) in STOPS.iter().zip(tess::HEAT_STOPS) {
+        p.set_vec3(name, Vec3::from(c));
+    }
+}
+
+/// The displacement and colour maps on units 0 and 1.
+fn set_maps(p: &Program, inputs: &SurfaceInputs) {
     p.set_i32("uDisplaceMap", 0);
     p.set_i32("uColorMap", 1);
     // A unit the frame does not use gets the cheap placeholder, never the texture of an
@@ -106,18 +125,22 @@ pub(super) fn draw_surface(
     let color_map = inputs.color_map;
     color_map.unwrap_or(inputs.placeholder).bind(1);
     p.set_bool("uUseColorMap", color_map.is_some());
-    p.set_bool("uLocalViewer", scene.local_viewer);
-    p.set_i32(
-        "uOutput",
-        match output {
-            Output::Color => 0,
-            Output::Position => 1,
-            Output::Normal => 2,
-            Output::SurfacePosition => 3,
-            Output::SurfaceNormal => 4,
-            Output::TexCoord => 5,
-        },
-    );
+}
+
+/// `uOutput`: which of the outputs the fragment stage writes.
+fn output_index(output: Output) -> i32 {
+    match output {
+        Output::Color => 0,
+        Output::Position => 1,
+        Output::Normal => 2,
+        Output::SurfacePosition => 3,
+        Output::SurfaceNormal => 4,
+        Output::TexCoord => 5,
+    }
+}
+
+/// The two lights and the material.
+fn set_lighting(p: &Program, scene: &Scene, view: Mat4) {
     let w = if scene.light_positional { 1.0 } else { 0.0 };
     // World space: lighting.glsl takes them to eye space with uView. uLightPosition is
     // the eye-space form that shaders written by an older `relief init` read.
@@ -139,11 +162,6 @@ pub(super) fn draw_surface(
     p.set_vec3("uMatDiffuse", Vec3::splat(scene::MATERIAL_DIFFUSE));
     p.set_vec3("uMatSpecular", Vec3::splat(scene::MATERIAL_SPECULAR));
     p.set_f32("uMatShininess", scene::MATERIAL_SHININESS);
-    gpu.clip_planes(true);
-    gpu.wireframe(scene.wireframe);
-    inputs.patch.draw_instanced(scene.patches * scene.patches);
-    gpu.wireframe(false);
-    gpu.clip_planes(false);
 }
 
 /// The levels' uniforms (surface.vert, surface.tesc): the patch grid, and fixed, adaptive
