@@ -42,21 +42,40 @@ impl Framebuffer {
             return Err(fail(format!("each side must be within 1..={MAX_SIZE}")));
         }
         let gl = gpu.gl.clone();
-        // SAFETY: creating and attaching objects we own. Until they are all made, an error
-        // deletes what was made; from then on the Framebuffer owns them and its Drop does.
+        // SAFETY: a query of the context's limits.
+        let max = unsafe { gl.get_parameter_i32(glow::MAX_RENDERBUFFER_SIZE) }.max(0) as u32;
+        if width > max || height > max {
+            return Err(fail(format!(
+                "the driver allows at most {max} pixels a side"
+            )));
+        }
+        let fb = Framebuffer::create(gl, width, height, format).map_err(fail)?;
+        let status = fb.attach_storage();
+        if status != glow::FRAMEBUFFER_COMPLETE {
+            // `fb` drops here and deletes its objects.
+            return Err(fail(format!(
+                "incomplete (status 0x{status:x}); out of memory?"
+            )));
+        }
+        Ok(fb)
+    }
+
+    /// The framebuffer and its two renderbuffers, without storage yet.
+    fn create(
+        gl: Rc<Context>,
+        width: u32,
+        height: u32,
+        format: PixelFormat,
+    ) -> Result<Framebuffer, String> {
+        // SAFETY: creating objects we own. Until they are all made, an error deletes what
+        // was made; from then on the Framebuffer owns them and its Drop does.
         unsafe {
-            let max = gl.get_parameter_i32(glow::MAX_RENDERBUFFER_SIZE).max(0) as u32;
-            if width > max || height > max {
-                return Err(fail(format!(
-                    "the driver allows at most {max} pixels a side"
-                )));
-            }
-            let fbo = gl.create_framebuffer().map_err(fail)?;
+            let fbo = gl.create_framebuffer()?;
             let color = match gl.create_renderbuffer() {
                 Ok(color) => color,
                 Err(e) => {
                     gl.delete_framebuffer(fbo);
-                    return Err(fail(e));
+                    return Err(e);
                 }
             };
             let depth = match gl.create_renderbuffer() {
@@ -64,10 +83,10 @@ impl Framebuffer {
                 Err(e) => {
                     gl.delete_renderbuffer(color);
                     gl.delete_framebuffer(fbo);
-                    return Err(fail(e));
+                    return Err(e);
                 }
             };
-            let fb = Framebuffer {
+            Ok(Framebuffer {
                 gl,
                 fbo,
                 color,
@@ -75,22 +94,30 @@ impl Framebuffer {
                 width,
                 height,
                 format,
-            };
-            let gl = &fb.gl;
-            let internal = match format {
-                PixelFormat::Rgba8 => glow::RGBA8,
-                PixelFormat::Rgba32F => glow::RGBA32F,
-            };
-            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(fbo));
-            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(color));
+            })
+        }
+    }
+
+    /// Gives the colour and depth renderbuffers their storage and attaches them; the
+    /// framebuffer's status then.
+    fn attach_storage(&self) -> u32 {
+        let (gl, width, height) = (&self.gl, self.width, self.height);
+        let internal = match self.format {
+            PixelFormat::Rgba8 => glow::RGBA8,
+            PixelFormat::Rgba32F => glow::RGBA32F,
+        };
+        // SAFETY: binding and attaching objects this Framebuffer owns, on its context.
+        unsafe {
+            gl.bind_framebuffer(glow::FRAMEBUFFER, Some(self.fbo));
+            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(self.color));
             gl.renderbuffer_storage(glow::RENDERBUFFER, internal, width as i32, height as i32);
             gl.framebuffer_renderbuffer(
                 glow::FRAMEBUFFER,
                 glow::COLOR_ATTACHMENT0,
                 glow::RENDERBUFFER,
-                Some(color),
+                Some(self.color),
             );
-            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(depth));
+            gl.bind_renderbuffer(glow::RENDERBUFFER, Some(self.depth));
             gl.renderbuffer_storage(
                 glow::RENDERBUFFER,
                 glow::DEPTH_COMPONENT24,
@@ -101,17 +128,11 @@ impl Framebuffer {
                 glow::FRAMEBUFFER,
                 glow::DEPTH_ATTACHMENT,
                 glow::RENDERBUFFER,
-                Some(depth),
+                Some(self.depth),
             );
             let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
             gl.bind_framebuffer(glow::FRAMEBUFFER, None);
-            if status != glow::FRAMEBUFFER_COMPLETE {
-                // `fb` drops here and deletes its objects.
-                return Err(fail(format!(
-                    "incomplete (status 0x{status:x}); out of memory?"
-                )));
-            }
-            Ok(fb)
+            status
         }
     }
 
