@@ -85,7 +85,7 @@ impl Script {
             f.call::<Dynamic>(&self.engine, &self.ast, ())
                 .map_err(|e| position_error(&self.file, innermost(&e).position(), message(&e)))
         };
-        let mut session = CallState {
+        let session = CallState {
             scene: scene.clone(),
             effects: Vec::new(),
             actions: Vec::new(),
@@ -97,52 +97,7 @@ impl Script {
                 self.open(session);
                 run()
             }
-            Some(host) => {
-                let (requests, served) = std::sync::mpsc::channel();
-                let (answer, replies) = std::sync::mpsc::channel();
-                session.link = Some(Link {
-                    requests: requests.clone(),
-                    replies,
-                });
-                self.open(session);
-                std::thread::scope(|threads| {
-                    let worker = threads.spawn(move || {
-                        // Done is sent however the closure ends, so this thread never waits
-                        // on a worker that is gone.
-                        struct Finish(std::sync::mpsc::Sender<Request>);
-                        impl Drop for Finish {
-                            fn drop(&mut self) {
-                                let _ = self.0.send(Request::Done);
-                            }
-                        }
-                        let _finish = Finish(requests);
-                        run()
-                    });
-                    while let Ok(request) = served.recv() {
-                        let reply = match request {
-                            Request::Probe(scene, px, py) => {
-                                Reply::Probe(host.probe(&scene, px, py))
-                            }
-                            Request::Height(scene, x, y) => {
-                                Reply::Height(host.height(&scene, x, y))
-                            }
-                            Request::Counters(scene) => Reply::Counters(host.counters(&scene)),
-                            Request::Texel(t, u, v) => Reply::Texel(host.texel(t, u, v)),
-                            Request::Done => break,
-                        };
-                        if answer.send(reply).is_err() {
-                            break;
-                        }
-                    }
-                    worker.join().unwrap_or_else(|_| {
-                        Err(position_error(
-                            &self.file,
-                            Position::NONE,
-                            "the script thread failed".into(),
-                        ))
-                    })
-                })
-            }
+            Some(host) => self.run_hosted(session, host, run),
         };
         let finished = self.slot.lock().ok().and_then(|mut s| s.take());
         let _ = result?;
@@ -159,9 +114,63 @@ impl Script {
         })
     }
 
+    /// `run` on a helper thread, its calls to the host answered on this one.
+    fn run_hosted<R: Send>(
+        &self,
+        mut session: CallState,
+        host: &mut dyn Host,
+        run: impl FnOnce() -> Result<R, ScriptError> + Send,
+    ) -> Result<R, ScriptError> {
+        let (requests, served) = std::sync::mpsc::channel();
+        let (answer, replies) = std::sync::mpsc::channel();
+        session.link = Some(Link {
+            requests: requests.clone(),
+            replies,
+        });
+        self.open(session);
+        std::thread::scope(|threads| {
+            let worker = threads.spawn(move || {
+                // Done is sent however the closure ends, so this thread never waits
+                // on a worker that is gone.
+                struct Finish(std::sync::mpsc::Sender<Request>);
+                impl Drop for Finish {
+                    fn drop(&mut self) {
+                        let _ = self.0.send(Request::Done);
+                    }
+                }
+                let _finish = Finish(requests);
+                run()
+            });
+            serve(host, &served, &answer);
+            worker.join().unwrap_or_else(|_| {
+                Err(position_error(
+                    &self.file,
+                    Position::NONE,
+                    "the script thread failed".into(),
+                ))
+            })
+        })
+    }
+
     fn open(&self, session: CallState) {
         if let Ok(mut slot) = self.slot.lock() {
             *slot = Some(session);
+        }
+    }
+}
+
+/// Answers the closure thread's requests from `host` until it is done or gone.
+fn serve(host: &mut dyn Host, served: &Receiver<Request>, answer: &Sender<Reply>) {
+    while let Ok(request) = served.recv() {
+        let reply = match request {
+            Request::Probe(scene, px, py) => Reply::Probe(host.probe(&scene, px, py)),
+            Request::Height(scene, x, y) => Reply::Height(host.height(&scene, x, y)),
+            Request::Counters(scene) => Reply::Counters(host.counters(&scene)),
+            Request::Texel(t, u, v) => Reply::Texel(host.texel(t, u, v)),
+            Request::Done => break,
+        };
+        if answer.send(reply).is_err() {
+            break;
         }
     }
 }

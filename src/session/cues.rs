@@ -21,6 +21,7 @@ use crate::script::player::Cue;
 use crate::script::ScriptError;
 use crate::tolerance::Tolerance;
 use image::RgbaImage;
+use std::collections::HashSet;
 
 /// Where a mode puts what the timeline asks for. Every method but `error` does nothing
 /// unless the mode has a place for it.
@@ -120,37 +121,7 @@ impl Session {
             if stopped.is_some() {
                 return false;
             }
-            // Some: why the play stops here.
-            stopped = match cue {
-                Cue::Screenshot {
-                    name, tolerance, ..
-                } => frames
-                    .still(&mut moment, &name, &tolerance)
-                    .err()
-                    .map(Played::Stopped),
-                Cue::Failure(e) | Cue::Error(e) => {
-                    if reported.insert(e.to_string()) {
-                        frames.error(&e);
-                    }
-                    None
-                }
-                Cue::Effect(effect) => {
-                    frames.effect(effect);
-                    match effect {
-                        Effect::Quit => Some(Played::Quit),
-                        Effect::Reload => Some(Played::Reload),
-                        Effect::Screenshot => {
-                            let name = next_f12(shots, &|n| frames.taken(n));
-                            frames.f12(&mut moment, &name).err().map(Played::Stopped)
-                        }
-                        Effect::ToggleHud
-                        | Effect::ToggleChecklist
-                        | Effect::Record
-                        | Effect::None => None,
-                    }
-                }
-            };
-            // Some: why the play stops here.
+            stopped = meaning(cue, &mut moment, frames, shots, reported);
             stopped.is_none()
         };
         let going = match canvas {
@@ -205,6 +176,42 @@ impl Session {
     /// counts on from the timeline's, and the other way round.
     pub fn next_f12(&mut self, taken: &dyn Fn(&str) -> bool) -> String {
         next_f12(&mut self.shots, taken)
+    }
+}
+
+/// What one cue does in `frames`: Some, why the play stops here.
+fn meaning(
+    cue: Cue,
+    moment: &mut Moment,
+    frames: &mut dyn Frames,
+    shots: &mut usize,
+    reported: &mut HashSet<String>,
+) -> Option<Played> {
+    match cue {
+        Cue::Screenshot {
+            name, tolerance, ..
+        } => frames
+            .still(moment, &name, &tolerance)
+            .err()
+            .map(Played::Stopped),
+        Cue::Failure(e) | Cue::Error(e) => {
+            if reported.insert(e.to_string()) {
+                frames.error(&e);
+            }
+            None
+        }
+        Cue::Effect(effect) => {
+            frames.effect(effect);
+            match effect {
+                Effect::Quit => Some(Played::Quit),
+                Effect::Reload => Some(Played::Reload),
+                Effect::Screenshot => {
+                    let name = next_f12(shots, &|n| frames.taken(n));
+                    frames.f12(moment, &name).err().map(Played::Stopped)
+                }
+                Effect::ToggleHud | Effect::ToggleChecklist | Effect::Record | Effect::None => None,
+            }
+        }
     }
 }
 
