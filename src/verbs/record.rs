@@ -4,7 +4,7 @@
 
 use super::{failed, open_workspace, scene_from, textures, usage, Failure, SceneOptions};
 use crate::capture::record::{self, Sink, Writer};
-use crate::session::record::Take;
+use crate::session::record::{Recorded, Take};
 use crate::session::{Canvas, Session};
 use std::path::{Path, PathBuf};
 
@@ -37,17 +37,7 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
     }
     let end = player.end();
     let sink = Sink::for_output(&options.output);
-    let stills = match &sink {
-        Sink::Pngs(dir) => {
-            // Frames of an earlier, longer recording would pass for this one's.
-            let old = record::clear_frames(dir).map_err(usage)?;
-            if old > 0 {
-                eprintln!("relief: replacing {old} frames in {}", dir.display());
-            }
-            dir.clone()
-        }
-        Sink::Video(path) => path.parent().map(Path::to_path_buf).unwrap_or_default(),
-    };
+    let stills = stills_dir(&sink)?;
     session.scene = scene_from(&options.scene, size, images.len(), &scripts)?;
     let (canvas, refused) = Canvas::headless(&workspace, images).map_err(usage)?;
     for e in &refused {
@@ -57,14 +47,7 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
     let fps = options.fps;
     let frames = options.duration.map(|d| record::frame_count(d, fps));
     let writer = Writer::new(sink, size.0, size.1, fps).map_err(usage)?;
-    let bar =
-        indicatif::ProgressBar::new(frames.unwrap_or_else(|| record::frame_count(end, fps)) as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "relief record {bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(frames.unwrap_or_else(|| record::frame_count(end, fps)));
     let take = Take {
         fps,
         frames,
@@ -84,13 +67,50 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
         )
         .map_err(usage)?;
     bar.finish_and_clear();
-    let seconds = started.elapsed().as_secs_f64();
+    summary(options, size, &recorded, started.elapsed().as_secs_f64())
+}
+
+/// Where the timeline's stills go: the frames' folder (emptied of an earlier recording's
+/// frames), or the video's.
+fn stills_dir(sink: &Sink) -> Result<PathBuf, Failure> {
+    match sink {
+        Sink::Pngs(dir) => {
+            // Frames of an earlier, longer recording would pass for this one's.
+            let old = record::clear_frames(dir).map_err(usage)?;
+            if old > 0 {
+                eprintln!("relief: replacing {old} frames in {}", dir.display());
+            }
+            Ok(dir.clone())
+        }
+        Sink::Video(path) => Ok(path.parent().map(Path::to_path_buf).unwrap_or_default()),
+    }
+}
+
+/// The progress bar on stderr, for `frames` frames to begin with.
+fn progress_bar(frames: usize) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(frames as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "relief record {bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The line saying what was recorded in `seconds`; a failure when the timeline had errors.
+fn summary(
+    options: &RecordOptions,
+    size: (u32, u32),
+    recorded: &Recorded,
+    seconds: f64,
+) -> Result<(), Failure> {
     eprintln!(
         "relief: recorded {} frames ({}x{}, {} fps, {:.2} s of timeline) to {} in {:.1} s ({:.1} frames/s)",
         recorded.frames,
         size.0,
         size.1,
-        fps,
+        options.fps,
         recorded.seconds,
         options.output.display(),
         seconds,
