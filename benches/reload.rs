@@ -23,7 +23,7 @@ use relief::gpu::{Framebuffer, PixelFormat, Stage, Target};
 use relief::live::Live;
 use relief::render::{Kind, Output};
 use relief::scene::{Command, Scene};
-use relief::watch::Timing;
+use relief::watch::Debounce;
 use relief::workspace::Workspace;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -52,7 +52,7 @@ fn main() {
     let mut live = Live::new(&ws, &off.renderer).linking_now(&Kind::WINDOW);
     let (tx, rx) = mpsc::channel();
     let _watcher = live
-        .watch(Timing::EDITOR, move |b| {
+        .watch(Debounce::EDITOR, move |b| {
             let _ = tx.send((b, Instant::now()));
         })
         .expect("watcher");

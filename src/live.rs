@@ -7,7 +7,7 @@
 
 use crate::gpu::Gpu;
 use crate::render::{Kind, Refresh, Renderer};
-use crate::watch::{Batch, Timing, WatchError, Watcher};
+use crate::watch::{Batch, Debounce, WatchError, Watcher};
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -168,10 +168,10 @@ impl Live {
     /// files a reload reads make a batch: another file written in a watched folder (a
     /// recording's frames, a log beside the SCRIPT argument) neither reloads nor holds a
     /// save back until the debounce's longest wait. The window debounces with
-    /// [`Timing::EDITOR`].
+    /// [`Debounce::EDITOR`].
     pub fn watch(
         &self,
-        timing: Timing,
+        debounce: Debounce,
         sink: impl Fn(Batch) + Send + 'static,
     ) -> Result<Watcher, WatchError> {
         // shaders/ with its subfolders, so an include from a folder made after start-up
@@ -179,7 +179,7 @@ impl Live {
         let recursive: Vec<PathBuf> = self.paths.shader_dir.iter().cloned().collect();
         let paths = self.paths.clone();
         let matters = move |p: &Path| paths.matters(p);
-        Watcher::start(self.watch_dirs(), &recursive, timing, matters, sink)
+        Watcher::start(self.watch_dirs(), &recursive, debounce, matters, sink)
     }
 
     /// Adds to `watcher` the folders a rebuild started to include from (outside shaders/,

@@ -12,10 +12,10 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-/// The debounce's times. relief's own are [`Timing::EDITOR`]; a test that saves back to
+/// The debounce's times. relief's own are [`Debounce::EDITOR`]; a test that saves back to
 /// back on purpose, one save per handled batch, leaves the rapid-fire rule out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Timing {
+pub struct Debounce {
     /// Quiet time that closes a burst.
     pub quiet: Duration,
     /// The longest a burst is held, however busy: a burst that never goes quiet (a script
@@ -28,21 +28,21 @@ pub struct Timing {
     pub burst_quiet: Duration,
 }
 
-impl Timing {
+impl Debounce {
     /// The window's. inotify delivers a save's events within a millisecond, so `quiet` only
     /// has to outlast one editor's multi-step save.
-    pub const EDITOR: Timing = Timing {
+    pub const EDITOR: Debounce = Debounce {
         quiet: Duration::from_millis(8),
         max_delay: Duration::from_millis(150),
         burst_window: Duration::from_millis(100),
         burst_quiet: Duration::from_millis(40),
     };
 
-    /// [`Timing::EDITOR`] without the rapid-fire rule: every burst closes after its
+    /// [`Debounce::EDITOR`] without the rapid-fire rule: every burst closes after its
     /// `quiet`.
-    pub const NO_RAPID_FIRE: Timing = Timing {
+    pub const NO_RAPID_FIRE: Debounce = Debounce {
         burst_window: Duration::ZERO,
-        ..Timing::EDITOR
+        ..Debounce::EDITOR
     };
 }
 
@@ -68,13 +68,13 @@ pub struct WatchError {
 impl Watcher {
     /// Watches `dirs`, non-recursively except those also in `recursive` (their subfolders,
     /// also ones made later, are watched too); `sink` is called from a background thread
-    /// with each batch of the paths for which `matters` is true, debounced by `timing` (the
+    /// with each batch of the paths for which `matters` is true, debounced with `debounce` (the
     /// other paths are dropped before the debounce, so they neither make a batch nor keep
     /// one open).
     pub fn start(
         dirs: Vec<PathBuf>,
         recursive: &[PathBuf],
-        timing: Timing,
+        debounce: Debounce,
         matters: impl Fn(&Path) -> bool + Send + 'static,
         sink: impl Fn(Batch) + Send + 'static,
     ) -> Result<Watcher, WatchError> {
@@ -106,7 +106,7 @@ impl Watcher {
         }
         std::thread::Builder::new()
             .name("relief-watch".into())
-            .spawn(move || debounce_loop(rx, timing, sink))
+            .spawn(move || debounce_loop(rx, debounce, sink))
             .map_err(|e| WatchError {
                 path: "<watcher>".into(),
                 reason: e.to_string(),
@@ -136,29 +136,29 @@ fn watch_dir(
     })
 }
 
-/// Collects events until `timing.quiet` passes without one (or `max_delay` since the
+/// Collects events until `debounce.quiet` passes without one (or `max_delay` since the
 /// first), then delivers them as one batch. Ends when the watcher is dropped.
 fn debounce_loop(
     rx: mpsc::Receiver<(Instant, Vec<PathBuf>)>,
-    timing: Timing,
+    debounce: Debounce,
     sink: impl Fn(Batch),
 ) {
     let mut last_delivery: Option<Instant> = None;
     while let Ok((first_event, paths)) = rx.recv() {
         let rapid =
-            last_delivery.is_some_and(|t| first_event.duration_since(t) < timing.burst_window);
+            last_delivery.is_some_and(|t| first_event.duration_since(t) < debounce.burst_window);
         let quiet = if rapid {
-            timing.burst_quiet.max(timing.quiet)
+            debounce.burst_quiet.max(debounce.quiet)
         } else {
-            timing.quiet
+            debounce.quiet
         };
         let mut set: BTreeSet<PathBuf> = paths.into_iter().collect();
         loop {
             let waited = first_event.elapsed();
-            if waited >= timing.max_delay {
+            if waited >= debounce.max_delay {
                 break;
             }
-            match rx.recv_timeout(quiet.min(timing.max_delay - waited)) {
+            match rx.recv_timeout(quiet.min(debounce.max_delay - waited)) {
                 Ok((_, more)) => set.extend(more),
                 Err(mpsc::RecvTimeoutError::Timeout) => break,
                 Err(mpsc::RecvTimeoutError::Disconnected) => {
@@ -197,7 +197,7 @@ mod tests {
     /// Runs `steps` through the debouncer with a sink that reads the file's version when a
     /// batch arrives (as [`crate::live::Live`] re-reads files and compares content hashes);
     /// returns the version each batch saw and the final version.
-    fn play(steps: &[Step], timing: Timing) -> (Vec<u32>, u32) {
+    fn play(steps: &[Step], debounce: Debounce) -> (Vec<u32>, u32) {
         let version = Arc::new(AtomicU32::new(0));
         let seen = Arc::new(Mutex::new(Vec::new()));
         let (tx, rx) = mpsc::channel();
@@ -208,7 +208,7 @@ mod tests {
                 seen.lock().unwrap().push(version.load(Ordering::SeqCst));
             }
         };
-        let debouncer = std::thread::spawn(move || debounce_loop(rx, timing, sink));
+        let debouncer = std::thread::spawn(move || debounce_loop(rx, debounce, sink));
         for step in steps {
             match *step {
                 Step::Save => {
@@ -266,7 +266,7 @@ mod tests {
             ),
         ];
         for (what, steps) in scenarios {
-            let (seen, last) = play(&steps, Timing::EDITOR);
+            let (seen, last) = play(&steps, Debounce::EDITOR);
             assert_eq!(
                 seen.last(),
                 Some(&last),
@@ -283,9 +283,9 @@ mod tests {
         // second comes within: one batch for both. Without the rule, 20 ms is far over
         // `quiet`: a batch each.
         let steps = [Save, Event, Wait(20), Save, Event, Wait(20), Save, Event];
-        let (editor, _) = play(&steps, Timing::EDITOR);
-        assert_eq!(editor, vec![1, 3], "Timing::EDITOR");
-        let (off, _) = play(&steps, Timing::NO_RAPID_FIRE);
-        assert_eq!(off, vec![1, 2, 3], "Timing::NO_RAPID_FIRE");
+        let (editor, _) = play(&steps, Debounce::EDITOR);
+        assert_eq!(editor, vec![1, 3], "Debounce::EDITOR");
+        let (off, _) = play(&steps, Debounce::NO_RAPID_FIRE);
+        assert_eq!(off, vec![1, 2, 3], "Debounce::NO_RAPID_FIRE");
     }
 }

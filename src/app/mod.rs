@@ -24,7 +24,7 @@ use crate::render::{Kind, RenderError, Renderer};
 use crate::scene::{Command, Effect};
 use crate::session::{Canvas, Played, Session};
 use crate::textures::TextureImage;
-use crate::watch::{Batch, Timing, Watcher};
+use crate::watch::{Batch, Debounce, Watcher};
 use crate::workspace::Workspace;
 use input::Mouse;
 use std::path::PathBuf;
@@ -237,7 +237,7 @@ impl App {
         live.status.shader_errors = shader_errors;
         live.status.script_errors = std::mem::take(&mut self.startup_script_errors);
         let proxy = self.proxy.clone();
-        match live.watch(Timing::EDITOR, move |batch| {
+        match live.watch(Debounce::EDITOR, move |batch| {
             let _ = proxy.send_event(UserEvent::Files(batch));
         }) {
             Ok(w) => self.watcher = Some(w),

@@ -4,7 +4,7 @@
 use relief::capture::Offscreen;
 use relief::live::Live;
 use relief::scene::{Command, Scene};
-use relief::watch::{Batch, Timing, Watcher};
+use relief::watch::{Batch, Debounce, Watcher};
 use relief::workspace::Workspace;
 use std::path::Path;
 use std::sync::mpsc;
@@ -22,11 +22,11 @@ pub struct Rig {
 /// the watcher debounced as the window's is.
 #[allow(dead_code)]
 pub fn start(dir: &Path, size: u32) -> Rig {
-    start_timed(dir, size, Timing::EDITOR)
+    start_timed(dir, size, Debounce::EDITOR)
 }
 
-/// [`start`] with the watcher debounced by `timing`.
-pub fn start_timed(dir: &Path, size: u32, timing: Timing) -> Rig {
+/// [`start`] with the watcher debounced with `debounce`.
+pub fn start_timed(dir: &Path, size: u32, debounce: Debounce) -> Rig {
     let mut ws = Workspace::open(dir).unwrap();
     ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (images, bad) = ws.load_textures();
@@ -39,7 +39,7 @@ pub fn start_timed(dir: &Path, size: u32, timing: Timing) -> Rig {
     let live = Live::new(&ws, &o.renderer).linking_now(&window);
     let (tx, rx) = mpsc::channel();
     let watcher = live
-        .watch(timing, move |b| {
+        .watch(debounce, move |b| {
             let _ = tx.send(b);
         })
         .unwrap();

@@ -43,7 +43,7 @@ impl Harness {
             rx,
             scene,
             watcher,
-        } = common::live::start_timed(&dir, SIZE, Timing::NO_RAPID_FIRE);
+        } = common::live::start_timed(&dir, SIZE, Debounce::NO_RAPID_FIRE);
         let h = Harness {
             dir,
             ws,

@@ -16,7 +16,7 @@
 //! Each save comes as soon as the last one is handled, which the window's debounce takes for
 //! a rapid-fire series (a script saving in a loop) and holds 40 ms to coalesce. Here every
 //! save is to be handled alone, so the watcher runs without that rule
-//! ([`Timing::NO_RAPID_FIRE`]). The rule has its own test in src/watch.rs, and the
+//! ([`Debounce::NO_RAPID_FIRE`]). The rule has its own test in src/watch.rs, and the
 //! reload tests run with it.
 //!
 //! `cargo test --test soak -- --nocapture` prints the timings, memory and object counts.
@@ -38,7 +38,7 @@ use relief::live::{Live, Outcome};
 use relief::paths::shown;
 use relief::render::{Kind, Refresh, Sources};
 use relief::scene::Scene;
-use relief::watch::{Batch, Timing, Watcher};
+use relief::watch::{Batch, Debounce, Watcher};
 use relief::workspace::Workspace;
 use saves::*;
 use std::path::{Path, PathBuf};
