@@ -8,7 +8,6 @@
 pub mod app;
 pub mod caption;
 pub mod capture;
-pub mod check;
 pub mod checklist;
 pub mod confine;
 pub mod gpu;
@@ -21,6 +20,7 @@ pub mod render;
 pub mod scene;
 pub mod script;
 pub mod session;
+pub mod shader_check;
 pub mod shader_pp;
 pub mod testrun;
 pub mod texgen;

@@ -93,9 +93,9 @@ pub fn failure_path(out_dir: &Path, name: &str, suffix: &str) -> PathBuf {
     path
 }
 
-/// Checks `actual` against the golden PNG. With `bless`, a missing or differing golden is
+/// Compares `actual` with the golden PNG. With `bless`, a missing or differing golden is
 /// (re)written instead. On failure the error says why and where in `out_dir` the images went.
-pub fn check(
+pub fn compare_or_bless(
     actual: &RgbaImage,
     golden: &Path,
     name: &str,
@@ -198,9 +198,10 @@ mod tests {
         let golden = dir.join("g.png");
         let tol = Tolerance::default();
         let out = failure_dir();
-        check(&solid(8, 8, 0), &golden, "unit-g", &tol, true, &out).unwrap();
-        assert!(check(&solid(8, 8, 0), &golden, "unit-g", &tol, false, &out).is_ok());
-        let err = check(&solid(8, 8, 255), &golden, "unit-g", &tol, false, &out).unwrap_err();
+        compare_or_bless(&solid(8, 8, 0), &golden, "unit-g", &tol, true, &out).unwrap();
+        assert!(compare_or_bless(&solid(8, 8, 0), &golden, "unit-g", &tol, false, &out).is_ok());
+        let err =
+            compare_or_bless(&solid(8, 8, 255), &golden, "unit-g", &tol, false, &out).unwrap_err();
         assert!(
             err.contains("unit-g.actual.png") && err.contains("unit-g.diff.png"),
             "{err}"

@@ -38,9 +38,9 @@ impl Play<'_> {
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default();
-        let mut checks = Checks {
+        let mut goldens = Goldens {
             script,
-            goldens: golden_dir(script),
+            golden_dir: golden_dir(script),
             out: opts.out_dir.join(&stem),
             stem,
             opts,
@@ -56,14 +56,14 @@ impl Play<'_> {
                     script.display()
                 ));
             }
-            match session.play(session.player().end(), &mut checks) {
+            match session.play(session.player().end(), &mut goldens) {
                 Played::Reached => {}
                 Played::Quit => break,
-                Played::Reload => checks.reload(session, &mut live, &mut workspace),
+                Played::Reload => goldens.reload(session, &mut live, &mut workspace),
                 Played::Stopped(e) => return Err(e),
             }
         }
-        if checks.case.screenshots == 0 && session.player().asserts_run() == 0 {
+        if goldens.case.screenshots == 0 && session.player().asserts_run() == 0 {
             return Err(format!(
                 "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
                 script.display()
@@ -74,9 +74,9 @@ impl Play<'_> {
 }
 
 /// Where a test script's frames and lines go.
-struct Checks<'a> {
+struct Goldens<'a> {
     script: &'a Path,
-    goldens: PathBuf,
+    golden_dir: PathBuf,
     stem: String,
     /// The script's output folder: failure images and F12's frames.
     out: PathBuf,
@@ -87,7 +87,7 @@ struct Checks<'a> {
     taken: Vec<String>,
 }
 
-impl Checks<'_> {
+impl Goldens<'_> {
     /// `v`: the workspace re-read, its errors failures of the script.
     fn reload(&mut self, session: &mut Session, live: &mut Live, workspace: &mut Workspace) {
         (self.trace)(Step::Compiling);
@@ -101,7 +101,7 @@ impl Checks<'_> {
     }
 }
 
-impl Frames for Checks<'_> {
+impl Frames for Goldens<'_> {
     fn still(
         &mut self,
         moment: &mut Moment,
@@ -119,21 +119,21 @@ impl Frames for Checks<'_> {
         (self.trace)(Step::Screenshot(name));
         self.case.screenshots += 1;
         let img = moment.frame()?;
-        let golden = self.goldens.join(format!("{name}.png"));
+        let golden = self.golden_dir.join(format!("{name}.png"));
         let existed = golden.exists();
         let named = format!("{}/{name}", self.stem);
         let (bless, out_dir) = (self.opts.bless, &self.opts.out_dir);
-        let checked = golden::check(&img, &golden, &named, tolerance, bless, out_dir);
+        let compared = golden::compare_or_bless(&img, &golden, &named, tolerance, bless, out_dir);
         let mut shot = Shot {
             name: name.to_string(),
             golden: golden.clone(),
             actual: None,
             diff: None,
-            comparison: checked.as_ref().ok().cloned(),
+            comparison: compared.as_ref().ok().cloned(),
             tolerance: *tolerance,
-            passed: checked.is_ok(),
+            passed: compared.is_ok(),
         };
-        match checked {
+        match compared {
             Ok(_) if bless && !existed => self.case.blessed += 1,
             Ok(_) => {}
             Err(e) => {

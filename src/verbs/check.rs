@@ -13,7 +13,7 @@ pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), 
     } else {
         paths
             .iter()
-            .map(|p| crate::check::resolve(p))
+            .map(|p| crate::shader_check::resolve(p))
             .collect::<Result<_, _>>()
             .map_err(usage)?
     };
@@ -23,9 +23,9 @@ pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), 
         .collect::<Result<_, _>>()
         .map_err(usage)?;
     let headless = crate::gpu::headless::Headless::new().map_err(usage)?;
-    let mut report = crate::check::Report::default();
+    let mut report = crate::shader_check::Report::default();
     for (ws, file) in &mut workspaces {
-        crate::check::check_workspace(&headless.gpu, ws, file.as_deref(), &mut report);
+        crate::shader_check::check_workspace(&headless.gpu, ws, file.as_deref(), &mut report);
     }
     for line in &report.lines {
         let _ = writeln!(out, "{line}");
