@@ -14,7 +14,6 @@ pub mod app;
 pub mod build;
 pub mod caption;
 pub mod capture;
-pub mod check;
 pub mod checklist;
 pub mod confine;
 #[allow(unsafe_code)]
@@ -28,6 +27,7 @@ pub mod render;
 pub mod scene;
 pub mod script;
 pub mod session;
+pub mod shader_check;
 pub mod shader_pp;
 pub mod testrun;
 pub mod texgen;

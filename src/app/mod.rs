@@ -24,7 +24,7 @@ use crate::render::{fitting, Kind, RenderError, Renderer};
 use crate::scene::{Command, Effect};
 use crate::session::{Canvas, Played, Session};
 use crate::textures::TextureImage;
-use crate::watch::{Batch, Timing, Watcher};
+use crate::watch::{Batch, Debounce, Watcher};
 use crate::workspace::Workspace;
 use input::Mouse;
 use std::path::PathBuf;
@@ -65,7 +65,7 @@ struct App {
     /// Decoded textures, handed to the session's canvas once the context exists.
     textures: Vec<TextureImage>,
     /// What the HUD shows of time (app/frame.rs).
-    timing: frame::Timing,
+    frame_times: frame::FrameTimes,
     /// When the next frame is presented, and an animation's next is due (app/pace.rs).
     pace: pace::Pacer,
     /// The errors last printed to stderr, so each is printed once.
@@ -114,7 +114,7 @@ pub fn run(
         mouse: Mouse::default(),
         last_frame: Instant::now(),
         textures,
-        timing: frame::Timing::default(),
+        frame_times: frame::FrameTimes::default(),
         pace: pace::Pacer::new(pace::Setting::from_env()),
         reported: Vec::new(),
         recording: None,
@@ -231,7 +231,7 @@ impl App {
         live.status.shader_errors = shader_errors;
         live.status.script_errors = std::mem::take(&mut self.startup_script_errors);
         let proxy = self.proxy.clone();
-        match live.watch(Timing::EDITOR, move |batch| {
+        match live.watch(Debounce::EDITOR, move |batch| {
             let _ = proxy.send_event(UserEvent::Files(batch));
         }) {
             Ok(w) => self.watcher = Some(w),
