@@ -20,27 +20,42 @@ fn main() {
 }
 
 /// The short hash of HEAD, and a rebuild of this stamp whenever HEAD moves (a commit, a
-/// checkout): `.git/HEAD` names the branch, whose ref file (or packed-refs) holds the hash.
+/// checkout): HEAD names the branch, whose ref file (or packed-refs) holds the hash. The
+/// files are where git says they are, so a worktree (whose `.git` is a file) follows its
+/// own HEAD too. Outside a checkout, the script runs again at every build: a copy of the
+/// crate that shares a target folder with a checkout must not leave its stamp there.
 fn from_git() -> Option<String> {
-    let out = Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())?;
-    let git = Path::new(".git");
-    if git.is_dir() {
-        println!("cargo:rerun-if-changed=.git/HEAD");
-        println!("cargo:rerun-if-changed=.git/packed-refs");
-        if let Ok(head) = std::fs::read_to_string(git.join("HEAD")) {
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+    };
+    let Some(commit) = git(&["rev-parse", "--short=12", "HEAD"]) else {
+        println!("cargo:rerun-if-changed=.git");
+        return None;
+    };
+    if let (Some(dir), Some(common)) = (
+        git(&["rev-parse", "--git-dir"]),
+        git(&["rev-parse", "--git-common-dir"]),
+    ) {
+        let (dir, common) = (Path::new(&dir), Path::new(&common));
+        println!("cargo:rerun-if-changed={}", dir.join("HEAD").display());
+        println!(
+            "cargo:rerun-if-changed={}",
+            common.join("packed-refs").display()
+        );
+        if let Ok(head) = std::fs::read_to_string(dir.join("HEAD")) {
             if let Some(branch) = head.trim().strip_prefix("ref: ") {
-                println!("cargo:rerun-if-changed=.git/{branch}");
+                println!("cargo:rerun-if-changed={}", common.join(branch).display());
             }
         }
     }
-    String::from_utf8(out.stdout)
-        .ok()
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
+    Some(commit)
 }
 
 /// `"sha1": "…"` from the file cargo adds to a packaged crate, shortened as git does above.

@@ -19,6 +19,11 @@
 //! Every run's JUnit files are checked: the good workspaces pass every script, the broken
 //! ones fail, and the isolated run's verdicts equal the in-process run's.
 
+// Ends as `relief` does (the binary's process policy, one file for both).
+#[allow(unsafe_code, dead_code)]
+#[path = "../src/process.rs"]
+mod process;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -43,7 +48,7 @@ fn in_process(args: &[String]) -> ! {
     };
     // Failures are expected (the wrong sign, the syntax error): the verdicts are in JUnit.
     let _ = relief::verbs::test(&options, &mut std::io::sink());
-    relief::gpu::exit_now(0);
+    process::exit_now(0);
 }
 
 /// Replaces `from` by `to` in `ws/file`, once; panics if `from` is not there.

@@ -10,9 +10,14 @@
 //! - `--bare OUT` is the least a tessellated screenshot takes: four small stages
 //!   (benches/shot/), one patch at level 40 at 900×600, one draw (src/gpu/bench/prototype.rs).
 //!
-//! All three end alike, with `relief::gpu::exit_now` and their context alive.
+//! All three end alike, with `exit_now` (src/process.rs) and their context alive.
 //! All three are timed from spawn to exit, alternating in rounds so that a busy moment hits
 //! them alike; prints medians and ratios. RELIEF_BENCH_ROUNDS sets the rounds (default 20).
+
+// Ends as `relief` does (the binary's process policy, one file for both).
+#[allow(unsafe_code, dead_code)]
+#[path = "../src/process.rs"]
+mod process;
 
 mod baseline;
 
@@ -87,7 +92,7 @@ fn main() {
                 eprintln!("shot {flag}: {e}");
                 std::process::exit(1);
             }
-            relief::gpu::exit_now(0);
+            process::exit_now(0);
         }
     }
     let rounds: usize = std::env::var("RELIEF_BENCH_ROUNDS")

@@ -2,6 +2,11 @@
 //! runs it from [`relief::verbs`], and turns its failure into lines on stderr and the exit
 //! code. Everything a verb does is in the library.
 
+#![deny(unsafe_code)]
+
+#[allow(unsafe_code)]
+mod process;
+
 use clap::{Args, CommandFactory, Parser, Subcommand, ValueEnum};
 use relief::verbs::{self, Failure, Output, SceneOptions};
 use std::path::PathBuf;
@@ -382,7 +387,7 @@ fn write_out(out: &mut dyn std::io::Write, text: &[u8]) -> Result<(), Failure> {
 }
 
 fn main() -> ExitCode {
-    relief::verbs::keep_driver_heap();
+    process::keep_driver_heap();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     std::panic::set_hook(Box::new(|info| {
         eprintln!("relief: internal error (please report): {info}");
@@ -419,5 +424,5 @@ fn main() -> ExitCode {
         }
     };
     // Every verb has closed its files; the driver's exit handlers would only cost time.
-    verbs::exit_now(code)
+    process::exit_now(code)
 }

@@ -15,7 +15,6 @@ pub use test::{test, TestOptions};
 
 // What the binary needs from the layers below, so that it uses `verbs` and `app` alone
 // (ARCHITECTURE.md, "Layers").
-pub use crate::gpu::{exit_now, keep_driver_heap};
 pub use crate::render::Output;
 pub use crate::script::timeline::MAX_SECONDS;
 pub use crate::testrun::isolate::{default_jobs, Isolation, Limits};

@@ -74,7 +74,7 @@ fn play_to(session: &mut Session, t: f64) {
 
 /// What a shot drew with, handed back so that the caller decides when the GL context goes:
 /// dropping it releases the context (a test that takes many shots in one process), while
-/// `relief shot` ends the process with it alive ([`crate::gpu::exit_now`]): tearing down
+/// `relief shot` ends the process with it alive (`exit_now` in src/process.rs): tearing down
 /// the context and the driver only repeats what the kernel does (docs/performance.md).
 #[must_use = "dropping it releases the GL context"]
 pub struct Drawn(Option<Session>);
