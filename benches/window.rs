@@ -20,7 +20,7 @@ mod hitch;
 mod parity;
 #[path = "window/rig.rs"]
 mod rig;
-#[path = "../tests/common/xvfb.rs"]
+#[path = "../tests/it/common/xvfb.rs"]
 #[allow(dead_code)] // start(): this bench needs the 900x600 screen
 mod xvfb;
 

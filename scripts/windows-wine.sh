@@ -89,13 +89,16 @@ timed_phase install "$(secs "$t")"
 # --- 2. build --------------------------------------------------------------------------------
 # Test binaries that make WGL contexts in-process, on libtest's threads, several at once:
 # the hidden-window backend per thread (tests/contexts.rs makes and drops a hundred;
-# tests/checklist.rs runs checks on the checklist's worker thread), and the renderer through
+# tests/it/checklist.rs runs checks on the checklist's worker thread), and the renderer through
 # it. Always the debug profile (that of cargo test). Integration tests
 # build relief.exe too, into the same place `cargo build` would, so in the debug profile
 # this one build gives both (a separate `cargo build` would compile the dependencies again
 # with other features).
 t=$(now)
-GL_TESTS=(contexts checklist render stats)
+# The binaries: tests/contexts.rs and tests/it/, of which only these modules run (libtest
+# name filters).
+GL_TESTS=(contexts it)
+GL_MODULES=(checklist:: render:: stats::)
 test_flags=()
 for name in "${GL_TESTS[@]}"; do test_flags+=(--test "$name"); done
 mapfile -t TEST_EXES < <(cargo test --quiet --target "$TRIPLE" --no-run "${test_flags[@]}" \
@@ -121,7 +124,7 @@ cp "$OUT/bcryptprimitives.dll" "$TARGET_DIR/$TRIPLE/debug/deps/"
 if [ -n "${RELIEF_LINUX:-}" ]; then
     LINUX_RELIEF=$(realpath "$RELIEF_LINUX")
 else
-    cargo test --quiet --no-run --test cli
+    cargo test --quiet --no-run --test it
     LINUX_RELIEF=$TARGET_DIR/debug/relief
 fi
 [ -x "$LINUX_RELIEF" ] || { say "no Linux relief at $LINUX_RELIEF"; exit 2; }
@@ -152,7 +155,7 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-# A free display from :200 up (tests/e2e/ uses :90 and up); -displayfd says when it is ready.
+# A free display from :200 up (tests/it/e2e/ uses :90 and up); -displayfd says when it is ready.
 for n in $(seq 200 299); do
     [ -e "/tmp/.X$n-lock" ] || [ -e "/tmp/.X11-unix/X$n" ] && continue
     : > "$WORK/xvfb.ready"
@@ -338,11 +341,13 @@ window_steps() {
 # side by side, each making its own WGL context(s). No EGL under Wine, so relief takes the
 # hidden-window backend by itself.
 check_gl_tests() {
-    local exe out rc ok=0
+    local exe out rc ok=0 filters
     [ ${#TEST_EXES[@]} -eq ${#GL_TESTS[@]} ] || { echo "    expected ${#GL_TESTS[@]} test binaries, got ${#TEST_EXES[@]}"; return 1; }
     for exe in "${TEST_EXES[@]}"; do
         rc=0
-        out=$(timeout 600 "$WINE" "$exe" --test-threads 4 2>&1) || rc=$?
+        filters=()
+        case $(basename "$exe") in it-*) filters=("${GL_MODULES[@]}") ;; esac
+        out=$(timeout 600 "$WINE" "$exe" --test-threads 4 "${filters[@]}" 2>&1) || rc=$?
         echo "    $(basename "$exe"): $(grep '^test result' <<<"$out" || echo "exit $rc")"
         if [ "$rc" -ne 0 ] || ! grep -q '^test result: ok' <<<"$out"; then
             echo "$out" | tail -40 | sed 's/^/      /'
@@ -391,7 +396,7 @@ check "relief.exe check (Windows paths)" check_check
 check "relief.exe test (${#SCENES[@]} scenes)" check_test
 check "relief.exe test: a hung workspace times out alone" check_isolation
 check "relief.exe window + q" check_window
-check "GL test binaries in-process (${GL_TESTS[*]})" check_gl_tests
+check "GL test binaries in-process (contexts, it: ${GL_MODULES[*]})" check_gl_tests
 
 if [ ${#FAILED[@]} -gt 0 ]; then
     say "${#FAILED[@]} check(s) failed: ${FAILED[*]} (files in $WORK)"

@@ -8,7 +8,7 @@
 //! window-system backend (GLX, one X connection per context) on an Xvfb of its own.
 
 #[cfg(target_os = "linux")]
-#[path = "common/xvfb.rs"]
+#[path = "it/common/xvfb.rs"]
 #[allow(dead_code)]
 mod xvfb;
 

@@ -33,6 +33,7 @@ mod boundary;
 mod grammar;
 mod preprocessor;
 mod script_props;
+mod timeline;
 mod typed;
 
 use grammar::*;

@@ -1,6 +1,6 @@
 // v (reload) and F12 (screenshot) ask the program, not the scene. The files are unchanged
 // here, so after v rebuilds every program the frame is the golden one.
-// tests/keys_v_f12.rs changes a shader on disk to show that v re-reads it (and another key
+// tests/it/keys_v_f12.rs changes a shader on disk to show that v re-reads it (and another key
 // does not) and that F12 writes the frame it is pressed on.
 set("function", 4);
 press("v");

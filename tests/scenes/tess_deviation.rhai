@@ -1,7 +1,7 @@
 // Deviation tessellation (docs/tessellation.md): each patch edge gets the fewest
 // segments whose chords stay within tess_deviation pixels of the displaced curve on screen,
 // and each inner level follows the two edges and the middle line that run its way.
-// Key a: fixed → adaptive → deviation. tests/deviation.rs checks the counts against the
+// Key a: fixed → adaptive → deviation. tests/it/deviation.rs checks the counts against the
 // CPU's levels.
 fn wave(x, y) { 0.4 * sin(3.0 * x) }
 fn egg_box(x, y) { 0.4 * sin(3.0 * x) + 0.4 * sin(3.0 * y) }

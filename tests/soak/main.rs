@@ -24,7 +24,7 @@
 //! This file holds the test; what each cycle saves, the rig and the memory counters are its
 //! modules.
 
-#[path = "../common/mod.rs"]
+#[path = "../it/common/mod.rs"]
 mod common;
 mod harness;
 mod memory;
