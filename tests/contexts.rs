@@ -6,6 +6,10 @@
 //! `cargo test`, WGL's hidden windows under Wine (scripts/windows-wine.sh runs this binary
 //! there). On Linux a second test runs the first again in a child process through the
 //! window-system backend (GLX, one X connection per context) on an Xvfb of its own.
+//!
+//! A binary of its own, not a module of tests/it/: the first test counts the open files of
+//! the whole process before and after, which any test running beside it would change, and
+//! the second runs this binary again with `--exact` on the first.
 
 #[cfg(target_os = "linux")]
 #[path = "it/common/xvfb.rs"]

@@ -13,7 +13,13 @@
 //! (blanks, comments) changes neither their GLSL nor their values.
 //!
 //! `cargo test --test fuzz -- --nocapture` prints each property's case count and time.
-//! This file holds the runner; the inputs and the properties are its modules.
+//! This file holds the runner; the inputs and the properties are its modules, and so is the
+//! timeline fuzzer (timeline.rs).
+//!
+//! A binary of its own, not a module of tests/it/: its watchdogs end the whole process on a
+//! hang (`abort`, and `exit` for the timelines), which would take every test running beside
+//! them down unreported, and a hang's bound is meant for the fuzz cases' own work, not for
+//! theirs slowed by the GL suites on the same cores.
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};

@@ -23,6 +23,10 @@
 //! `RELIEF_SOAK_CYCLES=N` runs another number of cycles (for a quick look; CI runs 1,000).
 //! This file holds the test; what each cycle saves, the rig and the memory counters are its
 //! modules.
+//!
+//! A binary of its own, not a module of tests/it/: it installs its own global allocator
+//! (memory.rs) to count the Rust heap, and holds the process's resident memory to 10 %, so no
+//! other test may allocate in its process.
 
 #[path = "../it/common/mod.rs"]
 mod common;
