@@ -125,11 +125,20 @@ impl App {
             log::warn!("{e}");
         }
         self.pace.presented(swap.elapsed());
+        let since = self.timing.last_present.map(|last| last.elapsed());
         self.timing.presented(Instant::now(), cpu);
         if let Some(canvas) = self.session.canvas_mut() {
             canvas.renderer.prime_builds();
         }
-        log::trace!("frame presented");
+        // With the time since the last frame: the window tests count frames and their pace
+        // from these lines, not from their own clock.
+        match since {
+            Some(d) => log::trace!(
+                "frame presented {:.1} ms after the last",
+                d.as_secs_f64() * 1e3
+            ),
+            None => log::trace!("frame presented"),
+        }
         let timeline = self.session.playing() && self.session.running();
         let animating = !self.session.scene.paused || timeline || self.recording.is_some();
         // The next frame is due a lead before its beat (app/pace.rs, App::about_to_wait).

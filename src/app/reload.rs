@@ -41,6 +41,9 @@ impl App {
     /// superseded compile is replaced there), and the window redraws only for the HUD's
     /// compile time. A frame nobody looks at would take the cores from the compile.
     pub(super) fn on_build_tick(&mut self) {
+        if self.building() {
+            log::trace!("build tick");
+        }
         self.poll_builds();
         if self.hud_shown() {
             self.redraw();

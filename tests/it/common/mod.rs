@@ -1,9 +1,11 @@
 //! Shared helpers: headless rendering (here), the reload rig (live.rs), the window harness
-//! (x11.rs) and an Xvfb of a test's own (xvfb.rs). tests/soak/ and tests/contexts.rs include
-//! some of them by path; whatever a suite does not call is dead code there.
+//! (x11.rs, and stderr.rs for what relief logs) and an Xvfb of a test's own (xvfb.rs).
+//! tests/soak/ and tests/contexts.rs include some of them by path; whatever a suite does not
+//! call is dead code there.
 #![allow(dead_code)]
 
 pub mod live;
+pub mod stderr;
 pub mod x11;
 pub mod xvfb;
 

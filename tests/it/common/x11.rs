@@ -1,6 +1,7 @@
 //! The window harness of the end-to-end tests: `relief` under an own Xvfb (xvfb.rs beside
-//! this file, which the including test declares as `mod xvfb`), xdotool for real X events
-//! and ImageMagick's `import` for screenshots; used by tests/it/e2e/ and tests/it/hidpi.rs.
+//! this file), xdotool for real X events and ImageMagick's `import` for screenshots; what
+//! relief logs is read by stderr.rs. Used by tests/it/e2e/, tests/it/hidpi.rs and
+//! tests/it/window_shots.rs.
 #![allow(dead_code)]
 
 use super::xvfb::{stop, wait_timeout, Xvfb};
@@ -118,55 +119,6 @@ impl Window {
         let id = w.id.clone();
         w.xdo(&["windowfocus", "--sync", &id]);
         w
-    }
-
-    pub fn stderr(&self) -> String {
-        let text = std::fs::read_to_string(&self.stderr_path).unwrap_or_default();
-        if text.is_empty() {
-            String::new()
-        } else {
-            format!("\nrelief's stderr:\n{text}")
-        }
-    }
-
-    /// How many times relief's stderr says `what` so far.
-    pub fn logged(&self, what: &str) -> usize {
-        std::fs::read_to_string(&self.stderr_path)
-            .unwrap_or_default()
-            .matches(what)
-            .count()
-    }
-
-    /// Waits until relief's stderr has a line where `matches` holds, and returns that line.
-    pub fn wait_stderr(&self, what: &str, matches: impl Fn(&str) -> bool) -> String {
-        self.wait_stderr_within(what, STEP_TIMEOUT, matches)
-    }
-
-    /// [`Window::wait_stderr`] for a line that may take longer than a step (a compile that
-    /// is slow on purpose, on a loaded machine).
-    pub fn wait_stderr_within(
-        &self,
-        what: &str,
-        timeout: Duration,
-        matches: impl Fn(&str) -> bool,
-    ) -> String {
-        let start = Instant::now();
-        loop {
-            let text = std::fs::read_to_string(&self.stderr_path).unwrap_or_default();
-            // Whole lines only: relief's unbuffered stderr writes a line in pieces.
-            let whole = text.rfind('\n').map_or("", |end| &text[..end]);
-            if let Some(line) = whole.lines().find(|l| matches(l)) {
-                eprintln!("e2e: stderr {what}: {line:?} after {:.2?}", start.elapsed());
-                return line.to_string();
-            }
-            if start.elapsed() > timeout {
-                panic!(
-                    "relief's stderr has no line {what} within {timeout:?}{}",
-                    self.stderr()
-                );
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        }
     }
 
     pub fn xdo_output(&mut self, args: &[&str]) -> String {

@@ -53,8 +53,12 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     require_tools();
     let x = Xvfb::start();
     let ws = TempWorkspace::init("builds");
-    // The window's frames logged one by one (trace), to count them.
-    let env = [("RUST_LOG", "relief=debug,relief::app::frame=trace")];
+    // The window's frames and its wakes while a save builds logged one by one (trace), to
+    // count them.
+    let env = [(
+        "RUST_LOG",
+        "relief=debug,relief::app::frame=trace,relief::app::reload=trace",
+    )];
     let mut win = Window::open_env(&x, &ws.0, "builds", &[], &env);
     let good = win.settle(None, "good");
     let frag = ws.0.join("shaders/surface.frag");
@@ -62,23 +66,40 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     let seen = |l: &str| l.contains("after the first file event");
 
     // A red surface that takes seconds to compile: meanwhile the window answers f.
-    let (built, from) = (
-        win.logged("Kind(Surface): linked in"),
-        win.logged("frame presented"),
+    assert!(
+        win.logged("frame presented") > 0,
+        "no frame logged{}",
+        win.stderr()
     );
-    assert!(from > 0, "no frame logged{}", win.stderr());
+    let from = win.lines().len();
     // Still compiling when the green save below comes, about two seconds later.
     save(&frag, &slow(&source, "1.0, 0.0, 0.0", 6000));
     win.wait_stderr("seeing the slow save", seen);
     // At rest with the HUD off, nothing on screen changes until the compile is done: no
-    // frame is drawn meanwhile (checked only while it is still compiling).
-    std::thread::sleep(Duration::from_millis(800));
-    let to = win.logged("frame presented");
-    if win.logged("Kind(Surface): linked in") == built {
+    // frame is drawn meanwhile, from the save to the window's eighth wake while it builds
+    // (checked only if it is still compiling by then).
+    let ticks = 8;
+    let log = win.wait_lines("eight build ticks after the slow save", STEP_TIMEOUT, |l| {
+        l[from..].iter().filter(|l| is_build_tick(l)).count() >= ticks
+    });
+    let last_tick = from
+        + log[from..]
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| is_build_tick(l))
+            .nth(ticks - 1)
+            .unwrap()
+            .0;
+    let building = &log[from..=last_tick];
+    if !building
+        .iter()
+        .any(|l| l.contains("Kind(Surface): linked in"))
+    {
+        let drawn = building.iter().filter(|l| is_frame(l)).count();
         assert_eq!(
-            to,
-            from,
-            "frames drawn at rest while the save built{}",
+            drawn,
+            0,
+            "{drawn} frames drawn at rest while the save built{}",
             win.stderr()
         );
     }
@@ -113,18 +134,16 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     );
 
     // A compile that never ends: a good save still goes live, and q quits at once. With the
-    // HUD (F1) on, the window redraws meanwhile, so that its compile time moves on.
+    // HUD (F1) on, the window redraws meanwhile, so that its compile time moves on: each of
+    // its wakes while the save builds draws a frame, before the next wake.
     win.keys(&["F1"]);
-    std::thread::sleep(Duration::from_millis(300));
-    let from = win.logged("frame presented");
+    win.settle(Some(&after), "hud");
+    let from = win.lines().len();
     save(&frag, &slow(&source, "1.0, 0.0, 0.0", 200_000));
-    std::thread::sleep(Duration::from_millis(600));
-    let to = win.logged("frame presented");
-    assert!(
-        to >= from + 3,
-        "{} frames in 600 ms with the HUD on while a save built{}",
-        to - from,
-        win.stderr()
+    win.wait_lines(
+        "three build ticks each answered by a frame, with the HUD on",
+        STEP_TIMEOUT,
+        |l| ticks_answered(&l[from..]) >= 3,
     );
     save(&frag, &flat(&source, "0.0, 0.0, 1.0", ""));
     let blue = win.wait_for("blue", |f| coloured(f, 2) > 20_000);
@@ -135,6 +154,21 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
         Some(0),
         "q during a compile: relief exits with 0"
     );
+}
+
+/// How many build ticks in `lines` a frame follows before the next tick.
+fn ticks_answered(lines: &[String]) -> usize {
+    let mut answered = 0;
+    let mut waiting = false;
+    for l in lines {
+        if is_build_tick(l) {
+            waiting = true;
+        } else if waiting && is_frame(l) {
+            answered += 1;
+            waiting = false;
+        }
+    }
+    answered
 }
 
 /// The reference surface.frag with a block only the general program compiles, which fails.

@@ -37,6 +37,34 @@ const H: u32 = 600;
 /// The clear colour (0.2, 0.2, 0.2) in 8 bits.
 const BG: [u8; 3] = [51, 51, 51];
 
+/// Whether `line` is one of the window's frames (`relief::app::frame=trace`).
+fn is_frame(line: &str) -> bool {
+    line.contains("frame presented")
+}
+
+/// The frames relief logged in `lines`, each with the milliseconds since the frame before
+/// it, as relief measured them (none for the window's first).
+fn frames(lines: &[String]) -> Vec<Option<f64>> {
+    lines
+        .iter()
+        .filter_map(|l| l.split_once("frame presented"))
+        .map(|(_, rest)| {
+            let rest = rest.trim();
+            (!rest.is_empty()).then(|| {
+                rest.strip_suffix(" ms after the last")
+                    .and_then(|ms| ms.parse().ok())
+                    .unwrap_or_else(|| panic!("a frame line with no time: {rest:?}"))
+            })
+        })
+        .collect()
+}
+
+/// Whether `line` is one of the window's 100 ms wakes while a save builds
+/// (`relief::app::reload=trace`).
+fn is_build_tick(line: &str) -> bool {
+    line.ends_with("build tick")
+}
+
 /// Waits (up to `timeout`) for the line in which relief says an F9 recording ended
 /// (`relief: recorded N frames to DIR`), and returns N and the line.
 fn recording_end(win: &Window, timeout: Duration) -> (usize, String) {

@@ -5,9 +5,14 @@
 
 use super::*;
 
-/// The frames relief logged as presented so far (`RUST_LOG=relief=trace`).
-fn presented(win: &Window) -> usize {
-    win.logged("frame presented")
+/// The frames that follow the first of `gaps` (each frame's time since the one before it, as
+/// relief logged it), and the seconds from that first frame to the last.
+fn span(win: &Window, gaps: &[Option<f64>]) -> (usize, f64) {
+    let ms: f64 = gaps[1..]
+        .iter()
+        .map(|g| g.unwrap_or_else(|| panic!("a frame without its time{}", win.stderr())))
+        .sum();
+    (gaps.len() - 1, ms / 1e3)
 }
 
 /// `frames` drawn in `seconds` at `RELIEF_PACE=10`: no more than ten a second, one more for
@@ -33,16 +38,18 @@ fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
     std::fs::write(ws.0.join("wait.rhai"), "wait(600);\n").unwrap();
     let env = [("RELIEF_PACE", "10"), ("RUST_LOG", "relief=trace")];
     let win = Window::open_env(&x, &ws.0, "pace", &["wait.rhai"], &env);
-    win.wait_stderr("a first frame", |l| l.ends_with("frame presented"));
-    let (first, from) = (presented(&win), Instant::now());
-    std::thread::sleep(Duration::from_secs(3));
-    let frames = presented(&win) - first;
-    let seconds = from.elapsed().as_secs_f64();
-    assert_ten_a_second(&win, frames, seconds, "animating");
-    // It keeps animating.
+    // Thirty frames after the window's first, timed by relief: at ten a second, three seconds.
+    // The first frame's own time is not counted.
+    let count = 31;
+    let log = win.wait_lines("31 frames", Duration::from_secs(60), |l| {
+        frames(l).len() >= count
+    });
+    let (drawn, seconds) = span(&win, &frames(&log)[..count]);
+    assert_ten_a_second(&win, drawn, seconds, "animating");
+    // It keeps animating: at least a frame a second.
     assert!(
-        frames >= 3,
-        "only {frames} frames in {seconds:.2} s{}",
+        seconds <= drawn as f64,
+        "{drawn} frames took {seconds:.2} s{}",
         win.stderr()
     );
     let status = win.quit("q");
@@ -52,19 +59,22 @@ fn an_animation_is_drawn_at_the_paced_rate_and_the_window_answers_keys() {
     let ws_rest = TempWorkspace::init("pace-drag");
     let env = [("RELIEF_PACE", "10"), ("RUST_LOG", "relief=trace")];
     let mut win = Window::open_env(&x, &ws_rest.0, "pace-drag", &[], &env);
-    win.wait_stderr("a first frame", |l| l.ends_with("frame presented"));
-    std::thread::sleep(Duration::from_millis(300));
+    // At rest: the scene shown and holding still.
+    win.settle(None, "pace-drag-rest");
     win.pointer(450, 300);
-    let (first, from) = (presented(&win), Instant::now());
+    let from = win.lines().len();
     win.xdo(&["mousedown", "1"]);
     for step in 1..=100 {
         win.pointer(450 + step, 300);
     }
     win.xdo(&["mouseup", "1"]);
-    let frames = presented(&win) - first;
-    let seconds = from.elapsed().as_secs_f64();
-    assert_ten_a_second(&win, frames, seconds, "a drag of 100 moves");
-    assert!(frames >= 1, "the drag drew no frame{}", win.stderr());
+    // The drag's frames, timed by relief: the first after the rest goes at once, the others
+    // keep the beat.
+    let log = win.wait_lines("a frame of the drag", STEP_TIMEOUT, |l| {
+        !frames(&l[from..]).is_empty()
+    });
+    let (after_first, seconds) = span(&win, &frames(&log[from..]));
+    assert_ten_a_second(&win, after_first + 1, seconds, "a drag of 100 moves");
     drop(win);
 
     // By default, a software renderer's frames (llvmpipe's, here) are paced to the display:
