@@ -76,21 +76,21 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     save(&frag, &slow(&source, "1.0, 0.0, 0.0", 6000));
     win.wait_stderr("seeing the slow save", seen);
     // At rest with the HUD off, nothing on screen changes until the compile is done: no
-    // frame is drawn meanwhile, from the save to the window's eighth wake while it builds
-    // (checked only if it is still compiling by then).
+    // frame is drawn meanwhile, from the reload that starts the build (the one its first
+    // wake follows: the save may reach the window in two batches) to the window's eighth
+    // wake while it builds (checked only if it is still compiling by then).
     let ticks = 8;
     let log = win.wait_lines("eight build ticks after the slow save", STEP_TIMEOUT, |l| {
         l[from..].iter().filter(|l| is_build_tick(l)).count() >= ticks
     });
-    let last_tick = from
-        + log[from..]
-            .iter()
-            .enumerate()
-            .filter(|(_, l)| is_build_tick(l))
-            .nth(ticks - 1)
-            .unwrap()
-            .0;
-    let building = &log[from..=last_tick];
+    let tick_at: Vec<usize> = (from..log.len())
+        .filter(|&i| is_build_tick(&log[i]))
+        .collect();
+    let started = (from..tick_at[0])
+        .rev()
+        .find(|&i| seen(&log[i]))
+        .unwrap_or_else(|| panic!("no reload before the first build tick{}", win.stderr()));
+    let building = &log[started..=tick_at[ticks - 1]];
     if !building
         .iter()
         .any(|l| l.contains("Kind(Surface): linked in"))
