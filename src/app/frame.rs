@@ -147,11 +147,20 @@ impl App {
             log::warn!("{e}");
         }
         self.pace.presented(swap.elapsed());
+        let since = self.frame_times.last_present.map(|last| last.elapsed());
         self.frame_times.presented(Instant::now(), cpu);
         if let Some(canvas) = self.session.canvas_mut() {
             canvas.builder.prime(&canvas.renderer);
         }
-        log::trace!("frame presented");
+        // With the time since the last frame: the window tests count frames and their pace
+        // from these lines, not from their own clock.
+        match since {
+            Some(d) => log::trace!(
+                "frame presented {:.1} ms after the last",
+                d.as_secs_f64() * 1e3
+            ),
+            None => log::trace!("frame presented"),
+        }
     }
 
     /// Asks for the next frame while the scene animates, a timeline plays or F9 records.
