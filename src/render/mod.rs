@@ -91,7 +91,7 @@ pub enum Baking {
     /// frames (shot, record, test) use the general program, which needs no second compile.
     #[default]
     Window,
-    /// Every colour frame, off-screen too: what tests/baked.rs compares with the general
+    /// Every colour frame, off-screen too: what tests/it/baked.rs compares with the general
     /// program, pixel for pixel.
     Always,
 }

@@ -94,7 +94,7 @@ impl Kind {
 /// them (see `lines`). llvmpipe runs both sides of a branch on a uniform, so the general
 /// program evaluates every function of the f cycle at each of a vertex's five samples, and
 /// lights every pixel both ways; a program without the branches the frame does not take is
-/// cheaper and draws the same pixels (docs/performance.md, tests/baked.rs). The window uses
+/// cheaper and draws the same pixels (docs/performance.md, tests/it/baked.rs). The window uses
 /// one once a state has held (`build`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct BakedFlags {
@@ -105,7 +105,7 @@ pub struct BakedFlags {
     pub function: usize,
     /// `uDisplace` (key z), built in only when on: the flat square's z = 0 as a constant is
     /// folded into its eye-space position, which moves its lighting by a level on a few
-    /// pixels, so off it stays a uniform (tests/baked.rs).
+    /// pixels, so off it stays a uniform (tests/it/baked.rs).
     pub displace: bool,
     /// `uUseDisplaceMap` (key t).
     pub displace_map: bool,
