@@ -334,24 +334,33 @@ fn no_function_in_src_is_over_80_lines() {
     );
 }
 
+/// The lines of code (not comments) of the files under `src/` that `which` picks, where the
+/// word `word` appears: `path:line: code`.
+fn lines_naming(which: impl Fn(&str) -> bool, word: &str) -> Vec<String> {
+    sources()
+        .iter()
+        .filter(|(path, _)| which(path))
+        .flat_map(|(path, source)| {
+            code_lines(source)
+                .into_iter()
+                .enumerate()
+                .filter(|(_, code)| words(code).any(|w| w == word))
+                .map(move |(i, code)| format!("{path}:{}: {}", i + 1, code.trim()))
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
 /// ARCHITECTURE.md, "Layers": all `unsafe` lives in src/gpu (the crate root denies it
 /// elsewhere; this also covers code the compiler does not see on this platform, and the
 /// binary, which is a crate of its own). The binary's process policy (`src/process.rs`) is
 /// the one exception the table names.
 #[test]
 fn unsafe_code_lives_in_gpu_only() {
-    let wrong: Vec<String> = sources()
-        .iter()
-        .filter(|(path, _)| !path.starts_with("src/gpu/") && path != "src/process.rs")
-        .flat_map(|(path, source)| {
-            code_lines(source)
-                .into_iter()
-                .enumerate()
-                .filter(|(_, code)| words(code).any(|w| w == "unsafe"))
-                .map(move |(i, code)| format!("{path}:{}: {}", i + 1, code.trim()))
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let wrong = lines_naming(
+        |path| !path.starts_with("src/gpu/") && path != "src/process.rs",
+        "unsafe",
+    );
     assert!(
         wrong.is_empty(),
         "unsafe outside src/gpu:\n{}",
@@ -361,18 +370,7 @@ fn unsafe_code_lives_in_gpu_only() {
 
 #[test]
 fn the_renderer_holds_no_refcell() {
-    let wrong: Vec<String> = sources()
-        .iter()
-        .filter(|(path, _)| path.starts_with("src/render/"))
-        .flat_map(|(path, source)| {
-            code_lines(source)
-                .into_iter()
-                .enumerate()
-                .filter(|(_, code)| words(code).any(|w| w == "RefCell"))
-                .map(move |(i, code)| format!("{path}:{}: {}", i + 1, code.trim()))
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let wrong = lines_naming(|path| path.starts_with("src/render/"), "RefCell");
     assert!(
         wrong.is_empty(),
         "RefCell in src/render (the renderer only draws; state that changes belongs to \
