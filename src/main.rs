@@ -391,7 +391,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
 fn write_out(out: &mut dyn std::io::Write, text: &[u8]) -> Result<(), Failure> {
     out.write_all(text)
         .and_then(|()| out.flush())
-        .map_err(|e| verbs::usage(format!("cannot write to standard output: {e}")))
+        .map_err(|e| verbs::io("cannot write to standard output", e))
 }
 
 fn main() -> ExitCode {
@@ -420,15 +420,15 @@ fn main() -> ExitCode {
     };
     let code = match run(cli) {
         Ok(()) => 0,
-        Err(Failure { message, code }) => {
-            for line in message.lines() {
+        Err(failure) => {
+            for line in failure.to_string().lines() {
                 if line.starts_with("relief") {
                     eprintln!("{line}");
                 } else {
                     eprintln!("relief: {line}");
                 }
             }
-            code
+            failure.code()
         }
     };
     // Every verb has closed its files; the driver's exit handlers would only cost time.

@@ -162,7 +162,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
             scene: SceneOptions::default(),
         });
         (
-            result.map_err(|f| (f.code, f.message)),
+            result.map_err(|f| (f.code(), f.to_string())),
             frames(&dir.join(out)),
         )
     };
@@ -203,7 +203,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
                     .join(", ")
             })
             .collect();
-        (result.map_err(|f| f.code), text)
+        (result.map_err(|f| f.code()), text)
     };
     let (r1, t1) = test();
     let (r2, t2) = test();

@@ -20,8 +20,7 @@ pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), 
     let mut workspaces: Vec<(Workspace, Option<PathBuf>)> = targets
         .into_iter()
         .map(|(r, f)| Workspace::open(&r).map(|w| (w, f)))
-        .collect::<Result<_, _>>()
-        .map_err(usage)?;
+        .collect::<Result<_, _>>()?;
     let headless = crate::gpu::headless::Headless::new().map_err(usage)?;
     let mut report = crate::check::Report::default();
     for (ws, file) in &mut workspaces {

@@ -26,33 +26,76 @@ use crate::scene::{Effect, Scene};
 use crate::script::ScriptSet;
 use crate::session::Session;
 use crate::textures::TextureImage;
-use crate::workspace::Workspace;
+use crate::workspace::{Workspace, WorkspaceError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-/// A verb that did not succeed: its message (one line per problem; each gets the `relief: `
-/// prefix unless it starts with `relief`) and the exit code (1 a check or test failed, 2 bad
-/// usage or unreadable input).
-#[derive(Debug, PartialEq, Eq)]
-pub struct Failure {
-    pub message: String,
-    pub code: u8,
+/// A verb that did not succeed. Its text is one line per problem (each gets the `relief: `
+/// prefix unless it starts with `relief`); its kind is the exit code: 2 for bad usage or a
+/// file that could not be read or written, 1 for what a check or test found.
+#[derive(Debug, thiserror::Error)]
+pub enum Failure {
+    /// Bad arguments or values, or input that does not load (a script, a shader): exit 2.
+    #[error("{0}")]
+    Usage(String),
+    /// A file or stream that could not be read or written: exit 2.
+    #[error(transparent)]
+    Io(Box<dyn std::error::Error + Send + Sync>),
+    /// What a check or test found: exit 1.
+    #[error("{0}")]
+    Failed(String),
 }
 
-/// Bad usage or unreadable input: exit code 2.
-pub fn usage(message: impl ToString) -> Failure {
-    Failure {
-        message: message.to_string(),
-        code: 2,
+impl Failure {
+    /// The exit code of the binary (README, "Command line").
+    pub fn code(&self) -> u8 {
+        match self {
+            Failure::Usage(_) | Failure::Io(_) => 2,
+            Failure::Failed(_) => 1,
+        }
     }
+}
+
+/// A file (or standard output) that could not be read or written, as the user named it.
+#[derive(Debug, thiserror::Error)]
+#[error("{what}: {source}")]
+pub struct IoFailure {
+    pub what: String,
+    #[source]
+    pub source: std::io::Error,
+}
+
+/// Bad usage or input that does not load: exit code 2.
+pub fn usage(message: impl ToString) -> Failure {
+    Failure::Usage(message.to_string())
+}
+
+/// `what` (a path as the user gave it, or a stream) could not be read or written: exit code 2.
+pub fn io(what: impl ToString, source: std::io::Error) -> Failure {
+    Failure::Io(Box::new(IoFailure {
+        what: what.to_string(),
+        source,
+    }))
 }
 
 /// What a check or test found: exit code 1.
 pub fn failed(message: impl ToString) -> Failure {
-    Failure {
-        message: message.to_string(),
-        code: 1,
+    Failure::Failed(message.to_string())
+}
+
+impl From<WorkspaceError> for Failure {
+    fn from(e: WorkspaceError) -> Failure {
+        match e {
+            WorkspaceError::NotADirectory(_) | WorkspaceError::Starter { .. } => usage(e),
+            WorkspaceError::Write { .. } => Failure::Io(Box::new(e)),
+        }
+    }
+}
+
+impl From<crate::capture::CaptureError> for Failure {
+    fn from(e: crate::capture::CaptureError) -> Failure {
+        Failure::Io(Box::new(e))
     }
 }
 
@@ -72,7 +115,7 @@ pub fn open_workspace(
     root: &Path,
     script: Option<PathBuf>,
 ) -> Result<(Workspace, Arc<ScriptSet>), Failure> {
-    let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
+    let mut workspace = Workspace::open(root)?.with_script(script);
     let set = workspace.load_scripts().map_err(usage)?;
     for w in set.warnings() {
         eprintln!("{w}");
@@ -128,7 +171,7 @@ pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> R
     // A student who left a script broken still gets the window: it opens on the embedded
     // default scripts under the error, and the first good save goes live (ARCHITECTURE.md,
     // "One session"). The headless verbs keep exit 2.
-    let mut workspace = Workspace::open(root).map_err(usage)?.with_script(script);
+    let mut workspace = Workspace::open(root)?.with_script(script);
     let (surfaces, script_errors) = match workspace.load_scripts_all() {
         Ok(set) => (set, Vec::new()),
         Err(errors) => {
@@ -148,7 +191,7 @@ pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> R
 /// `relief transpile SCRIPT`: the GLSL of the script's surfaces.
 pub fn transpile(script: &Path, out: &mut dyn Write) -> Result<(), Failure> {
     let shown = crate::paths::shown(script);
-    let source = std::fs::read_to_string(script).map_err(|e| usage(format!("{shown}: {e}")))?;
+    let source = std::fs::read_to_string(script).map_err(|e| io(&shown, e))?;
     let loaded = crate::script::Script::load(&shown, &source).map_err(failed)?;
     for s in &loaded.surfaces {
         let _ = writeln!(
@@ -172,7 +215,7 @@ pub fn init(dir: &Path, lab: Option<&str>, out: &mut dyn Write) -> Result<(), Fa
             )));
         }
     }
-    let (written, kept) = Workspace::init(dir, lab.is_some()).map_err(usage)?;
+    let (written, kept) = Workspace::init(dir, lab.is_some())?;
     let what = lab.map_or(String::new(), |lab| format!("the {lab} starter: "));
     let _ = writeln!(
         out,

@@ -53,8 +53,20 @@ pub const GENERATED_SURFACES: &str = "surfaces.glsl";
 pub enum WorkspaceError {
     #[error("{0}: not a directory (give --root an existing folder)")]
     NotADirectory(String),
-    #[error("{path}: {reason}")]
-    Write { path: String, reason: String },
+    /// A file or folder of `relief init` that could not be written.
+    #[error("{path}: {source}")]
+    Write {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    /// An embedded shader whose lab marks do not cut into a starter.
+    #[error("<embedded>/shaders/{name}: {source}")]
+    Starter {
+        name: String,
+        #[source]
+        source: crate::lab::MarkError,
+    },
 }
 
 #[derive(Clone, Debug)]
@@ -270,18 +282,19 @@ impl Workspace {
     pub fn init(dir: &Path, starter: bool) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
         let mut written = Vec::new();
         let mut kept = Vec::new();
-        let werr = |p: &Path, e: std::io::Error| WorkspaceError::Write {
+        let werr = |p: &Path, source| WorkspaceError::Write {
             path: display(p),
-            reason: e.to_string(),
+            source,
         };
         let mut files: Vec<(&str, &str, Cow<[u8]>)> = Vec::new();
         for (name, text) in SHADERS {
             let text: Cow<[u8]> = if starter {
                 // A unit test of crate::lab keeps the embedded marks well formed.
-                let (cut, _) = crate::lab::starter(text).map_err(|e| WorkspaceError::Write {
-                    path: format!("<embedded>/shaders/{name}"),
-                    reason: e.to_string(),
-                })?;
+                let (cut, _) =
+                    crate::lab::starter(text).map_err(|source| WorkspaceError::Starter {
+                        name: name.to_string(),
+                        source,
+                    })?;
                 cut.into_bytes().into()
             } else {
                 text.as_bytes().into()
