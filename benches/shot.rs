@@ -37,7 +37,7 @@ fn bare(out: &Path) -> Result<(), String> {
     ]
     .map(|(stage, text)| (stage, text.to_string()));
     let image = prototype::frame(&headless.gpu, &sources, SIZE)?;
-    relief::capture::write_png(&image, out)?;
+    relief::capture::write_png(&image, out).map_err(|e| e.to_string())?;
     // Ends as `relief shot` does: the process goes with its context (main: exit_now).
     std::mem::forget(headless);
     Ok(())
@@ -55,7 +55,7 @@ fn bare_frame(out: &Path) -> Result<(), String> {
     let fb =
         Framebuffer::new(gpu, SIZE.0, SIZE.1, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
     bare.draw(gpu, &Target::Offscreen(&fb));
-    relief::capture::write_png(&fb.read_rgba8(), out)?;
+    relief::capture::write_png(&fb.read_rgba8(), out).map_err(|e| e.to_string())?;
     std::mem::forget((bare, fb, headless));
     Ok(())
 }

@@ -109,6 +109,11 @@ pub fn draw(ctx: &egui::Context, size: Vec2, lines: &[&str]) {
     }
 }
 
+/// egui's painter could not start on the context.
+#[derive(Debug, thiserror::Error)]
+#[error("captions: {0}")]
+pub struct CaptionError(#[source] pub egui_glow::PainterError);
+
 /// Paints captions into whatever framebuffer is bound (an off-screen target).
 pub struct CaptionPainter {
     ctx: egui::Context,
@@ -118,9 +123,9 @@ pub struct CaptionPainter {
 }
 
 impl CaptionPainter {
-    pub fn new(gpu: &Gpu) -> Result<CaptionPainter, String> {
-        let painter = egui_glow::Painter::new(gpu.shared_context(), "", None, false)
-            .map_err(|e| format!("captions: {e}"))?;
+    pub fn new(gpu: &Gpu) -> Result<CaptionPainter, CaptionError> {
+        let painter =
+            egui_glow::Painter::new(gpu.shared_context(), "", None, false).map_err(CaptionError)?;
         Ok(CaptionPainter {
             ctx: egui::Context::default(),
             painter,

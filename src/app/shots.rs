@@ -3,6 +3,7 @@
 
 use super::App;
 use crate::capture::Frame;
+use crate::session::SessionError;
 use image::RgbaImage;
 use std::path::Path;
 
@@ -20,10 +21,11 @@ impl App {
 }
 
 /// Writes a screenshot and says where, or why not.
-pub(super) fn save(frame: Result<RgbaImage, String>, path: &Path) {
-    let result = frame.and_then(|img| Frame::Color(img).save(path).map_err(|e| e.to_string()));
+pub(super) fn save(frame: Result<RgbaImage, SessionError>, path: &Path) {
+    let result = frame.map(|img| Frame::Color(img).save(path));
     match result {
-        Ok(()) => eprintln!("relief: saved {}", path.display()),
+        Ok(Ok(())) => eprintln!("relief: saved {}", path.display()),
         Err(e) => eprintln!("relief: screenshot failed: {e}"),
+        Ok(Err(e)) => eprintln!("relief: screenshot failed: {e}"),
     }
 }

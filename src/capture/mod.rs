@@ -26,10 +26,12 @@ pub enum Frame {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CaptureError {
-    #[error("{path}: cannot write: {reason}")]
-    Write { path: String, reason: String },
-    #[error("{path}: cannot read: {reason}")]
-    Read { path: String, reason: String },
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        path: String,
+        #[source]
+        source: image::ImageError,
+    },
 }
 
 impl Frame {
@@ -43,9 +45,9 @@ impl Frame {
             // The recorder's encoder (fast deflate, one filter): the same bytes as a recorded
             // frame's, in about half the time of the adaptive filter (docs/performance.md).
             Frame::Color(img) if png => {
-                return write_png(img, path).map_err(|reason| CaptureError::Write {
+                return write_png(img, path).map_err(|source| CaptureError::Write {
                     path: path.display().to_string(),
-                    reason,
+                    source,
                 })
             }
             // JPEG has no alpha channel, and the frame is opaque: its colour alone.
@@ -62,21 +64,21 @@ impl Frame {
             Frame::Color(img) => img.save(path),
             Frame::Float(img) => img.save_with_format(path, image::ImageFormat::OpenExr),
         };
-        result.map_err(|e| CaptureError::Write {
+        result.map_err(|source| CaptureError::Write {
             path: path.display().to_string(),
-            reason: e.to_string(),
+            source,
         })
     }
 }
 
 /// Writes `img` as PNG with the recorder's encoder, so every PNG relief writes (shot, F12,
 /// a timeline's stills, recorded frames) has the same bytes for the same pixels. The error
-/// is the reason alone; callers name the file.
-pub fn write_png(img: &RgbaImage, path: &Path) -> Result<(), String> {
-    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+/// is the reason alone (an I/O error reads as the OS's); callers name the file.
+pub fn write_png(img: &RgbaImage, path: &Path) -> Result<(), image::ImageError> {
+    let file = std::fs::File::create(path)?;
     let mut out = std::io::BufWriter::new(file);
     record::encode_png(img.as_raw(), img.width(), img.height(), &mut out)?;
-    std::io::Write::flush(&mut out).map_err(|e| e.to_string())
+    Ok(std::io::Write::flush(&mut out)?)
 }
 
 /// Draws `scene` off-screen at its viewport size and reads the result back.

@@ -1,6 +1,6 @@
 //! Vertex data on the GPU: one VAO + VBO (+ optional index buffer) per mesh.
 
-use super::{Context, Gpu};
+use super::{Context, Gpu, UploadError};
 use glow::HasContext;
 use std::rc::Rc;
 
@@ -30,7 +30,7 @@ impl Mesh {
         vertices: &[f32],
         layout: &[i32],
         indices: Option<&[u32]>,
-    ) -> Result<Mesh, String> {
+    ) -> Result<Mesh, UploadError> {
         let gl = gpu.gl.clone();
         let stride: i32 = layout.iter().sum();
         // SAFETY: buffer creation and upload from slices that outlive the calls.

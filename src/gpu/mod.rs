@@ -28,6 +28,7 @@ use std::sync::Arc;
 pub use framebuffer::{Framebuffer, PixelFormat};
 pub use mesh::{Mesh, Primitive};
 pub use program::{Program, ProgramError, Stage};
+pub use texture::UploadError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {

@@ -24,6 +24,33 @@ pub fn driver_count(gpu: &Gpu) -> usize {
         .count()
 }
 
+/// Why a texture or a mesh could not be made.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum UploadError {
+    /// The driver refused to make an object (glow's own wording).
+    #[error("{0}")]
+    Driver(String),
+    #[error("{name}: larger than this driver's {max} pixels a side")]
+    TooLarge { name: String, max: u32 },
+    /// The image's texels (or a mipmap level's) could not be had.
+    #[error(transparent)]
+    Texels(#[from] crate::textures::TextureError),
+}
+
+impl From<String> for UploadError {
+    fn from(driver: String) -> UploadError {
+        UploadError::Driver(driver)
+    }
+}
+
+// The texture cycle (render/texture_cycle.rs) still reports a refused texture as its line
+// of text.
+impl From<UploadError> for String {
+    fn from(e: UploadError) -> String {
+        e.to_string()
+    }
+}
+
 pub struct Texture {
     gl: Rc<Context>,
     raw: glow::Texture,
@@ -32,32 +59,31 @@ pub struct Texture {
 impl Texture {
     /// Whether the driver takes `image` (its size), without uploading anything: the
     /// renderer checks this when it is given a texture and uploads on first use.
-    pub fn fits(gpu: &Gpu, image: &TextureImage) -> Result<(), String> {
+    pub fn fits(gpu: &Gpu, image: &TextureImage) -> Result<(), UploadError> {
         // SAFETY: a plain query.
         let max = unsafe { gpu.gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE) }.max(0) as u32;
         if image.width > max || image.height > max {
-            return Err(format!(
-                "{}: larger than this driver's {max} pixels a side",
-                image.name
-            ));
+            return Err(UploadError::TooLarge {
+                name: image.name.clone(),
+                max,
+            });
         }
         Ok(())
     }
 
-    pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, String> {
+    pub fn new(gpu: &Gpu, image: &TextureImage) -> Result<Texture, UploadError> {
         Texture::fits(gpu, image)?;
         // Every mipmap level, made on the CPU (see TextureImage::half) before any GL object
         // exists, so that texels that cannot be had leave nothing behind.
         let mut levels = vec![std::borrow::Cow::Borrowed(image)];
         while let Some(last) = levels.last().filter(|l| l.width > 1 || l.height > 1) {
-            let next = last.half().map_err(|e| e.to_string())?;
+            let next = last.half()?;
             levels.push(std::borrow::Cow::Owned(next));
         }
         let texels = levels
             .iter()
             .map(|l| l.texels.get())
-            .collect::<Result<Vec<&[u16]>, _>>()
-            .map_err(|e| e.to_string())?;
+            .collect::<Result<Vec<&[u16]>, _>>()?;
         let gl = gpu.gl.clone();
         // SAFETY: uploading exactly width*height RGBA16 texels into a texture we own.
         unsafe {
@@ -111,7 +137,7 @@ impl Texture {
     /// frame does not use (the shaders sample them whatever their flags say). Left with a
     /// real texture bound, llvmpipe runs its whole mipmapped sampling path (derivatives,
     /// level of detail) for a value the shader throws away, a cost on every frame.
-    pub fn placeholder(gpu: &Gpu) -> Result<Texture, String> {
+    pub fn placeholder(gpu: &Gpu) -> Result<Texture, UploadError> {
         let gl = gpu.gl.clone();
         // SAFETY: uploading one RGBA8 texel into a texture we own.
         unsafe {

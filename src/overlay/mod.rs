@@ -49,8 +49,13 @@ pub struct Figures<'a> {
     pub checklist: Option<&'a crate::panels::State>,
 }
 
+/// egui's painter could not start on the window's context.
+#[derive(Debug, thiserror::Error)]
+#[error("overlay: {0}")]
+pub struct OverlayError(#[source] pub egui_glow::PainterError);
+
 impl Overlay {
-    pub fn new(gpu: &Gpu, window: &Window) -> Result<Overlay, String> {
+    pub fn new(gpu: &Gpu, window: &Window) -> Result<Overlay, OverlayError> {
         let ctx = egui::Context::default();
         let state = egui_winit::State::new(
             ctx.clone(),
@@ -60,8 +65,8 @@ impl Overlay {
             None,
             None,
         );
-        let painter = egui_glow::Painter::new(gpu.shared_context(), "", None, false)
-            .map_err(|e| format!("overlay: {e}"))?;
+        let painter =
+            egui_glow::Painter::new(gpu.shared_context(), "", None, false).map_err(OverlayError)?;
         Ok(Overlay {
             ctx,
             state,

@@ -12,7 +12,7 @@ mod texture_cycle;
 
 use crate::gpu::query::{FrameQueries, FrameStats, Pass};
 use crate::gpu::texture::Texture;
-use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Target};
+use crate::gpu::{Gpu, Mesh, Primitive, Program, ProgramError, Target, UploadError};
 use crate::scene::camera::{self, Eye};
 use crate::scene::{self, Scene, Stereo, View};
 use crate::shader_pp::{Loader, PpError};
@@ -56,9 +56,9 @@ pub enum RenderError {
     #[error(transparent)]
     Program(#[from] ProgramError),
     #[error("cannot upload geometry: {0}")]
-    Mesh(String),
+    Mesh(#[source] UploadError),
     #[error("cannot create a texture: {0}")]
-    Texture(String),
+    Texture(#[source] UploadError),
 }
 
 /// What a shader refresh did.

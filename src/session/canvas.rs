@@ -11,13 +11,15 @@ use crate::capture::host::RenderHost;
 use crate::capture::{render_frame, Frame, Offscreen, OffscreenError};
 use crate::gpu::framebuffer::{blit_image, Framebuffer, PixelFormat};
 use crate::gpu::headless::Headless;
-use crate::gpu::{Gpu, Target};
+use crate::gpu::{Gpu, GpuError, Target};
 use crate::render::{Kind, Output, Renderer};
 use crate::scene::{Compare, Scene};
 use crate::script::ScriptSet;
 use crate::textures::TextureImage;
 use crate::workspace::Workspace;
 use image::RgbaImage;
+
+use super::SessionError;
 
 pub struct Canvas {
     pub gpu: Gpu,
@@ -48,16 +50,23 @@ impl Views {
     }
 
     /// The reference renderer, made now if need be.
-    fn reference(&mut self, gpu: &Gpu, textures: &[TextureImage]) -> Result<&Renderer, String> {
-        if self.reference.is_none() {
-            let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
-                .map_err(|e| format!("the reference view: {e}"))?;
-            for e in r.set_textures(gpu, textures) {
-                log::warn!("the reference view: {e} (skipped)");
+    fn reference(
+        &mut self,
+        gpu: &Gpu,
+        textures: &[TextureImage],
+    ) -> Result<&Renderer, SessionError> {
+        let r = match self.reference.take() {
+            Some(r) => r,
+            None => {
+                let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
+                    .map_err(SessionError::Reference)?;
+                for e in r.set_textures(gpu, textures) {
+                    log::warn!("the reference view: {e} (skipped)");
+                }
+                r
             }
-            self.reference = Some(r);
-        }
-        self.reference.as_ref().ok_or_else(|| "no reference".into())
+        };
+        Ok(self.reference.insert(r))
     }
 
     /// Makes the caption painter now if a frame with `captions` or a legend needs it; true
@@ -67,7 +76,7 @@ impl Views {
         gpu: &Gpu,
         scene: &Scene,
         captions: &[&str],
-    ) -> Result<bool, String> {
+    ) -> Result<bool, SessionError> {
         if captions.is_empty() && scene.compare != Compare::Difference {
             return Ok(false);
         }
@@ -146,22 +155,22 @@ impl Canvas {
         scene: &Scene,
         captions: &[&str],
         target: &Target,
-    ) -> Result<(), String> {
+    ) -> Result<(), SessionError> {
         let (gpu, renderer, textures, views) = self.parts();
         draw(gpu, renderer, textures, views, scene, captions, target)
     }
 
     /// The colour frame of `scene` with `captions`, read back: what F12, `screenshot(name)`,
     /// `relief shot` and the golden comparisons write.
-    pub fn frame(&mut self, scene: &Scene, captions: &[&str]) -> Result<RgbaImage, String> {
+    pub fn frame(&mut self, scene: &Scene, captions: &[&str]) -> Result<RgbaImage, SessionError> {
         let (gpu, renderer, textures, views) = self.parts();
         color_frame(gpu, renderer, textures, views, scene, captions)
     }
 
     /// Any output of `scene` from your shaders, without captions (the numeric outputs of
     /// `shot --aov`).
-    pub fn render(&self, scene: &Scene, output: Output) -> Result<Frame, String> {
-        render_frame(&self.gpu, &self.renderer, scene, output).map_err(|e| e.to_string())
+    pub fn render(&self, scene: &Scene, output: Output) -> Result<Frame, GpuError> {
+        render_frame(&self.gpu, &self.renderer, scene, output)
     }
 
     /// The renderer's answers to `probe()` and `height()` for `scripts`.
@@ -188,7 +197,7 @@ pub(super) fn draw(
     scene: &Scene,
     captions: &[&str],
     target: &Target,
-) -> Result<(), String> {
+) -> Result<(), SessionError> {
     // Made before drawing: making the painter sets GL state.
     let painter = views.need_painter(gpu, scene, captions);
     let differs = match scene.compare {
@@ -206,7 +215,7 @@ pub(super) fn draw(
             let reference = views.reference(gpu, textures)?;
             let theirs = color(render_frame(gpu, reference, scene, Output::Color))?;
             let (heat, differs) = difference(&yours, &theirs);
-            blit_image(gpu, &heat, target).map_err(|e| e.to_string())?;
+            blit_image(gpu, &heat, target)?;
             Some(differs)
         }
     };
@@ -219,10 +228,10 @@ pub(super) fn draw(
     Ok(())
 }
 
-fn color(frame: Result<Frame, crate::gpu::GpuError>) -> Result<RgbaImage, String> {
-    match frame.map_err(|e| e.to_string())? {
+fn color(frame: Result<Frame, GpuError>) -> Result<RgbaImage, SessionError> {
+    match frame? {
         Frame::Color(img) => Ok(img),
-        Frame::Float(_) => Err("a colour frame came back as floats".into()),
+        Frame::Float(_) => Err(SessionError::NotColor),
     }
 }
 
@@ -234,9 +243,9 @@ pub(super) fn color_frame(
     views: &mut Views,
     scene: &Scene,
     captions: &[&str],
-) -> Result<RgbaImage, String> {
+) -> Result<RgbaImage, SessionError> {
     let (w, h) = scene.viewport;
-    let fb = Framebuffer::new(gpu, w, h, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
+    let fb = Framebuffer::new(gpu, w, h, PixelFormat::Rgba8)?;
     draw(
         gpu,
         renderer,

@@ -84,12 +84,14 @@ pub struct Moment<'a> {
 
 impl Moment<'_> {
     /// The frame of this moment, captions included (what a `screenshot(name)` shows).
-    pub fn frame(&mut self) -> Result<RgbaImage, String> {
+    pub fn frame(&mut self) -> Result<RgbaImage, super::SessionError> {
         match &mut self.canvas {
             Some((gpu, renderer, textures, views)) => {
                 canvas::color_frame(gpu, renderer, textures, views, self.scene, self.captions)
             }
-            None => Err("a screenshot needs a renderer".into()),
+            None => Err(super::SessionError::NoRenderer(
+                "a screenshot needs a renderer",
+            )),
         }
     }
 

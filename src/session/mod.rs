@@ -7,10 +7,12 @@
 
 pub mod canvas;
 pub mod cues;
+mod error;
 pub mod record;
 
 pub use canvas::Canvas;
 pub use cues::{Frames, Moment, Played};
+pub use error::SessionError;
 
 /// The file F12 saves its `n`th frame as (from 1): `relief-001.png`, in the window's
 /// workspace and in `relief test`'s output folder alike.
@@ -189,7 +191,7 @@ impl Session {
     }
 
     /// Draws the scene now, captions included, into `target` (the window's surface).
-    pub fn draw(&mut self, target: &Target) -> Result<(), String> {
+    pub fn draw(&mut self, target: &Target) -> Result<(), SessionError> {
         let Session {
             scene,
             player,
@@ -198,12 +200,12 @@ impl Session {
         } = self;
         match canvas {
             Some(c) => c.draw(scene, &player.captions(), target),
-            None => Err("nothing to draw with yet".into()),
+            None => Err(SessionError::NoRenderer("nothing to draw with yet")),
         }
     }
 
     /// The frame of the scene now, captions included: F12, and `relief shot`.
-    pub fn frame(&mut self) -> Result<RgbaImage, String> {
+    pub fn frame(&mut self) -> Result<RgbaImage, SessionError> {
         let Session {
             scene,
             player,
@@ -212,7 +214,7 @@ impl Session {
         } = self;
         match canvas {
             Some(c) => c.frame(scene, &player.captions()),
-            None => Err("a frame needs a renderer".into()),
+            None => Err(SessionError::NoRenderer("a frame needs a renderer")),
         }
     }
 }

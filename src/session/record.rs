@@ -2,7 +2,7 @@
 //! drawn by the session into the recorder (the writer threads are in
 //! [`crate::capture::record`]), each `screenshot(name)` written as a still.
 
-use super::{Frames, Moment, Played, Session};
+use super::{Frames, Moment, Played, Session, SessionError};
 use crate::capture::record::{frame_count, Recorder, Writer, MAX_UNTIL_END};
 use crate::script::ScriptError;
 use crate::tolerance::Tolerance;
@@ -31,7 +31,7 @@ pub struct Recorded {
 
 impl Session {
     /// Draws the scene now, captions included, into the recorder and queues the frame.
-    pub fn record_frame(&mut self, recorder: &mut Recorder) -> Result<(), String> {
+    pub fn record_frame(&mut self, recorder: &mut Recorder) -> Result<(), SessionError> {
         recorder.frame(|target| self.draw(target))
     }
 
@@ -46,9 +46,12 @@ impl Session {
         writer: Writer,
         progress: &mut dyn FnMut(usize, usize),
         report: &mut dyn FnMut(&ScriptError),
-    ) -> Result<Recorded, String> {
+    ) -> Result<Recorded, SessionError> {
         let (w, h) = self.scene.viewport;
-        let gpu = &self.canvas().ok_or("record: no renderer")?.gpu;
+        let gpu = &self
+            .canvas()
+            .ok_or(SessionError::NoRenderer("record: no renderer"))?
+            .gpu;
         let mut recorder = Recorder::new(gpu, w, h, writer)?;
         let mut stills = Stills {
             dir: &take.stills,
@@ -69,15 +72,13 @@ impl Session {
             }
             let t = i as f64 / take.fps;
             if take.frames.is_none() && t > MAX_UNTIL_END {
-                return Err(format!(
-                    "the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?); give --duration SECONDS"
-                ));
+                return Err(SessionError::Endless);
             }
             match self.play_on(t, &mut stills) {
                 Played::Reached | Played::Reload => {}
                 // q stops the recording: nothing after it runs.
                 Played::Quit => break,
-                Played::Stopped(e) => return Err(e),
+                Played::Stopped(e) => return Err(SessionError::Stopped(e)),
             }
             self.record_frame(&mut recorder)?;
             i += 1;
@@ -101,7 +102,7 @@ struct Stills<'a> {
 
 impl Stills<'_> {
     fn save(&self, moment: &mut Moment, file: &str) -> Result<(), String> {
-        let img = moment.frame()?;
+        let img = moment.frame().map_err(|e| e.to_string())?;
         std::fs::create_dir_all(self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
         let path = self.dir.join(file);
         crate::capture::write_png(&img, &path).map_err(|e| format!("{}: {e}", path.display()))

@@ -118,7 +118,7 @@ impl Frames for Checks<'_> {
         self.taken.push(name.to_string());
         (self.trace)(Step::Screenshot(name));
         self.case.screenshots += 1;
-        let img = moment.frame()?;
+        let img = moment.frame().map_err(|e| e.to_string())?;
         let golden = self.goldens.join(format!("{name}.png"));
         let existed = golden.exists();
         let named = format!("{}/{name}", self.stem);
@@ -172,7 +172,7 @@ impl Frames for Checks<'_> {
         let path = self.out.join(name);
         let saved = std::fs::create_dir_all(&self.out)
             .map_err(|e| format!("{}: {e}", self.out.display()))
-            .and_then(|()| moment.frame())
+            .and_then(|()| moment.frame().map_err(|e| e.to_string()))
             .and_then(|img| Frame::Color(img).save(&path).map_err(|e| e.to_string()));
         match saved {
             Ok(()) => self.case.saved.push(path),

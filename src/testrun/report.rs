@@ -12,8 +12,25 @@ use super::{Case, Report, Shot};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// A report's file or image that could not be written (all of them I/O).
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("--report {}: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("--report: cannot copy {}: {source}", from.display())]
+    Copy {
+        from: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
 /// Writes `report` into `dir` (created if needed; an earlier report's images are replaced).
-pub fn write_report(dir: &Path, report: &Report) -> Result<(), String> {
+pub fn write_report(dir: &Path, report: &Report) -> Result<(), ReportError> {
     let mut copier = Copier::start(dir)?;
     let mut html = String::new();
     head(&mut html, report, &report.summary(), report.failed() > 0);
@@ -44,7 +61,7 @@ pub fn write_grades(
     dir: &Path,
     graded: &[(String, Report)],
     grades: &Grades,
-) -> Result<(), String> {
+) -> Result<(), ReportError> {
     let mut copier = Copier::start(dir)?;
     let all = Report {
         cases: Vec::new(),
@@ -185,18 +202,21 @@ struct Copier {
     n: usize,
 }
 
-fn io_error(p: &Path, e: std::io::Error) -> String {
-    format!("--report {}: {e}", p.display())
+fn io_error(p: &Path, source: std::io::Error) -> ReportError {
+    ReportError::Write {
+        path: p.to_path_buf(),
+        source,
+    }
 }
 
-fn write_index(dir: &Path, html: &str) -> Result<(), String> {
+fn write_index(dir: &Path, html: &str) -> Result<(), ReportError> {
     let index = dir.join("index.html");
     std::fs::write(&index, html).map_err(|e| io_error(&index, e))
 }
 
 impl Copier {
     /// An empty `dir/img/` (an earlier report's images go) to copy into.
-    fn start(dir: &Path) -> Result<Copier, String> {
+    fn start(dir: &Path) -> Result<Copier, ReportError> {
         let images = dir.join("img");
         let _ = std::fs::remove_dir_all(&images);
         std::fs::create_dir_all(&images).map_err(|e| io_error(&images, e))?;
@@ -206,7 +226,7 @@ impl Copier {
         })
     }
 
-    fn copy(&mut self, from: &Path) -> Result<String, String> {
+    fn copy(&mut self, from: &Path) -> Result<String, ReportError> {
         self.n += 1;
         let stem = from
             .file_stem()
@@ -216,8 +236,10 @@ impl Copier {
             })
             .unwrap_or_default();
         let rel = format!("img/{:03}-{stem}.png", self.n);
-        std::fs::copy(from, self.dir.join(&rel))
-            .map_err(|e| format!("--report: cannot copy {}: {e}", from.display()))?;
+        std::fs::copy(from, self.dir.join(&rel)).map_err(|source| ReportError::Copy {
+            from: from.to_path_buf(),
+            source,
+        })?;
         Ok(rel)
     }
 }
@@ -278,7 +300,7 @@ figure { margin: 0; } figcaption { color: #555; font-size: .9em; }
 details { margin: .4em 0; } summary { cursor: pointer; }
 ";
 
-fn failed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<(), String> {
+fn failed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<(), ReportError> {
     let _ = write!(
         html,
         "<section class=\"case failed\">\n<h3>FAIL {}</h3>\n<pre>{}</pre>\n",
@@ -292,7 +314,7 @@ fn failed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<()
     Ok(())
 }
 
-fn failed_shot(html: &mut String, shot: &Shot, copier: &mut Copier) -> Result<(), String> {
+fn failed_shot(html: &mut String, shot: &Shot, copier: &mut Copier) -> Result<(), ReportError> {
     let _ = writeln!(html, "<h4>screenshot \"{}\"</h4>", esc(&shot.name));
     let tol = &shot.tolerance;
     match &shot.comparison {
@@ -332,7 +354,7 @@ fn failed_shot(html: &mut String, shot: &Shot, copier: &mut Copier) -> Result<()
     Ok(())
 }
 
-fn passed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<(), String> {
+fn passed_case(html: &mut String, case: &Case, copier: &mut Copier) -> Result<(), ReportError> {
     let _ = write!(
         html,
         "<details class=\"case passed\">\n<summary>ok {} ({} screenshot(s), {:.2} s)</summary>\n\

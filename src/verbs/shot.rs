@@ -7,7 +7,7 @@ use crate::gpu::headless::Headless;
 use crate::render::{Kind, Output};
 use crate::scene::{Scene, View};
 use crate::script::ScriptError;
-use crate::session::{Canvas, Frames, Session};
+use crate::session::{Canvas, Frames, Session, SessionError};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -179,8 +179,8 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     let frame = match (options.aov, session.canvas()) {
         // The scene with the timeline's captions, as the window and `record` show it.
         (Output::Color, _) => session.frame().map(crate::capture::Frame::Color),
-        (aov, Some(canvas)) => canvas.render(&session.scene, aov),
-        (_, None) => Err("no renderer".into()),
+        (aov, Some(canvas)) => canvas.render(&session.scene, aov).map_err(Into::into),
+        (_, None) => Err(SessionError::NoRenderer("no renderer")),
     }
     .map_err(usage)?;
     since("frame read back");

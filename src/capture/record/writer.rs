@@ -2,6 +2,7 @@
 //! GL thread read back (numbered PNGs, or raw frames piped to ffmpeg), while the GL thread
 //! draws the next ones.
 
+use super::RecordError;
 use crate::gpu::framebuffer::flip_rows;
 use crate::gpu::readback::RawFrame;
 use std::io::Write;
@@ -41,7 +42,7 @@ impl Sink {
 
 /// Removes the `frame_NNNNN.png` files an earlier recording left in `dir` (nothing else);
 /// returns how many there were.
-pub fn clear_frames(dir: &Path) -> Result<usize, String> {
+pub fn clear_frames(dir: &Path) -> Result<usize, RecordError> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(0);
     };
@@ -52,8 +53,10 @@ pub fn clear_frames(dir: &Path) -> Result<usize, String> {
             .strip_prefix("frame_")
             .and_then(|r| r.strip_suffix(".png"));
         if digits.is_some_and(|d| d.len() == 5 && d.chars().all(|c| c.is_ascii_digit())) {
-            std::fs::remove_file(e.path())
-                .map_err(|err| format!("{}: {err}", e.path().display()))?;
+            std::fs::remove_file(e.path()).map_err(|source| RecordError::File {
+                path: e.path(),
+                source,
+            })?;
             n += 1;
         }
     }
@@ -66,37 +69,52 @@ pub fn frame_path(dir: &Path, i: usize) -> PathBuf {
 }
 
 /// Encodes one frame as PNG: fast deflate, one filter, the same bytes for the same pixels.
-pub fn encode_png(rgba: &[u8], width: u32, height: u32, out: impl Write) -> Result<(), String> {
+pub fn encode_png(
+    rgba: &[u8],
+    width: u32,
+    height: u32,
+    out: impl Write,
+) -> Result<(), image::ImageError> {
     use image::codecs::png::{CompressionType, FilterType, PngEncoder};
     use image::ImageEncoder;
-    PngEncoder::new_with_quality(out, CompressionType::Fast, FilterType::Sub)
-        .write_image(rgba, width, height, image::ExtendedColorType::Rgba8)
-        .map_err(|e| e.to_string())
+    PngEncoder::new_with_quality(out, CompressionType::Fast, FilterType::Sub).write_image(
+        rgba,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+    )
 }
 
 /// The writer thread and the channel that feeds it.
 pub struct Writer {
     tx: Option<SyncSender<RawFrame>>,
-    handle: Option<JoinHandle<Result<usize, String>>>,
+    handle: Option<JoinHandle<Result<usize, RecordError>>>,
 }
 
 impl Writer {
-    pub fn new(sink: Sink, width: u32, height: u32, fps: f64) -> Result<Writer, String> {
+    pub fn new(sink: Sink, width: u32, height: u32, fps: f64) -> Result<Writer, RecordError> {
         let (tx, rx) = sync_channel::<RawFrame>(QUEUE);
         let row = width as usize * 4;
         let handle = match sink {
             Sink::Pngs(dir) => {
-                std::fs::create_dir_all(&dir)
-                    .map_err(|e| format!("{}: cannot create the folder: {e}", dir.display()))?;
-                std::thread::spawn(move || -> Result<usize, String> {
+                std::fs::create_dir_all(&dir).map_err(|source| RecordError::Folder {
+                    path: dir.clone(),
+                    source,
+                })?;
+                std::thread::spawn(move || -> Result<usize, RecordError> {
                     let mut count = 0;
                     for mut frame in rx {
                         flip_rows(&mut frame, row);
                         let path = frame_path(&dir, count);
-                        let file = std::fs::File::create(&path)
-                            .map_err(|e| format!("{}: {e}", path.display()))?;
-                        encode_png(&frame, width, height, std::io::BufWriter::new(file))
-                            .map_err(|e| format!("{}: {e}", path.display()))?;
+                        let file = match std::fs::File::create(&path) {
+                            Ok(file) => file,
+                            Err(source) => return Err(RecordError::File { path, source }),
+                        };
+                        let encoded =
+                            encode_png(&frame, width, height, std::io::BufWriter::new(file));
+                        if let Err(source) = encoded {
+                            return Err(RecordError::Encode { path, source });
+                        }
                         count += 1;
                     }
                     Ok(count)
@@ -104,7 +122,7 @@ impl Writer {
             }
             Sink::Video(path) => {
                 let mut child = ffmpeg(&path, width, height, fps)?;
-                let mut stdin = child.stdin.take().ok_or("ffmpeg: no stdin")?;
+                let mut stdin = child.stdin.take().ok_or(RecordError::NoStdin)?;
                 // Drained on its own thread: a chatty ffmpeg must not block on a full pipe
                 // while relief blocks writing frames to it.
                 let said = child.stderr.take().map(|mut err| {
@@ -114,13 +132,14 @@ impl Writer {
                         text
                     })
                 });
-                std::thread::spawn(move || -> Result<usize, String> {
+                std::thread::spawn(move || -> Result<usize, RecordError> {
                     let mut count = 0;
-                    let mut failed = None;
+                    let mut failed = false;
                     for mut frame in rx {
                         flip_rows(&mut frame, row);
-                        if let Err(e) = stdin.write_all(&frame) {
-                            failed = Some(e.to_string());
+                        if stdin.write_all(&frame).is_err() {
+                            // ffmpeg stopped reading: its exit status and stderr say why.
+                            failed = true;
                             break;
                         }
                         count += 1;
@@ -139,7 +158,7 @@ impl Writer {
     }
 
     /// Queues a bottom-up frame; blocks while the writer is QUEUE frames behind.
-    pub fn push(&mut self, frame: RawFrame) -> Result<(), String> {
+    pub fn push(&mut self, frame: RawFrame) -> Result<(), RecordError> {
         let sent = self
             .tx
             .as_ref()
@@ -149,26 +168,20 @@ impl Writer {
             return Ok(());
         }
         // The writer stopped: its error says why.
-        Err(self
-            .finish()
-            .err()
-            .unwrap_or_else(|| "the frame writer stopped".into()))
+        Err(self.finish().err().unwrap_or(RecordError::Stopped))
     }
 
     /// Waits for every queued frame to be written; returns how many were.
-    pub fn finish(&mut self) -> Result<usize, String> {
+    pub fn finish(&mut self) -> Result<usize, RecordError> {
         self.tx = None;
         match self.handle.take() {
-            Some(h) => h
-                .join()
-                .unwrap_or_else(|_| Err("the frame writer failed".into())),
-            None => Err("the frame writer already stopped".into()),
+            Some(h) => h.join().unwrap_or(Err(RecordError::Panicked)),
+            None => Err(RecordError::AlreadyStopped),
         }
     }
 }
 
-fn ffmpeg(path: &Path, width: u32, height: u32, fps: f64) -> Result<Child, String> {
-    let shown = path.display();
+fn ffmpeg(path: &Path, width: u32, height: u32, fps: f64) -> Result<Child, RecordError> {
     let codec: &[&str] = match extension(path).as_str() {
         "webm" => &["-c:v", "libvpx-vp9", "-b:v", "0", "-crf", "32"],
         "gif" => &[],
@@ -196,11 +209,12 @@ fn ffmpeg(path: &Path, width: u32, height: u32, fps: f64) -> Result<Child, Strin
     .stdin(Stdio::piped())
     .stdout(Stdio::null())
     .stderr(Stdio::piped());
-    cmd.spawn().map_err(|e| {
-        if e.kind() == std::io::ErrorKind::NotFound {
-            format!("-o {shown}: a video needs ffmpeg, which is not installed (apt-get install ffmpeg); or give -o DIR for numbered PNGs")
+    let path = path.to_path_buf();
+    cmd.spawn().map_err(|source| {
+        if source.kind() == std::io::ErrorKind::NotFound {
+            RecordError::NoFfmpeg { path }
         } else {
-            format!("-o {shown}: cannot start ffmpeg: {e}")
+            RecordError::FfmpegStart { path, source }
         }
     })
 }
@@ -208,19 +222,17 @@ fn ffmpeg(path: &Path, width: u32, height: u32, fps: f64) -> Result<Child, Strin
 fn finish_ffmpeg(
     mut child: Child,
     path: &Path,
-    failed: Option<String>,
+    failed: bool,
     said: &str,
-) -> Result<(), String> {
-    let status = child.wait().map_err(|e| format!("ffmpeg: {e}"))?;
-    if status.success() && failed.is_none() {
+) -> Result<(), RecordError> {
+    let status = child.wait().map_err(RecordError::FfmpegWait)?;
+    if status.success() && !failed {
         return Ok(());
     }
     let first = said.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
-    Err(format!(
-        "{}: ffmpeg failed ({}){}{}",
-        path.display(),
+    Err(RecordError::Ffmpeg {
+        path: path.to_path_buf(),
         status,
-        if first.is_empty() { "" } else { ": " },
-        first
-    ))
+        said: first.to_string(),
+    })
 }
