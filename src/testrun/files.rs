@@ -4,27 +4,42 @@
 use std::path::{Path, PathBuf};
 
 /// The test scripts that `paths` name: files as given, folders' `*.rhai` sorted by name.
-pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+/// A test script or folder that `relief test` cannot take.
+#[derive(Debug, thiserror::Error)]
+pub enum CollectError {
+    #[error("{}: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: no test scripts (*.rhai) in this folder", .0.display())]
+    Empty(PathBuf),
+    #[error("{}: no such test script or folder", .0.display())]
+    Missing(PathBuf),
+}
+
+pub fn collect(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CollectError> {
     let mut scripts = Vec::new();
     for p in paths {
         if p.is_dir() {
             let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| format!("{}: {e}", p.display()))?
+                .map_err(|source| CollectError::Read {
+                    path: p.clone(),
+                    source,
+                })?
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| f.extension().is_some_and(|x| x == "rhai") && f.is_file())
                 .collect();
             found.sort();
             if found.is_empty() {
-                return Err(format!(
-                    "{}: no test scripts (*.rhai) in this folder",
-                    p.display()
-                ));
+                return Err(CollectError::Empty(p.clone()));
             }
             scripts.extend(found);
         } else if p.is_file() {
             scripts.push(p.clone());
         } else {
-            return Err(format!("{}: no such test script or folder", p.display()));
+            return Err(CollectError::Missing(p.clone()));
         }
     }
     Ok(scripts)

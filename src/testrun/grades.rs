@@ -197,23 +197,38 @@ pub enum Format {
     Gradescope,
 }
 
+/// A `--grades` file that cannot be written: its extension names no format, or the write
+/// failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GradesError {
+    #[error("--grades {}: expected a .csv file (a gradebook's import) or a .json file (Gradescope's results.json)", crate::paths::shown(.0))]
+    Format(PathBuf),
+    #[error("--grades {}: {source}", crate::paths::shown(path))]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
 impl Format {
     /// `grades.csv` → CSV, `results.json` → Gradescope; anything else is an error line.
-    pub fn of(path: &Path) -> Result<Format, String> {
-        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase) {
+    pub fn of(path: &Path) -> Result<Format, GradesError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+        {
             Some(e) if e == "csv" => Ok(Format::Csv),
             Some(e) if e == "json" => Ok(Format::Gradescope),
-            _ => Err(format!(
-                "--grades {}: expected a .csv file (a gradebook's import) or a .json file (Gradescope's results.json)",
-                crate::paths::shown(path)
-            )),
+            _ => Err(GradesError::Format(path.to_path_buf())),
         }
     }
 }
 
 /// Writes `grades` as `path` asks: one CSV, or one Gradescope file per workspace (the
 /// workspace's name before the extension when there are several). Returns the files written.
-pub fn write(path: &Path, grades: &Grades, several: bool) -> Result<Vec<PathBuf>, String> {
+pub fn write(path: &Path, grades: &Grades, several: bool) -> Result<Vec<PathBuf>, GradesError> {
     let files: Vec<(PathBuf, String)> = match Format::of(path)? {
         Format::Csv => vec![(path.to_path_buf(), grades.csv())],
         Format::Gradescope => grades
@@ -230,8 +245,10 @@ pub fn write(path: &Path, grades: &Grades, several: bool) -> Result<Vec<PathBuf>
             .collect(),
     };
     for (file, text) in &files {
-        std::fs::write(file, text)
-            .map_err(|e| format!("--grades {}: {e}", crate::paths::shown(file)))?;
+        std::fs::write(file, text).map_err(|source| GradesError::Write {
+            path: file.clone(),
+            source,
+        })?;
     }
     Ok(files.into_iter().map(|(f, _)| f).collect())
 }

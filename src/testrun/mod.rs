@@ -13,10 +13,10 @@ mod junit;
 mod play;
 mod report;
 mod shard;
-pub use files::{collect, golden_dir, suffixed};
+pub use files::{collect, golden_dir, suffixed, CollectError};
 pub use junit::junit;
-pub use report::{write_grades, write_report};
-pub use shard::Shard;
+pub use report::{write_grades, write_report, ReportError};
+pub use shard::{Shard, ShardError};
 
 use crate::capture::golden;
 use crate::live::Live;
@@ -24,7 +24,7 @@ use crate::render::programs::Kind;
 use crate::scene::Effect;
 use crate::session::{Canvas, Session};
 use crate::textures::TextureImage;
-use crate::workspace::Workspace;
+use crate::workspace::{Workspace, WorkspaceError};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
@@ -130,7 +130,7 @@ pub fn run(
     scripts: &[PathBuf],
     opts: &Options,
     progress: &mut dyn FnMut(&Case),
-) -> Result<Report, String> {
+) -> Result<Report, WorkspaceError> {
     run_traced(scripts, opts, &mut |step| {
         if let Step::Done(case) = step {
             progress(case)
@@ -143,7 +143,7 @@ pub fn run_traced(
     scripts: &[PathBuf],
     opts: &Options,
     trace: &mut dyn FnMut(Step),
-) -> Result<Report, String> {
+) -> Result<Report, WorkspaceError> {
     let mut runner = Runner::new(opts.clone())?;
     let mut report = Report::default();
     for script in scripts {
@@ -171,8 +171,8 @@ pub struct Runner {
 }
 
 impl Runner {
-    pub fn new(opts: Options) -> Result<Runner, String> {
-        let workspace = Workspace::open(&opts.root).map_err(|e| e.to_string())?;
+    pub fn new(opts: Options) -> Result<Runner, WorkspaceError> {
+        let workspace = Workspace::open(&opts.root)?;
         let (images, bad) = workspace.load_textures();
         for e in bad {
             eprintln!("relief: {e} (skipped; the other textures stay)");
@@ -387,6 +387,7 @@ mod tests {
         );
         assert!(collect(&[PathBuf::from("/nonexistent/x.rhai")])
             .unwrap_err()
+            .to_string()
             .contains("no such test script"));
     }
 }

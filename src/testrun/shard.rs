@@ -10,11 +10,16 @@ pub struct Shard {
     pub count: usize,
 }
 
-impl std::str::FromStr for Shard {
-    type Err = String;
+/// A `--shard` that is not K/N with 1 <= K <= N; the text as given.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("expected K/N with 1 <= K <= N, such as 2/4, got {0:?}")]
+pub struct ShardError(pub String);
 
-    fn from_str(text: &str) -> Result<Shard, String> {
-        let bad = || format!("expected K/N with 1 <= K <= N, such as 2/4, got {text:?}");
+impl std::str::FromStr for Shard {
+    type Err = ShardError;
+
+    fn from_str(text: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError(text.to_string());
         let (k, n) = text.split_once('/').ok_or_else(bad)?;
         let index: usize = k.trim().parse().map_err(|_| bad())?;
         let count: usize = n.trim().parse().map_err(|_| bad())?;
@@ -77,7 +82,7 @@ mod tests {
         assert_eq!("2/3".parse(), Ok(Shard { index: 2, count: 3 }));
         for bad in ["0/3", "4/3", "3", "a/b", "1/0", ""] {
             let e = bad.parse::<Shard>().unwrap_err();
-            assert!(e.contains("expected K/N"), "{bad}: {e}");
+            assert!(e.to_string().contains("expected K/N"), "{bad}: {e}");
         }
     }
 }

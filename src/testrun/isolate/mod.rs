@@ -119,7 +119,9 @@ pub fn serve(scripts: &[PathBuf], opts: &Options, out: &mut dyn Write) {
         Ok(report) => Message::Renderer {
             info: report.renderer,
         },
-        Err(message) => Message::Refused { message },
+        Err(e) => Message::Refused {
+            message: e.to_string(),
+        },
     });
 }
 
