@@ -16,11 +16,16 @@ pub struct Report {
     pub programs: usize,
 }
 
+/// A `relief check` PATH that does not exist.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}: no such file or folder", .0.display())]
+pub struct NoSuchPath(pub PathBuf);
+
 /// The workspace a PATH names: a workspace folder, its shaders/ folder, or a file in it.
 /// Returns the root and, for a file, the file itself.
-pub fn resolve(path: &Path) -> Result<(PathBuf, Option<PathBuf>), String> {
+pub fn resolve(path: &Path) -> Result<(PathBuf, Option<PathBuf>), NoSuchPath> {
     if !path.exists() {
-        return Err(format!("{}: no such file or folder", path.display()));
+        return Err(NoSuchPath(path.to_path_buf()));
     }
     if path.is_file() {
         let dir = path.parent().unwrap_or(Path::new("."));

@@ -28,7 +28,7 @@ fn png(path: &Path) -> RgbaImage {
 /// Compares with the goldens' default tolerance; the numbers when they differ.
 fn same(actual: &RgbaImage, expected: &RgbaImage) -> Result<String, String> {
     let tolerance = Default::default();
-    let (c, _) = golden::compare(actual, expected, &tolerance)?;
+    let (c, _) = golden::compare(actual, expected, &tolerance).map_err(|e| e.to_string())?;
     if c.passes(&tolerance) {
         Ok(c.to_string())
     } else {

@@ -18,6 +18,7 @@ pub use input::map_key;
 
 use crate::capture::record::Recorder;
 use crate::gpu::window::WindowGl;
+use crate::gpu::GpuError;
 use crate::live::Live;
 use crate::overlay::Overlay;
 use crate::render::{Kind, RenderError, Renderer};
@@ -59,7 +60,7 @@ struct App {
     watcher: Option<Watcher>,
     overlay: Option<Overlay>,
     gl: Option<WindowGl>,
-    fatal: Option<String>,
+    fatal: Option<AppError>,
     mouse: Mouse,
     last_frame: Instant,
     /// Decoded textures, handed to the session's canvas once the context exists.
@@ -79,17 +80,32 @@ struct App {
     checks_textures: bool,
 }
 
-/// Opens the window on `session` and runs until it is closed. Returns an error line on
-/// failure.
-/// Opens the window on `session`. `script_errors` are the workspace's script errors at
-/// start-up (the session then plays the embedded defaults): shown like a failed save's.
+/// Why the window could not open, or stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    /// winit's reason alone, without the source location it puts before its OS errors.
+    #[error("cannot open a window: {reason} (`relief shot` renders without one)")]
+    NoWindow { reason: String },
+    #[error("window event loop: {0}")]
+    EventLoop(#[source] winit::error::EventLoopError),
+    /// The renderer could not be made on the window's context, even from the embedded
+    /// shaders.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Opens the window on `session` and runs until it is closed. `script_errors` are the
+/// workspace's script errors at start-up (the session then plays the embedded defaults):
+/// shown like a failed save's.
 pub fn run(
     workspace: Workspace,
     session: Session,
     textures: Vec<TextureImage>,
     script_errors: Vec<String>,
-) -> Result<(), String> {
-    crate::gpu::window::require_main_thread().map_err(|e| e.to_string())?;
+) -> Result<(), AppError> {
+    crate::gpu::window::require_main_thread()?;
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .map_err(|e| {
@@ -99,7 +115,7 @@ pub fn run(
                 Some((_, rest)) => rest.split_once(": ").map_or(rest, |(_, m)| m).to_string(),
                 None => text,
             };
-            format!("cannot open a window: {reason} (`relief shot` renders without one)")
+            AppError::NoWindow { reason }
         })?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let mut app = App {
@@ -123,9 +139,7 @@ pub fn run(
         checklist: None,
         checks_textures: false,
     };
-    event_loop
-        .run_app(&mut app)
-        .map_err(|e| format!("window event loop: {e}"))?;
+    event_loop.run_app(&mut app).map_err(AppError::EventLoop)?;
     match app.fatal {
         Some(message) => Err(message),
         None => Ok(()),
@@ -203,11 +217,11 @@ impl App {
     }
 
     /// The context, the renderer and the watcher: made on the first resume.
-    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), String> {
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), AppError> {
         let attributes = Window::default_attributes()
             .with_title(TITLE)
             .with_inner_size(LogicalSize::new(900.0, 600.0));
-        let gl = WindowGl::new(event_loop, attributes).map_err(|e| e.to_string())?;
+        let gl = WindowGl::new(event_loop, attributes)?;
         // Shaders that fail at start-up: the embedded defaults draw under the error until the
         // first good save (the watcher follows the workspace's files all the same).
         let (mut r, shader_errors) =
@@ -215,10 +229,10 @@ impl App {
                 Ok(r) => (r, Vec::new()),
                 Err(e @ (RenderError::Source(_) | RenderError::Program(_))) => {
                     let fallback = self.workspace.default_shaders();
-                    let r = Renderer::new(&gl.gpu, &fallback).map_err(|e| e.to_string())?;
+                    let r = Renderer::new(&gl.gpu, &fallback)?;
                     (r, crate::panels::error_lines(&e.to_string()))
                 }
-                Err(e) => return Err(e.to_string()),
+                Err(e) => return Err(e.into()),
             };
         // Saves compile on a context of their own, unless asked not to (the hitch bench's
         // baseline); the window keeps drawing meanwhile (app/reload.rs).

@@ -40,27 +40,82 @@ fn rgb(img: &RgbaImage) -> RgbImage {
     image::DynamicImage::ImageRgba8(img.clone()).into_rgb8()
 }
 
+/// Why two images could not be compared, or a golden check failed.
+#[derive(Debug, thiserror::Error)]
+pub enum GoldenError {
+    #[error("size differs: actual {}x{}, golden {}x{}", actual.0, actual.1, golden.0, golden.1)]
+    Size {
+        actual: (u32, u32),
+        golden: (u32, u32),
+    },
+    #[error(transparent)]
+    Compare(#[from] image_compare::CompareError),
+    #[error("{}: {source}", path.display())]
+    Folder {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: cannot write golden: {source}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: image::ImageError,
+    },
+    #[error("{}: cannot read golden ({source}); the actual image is {}; write it with --bless (RELIEF_BLESS=1 in cargo test)", golden.display(), actual.display())]
+    Unreadable {
+        golden: PathBuf,
+        #[source]
+        source: image::ImageError,
+        actual: PathBuf,
+    },
+    /// The frame is not the golden: the numbers (or why there are none), and where the
+    /// actual and diff images went.
+    #[error("{name}: differs from {}: {mismatch}; see {} and {}", golden.display(), actual.display(), diff.display())]
+    Differs {
+        name: String,
+        golden: PathBuf,
+        mismatch: Mismatch,
+        actual: PathBuf,
+        diff: PathBuf,
+    },
+}
+
+/// How a frame differs from its golden.
+#[derive(Debug)]
+pub enum Mismatch {
+    /// Past the tolerance by these numbers.
+    Numbers(Comparison),
+    /// Not comparable (another size).
+    Incomparable(Box<GoldenError>),
+}
+
+impl std::fmt::Display for Mismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Mismatch::Numbers(c) => c.fmt(f),
+            Mismatch::Incomparable(e) => e.fmt(f),
+        }
+    }
+}
+
 /// Compares two images of the same size; returns the numbers and a diff image.
 pub fn compare(
     actual: &RgbaImage,
     expected: &RgbaImage,
     tol: &Tolerance,
-) -> Result<(Comparison, RgbImage), String> {
+) -> Result<(Comparison, RgbImage), GoldenError> {
     if actual.dimensions() != expected.dimensions() {
-        return Err(format!(
-            "size differs: actual {}x{}, golden {}x{}",
-            actual.width(),
-            actual.height(),
-            expected.width(),
-            expected.height()
-        ));
+        return Err(GoldenError::Size {
+            actual: actual.dimensions(),
+            golden: expected.dimensions(),
+        });
     }
     let sim = image_compare::rgb_similarity_structure(
         &image_compare::Algorithm::RootMeanSquared,
         &rgb(actual),
         &rgb(expected),
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let threshold = tol.pixel_threshold;
     let bad_pixels = actual
         .pixels()
@@ -102,14 +157,21 @@ pub fn check(
     tol: &Tolerance,
     bless: bool,
     out_dir: &Path,
-) -> Result<Comparison, String> {
-    let write_golden = || -> Result<Comparison, String> {
+) -> Result<Comparison, GoldenError> {
+    let folder = |path: &Path| {
+        std::fs::create_dir_all(path).map_err(|source| GoldenError::Folder {
+            path: path.to_path_buf(),
+            source,
+        })
+    };
+    let write_golden = || -> Result<Comparison, GoldenError> {
         if let Some(dir) = golden.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            folder(dir)?;
         }
-        actual
-            .save(golden)
-            .map_err(|e| format!("{}: cannot write golden: {e}", golden.display()))?;
+        actual.save(golden).map_err(|source| GoldenError::Write {
+            path: golden.to_path_buf(),
+            source,
+        })?;
         Ok(Comparison {
             score: 1.0,
             bad_pixels: 0,
@@ -119,17 +181,17 @@ pub fn check(
     let expected = match image::open(golden) {
         Ok(img) => img.into_rgba8(),
         Err(_) if bless => return write_golden(),
-        Err(e) => {
+        Err(source) => {
             let actual_path = failure_path(out_dir, name, ".actual.png");
             if let Some(parent) = actual_path.parent() {
                 let _ = std::fs::create_dir_all(parent);
             }
             let _ = actual.save(&actual_path);
-            return Err(format!(
-                "{}: cannot read golden ({e}); the actual image is {}; write it with --bless (RELIEF_BLESS=1 in cargo test)",
-                golden.display(),
-                actual_path.display()
-            ));
+            return Err(GoldenError::Unreadable {
+                golden: golden.to_path_buf(),
+                source,
+                actual: actual_path,
+            });
         }
     };
     let outcome = compare(actual, &expected, tol);
@@ -144,22 +206,23 @@ pub fn check(
     let actual_path = failure_path(out_dir, name, ".actual.png");
     let diff_path = failure_path(out_dir, name, ".diff.png");
     if let Some(parent) = actual_path.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+        folder(parent)?;
     }
     let _ = actual.save(&actual_path);
-    let summary = match outcome {
+    let mismatch = match outcome {
         Ok((c, diff)) => {
             let _ = diff.save(&diff_path);
-            c.to_string()
+            Mismatch::Numbers(c)
         }
-        Err(e) => e,
+        Err(e) => Mismatch::Incomparable(Box::new(e)),
     };
-    Err(format!(
-        "{name}: differs from {}: {summary}; see {} and {}",
-        golden.display(),
-        actual_path.display(),
-        diff_path.display()
-    ))
+    Err(GoldenError::Differs {
+        name: name.to_string(),
+        golden: golden.to_path_buf(),
+        mismatch,
+        actual: actual_path,
+        diff: diff_path,
+    })
 }
 
 #[cfg(test)]
@@ -200,7 +263,9 @@ mod tests {
         let out = failure_dir();
         check(&solid(8, 8, 0), &golden, "unit-g", &tol, true, &out).unwrap();
         assert!(check(&solid(8, 8, 0), &golden, "unit-g", &tol, false, &out).is_ok());
-        let err = check(&solid(8, 8, 255), &golden, "unit-g", &tol, false, &out).unwrap_err();
+        let err = check(&solid(8, 8, 255), &golden, "unit-g", &tol, false, &out)
+            .unwrap_err()
+            .to_string();
         assert!(
             err.contains("unit-g.actual.png") && err.contains("unit-g.diff.png"),
             "{err}"
