@@ -11,25 +11,56 @@ pub struct Requirement {
     pub line: usize,
 }
 
+/// A `requirement(id, title, points)` declaration with a value it may not have.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("requirement({id:?}, {title:?}, {points}): {problem}")]
+pub struct RequirementError {
+    pub id: String,
+    pub title: String,
+    pub points: f64,
+    pub problem: Problem,
+}
+
+/// Which of a requirement's values is wrong.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum Problem {
+    #[error("the id is a short name such as \"E3\" (letters, digits, _ . -)")]
+    Id,
+    #[error("the requirement needs a title")]
+    Title,
+    #[error("points are a number ≥ 0")]
+    Points,
+}
+
 impl Requirement {
     /// Checks a declaration's values: an id of letters, digits, `_`, `.` or `-` that starts
     /// with a letter, a title, and whole or fractional points ≥ 0.
-    pub fn new(id: &str, title: &str, points: f64, line: usize) -> Result<Requirement, String> {
-        let call = format!("requirement({id:?}, {title:?}, {points})");
+    pub fn new(
+        id: &str,
+        title: &str,
+        points: f64,
+        line: usize,
+    ) -> Result<Requirement, RequirementError> {
+        let refuse = |problem| {
+            Err(RequirementError {
+                id: id.to_string(),
+                title: title.to_string(),
+                points,
+                problem,
+            })
+        };
         let good_id = id.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
             && id
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || "_.-".contains(c));
         if !good_id {
-            return Err(format!(
-                "{call}: the id is a short name such as \"E3\" (letters, digits, _ . -)"
-            ));
+            return refuse(Problem::Id);
         }
         if title.trim().is_empty() {
-            return Err(format!("{call}: the requirement needs a title"));
+            return refuse(Problem::Title);
         }
         if !points.is_finite() || points < 0.0 {
-            return Err(format!("{call}: points are a number ≥ 0"));
+            return refuse(Problem::Points);
         }
         Ok(Requirement {
             id: id.to_string(),
@@ -82,7 +113,9 @@ mod tests {
             ("E3", "t", -1.0, "points"),
             ("E3", "t", f64::NAN, "points"),
         ] {
-            let e = Requirement::new(id, title, points, 1).unwrap_err();
+            let e = Requirement::new(id, title, points, 1)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(what), "{id:?} {title:?} {points}: {e}");
         }
     }

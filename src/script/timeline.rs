@@ -63,18 +63,36 @@ pub struct CameraPath {
     pub easing: Easing,
 }
 
+/// A camera path or a timeline time that a script may not schedule.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TimelineError {
+    #[error("camera_path needs at least two keys")]
+    TooFewKeys,
+    #[error("camera_path: key times must increase ({0} then {1})")]
+    KeyOrder(f64, f64),
+    /// `what` (the call) would schedule something at `t` seconds.
+    #[error("{what}: the timeline would reach {} s, past its one-hour limit ({MAX_SECONDS} s)", seconds(*t))]
+    PastLimit { what: String, t: f64 },
+}
+
+/// A time as the limit's message shows it: exponent notation once it is huge.
+fn seconds(t: f64) -> String {
+    if t < 1e9 {
+        format!("{t}")
+    } else {
+        format!("{t:e}")
+    }
+}
+
 impl CameraPath {
     /// Keys must have strictly increasing times; theta is unwrapped here.
-    pub fn new(mut keys: Vec<Keyframe>, easing: Easing) -> Result<CameraPath, String> {
+    pub fn new(mut keys: Vec<Keyframe>, easing: Easing) -> Result<CameraPath, TimelineError> {
         if keys.len() < 2 {
-            return Err("camera_path needs at least two keys".into());
+            return Err(TimelineError::TooFewKeys);
         }
         for w in keys.windows(2) {
             if w[1].t <= w[0].t {
-                return Err(format!(
-                    "camera_path: key times must increase ({} then {})",
-                    w[0].t, w[1].t
-                ));
+                return Err(TimelineError::KeyOrder(w[0].t, w[1].t));
             }
         }
         for i in 1..keys.len() {
@@ -193,16 +211,12 @@ pub struct Event {
 pub const MAX_SECONDS: f64 = 3600.0;
 
 /// Refuses a timeline time past [`MAX_SECONDS`], naming the call.
-pub fn within_limit(what: &str, t: f64) -> Result<(), String> {
+pub fn within_limit(what: &str, t: f64) -> Result<(), TimelineError> {
     if t > MAX_SECONDS {
-        let shown = if t < 1e9 {
-            format!("{t}")
-        } else {
-            format!("{t:e}")
-        };
-        return Err(format!(
-            "{what}: the timeline would reach {shown} s, past its one-hour limit ({MAX_SECONDS} s)"
-        ));
+        return Err(TimelineError::PastLimit {
+            what: what.to_string(),
+            t,
+        });
     }
     Ok(())
 }
@@ -378,7 +392,7 @@ mod tests {
             Easing::Linear,
         )
         .unwrap_err();
-        assert!(e.contains("increase"), "{e}");
+        assert!(e.to_string().contains("increase"), "{e}");
     }
 
     #[test]

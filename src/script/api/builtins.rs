@@ -82,9 +82,10 @@ impl Calls {
         self.timeline(|tl| {
             for f in &mut frames {
                 f.t += tl.cursor;
-                within_limit("camera_path", f.t)?;
+                within_limit("camera_path", f.t).map_err(|e| e.to_string())?;
             }
-            tl.paths.push(CameraPath::new(frames, ease)?);
+            tl.paths
+                .push(CameraPath::new(frames, ease).map_err(|e| e.to_string())?);
             Ok(())
         })
     }
@@ -258,7 +259,7 @@ fn timeline_calls(engine: &mut Engine, calls: &Calls) {
             );
         }
         c.timeline(|tl| {
-            within_limit("wait", tl.cursor + dt)?;
+            within_limit("wait", tl.cursor + dt).map_err(|e| e.to_string())?;
             tl.cursor += dt;
             Ok(())
         })
@@ -336,7 +337,8 @@ fn script_calls(engine: &mut Engine, calls: &Calls) {
                 return Err("requirement() belongs at the top level of the script".into());
             }
             let line = ctx.call_position().line().unwrap_or(0);
-            let declared = Requirement::new(id, title, number(&points)?, line)?;
+            let declared =
+                Requirement::new(id, title, number(&points)?, line).map_err(|e| e.to_string())?;
             c.timeline(|tl| {
                 if let Some(e) = tl
                     .requirements

@@ -123,7 +123,7 @@ impl Calls {
                     }
                     _ => t,
                 };
-                within_limit(action.name(), end)?;
+                within_limit(action.name(), end).map_err(|e| e.to_string())?;
                 tl.events.push(Event { t, action, pos });
                 Ok(())
             },
