@@ -18,7 +18,7 @@ use camera::{Camera, Eye};
 pub use compare::Compare;
 use glam::Vec3;
 pub use keys::Key;
-pub use setup::SetupError;
+pub use setup::{BindingError, SetupError};
 pub use tess::{TessMode, View};
 
 pub const TESS_MIN: u32 = 1;

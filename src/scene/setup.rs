@@ -2,8 +2,12 @@
 
 use super::{keys, props, Command, Effect, Key, Scene};
 
+/// The error of a key handler given to [`Scene::configure_with`] (a script's binding: the
+/// scene cannot name the script layer's error type, so it keeps it as a source).
+pub type BindingError = std::sync::Arc<dyn std::error::Error + Send + Sync>;
+
 /// A bad `--set`, `--keys` or `--time` on the command line.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum SetupError {
     #[error("--set {text}: {error}")]
     Set {
@@ -15,7 +19,7 @@ pub enum SetupError {
     #[error("--time {0}: expected a number of seconds >= 0")]
     Time(f64),
     #[error("--keys: {0}")]
-    Binding(String),
+    Binding(#[source] BindingError),
 }
 
 impl Scene {
@@ -39,7 +43,7 @@ impl Scene {
         sets: &[String],
         keys: &str,
         time: Option<f64>,
-        press: &mut dyn FnMut(&mut Scene, Key) -> Result<Effect, String>,
+        press: &mut dyn FnMut(&mut Scene, Key) -> Result<Effect, BindingError>,
     ) -> Result<Vec<Effect>, SetupError> {
         let keys = Key::parse_sequence_with(keys, &self.bindings)?;
         let mut next = self.clone();

@@ -22,7 +22,7 @@ pub use crate::testrun::isolate::{default_jobs, Isolation};
 pub use crate::testrun::Shard;
 pub use crate::version::VERSION;
 
-use crate::scene::{Effect, Scene};
+use crate::scene::{BindingError, Effect, Scene};
 use crate::script::ScriptSet;
 use crate::session::Session;
 use crate::textures::TextureImage;
@@ -150,7 +150,7 @@ pub fn scene_from(
                 scripts
                     .press(key, scene)
                     .map(|effects| effects.last().copied().unwrap_or(Effect::None))
-                    .map_err(|e| e.to_string())
+                    .map_err(|e| std::sync::Arc::new(e) as BindingError)
             },
         )
         .map_err(usage)?;
