@@ -292,15 +292,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
     }
     let root = roots.first().cloned().unwrap_or_else(|| PathBuf::from("."));
     let out = &mut std::io::stdout();
+    let err = &mut std::io::stderr();
     match cli.verb {
-        None => verbs::window(&root, cli.script, &cli.scene.options()),
+        None => verbs::window(&root, cli.script, &cli.scene.options(), err),
         // The process ends right after (exit_now in main), context and all.
-        Some(Verb::Shot(args)) => verbs::shot(&args.options(root)?, out).map(std::mem::forget),
-        Some(Verb::Check { paths }) => verbs::check(&root, &paths, out),
-        Some(Verb::Record(args)) => verbs::record(&args.options(root)),
+        Some(Verb::Shot(args)) => verbs::shot(&args.options(root)?, out, err).map(std::mem::forget),
+        Some(Verb::Check { paths }) => verbs::check(&root, &paths, out, err),
+        Some(Verb::Record(args)) => verbs::record(&args.options(root), err),
         Some(Verb::Test(args)) => {
             let roots = if roots.is_empty() { vec![root] } else { roots };
-            verbs::test(&args.options(roots)?, out)
+            verbs::test(&args.options(roots, err)?, out)
         }
         Some(Verb::Transpile { script }) => verbs::transpile(&script, out),
         Some(Verb::Init { dir, lab }) => verbs::init(&dir, lab.as_deref(), out),
@@ -316,7 +317,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let command = Cli::command().version(env!("CARGO_PKG_VERSION"));
             clap_mangen::Man::new(command)
                 .render(&mut text)
-                .map_err(|e| verbs::usage(format!("man: {e}")))?;
+                .map_err(|e| verbs::io("man", e))?;
             write_out(out, &text)
         }
     }
@@ -352,7 +353,11 @@ impl RecordArgs {
 }
 
 impl TestArgs {
-    fn options(self, roots: Vec<PathBuf>) -> Result<verbs::TestOptions, Failure> {
+    fn options(
+        self,
+        roots: Vec<PathBuf>,
+        err: &mut dyn std::io::Write,
+    ) -> Result<verbs::TestOptions, Failure> {
         let limits = verbs::Limits {
             timeout_s: self.timeout,
             memory_mb: self.memory,
@@ -370,7 +375,7 @@ impl TestArgs {
             out_dir: self.out_dir,
             ..verbs::TestOptions::default()
         }
-        .limited(limits)
+        .limited(limits, err)
     }
 }
 

@@ -152,15 +152,18 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
     let shown = relief::paths::shown(&script);
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let record = |out: &str| {
-        let result = verbs::record(&RecordOptions {
-            root: root.clone(),
-            script: script.clone(),
-            output: dir.join(out),
-            fps: 10.0,
-            duration: Some(0.3),
-            size: None,
-            scene: SceneOptions::default(),
-        });
+        let result = verbs::record(
+            &RecordOptions {
+                root: root.clone(),
+                script: script.clone(),
+                output: dir.join(out),
+                fps: 10.0,
+                duration: Some(0.3),
+                size: None,
+                scene: SceneOptions::default(),
+            },
+            &mut std::io::stderr(),
+        );
         (
             result.map_err(|f| (f.code(), f.to_string())),
             frames(&dir.join(out)),

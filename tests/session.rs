@@ -51,7 +51,8 @@ fn shot_writes_the_sessions_frame_with_its_captions_and_prints_the_state_to_out(
             ..SceneOptions::default()
         },
     };
-    let drawn = verbs::shot(&options, &mut out).unwrap_or_else(|f| panic!("{f:?}"));
+    let drawn =
+        verbs::shot(&options, &mut out, &mut std::io::stderr()).unwrap_or_else(|f| panic!("{f:?}"));
     assert!(drawn.drew());
     let state = String::from_utf8(out).unwrap();
     assert!(

@@ -7,7 +7,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Checks `paths` (workspace folders, shaders/ folders or shader files; none: `root`).
-pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), Failure> {
+pub fn check(
+    root: &Path,
+    paths: &[PathBuf],
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
     let targets: Vec<(PathBuf, Option<PathBuf>)> = if paths.is_empty() {
         vec![(root.to_path_buf(), None)]
     } else {
@@ -36,6 +41,6 @@ pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), 
     if report.errors > 0 {
         return Err(failed(summary));
     }
-    eprintln!("{summary}");
+    let _ = writeln!(err, "{summary}");
     Ok(())
 }

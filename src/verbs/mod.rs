@@ -1,7 +1,8 @@
 //! The verbs of the command line, as library calls: the window, `shot`, `record`, `test`,
 //! `check`, `transpile` and `init` (README, "Command line"). `src/main.rs` only parses the
 //! arguments into these options and turns a [`Failure`] into its lines and exit code. Lines
-//! meant for stdout go to the `out` each verb is given; diagnostics go to stderr.
+//! meant for stdout go to the `out` each verb is given, its diagnostics (warnings, skipped
+//! textures, summaries meant for a person) to its `err`.
 
 mod check;
 mod record;
@@ -99,6 +100,49 @@ impl From<crate::capture::CaptureError> for Failure {
     }
 }
 
+impl From<crate::capture::record::RecordError> for Failure {
+    fn from(e: crate::capture::record::RecordError) -> Failure {
+        if e.is_io() {
+            Failure::Io(Box::new(e))
+        } else {
+            usage(e)
+        }
+    }
+}
+
+impl From<crate::session::SessionError> for Failure {
+    fn from(e: crate::session::SessionError) -> Failure {
+        match e {
+            crate::session::SessionError::Record(e) => e.into(),
+            _ => usage(e),
+        }
+    }
+}
+
+impl From<crate::testrun::CollectError> for Failure {
+    fn from(e: crate::testrun::CollectError) -> Failure {
+        match e {
+            crate::testrun::CollectError::Read { .. } => Failure::Io(Box::new(e)),
+            _ => usage(e),
+        }
+    }
+}
+
+impl From<crate::testrun::grades::GradesError> for Failure {
+    fn from(e: crate::testrun::grades::GradesError) -> Failure {
+        match e {
+            crate::testrun::grades::GradesError::Write { .. } => Failure::Io(Box::new(e)),
+            _ => usage(e),
+        }
+    }
+}
+
+impl From<crate::testrun::ReportError> for Failure {
+    fn from(e: crate::testrun::ReportError) -> Failure {
+        Failure::Io(Box::new(e))
+    }
+}
+
 /// The scene options every verb with a scene takes: `--keys`, `--set`, `--time`.
 #[derive(Clone, Debug, Default)]
 pub struct SceneOptions {
@@ -110,26 +154,38 @@ pub struct SceneOptions {
     pub time: Option<f64>,
 }
 
-/// Opens the workspace with the verb's SCRIPT and loads its scripts' surfaces.
+/// Opens the workspace with the verb's SCRIPT and loads its scripts' surfaces (their
+/// warnings are the set's, for the verb to print: [`say`]).
 pub fn open_workspace(
     root: &Path,
     script: Option<PathBuf>,
 ) -> Result<(Workspace, Arc<ScriptSet>), Failure> {
     let mut workspace = Workspace::open(root)?.with_script(script);
     let set = workspace.load_scripts().map_err(usage)?;
-    for w in set.warnings() {
-        eprintln!("{w}");
-    }
     Ok((workspace, set))
 }
 
-/// Decodes the workspace's textures; a bad file is reported and skipped, never fatal.
-pub fn textures(workspace: &Workspace) -> Vec<TextureImage> {
+/// Decodes the workspace's textures; a bad file is skipped, never fatal: its line comes back
+/// beside the good ones, for the verb to print.
+pub fn textures(workspace: &Workspace) -> (Vec<TextureImage>, Vec<String>) {
     let (good, bad) = workspace.load_textures();
-    for e in bad {
-        eprintln!("relief: {e} (skipped; the other textures stay)");
+    let skipped = bad
+        .iter()
+        .map(|e| format!("relief: {e} (skipped; the other textures stay)"))
+        .collect();
+    (good, skipped)
+}
+
+/// Writes each of `lines` on `err`, a line each.
+pub fn say(err: &mut dyn Write, lines: impl IntoIterator<Item = impl std::fmt::Display>) {
+    for line in lines {
+        let _ = writeln!(err, "{line}");
     }
-    good
+}
+
+/// The lines of textures the driver refused, as a verb prints them.
+fn refused_lines(refused: &[String]) -> impl Iterator<Item = String> + '_ {
+    refused.iter().map(|e| format!("relief: {e} (skipped)"))
 }
 
 /// The scripts' scene at `size` after the options: sets, then keys (a script's binding runs
@@ -158,7 +214,12 @@ pub fn scene_from(
 }
 
 /// `relief [SCRIPT]`: opens the window on the workspace at `root` and runs until it closes.
-pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> Result<(), Failure> {
+pub fn window(
+    root: &Path,
+    script: Option<PathBuf>,
+    options: &SceneOptions,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
     if let Some(s) = &script {
         // `relief shoot`: a mistyped verb, not a script.
         if !s.exists() && s.extension().is_none() && s.components().count() == 1 {
@@ -179,10 +240,9 @@ pub fn window(root: &Path, script: Option<PathBuf>, options: &SceneOptions) -> R
             (set, errors.iter().map(|e| e.to_string()).collect())
         }
     };
-    for w in surfaces.warnings() {
-        eprintln!("{w}");
-    }
-    let images = textures(&workspace);
+    say(err, surfaces.warnings());
+    let (images, skipped) = textures(&workspace);
+    say(err, skipped);
     let scene = scene_from(options, (900, 600), images.len(), &surfaces)?;
     let session = Session::new(surfaces, scene);
     crate::app::run(workspace, session, images, script_errors).map_err(usage)

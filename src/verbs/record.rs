@@ -2,10 +2,13 @@
 //! PNGs or a video, with a progress bar; the loop is the session's
 //! ([`crate::session::Session::record`]).
 
-use super::{failed, open_workspace, scene_from, textures, usage, Failure, SceneOptions};
+use super::{
+    failed, open_workspace, refused_lines, say, scene_from, textures, usage, Failure, SceneOptions,
+};
 use crate::capture::record::{self, Sink, Writer};
 use crate::session::record::{Recorded, Take};
 use crate::session::{Canvas, Session};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 pub struct RecordOptions {
@@ -23,9 +26,11 @@ pub struct RecordOptions {
     pub scene: SceneOptions,
 }
 
-pub fn record(options: &RecordOptions) -> Result<(), Failure> {
+pub fn record(options: &RecordOptions, err: &mut dyn Write) -> Result<(), Failure> {
     let (workspace, scripts) = open_workspace(&options.root, Some(options.script.clone()))?;
-    let images = textures(&workspace);
+    say(err, scripts.warnings());
+    let (images, skipped) = textures(&workspace);
+    say(err, skipped);
     let size = options.size.or(scripts.size()).unwrap_or((900, 600));
     let mut session = Session::new(scripts.clone(), Default::default());
     let player = session.player();
@@ -37,16 +42,14 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
     }
     let end = player.end();
     let sink = Sink::for_output(&options.output);
-    let stills = stills_dir(&sink)?;
+    let stills = stills_dir(&sink, err)?;
     session.scene = scene_from(&options.scene, size, images.len(), &scripts)?;
     let (canvas, refused) = Canvas::headless(&workspace, images).map_err(usage)?;
-    for e in &refused {
-        eprintln!("relief: {e} (skipped)");
-    }
+    say(err, refused_lines(&refused));
     session.attach(canvas);
     let fps = options.fps;
     let frames = options.duration.map(|d| record::frame_count(d, fps));
-    let writer = Writer::new(sink, size.0, size.1, fps).map_err(usage)?;
+    let writer = Writer::new(sink, size.0, size.1, fps)?;
     let bar = progress_bar(frames.unwrap_or_else(|| record::frame_count(end, fps)));
     let take = Take {
         fps,
@@ -54,31 +57,35 @@ pub fn record(options: &RecordOptions) -> Result<(), Failure> {
         stills,
     };
     let started = std::time::Instant::now();
-    let recorded = session
-        .record(
-            &take,
-            writer,
-            &mut |done, expected| {
-                bar.set_length(expected as u64);
-                bar.set_position(done as u64);
-            },
-            // Each line once: the session leaves out the ones it has reported.
-            &mut |e| bar.suspend(|| eprintln!("{e}")),
-        )
-        .map_err(usage)?;
+    let recorded = session.record(
+        &take,
+        writer,
+        &mut |done, expected| {
+            bar.set_length(expected as u64);
+            bar.set_position(done as u64);
+        },
+        // Each line once: the session leaves out the ones it has reported.
+        &mut |e| bar.suspend(|| say(err, [e])),
+    )?;
     bar.finish_and_clear();
-    summary(options, size, &recorded, started.elapsed().as_secs_f64())
+    summary(
+        options,
+        size,
+        &recorded,
+        started.elapsed().as_secs_f64(),
+        err,
+    )
 }
 
 /// Where the timeline's stills go: the frames' folder (emptied of an earlier recording's
 /// frames), or the video's.
-fn stills_dir(sink: &Sink) -> Result<PathBuf, Failure> {
+fn stills_dir(sink: &Sink, err: &mut dyn Write) -> Result<PathBuf, Failure> {
     match sink {
         Sink::Pngs(dir) => {
             // Frames of an earlier, longer recording would pass for this one's.
-            let old = record::clear_frames(dir).map_err(usage)?;
+            let old = record::clear_frames(dir)?;
             if old > 0 {
-                eprintln!("relief: replacing {old} frames in {}", dir.display());
+                let _ = writeln!(err, "relief: replacing {old} frames in {}", dir.display());
             }
             Ok(dir.clone())
         }
@@ -104,8 +111,10 @@ fn summary(
     size: (u32, u32),
     recorded: &Recorded,
     seconds: f64,
+    err: &mut dyn Write,
 ) -> Result<(), Failure> {
-    eprintln!(
+    let _ = writeln!(
+        err,
         "relief: recorded {} frames ({}x{}, {} fps, {:.2} s of timeline) to {} in {:.1} s ({:.1} frames/s)",
         recorded.frames,
         size.0,

@@ -2,7 +2,9 @@
 //! script that has a timeline the session plays it to `--time` first, so the shot is the
 //! frame the window and `relief record` show then, captions included.
 
-use super::{open_workspace, scene_from, textures, usage, Failure, SceneOptions};
+use super::{
+    open_workspace, refused_lines, say, scene_from, textures, usage, Failure, SceneOptions,
+};
 use crate::gpu::headless::Headless;
 use crate::gpu::GpuError;
 use crate::render::{Kind, Output};
@@ -61,15 +63,15 @@ fn check_extension(path: &Path, aov: Output) -> Result<(), Failure> {
 /// Plays the session's timeline to `t` seconds; its errors go to stderr (each event that
 /// fails changes nothing), and q stops it there. A shot has one frame, `-o`: the
 /// timeline's stills and F12 frames are `relief record`'s and `relief test`'s.
-fn play_to(session: &mut Session, t: f64) {
-    struct Stderr;
-    impl Frames for Stderr {
+fn play_to(session: &mut Session, t: f64, err: &mut dyn Write) {
+    struct Stderr<'a>(&'a mut dyn Write);
+    impl Frames for Stderr<'_> {
         fn error(&mut self, e: &ScriptError) {
-            eprintln!("{e}");
+            let _ = writeln!(self.0, "{e}");
         }
     }
     // Played::Stopped comes only from a still or an F12 frame, which a shot does not take.
-    let _ = session.play_on(t, &mut Stderr);
+    let _ = session.play_on(t, &mut Stderr(err));
 }
 
 /// What a shot drew with, handed back so that the caller decides when the GL context goes:
@@ -86,12 +88,18 @@ impl Drawn {
     }
 }
 
-pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure> {
+pub fn shot(
+    options: &ShotOptions,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<Drawn, Failure> {
     let since = Since(std::time::Instant::now());
     let output = options.output.as_ref();
     let draws = options.stats || output.is_some_and(|o| check_extension(o, options.aov).is_ok());
     let (loaded, headless) = load(options, draws, &since);
-    let (workspace, surfaces, images) = loaded?;
+    let (workspace, surfaces, images, skipped) = loaded?;
+    say(err, surfaces.warnings());
+    say(err, skipped);
     let mut session = Session::new(surfaces.clone(), Scene::default());
     // A script's timeline plays to --time (timeline seconds) instead of the clock jumping.
     let timeline = session.player().has_timeline();
@@ -102,7 +110,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     };
     session.scene = scene_from(args, options.size, images.len(), &surfaces)?;
     if output.is_none() && !options.stats {
-        return state_only(options, session, timeline, time, out);
+        return state_only(options, session, timeline, time, out, err);
     }
     if let Some(output) = output {
         check_extension(output, options.aov)?;
@@ -113,9 +121,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     let kinds = kinds_for(options.aov, timeline, &session.scene);
     let (canvas, refused) = Canvas::on(headless, &workspace, images, &kinds).map_err(usage)?;
     since.log("context, programs and textures ready");
-    for e in &refused {
-        eprintln!("relief: {e} (skipped)");
-    }
+    say(err, refused_lines(&refused));
     if !refused.is_empty() {
         // Fewer textures made it to the GPU: re-apply the options against the real cycle.
         let count = canvas.renderer.texture_count();
@@ -126,7 +132,7 @@ pub fn shot(options: &ShotOptions, out: &mut dyn Write) -> Result<Drawn, Failure
     }
     session.attach(canvas);
     if timeline {
-        play_to(&mut session, time);
+        play_to(&mut session, time, err);
     }
     write_frame(options, &mut session, &since)?;
     if options.print_state {
@@ -153,8 +159,8 @@ impl Since {
     }
 }
 
-/// The workspace, its scripts' surfaces and its textures.
-type Loaded = (Workspace, Arc<ScriptSet>, Vec<TextureImage>);
+/// The workspace, its scripts' surfaces, its textures and the lines of those skipped.
+type Loaded = (Workspace, Arc<ScriptSet>, Vec<TextureImage>, Vec<String>);
 
 /// The workspace loaded and, when the shot `draws`, the context made.
 fn load(
@@ -168,9 +174,9 @@ fn load(
     std::thread::scope(|s| {
         let loading = s.spawn(|| {
             let (workspace, surfaces) = open_workspace(&options.root, options.script.clone())?;
-            let images = textures(&workspace);
+            let (images, skipped) = textures(&workspace);
             since.log("scripts and textures loaded");
-            Ok::<_, Failure>((workspace, surfaces, images))
+            Ok::<_, Failure>((workspace, surfaces, images, skipped))
         });
         let headless = draws.then(Headless::new);
         since.log("context made");
@@ -188,13 +194,14 @@ fn state_only(
     timeline: bool,
     time: f64,
     out: &mut dyn Write,
+    err: &mut dyn Write,
 ) -> Result<Drawn, Failure> {
     if !options.print_state {
         return Err(usage("shot: give -o OUT.png (or --print-state, --stats)"));
     }
     if timeline {
         // No renderer: probe() in the timeline reports that it needs one.
-        play_to(&mut session, time);
+        play_to(&mut session, time, err);
     }
     print_state(&session.scene, out);
     Ok(Drawn(None))

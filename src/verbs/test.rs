@@ -6,7 +6,7 @@
 //! isolated: each workspace in child processes bounded in time and memory
 //! ([`testrun::isolate`]); one workspace with no limit runs in this process.
 
-use super::{failed, usage, Failure};
+use super::{failed, io, usage, Failure};
 use crate::testrun::isolate::{default_jobs, Isolation, Limits};
 use crate::testrun::{self, Case, Report};
 use std::io::Write;
@@ -46,14 +46,18 @@ impl TestOptions {
     /// several workspaces, or any limit given, run in child processes of this executable,
     /// bounded by the limits given and the defaults for the others; one workspace with no
     /// limit, and a grading run's child itself, run in this process.
-    pub fn limited(mut self, limits: Limits) -> Result<TestOptions, Failure> {
+    /// A limit this platform cannot enforce is said on `err`.
+    pub fn limited(mut self, limits: Limits, err: &mut dyn Write) -> Result<TestOptions, Failure> {
         self.jobs = limits.jobs.map_or_else(default_jobs, |n| n as usize);
         if (self.roots.len() > 1 || limits.given()) && !self.child {
-            let exe = std::env::current_exe()
-                .map_err(|e| usage(format!("cannot find relief's executable: {e}")))?;
+            let exe =
+                std::env::current_exe().map_err(|e| io("cannot find relief's executable", e))?;
             self.isolation = Some(Isolation::within(exe, &limits));
             if limits.memory_mb.is_some() && cfg!(windows) {
-                eprintln!("relief: --memory is not enforced on Windows (--timeout is)");
+                let _ = writeln!(
+                    err,
+                    "relief: --memory is not enforced on Windows (--timeout is)"
+                );
             }
         }
         Ok(self)
@@ -75,7 +79,7 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
         .ok_or_else(|| usage("test: no workspace"))?;
     let paths = test_paths(options, first)?;
     if options.child {
-        let scripts = testrun::collect(&paths).map_err(usage)?;
+        let scripts = testrun::collect(&paths)?;
         testrun::isolate::serve(&scripts, &workspace_options(options, first, ""), out);
         return Ok(());
     }
@@ -131,7 +135,7 @@ fn workspace_options(options: &TestOptions, root: &Path, name: &str) -> testrun:
 /// Bad --grades files fail before anything runs.
 fn check_grades_paths(grades: &[PathBuf]) -> Result<(), Failure> {
     for path in grades {
-        testrun::grades::Format::of(path).map_err(usage)?;
+        testrun::grades::Format::of(path)?;
         let missing = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty() && !p.is_dir());
@@ -152,7 +156,7 @@ fn pick_scripts(
     paths: &[PathBuf],
     out: &mut dyn Write,
 ) -> Result<Vec<PathBuf>, Failure> {
-    let mut scripts = testrun::collect(paths).map_err(usage)?;
+    let mut scripts = testrun::collect(paths)?;
     if let Some(shard) = options.shard {
         let all = scripts.len();
         scripts = shard.pick(&scripts);
@@ -193,7 +197,7 @@ fn run_workspaces(
     for (i, opts) in workspaces.iter().enumerate() {
         print(out, &[header(i)]);
         let report = testrun::run(scripts, opts, &mut |case| print(out, &lines(case)));
-        reports.push(report.map_err(usage)?);
+        reports.push(report?);
     }
     Ok(reports)
 }
@@ -218,7 +222,7 @@ fn write_junit(
                 path.clone()
             };
             std::fs::write(&path, testrun::junit(&report))
-                .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;
+                .map_err(|e| io(format!("--junit {}", path.display()), e))?;
         }
         graded.push((name, report));
     }
@@ -236,8 +240,7 @@ fn report_grades(
         match graded {
             [(_, one)] => testrun::write_report(dir, one),
             many => testrun::write_grades(dir, many, grades),
-        }
-        .map_err(usage)?;
+        }?;
     }
     for conflict in &grades.conflicts {
         let _ = writeln!(out, "{conflict}");
@@ -252,7 +255,7 @@ fn report_grades(
         }
     }
     for path in &options.grades {
-        testrun::grades::write(path, grades, options.roots.len() > 1).map_err(usage)?;
+        testrun::grades::write(path, grades, options.roots.len() > 1)?;
     }
     step_summary(grades)
 }
@@ -270,10 +273,10 @@ fn step_summary(grades: &testrun::grades::Grades) -> Result<(), Failure> {
         .open(&summary)
         .and_then(|mut f| f.write_all(grades.markdown().as_bytes()));
     appended.map_err(|e| {
-        usage(format!(
-            "GITHUB_STEP_SUMMARY={}: {e}",
-            Path::new(&summary).display()
-        ))
+        io(
+            format!("GITHUB_STEP_SUMMARY={}", Path::new(&summary).display()),
+            e,
+        )
     })
 }
 
