@@ -7,7 +7,7 @@
 
 use relief::scene::Effect;
 use relief::script::ScriptError;
-use relief::session::{Canvas, Frames, Moment, Played, Session};
+use relief::session::{Canvas, FrameError, Frames, Moment, Played, Session};
 use relief::testrun::{Options, Runner};
 use relief::tolerance::Tolerance;
 use relief::verbs::{self, SceneOptions, ShotOptions, TestOptions};
@@ -188,13 +188,13 @@ struct Log {
 }
 
 impl Frames for Log {
-    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
         let z = moment.scene.z_scale;
         self.calls.push(format!("still {name} z={z}"));
         Ok(())
     }
 
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         let z = moment.scene.z_scale;
         self.calls.push(format!("f12 {name} z={z}"));
         Ok(())
@@ -263,8 +263,8 @@ wait(1);
     // A still that cannot go where the mode puts it stops the play with the reason.
     struct Full;
     impl Frames for Full {
-        fn still(&mut self, _: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
-            Err(format!("{name}: no room"))
+        fn still(&mut self, _: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
+            Err(format!("{name}: no room").into())
         }
         fn error(&mut self, e: &ScriptError) {
             panic!("{e}");

@@ -8,7 +8,7 @@ use crate::gpu::Target;
 use crate::overlay::Figures;
 use crate::scene::Effect;
 use crate::script::ScriptError;
-use crate::session::{Frames, Moment};
+use crate::session::{FrameError, Frames, Moment};
 use crate::tolerance::Tolerance;
 use std::path::Path;
 use std::time::Duration;
@@ -181,12 +181,12 @@ struct WindowFrames<'a> {
 }
 
 impl Frames for WindowFrames<'_> {
-    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
         shots::save(moment.frame(), &self.root.join(format!("{name}.png")));
         Ok(())
     }
 
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         shots::save(moment.frame(), &self.root.join(name));
         Ok(())
     }

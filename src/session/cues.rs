@@ -23,6 +23,10 @@ use crate::tolerance::Tolerance;
 use image::RgbaImage;
 use std::collections::HashSet;
 
+/// Why a frame could not go where a mode puts it: the mode's own error (a still that cannot
+/// be written, the frame that could not be made), kept as the error it is.
+pub type FrameError = Box<dyn std::error::Error + Send + Sync>;
+
 /// Where a mode puts what the timeline asks for. Every method but `error` does nothing
 /// unless the mode has a place for it.
 pub trait Frames {
@@ -33,14 +37,14 @@ pub trait Frames {
         moment: &mut Moment,
         name: &str,
         tolerance: &Tolerance,
-    ) -> Result<(), String> {
+    ) -> Result<(), FrameError> {
         let _ = (moment, name, tolerance);
         Ok(())
     }
 
     /// A script pressed F12; `name` is the session's next `relief-NNN.png`. An Err stops the
     /// play as for `still`.
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         let _ = (moment, name);
         Ok(())
     }
@@ -63,7 +67,7 @@ pub trait Frames {
 }
 
 /// Why [`Session::play`] returned.
-#[derive(Debug, PartialEq)]
+#[derive(Debug)]
 pub enum Played {
     /// The timeline reached the time asked for.
     Reached,
@@ -72,7 +76,18 @@ pub enum Played {
     /// A script pressed v: re-read the workspace ([`Session::reload`]), then play on.
     Reload,
     /// A frame could not go where the mode puts it; the play stopped there.
-    Stopped(String),
+    Stopped(FrameError),
+}
+
+/// Two plays ended alike; a stop is alike when its reason reads the same (the errors of
+/// modes need not compare).
+impl PartialEq for Played {
+    fn eq(&self, other: &Played) -> bool {
+        match (self, other) {
+            (Played::Stopped(a), Played::Stopped(b)) => a.to_string() == b.to_string(),
+            _ => std::mem::discriminant(self) == std::mem::discriminant(other),
+        }
+    }
 }
 
 /// A cue's moment: the scene and the captions as its event fired (not as later events of the

@@ -25,6 +25,6 @@ pub enum SessionError {
     #[error("the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?); give --duration SECONDS")]
     Endless,
     /// A frame that could not go where the mode puts it ([`super::Played::Stopped`]).
-    #[error("{0}")]
-    Stopped(String),
+    #[error(transparent)]
+    Stopped(super::FrameError),
 }

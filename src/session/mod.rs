@@ -11,7 +11,7 @@ mod error;
 pub mod record;
 
 pub use canvas::Canvas;
-pub use cues::{Frames, Moment, Played};
+pub use cues::{FrameError, Frames, Moment, Played};
 pub use error::SessionError;
 
 /// The file F12 saves its `n`th frame as (from 1): `relief-001.png`, in the window's

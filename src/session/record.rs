@@ -2,8 +2,8 @@
 //! drawn by the session into the recorder (the writer threads are in
 //! [`crate::capture::record`]), each `screenshot(name)` written as a still.
 
-use super::{Frames, Moment, Played, Session, SessionError};
-use crate::capture::record::{frame_count, Recorder, Writer, MAX_UNTIL_END};
+use super::{FrameError, Frames, Moment, Played, Session, SessionError};
+use crate::capture::record::{frame_count, RecordError, Recorder, Writer, MAX_UNTIL_END};
 use crate::script::ScriptError;
 use crate::tolerance::Tolerance;
 use std::path::{Path, PathBuf};
@@ -101,20 +101,25 @@ struct Stills<'a> {
 }
 
 impl Stills<'_> {
-    fn save(&self, moment: &mut Moment, file: &str) -> Result<(), String> {
-        let img = moment.frame().map_err(|e| e.to_string())?;
-        std::fs::create_dir_all(self.dir).map_err(|e| format!("{}: {e}", self.dir.display()))?;
+    fn save(&self, moment: &mut Moment, file: &str) -> Result<(), FrameError> {
+        let img = moment.frame()?;
+        std::fs::create_dir_all(self.dir).map_err(|source| RecordError::File {
+            path: self.dir.to_path_buf(),
+            source,
+        })?;
         let path = self.dir.join(file);
-        crate::capture::write_png(&img, &path).map_err(|e| format!("{}: {e}", path.display()))
+        crate::capture::write_png(&img, &path)
+            .map_err(|source| RecordError::Encode { path, source })?;
+        Ok(())
     }
 }
 
 impl Frames for Stills<'_> {
-    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
         self.save(moment, &format!("{name}.png"))
     }
 
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         self.save(moment, name)
     }
 

@@ -5,12 +5,12 @@
 
 use super::{golden_dir, Case, Options, Shot, Step};
 use crate::capture::golden;
-use crate::capture::record::MAX_UNTIL_END;
+use crate::capture::record::{RecordError, MAX_UNTIL_END};
 use crate::capture::Frame;
 use crate::live::Live;
 use crate::scene::Effect;
 use crate::script::ScriptError;
-use crate::session::{Frames, Moment, Played, Session};
+use crate::session::{FrameError, Frames, Moment, Played, Session};
 use crate::tolerance::Tolerance;
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -60,7 +60,8 @@ impl Play<'_> {
                 Played::Reached => {}
                 Played::Quit => break,
                 Played::Reload => goldens.reload(session, &mut live, &mut workspace),
-                Played::Stopped(e) => return Err(e),
+                // The case's failure line.
+                Played::Stopped(e) => return Err(e.to_string()),
             }
         }
         if goldens.case.screenshots == 0 && session.player().asserts_run() == 0 {
@@ -107,7 +108,7 @@ impl Frames for Goldens<'_> {
         moment: &mut Moment,
         name: &str,
         tolerance: &Tolerance,
-    ) -> Result<(), String> {
+    ) -> Result<(), FrameError> {
         if self.taken.iter().any(|n| n == name) {
             self.case.failures.push(format!(
                 "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
@@ -118,7 +119,7 @@ impl Frames for Goldens<'_> {
         self.taken.push(name.to_string());
         (self.trace)(Step::Screenshot(name));
         self.case.screenshots += 1;
-        let img = moment.frame().map_err(|e| e.to_string())?;
+        let img = moment.frame()?;
         let golden = self.golden_dir.join(format!("{name}.png"));
         let existed = golden.exists();
         let named = format!("{}/{name}", self.stem);
@@ -168,13 +169,9 @@ impl Frames for Goldens<'_> {
     }
 
     /// F12: the frame of that moment, captions included, as the window saves it.
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         let path = self.out.join(name);
-        let saved = std::fs::create_dir_all(&self.out)
-            .map_err(|e| format!("{}: {e}", self.out.display()))
-            .and_then(|()| moment.frame().map_err(|e| e.to_string()))
-            .and_then(|img| Frame::Color(img).save(&path).map_err(|e| e.to_string()));
-        match saved {
+        match save_f12(&self.out, &path, moment) {
             Ok(()) => self.case.saved.push(path),
             Err(e) => self.case.failures.push(format!("F12: {e}")),
         }
@@ -188,4 +185,15 @@ impl Frames for Goldens<'_> {
     fn effect(&mut self, effect: Effect) {
         (self.trace)(Step::Effect(effect));
     }
+}
+
+/// An F12 frame of `moment` written to `path` in the folder `out` (made if need be).
+fn save_f12(out: &Path, path: &Path, moment: &mut Moment) -> Result<(), FrameError> {
+    std::fs::create_dir_all(out).map_err(|source| RecordError::File {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    let img = moment.frame()?;
+    Frame::Color(img).save(path)?;
+    Ok(())
 }
