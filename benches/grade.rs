@@ -42,7 +42,7 @@ fn in_process(args: &[String]) -> ! {
         ..Default::default()
     };
     // Failures are expected (the wrong sign, the syntax error): the verdicts are in JUnit.
-    let _ = relief::verbs::test(&options, &mut std::io::sink());
+    let _ = relief::verbs::test(&options, &mut std::io::sink(), &mut std::io::stderr());
     relief::gpu::exit_now(0);
 }
 

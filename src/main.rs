@@ -301,7 +301,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
         Some(Verb::Record(args)) => verbs::record(&args.options(root), err),
         Some(Verb::Test(args)) => {
             let roots = if roots.is_empty() { vec![root] } else { roots };
-            verbs::test(&args.options(roots, err)?, out)
+            let options = args.options(roots, err)?;
+            verbs::test(&options, out, err)
         }
         Some(Verb::Transpile { script }) => verbs::transpile(&script, out),
         Some(Verb::Init { dir, lab }) => verbs::init(&dir, lab.as_deref(), out),

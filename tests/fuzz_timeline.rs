@@ -194,6 +194,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
                 ..TestOptions::default()
             },
             &mut out,
+            &mut std::io::stderr(),
         );
         let text = String::from_utf8_lossy(&out).into_owned();
         // Timings differ from run to run; nothing else may.

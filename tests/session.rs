@@ -127,7 +127,7 @@ fn test_prints_a_line_per_script_and_the_summary_and_fails_with_code_1() {
         grades: Vec::new(),
         ..TestOptions::default()
     };
-    let failure = verbs::test(&options, &mut out).unwrap_err();
+    let failure = verbs::test(&options, &mut out, &mut std::io::stderr()).unwrap_err();
     assert_eq!(failure.code(), 1);
     let shown = relief::paths::shown(&script);
     assert_eq!(

@@ -83,7 +83,11 @@ impl App {
             return;
         };
         let runs = list.state.runs;
-        if !list.poll() {
+        let changed = list.poll();
+        for line in list.take_warnings() {
+            eprintln!("{line}");
+        }
+        if !changed {
             return;
         }
         if let (true, Some(r)) = (list.state.runs > runs, &list.state.results) {

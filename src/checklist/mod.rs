@@ -10,7 +10,7 @@
 //! leaves. A newer request supersedes a run still going: that run stops after its current
 //! script, and the latest state of the workspace is what the list shows.
 
-use crate::testrun::{self, grades, Options, Report, Runner};
+use crate::testrun::{self, grades, Options, Report, Runner, Step};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{mpsc, Arc};
@@ -33,10 +33,17 @@ struct Request {
 }
 
 enum Update {
-    Started { total: usize },
-    Progress { done: usize, total: usize },
+    Started {
+        total: usize,
+    },
+    Progress {
+        done: usize,
+        total: usize,
+    },
     Finished(Results),
     Note(String),
+    /// A line for stderr, not the panel: a texture the runner skips.
+    Warning(String),
 }
 
 /// The window's handle on the worker.
@@ -50,6 +57,8 @@ pub struct Checklist {
     /// the textures changed.
     deferred: Option<bool>,
     worker: Option<std::thread::JoinHandle<()>>,
+    /// The runner's warnings not yet taken ([`Checklist::take_warnings`]).
+    warnings: Vec<String>,
 }
 
 impl Checklist {
@@ -96,6 +105,7 @@ impl Checklist {
             },
             deferred: None,
             worker,
+            warnings: Vec::new(),
         }
     }
 
@@ -142,6 +152,11 @@ impl Checklist {
         }
     }
 
+    /// The runner's warnings since the last call, for the window to print.
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
+    }
+
     /// Takes the worker's updates of the newest request into [`Checklist::state`]; true when
     /// something changed.
     pub fn poll(&mut self) -> bool {
@@ -167,6 +182,7 @@ impl Checklist {
                     state.results = None;
                     state.note = Some(note);
                 }
+                Update::Warning(line) => self.warnings.push(line),
             }
         }
         changed
@@ -267,7 +283,12 @@ impl Worker {
             let Some(runner) = self.runner.as_mut() else {
                 return;
             };
-            report.cases.push(runner.run_one(script));
+            let send = &self.send;
+            report.cases.push(runner.run_traced(script, &mut |step| {
+                if let Step::Warning(line) = step {
+                    send(generation, Update::Warning(line.to_string()));
+                }
+            }));
             (self.send)(generation, Update::Progress { done: i + 1, total });
         }
         if self.superseded(generation) {

@@ -123,9 +123,12 @@ pub enum Step<'a> {
     Effect(Effect),
     /// A script ended.
     Done(&'a Case),
+    /// A line for the person running the tests, not a failure: a texture that is skipped.
+    Warning(&'a str),
 }
 
-/// Runs every script on one [`Runner`]; `progress` gets each case as it finishes.
+/// Runs every script on one [`Runner`]; `progress` gets each case as it finishes (the
+/// warnings are [`run_traced`]'s).
 pub fn run(
     scripts: &[PathBuf],
     opts: &Options,
@@ -168,20 +171,24 @@ pub struct Runner {
     images: Vec<TextureImage>,
     /// The context, renderer and caption painter every script's session draws with.
     canvas: Option<Canvas>,
+    /// Warnings not yet handed to a trace ([`Step::Warning`]).
+    pending: Vec<String>,
 }
 
 impl Runner {
     pub fn new(opts: Options) -> Result<Runner, WorkspaceError> {
         let workspace = Workspace::open(&opts.root)?;
         let (images, bad) = workspace.load_textures();
-        for e in bad {
-            eprintln!("relief: {e} (skipped; the other textures stay)");
-        }
+        let pending = bad
+            .iter()
+            .map(|e| format!("relief: {e} (skipped; the other textures stay)"))
+            .collect();
         Ok(Runner {
             opts,
             workspace,
             images,
             canvas: None,
+            pending,
         })
     }
 
@@ -208,7 +215,10 @@ impl Runner {
             ..Case::default()
         };
         let mut lab = LabLines::default();
-        if let Err(e) = self.play(script, &mut case, &mut lab, trace) {
+        self.warn(trace);
+        let played = self.play(script, &mut case, &mut lab, trace);
+        self.warn(trace);
+        if let Err(e) = played {
             case.failures.push(e);
         }
         if !case.failures.is_empty() {
@@ -337,6 +347,13 @@ struct LabLines {
 }
 
 impl Runner {
+    /// Hands the warnings gathered so far to `trace`.
+    fn warn(&mut self, trace: &mut dyn FnMut(Step)) {
+        for line in std::mem::take(&mut self.pending) {
+            trace(Step::Warning(&line));
+        }
+    }
+
     /// Brings the run's context to `workspace`'s shaders: made on the first script, then
     /// rebuilt where the assembled text changed.
     fn compile(&mut self, workspace: &Workspace) -> Result<(), String> {
@@ -356,9 +373,8 @@ impl Runner {
                         return Err(e.to_string());
                     }
                 };
-                for e in refused {
-                    eprintln!("relief: {e} (skipped)");
-                }
+                let refused = refused.iter().map(|e| format!("relief: {e} (skipped)"));
+                self.pending.extend(refused);
                 c.renderer.keep_programs(KEPT);
                 self.canvas = Some(c);
             }

@@ -8,7 +8,7 @@
 
 use super::{failed, io, usage, Failure};
 use crate::testrun::isolate::{default_jobs, Isolation, Limits};
-use crate::testrun::{self, Case, Report};
+use crate::testrun::{self, Case, Report, Step};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -72,7 +72,11 @@ fn name_of(root: &Path) -> String {
         .unwrap_or_else(|| crate::paths::shown(root))
 }
 
-pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
+pub fn test(
+    options: &TestOptions,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
     let first = options
         .roots
         .first()
@@ -80,13 +84,13 @@ pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
     let paths = test_paths(options, first)?;
     if options.child {
         let scripts = testrun::collect(&paths)?;
-        testrun::isolate::serve(&scripts, &workspace_options(options, first, ""), out);
+        testrun::isolate::serve(&scripts, &workspace_options(options, first, ""), out, err);
         return Ok(());
     }
     check_grades_paths(&options.grades)?;
     let scripts = pick_scripts(options, &paths, out)?;
     let names: Vec<String> = options.roots.iter().map(|r| name_of(r)).collect();
-    let reports = run_workspaces(options, &scripts, &names, out)?;
+    let reports = run_workspaces(options, &scripts, &names, out, err)?;
     let graded = write_junit(options, names, reports)?;
     let grades = testrun::grades::grade(&graded);
     report_grades(options, &graded, &grades, out)?;
@@ -171,6 +175,7 @@ fn run_workspaces(
     scripts: &[PathBuf],
     names: &[String],
     out: &mut dyn Write,
+    err: &mut dyn Write,
 ) -> Result<Vec<Report>, Failure> {
     let grading = options.roots.len() > 1;
     let workspaces: Vec<testrun::Options> = (options.roots.iter().zip(names))
@@ -196,7 +201,11 @@ fn run_workspaces(
     let mut reports = Vec::new();
     for (i, opts) in workspaces.iter().enumerate() {
         print(out, &[header(i)]);
-        let report = testrun::run(scripts, opts, &mut |case| print(out, &lines(case)));
+        let report = testrun::run_traced(scripts, opts, &mut |step| match step {
+            Step::Done(case) => print(out, &lines(case)),
+            Step::Warning(line) => print(err, &[line.to_string()]),
+            _ => {}
+        });
         reports.push(report?);
     }
     Ok(reports)

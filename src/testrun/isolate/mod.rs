@@ -123,8 +123,9 @@ impl std::fmt::Display for Doing {
 }
 
 /// The child's side: runs `scripts` against `opts.root` and writes each step to `out`, a
-/// JSON line each, flushed at once so that the parent always knows where the child is.
-pub fn serve(scripts: &[PathBuf], opts: &Options, out: &mut dyn Write) {
+/// JSON line each, flushed at once so that the parent always knows where the child is. Its
+/// warnings go to `err` (the parent passes the child's stderr through).
+pub fn serve(scripts: &[PathBuf], opts: &Options, out: &mut dyn Write, err: &mut dyn Write) {
     let mut send = |message: &Message| {
         if let Ok(line) = serde_json::to_string(message) {
             let _ = writeln!(out, "{line}");
@@ -139,6 +140,10 @@ pub fn serve(scripts: &[PathBuf], opts: &Options, out: &mut dyn Write) {
             Step::Screenshot(name) => Message::Screenshot { name: name.into() },
             Step::Done(case) => Message::Done { case: case.clone() },
             Step::Effect(_) => return,
+            Step::Warning(line) => {
+                let _ = writeln!(err, "{line}");
+                return;
+            }
         };
         send(&message);
     });
