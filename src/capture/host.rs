@@ -4,12 +4,16 @@
 
 use super::render_frame;
 use crate::gpu::framebuffer::{Framebuffer, PixelFormat};
+use crate::gpu::GpuError;
 use crate::gpu::{Gpu, Target};
 use crate::render::{Output, Renderer};
 use crate::scene::Scene;
 use crate::script::api::{Host, Probe};
+use crate::script::bridge::HostError;
 use crate::script::bridge::COUNTERS;
+use crate::script::ScriptError;
 use crate::script::ScriptSet;
+use crate::textures::TextureError;
 use crate::textures::TextureImage;
 
 pub struct RenderHost<'a> {
@@ -46,18 +50,18 @@ impl<'a> RenderHost<'a> {
         }
     }
 
-    fn frames(&mut self, scene: &Scene) -> Result<&Probed, String> {
+    fn frames(&mut self, scene: &Scene) -> Result<&Probed, HostCallError> {
         if let Some(at) = self.cache.iter().position(|(s, _)| s == scene) {
             let hit = self.cache.remove(at);
             self.cache.insert(0, hit);
         } else {
             let (w, h) = scene.viewport;
-            let render = |output| -> Result<Framebuffer, String> {
+            let render = |output| -> Result<Framebuffer, HostCallError> {
                 let format = match output {
                     Output::Color => PixelFormat::Rgba8,
                     _ => PixelFormat::Rgba32F,
                 };
-                let fb = Framebuffer::new(self.gpu, w, h, format).map_err(|e| e.to_string())?;
+                let fb = Framebuffer::new(self.gpu, w, h, format)?;
                 self.renderer
                     .draw(self.gpu, scene, &Target::Offscreen(&fb), output);
                 Ok(fb)
@@ -73,27 +77,49 @@ impl<'a> RenderHost<'a> {
             self.cache.insert(0, (scene.clone(), frames));
             self.cache.truncate(KEPT);
         }
-        self.cache.first().ok_or_else(|| "probe: no frame".into())
+        self.cache.first().ok_or(HostCallError::NoFrame)
     }
 }
 
+/// Why the renderer could not answer a script's `probe`, `height`, `texel` or `get`.
+#[derive(Debug, thiserror::Error)]
+pub enum HostCallError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    #[error("probe: no frame")]
+    NoFrame,
+    #[error("get(): the driver gave no counters for the frame")]
+    NoCounters,
+    /// (px, py) and the frame's logical size.
+    #[error("probe({px}, {py}): outside the {w}x{h} frame")]
+    Outside { px: f64, py: f64, w: f32, h: f32 },
+    #[error("texel({0}, …): texture {0} is not loaded")]
+    NoTexel(usize),
+    #[error("height(): texture {0} is not loaded")]
+    NoHeightTexture(usize),
+    #[error(transparent)]
+    Texture(#[from] TextureError),
+    #[error(transparent)]
+    Script(#[from] ScriptError),
+}
+
 impl Host for RenderHost<'_> {
-    fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, String> {
+    fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, HostError> {
         self.renderer.enable_stats(self.gpu);
-        render_frame(self.gpu, self.renderer, scene, Output::Color).map_err(|e| e.to_string())?;
+        render_frame(self.gpu, self.renderer, scene, Output::Color).map_err(HostCallError::from)?;
         let s = self
             .renderer
             .wait_stats()
-            .ok_or("get(): the driver gave no counters for the frame")?;
+            .ok_or(HostCallError::NoCounters)?;
         let values = [s.primitives as f64, s.surface_ms, s.deco_ms, s.frame_ms];
         Ok(COUNTERS.into_iter().zip(values).collect())
     }
 
-    fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String> {
+    fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, HostError> {
         // Logical pixels, as the mouse counts them (the same as device pixels headless).
         let (w, h) = scene.logical_size(scene.viewport.0, scene.viewport.1);
         if !(px >= 0.0 && py >= 0.0 && px < w as f64 && py < h as f64) {
-            return Err(format!("probe({px}, {py}): outside the {w}x{h} frame"));
+            return Err(HostCallError::Outside { px, py, w, h }.into());
         }
         let s = scene.scale as f64;
         let (x, y) = (
@@ -118,18 +144,18 @@ impl Host for RenderHost<'_> {
         })
     }
 
-    fn texel(&mut self, t: usize, u: f64, v: f64) -> Result<[f32; 3], String> {
+    fn texel(&mut self, t: usize, u: f64, v: f64) -> Result<[f32; 3], HostError> {
         let texture = self
             .textures
             .get(t.wrapping_sub(1))
-            .ok_or_else(|| format!("texel({t}, …): texture {t} is not loaded"))?;
+            .ok_or(HostCallError::NoTexel(t))?;
         let [r, g, b, _] = texture
             .sample(u as f32, v as f32)
-            .map_err(|e| e.to_string())?;
+            .map_err(HostCallError::from)?;
         Ok([r, g, b])
     }
 
-    fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, String> {
+    fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, HostError> {
         if !scene.displace {
             return Ok(0.0);
         }
@@ -142,16 +168,14 @@ impl Host for RenderHost<'_> {
             let t = self
                 .textures
                 .get(scene.displace_texture - 1)
-                .ok_or_else(|| {
-                    format!("height(): texture {} is not loaded", scene.displace_texture)
-                })?;
+                .ok_or(HostCallError::NoHeightTexture(scene.displace_texture))?;
             let z = t.displacement(scene.z_scale, x as f32, y as f32);
-            return z.map(f64::from).map_err(|e| e.to_string());
+            return Ok(z.map(f64::from).map_err(HostCallError::from)?);
         }
         let z = self
             .scripts
             .eval(scene.active_function(), x, y)
-            .map_err(|e| e.to_string())?;
+            .map_err(HostCallError::from)?;
         Ok(scene.z_scale as f64 * z)
     }
 }

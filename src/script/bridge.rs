@@ -26,18 +26,22 @@ pub struct Probe {
     pub color: [f32; 3],
 }
 
+/// Why the host could not answer: its own error (the renderer's layer, which the scripts
+/// may not name), kept as it is; the call's error line is made from it.
+pub type HostError = Box<dyn std::error::Error + Send + Sync>;
+
 /// The renderer side of `probe` and `height`: it runs on the GL thread while a closure
 /// runs on another, and answers for the scene as the closure has changed it so far.
 pub trait Host {
     /// World position, normal and colour at pixel (px, py), counted from the top left.
-    fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, String>;
+    fn probe(&mut self, scene: &Scene, px: f64, py: f64) -> Result<Probe, HostError>;
     /// The CPU evaluation of the displayed height z at world (x, y).
-    fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, String>;
+    fn height(&mut self, scene: &Scene, x: f64, y: f64) -> Result<f64, HostError>;
     /// The GPU's counters for a frame of `scene`, by the names `get()` reads them
     /// ([`COUNTERS`]).
-    fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, String>;
+    fn counters(&mut self, scene: &Scene) -> Result<Vec<(&'static str, f64)>, HostError>;
     /// Texture `t` (from 1) sampled as GL_LINEAR samples its level 0 at (u, v): rgb.
-    fn texel(&mut self, t: usize, u: f64, v: f64) -> Result<[f32; 3], String>;
+    fn texel(&mut self, t: usize, u: f64, v: f64) -> Result<[f32; 3], HostError>;
 }
 
 /// What `get(name)` reads from the renderer instead of the scene: the counters of a frame
@@ -60,10 +64,10 @@ pub(crate) enum Request {
 }
 
 pub(crate) enum Reply {
-    Probe(Result<Probe, String>),
-    Height(Result<f64, String>),
-    Counters(Result<Vec<(&'static str, f64)>, String>),
-    Texel(Result<[f32; 3], String>),
+    Probe(Result<Probe, HostError>),
+    Height(Result<f64, HostError>),
+    Counters(Result<Vec<(&'static str, f64)>, HostError>),
+    Texel(Result<[f32; 3], HostError>),
 }
 
 /// The channel pair a closure thread talks to the host through.

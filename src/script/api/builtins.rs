@@ -156,7 +156,8 @@ fn scene_calls(engine: &mut Engine, calls: &Calls) {
             let Reply::Counters(result) = c.ask("get", Request::Counters)? else {
                 return Err("get(): the renderer answered something else".into());
             };
-            let value = result?
+            let value = result
+                .map_err(|e| e.to_string())?
                 .into_iter()
                 .find(|(n, _)| *n == name)
                 .map(|(_, v)| v)
@@ -372,7 +373,7 @@ fn renderer_calls(engine: &mut Engine, calls: &Calls) {
         let Reply::Probe(result) = c.ask("probe", |scene| Request::Probe(scene, px, py))? else {
             return Err("probe(): the renderer answered something else".into());
         };
-        Ok(probe_map(&result?))
+        Ok(probe_map(&result.map_err(|e| e.to_string())?))
     });
     let c = calls.clone();
     engine.register_fn("height", move |x: Dynamic, y: Dynamic| -> Res<f64> {
@@ -380,7 +381,7 @@ fn renderer_calls(engine: &mut Engine, calls: &Calls) {
         let Reply::Height(result) = c.ask("height", |scene| Request::Height(scene, x, y))? else {
             return Err("height(): the renderer answered something else".into());
         };
-        Ok(result?)
+        Ok(result.map_err(|e| e.to_string())?)
     });
     let c = calls.clone();
     engine.register_fn(

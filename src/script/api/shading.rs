@@ -73,7 +73,8 @@ pub(super) fn register(engine: &mut Engine, calls: &Calls) {
             let Reply::Texel(rgb) = c.ask("texel", request)? else {
                 return Err("texel(): the renderer answered something else".into());
             };
-            Ok(rgb?
+            Ok(rgb
+                .map_err(|e| e.to_string())?
                 .iter()
                 .map(|&x| Dynamic::from_float(x as f64))
                 .collect())
