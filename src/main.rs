@@ -294,7 +294,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
     let out = &mut std::io::stdout();
     let err = &mut std::io::stderr();
     match cli.verb {
-        None => verbs::window(&root, cli.script, &cli.scene.options(), err),
+        None => verbs::window(
+            &root,
+            cli.script,
+            &cli.scene.options(),
+            Box::new(std::io::stderr()),
+        ),
         // The process ends right after (exit_now in main), context and all.
         Some(Verb::Shot(args)) => verbs::shot(&args.options(root)?, out, err).map(std::mem::forget),
         Some(Verb::Check { paths }) => verbs::check(&root, &paths, out, err),

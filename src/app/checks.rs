@@ -3,15 +3,19 @@
 //! (a save during a run supersedes it), and showing it again runs them as the files are now.
 //! The worker's updates arrive as [`UserEvent::Checklist`].
 
-use super::{App, UserEvent};
+use super::{say, App, UserEvent};
 use crate::checklist::{Broken, Checklist};
 use crate::live::Outcome;
+use std::io::Write;
 
 impl App {
     /// F2: shows or hides the panel; showing it runs the checks.
     pub(super) fn toggle_checklist(&mut self) {
         let Some(overlay) = &mut self.overlay else {
-            eprintln!("relief: F2: the checklist needs the overlay, which could not start");
+            say!(
+                self,
+                "relief: F2: the checklist needs the overlay, which could not start"
+            );
             return;
         };
         overlay.checklist = !overlay.checklist;
@@ -85,7 +89,7 @@ impl App {
         let runs = list.state.runs;
         let changed = list.poll();
         for line in list.take_warnings() {
-            eprintln!("{line}");
+            say!(self, "{line}");
         }
         if !changed {
             return;

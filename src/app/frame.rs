@@ -3,13 +3,14 @@
 //! the F9 recording and the window's surface, the overlay's panels go on top, and what the
 //! timeline asked of the window follows.
 
-use super::{shots, App};
+use super::{say, shots, App};
 use crate::gpu::Target;
 use crate::overlay::Figures;
 use crate::scene::Effect;
 use crate::script::ScriptError;
 use crate::session::{FrameError, Frames, Moment};
 use crate::tolerance::Tolerance;
+use std::io::Write;
 use std::path::Path;
 use std::time::Duration;
 use std::time::Instant;
@@ -58,11 +59,18 @@ impl App {
             root: self.workspace.root(),
             effects: Vec::new(),
             errors: Vec::new(),
+            saved: Vec::new(),
         };
         let played = self.session.tick(dt, &mut frames);
         let WindowFrames {
-            effects, errors, ..
+            effects,
+            errors,
+            saved,
+            ..
         } = frames;
+        for line in saved {
+            say!(self, "{line}");
+        }
         let stop_recording = !self.record_frame();
         let Some((width, height)) = self.gl.as_ref().map(|gl| gl.size()) else {
             return;
@@ -178,16 +186,20 @@ struct WindowFrames<'a> {
     root: &'a Path,
     effects: Vec<Effect>,
     errors: Vec<String>,
+    /// Where each still and F12 frame went, or why not: a line each, said at the frame's end.
+    saved: Vec<String>,
 }
 
 impl Frames for WindowFrames<'_> {
     fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
-        shots::save(moment.frame(), &self.root.join(format!("{name}.png")));
+        let line = shots::save(moment.frame(), &self.root.join(format!("{name}.png")));
+        self.saved.push(line);
         Ok(())
     }
 
     fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
-        shots::save(moment.frame(), &self.root.join(name));
+        let line = shots::save(moment.frame(), &self.root.join(name));
+        self.saved.push(line);
         Ok(())
     }
 

@@ -2,8 +2,9 @@
 //! (a script's binding, else the table; SPACE holds a running timeline), and the mouse turned
 //! into the scene's commands in logical pixels.
 
-use super::App;
+use super::{say, App};
 use crate::scene::{Command, Key};
+use std::io::Write;
 use std::time::Instant;
 use winit::event::{ElementState, KeyEvent, MouseButton, MouseScrollDelta, WindowEvent};
 use winit::event_loop::ActiveEventLoop;
@@ -75,7 +76,8 @@ impl App {
             // While a timeline plays, SPACE pauses and resumes it (and the scene clock).
             let playing = self.session.toggle_playing();
             let p = self.session.player();
-            eprintln!(
+            say!(
+                self,
                 "relief: timeline {} at {:.2} s of {:.2} s",
                 if playing { "resumed" } else { "paused" },
                 p.now(),
@@ -96,7 +98,7 @@ impl App {
                 }
             }
             Err(e) => {
-                eprintln!("{e}");
+                say!(self, "{e}");
                 if let Some(live) = &mut self.live {
                     live.status.script_errors = vec![e.to_string()];
                 }

@@ -28,6 +28,7 @@ use crate::textures::TextureImage;
 use crate::watch::{Batch, Debounce, Watcher};
 use crate::workspace::Workspace;
 use input::Mouse;
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
@@ -78,7 +79,18 @@ struct App {
     checklist: Option<crate::checklist::Checklist>,
     /// The textures changed since the checks last ran (their worker then decodes them again).
     checks_textures: bool,
+    /// Where the window's lines for a person go (saves, recordings, errors): the binary's
+    /// stderr.
+    err: Box<dyn Write>,
 }
+
+/// Writes a line on the window's `err` (the arguments of `writeln!`).
+macro_rules! say {
+    ($app:expr, $($arg:tt)*) => {{
+        let _ = writeln!($app.err, $($arg)*);
+    }};
+}
+pub(crate) use say;
 
 /// Why the window could not open, or stopped.
 #[derive(Debug, thiserror::Error)]
@@ -104,6 +116,7 @@ pub fn run(
     session: Session,
     textures: Vec<TextureImage>,
     script_errors: Vec<String>,
+    mut err: Box<dyn Write>,
 ) -> Result<(), AppError> {
     crate::gpu::window::require_main_thread()?;
     let event_loop = EventLoop::<UserEvent>::with_user_event()
@@ -131,13 +144,14 @@ pub fn run(
         last_frame: Instant::now(),
         textures,
         frame_times: frame::FrameTimes::default(),
-        pace: pace::Pacer::new(pace::Setting::from_env()),
+        pace: pace::Pacer::new(pace::Setting::from_env(&mut err)),
         reported: Vec::new(),
         recording: None,
         recordings: 0,
         startup_script_errors: script_errors,
         checklist: None,
         checks_textures: false,
+        err,
     };
     event_loop.run_app(&mut app).map_err(AppError::EventLoop)?;
     match app.fatal {
@@ -203,7 +217,7 @@ impl App {
         }
         if !errors.is_empty() {
             for e in &errors {
-                eprintln!("{e}");
+                say!(self, "{e}");
             }
             if let Some(live) = &mut self.live {
                 live.status.script_errors = errors;
@@ -243,7 +257,7 @@ impl App {
             });
         }
         for e in r.set_textures(&gl.gpu, &self.textures) {
-            eprintln!("relief: {e} (skipped)");
+            say!(self, "relief: {e} (skipped)");
         }
         let scene = &mut self.session.scene;
         scene.apply(Command::TextureCount(r.texture_count()));
@@ -255,7 +269,10 @@ impl App {
             let _ = proxy.send_event(UserEvent::Files(batch));
         }) {
             Ok(w) => self.watcher = Some(w),
-            Err(e) => eprintln!("relief: {e}; saves will not reload by themselves (press v)"),
+            Err(e) => say!(
+                self,
+                "relief: {e}; saves will not reload by themselves (press v)"
+            ),
         }
         self.live = Some(live);
         let textures = std::mem::take(&mut self.textures);
@@ -263,7 +280,7 @@ impl App {
             .attach(Canvas::new(&gl.gpu, r, textures, &self.workspace));
         match Overlay::new(&gl.gpu, gl.window()) {
             Ok(o) => self.overlay = Some(o),
-            Err(e) => eprintln!("relief: {e} (running without the overlay)"),
+            Err(e) => say!(self, "relief: {e} (running without the overlay)"),
         }
         let (width, height) = gl.size();
         let scene = &mut self.session.scene;

@@ -65,11 +65,11 @@ impl Setting {
         }
     }
 
-    /// `RELIEF_PACE` read from the environment; a bad value is reported on stderr.
-    pub fn from_env() -> Setting {
+    /// `RELIEF_PACE` read from the environment; a bad value is said on `err`.
+    pub fn from_env(err: &mut dyn std::io::Write) -> Setting {
         let value = std::env::var("RELIEF_PACE").ok();
         Setting::parse(value.as_deref()).unwrap_or_else(|line| {
-            eprintln!("relief: {line}");
+            let _ = writeln!(err, "relief: {line}");
             Setting::Auto
         })
     }

@@ -5,8 +5,9 @@
 //! at: a display faster than the rate would otherwise record more frames a second than they
 //! play at, and a machine slower than it (each frame waits for its PNG) fewer.
 
-use super::App;
+use super::{say, App};
 use crate::capture::record::{Recorder, Sink, Writer};
+use std::io::Write;
 
 /// The frame rate of an F9 recording.
 pub(super) const RECORD_FPS: f64 = 60.0;
@@ -17,8 +18,8 @@ impl App {
         if let Some((recorder, dir)) = self.recording.take() {
             self.pace.record_at(None);
             match recorder.finish() {
-                Ok(n) => eprintln!("relief: recorded {n} frames to {}", dir.display()),
-                Err(e) => eprintln!("relief: recording failed: {e}"),
+                Ok(n) => say!(self, "relief: recorded {n} frames to {}", dir.display()),
+                Err(e) => say!(self, "relief: recording failed: {e}"),
             }
             return;
         }
@@ -41,12 +42,12 @@ impl App {
             .and_then(|writer| Recorder::new(&gl.gpu, w, h, writer));
         match started {
             Ok(r) => {
-                eprintln!("relief: recording to {} (F9 stops)", dir.display());
+                say!(self, "relief: recording to {} (F9 stops)", dir.display());
                 self.recording = Some((r, dir));
                 self.pace.record_at(Some(RECORD_FPS));
                 self.redraw();
             }
-            Err(e) => eprintln!("relief: cannot record: {e}"),
+            Err(e) => say!(self, "relief: cannot record: {e}"),
         }
     }
 
@@ -57,11 +58,11 @@ impl App {
             return true;
         };
         if self.session.scene.viewport != recorder.size() {
-            eprintln!("relief: the window changed size: recording stopped");
+            say!(self, "relief: the window changed size: recording stopped");
             return false;
         }
         if let Err(e) = self.session.record_frame(recorder) {
-            eprintln!("relief: recording failed: {e}");
+            say!(self, "relief: recording failed: {e}");
             return false;
         }
         true

@@ -214,11 +214,12 @@ pub fn scene_from(
 }
 
 /// `relief [SCRIPT]`: opens the window on the workspace at `root` and runs until it closes.
+/// The window keeps `err` for its lines (saves, recordings, reload errors) while it is open.
 pub fn window(
     root: &Path,
     script: Option<PathBuf>,
     options: &SceneOptions,
-    err: &mut dyn Write,
+    mut err: Box<dyn Write>,
 ) -> Result<(), Failure> {
     if let Some(s) = &script {
         // `relief shoot`: a mistyped verb, not a script.
@@ -240,12 +241,12 @@ pub fn window(
             (set, errors.iter().map(|e| e.to_string()).collect())
         }
     };
-    say(err, surfaces.warnings());
+    say(&mut err, surfaces.warnings());
     let (images, skipped) = textures(&workspace);
-    say(err, skipped);
+    say(&mut err, skipped);
     let scene = scene_from(options, (900, 600), images.len(), &surfaces)?;
     let session = Session::new(surfaces, scene);
-    crate::app::run(workspace, session, images, script_errors).map_err(usage)
+    crate::app::run(workspace, session, images, script_errors, err).map_err(usage)
 }
 
 /// `relief transpile SCRIPT`: the GLSL of the script's surfaces.
