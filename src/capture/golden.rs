@@ -69,16 +69,20 @@ pub enum GoldenError {
         source: image::ImageError,
         actual: PathBuf,
     },
-    /// The frame is not the golden: the numbers (or why there are none), and where the
-    /// actual and diff images went.
-    #[error("{name}: differs from {}: {mismatch}; see {} and {}", golden.display(), actual.display(), diff.display())]
-    Differs {
-        name: String,
-        golden: PathBuf,
-        mismatch: Mismatch,
-        actual: PathBuf,
-        diff: PathBuf,
-    },
+    #[error(transparent)]
+    Differs(Box<Difference>),
+}
+
+/// A frame that is not its golden: the numbers (or why there are none), and where the actual
+/// and diff images went.
+#[derive(Debug, thiserror::Error)]
+#[error("{name}: differs from {}: {mismatch}; see {} and {}", golden.display(), actual.display(), diff.display())]
+pub struct Difference {
+    pub name: String,
+    pub golden: PathBuf,
+    pub mismatch: Mismatch,
+    pub actual: PathBuf,
+    pub diff: PathBuf,
 }
 
 /// How a frame differs from its golden.
@@ -216,13 +220,13 @@ pub fn compare_or_bless(
         }
         Err(e) => Mismatch::Incomparable(Box::new(e)),
     };
-    Err(GoldenError::Differs {
+    Err(GoldenError::Differs(Box::new(Difference {
         name: name.to_string(),
         golden: golden.to_path_buf(),
         mismatch,
         actual: actual_path,
         diff: diff_path,
-    })
+    })))
 }
 
 #[cfg(test)]
