@@ -1,6 +1,6 @@
 //! Off-screen render targets and readback (rows come bottom-up from GL; we flip them).
 
-use super::{Context, Gpu, GpuError};
+use super::{Context, FramebufferProblem, Gpu, GpuError};
 use glow::HasContext;
 use image::{Rgba32FImage, RgbaImage};
 use std::rc::Rc;
@@ -33,29 +33,26 @@ impl Framebuffer {
         height: u32,
         format: PixelFormat,
     ) -> Result<Framebuffer, GpuError> {
-        let fail = |reason: String| GpuError::Framebuffer {
+        let fail = |reason| GpuError::Framebuffer {
             width,
             height,
             reason,
         };
         if width == 0 || height == 0 || width > MAX_SIZE || height > MAX_SIZE {
-            return Err(fail(format!("each side must be within 1..={MAX_SIZE}")));
+            return Err(fail(FramebufferProblem::Size));
         }
         let gl = gpu.gl.clone();
         // SAFETY: a query of the context's limits.
         let max = unsafe { gl.get_parameter_i32(glow::MAX_RENDERBUFFER_SIZE) }.max(0) as u32;
         if width > max || height > max {
-            return Err(fail(format!(
-                "the driver allows at most {max} pixels a side"
-            )));
+            return Err(fail(FramebufferProblem::DriverMax(max)));
         }
-        let fb = Framebuffer::create(gl, width, height, format).map_err(fail)?;
+        let fb = Framebuffer::create(gl, width, height, format)
+            .map_err(|e| fail(FramebufferProblem::Driver(e)))?;
         let status = fb.attach_storage();
         if status != glow::FRAMEBUFFER_COMPLETE {
             // `fb` drops here and deletes its objects.
-            return Err(fail(format!(
-                "incomplete (status 0x{status:x}); out of memory?"
-            )));
+            return Err(fail(FramebufferProblem::Incomplete(status)));
         }
         Ok(fb)
     }
@@ -229,16 +226,14 @@ impl Framebuffer {
 /// The image must have the target's size.
 pub fn blit_image(gpu: &Gpu, image: &RgbaImage, target: &super::Target) -> Result<(), GpuError> {
     let (w, h) = target.size();
-    let fail = |reason: String| GpuError::Framebuffer {
+    let fail = |reason| GpuError::Framebuffer {
         width: w,
         height: h,
         reason,
     };
     if image.dimensions() != (w, h) {
         let (iw, ih) = image.dimensions();
-        return Err(fail(format!(
-            "a {iw}x{ih} image cannot fill a {w}x{h} target"
-        )));
+        return Err(fail(FramebufferProblem::ImageSize(iw, ih, w, h)));
     }
     let mut rows = image.as_raw().clone();
     flip_rows(&mut rows, w as usize * 4);
@@ -247,7 +242,9 @@ pub fn blit_image(gpu: &Gpu, image: &RgbaImage, target: &super::Target) -> Resul
     // the pixel slice holds exactly w*h*4 bytes with UNPACK_ALIGNMENT 1; the draw framebuffer
     // is the target's (the window's default one, or an off-screen one we own).
     unsafe {
-        let texture = gl.create_texture().map_err(fail)?;
+        let texture = gl
+            .create_texture()
+            .map_err(|e| fail(FramebufferProblem::Driver(e)))?;
         gl.bind_texture(glow::TEXTURE_2D, Some(texture));
         gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
         gl.tex_image_2d(
@@ -266,7 +263,7 @@ pub fn blit_image(gpu: &Gpu, image: &RgbaImage, target: &super::Target) -> Resul
             Ok(f) => f,
             Err(e) => {
                 gl.delete_texture(texture);
-                return Err(fail(e));
+                return Err(fail(FramebufferProblem::Driver(e)));
             }
         };
         gl.bind_framebuffer(glow::READ_FRAMEBUFFER, Some(read));

@@ -40,8 +40,27 @@ pub enum GpuError {
     Framebuffer {
         width: u32,
         height: u32,
-        reason: String,
+        reason: FramebufferProblem,
     },
+}
+
+/// What is wrong with an off-screen target of a given size.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FramebufferProblem {
+    #[error("each side must be within 1..={}", framebuffer::MAX_SIZE)]
+    Size,
+    #[error("the driver allows at most {0} pixels a side")]
+    DriverMax(u32),
+    /// The driver refused to make an object (glow's own wording).
+    #[error("{0}")]
+    Driver(String),
+    #[error("incomplete (status 0x{0:x}); out of memory?")]
+    Incomplete(u32),
+    /// An image to blit of another size than the target's.
+    #[error("a {0}x{1} image cannot fill a {2}x{3} target")]
+    ImageSize(u32, u32, u32, u32),
+    #[error("the driver could not map the frame read back (out of memory?)")]
+    Unmapped,
 }
 
 /// Ends the process with `code` once a verb is done, skipping the C exit handlers.

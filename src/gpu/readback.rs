@@ -2,7 +2,7 @@
 //! one buffer returns frame N-1 from the other, so the copy out of GL overlaps the next
 //! frame's drawing instead of stalling it.
 
-use super::{Context, Framebuffer, Gpu, GpuError};
+use super::{Context, Framebuffer, FramebufferProblem, Gpu, GpuError};
 use glow::HasContext;
 use std::rc::Rc;
 
@@ -107,7 +107,7 @@ impl PackRing {
             return Err(GpuError::Framebuffer {
                 width,
                 height,
-                reason: "the driver could not map the frame read back (out of memory?)".into(),
+                reason: FramebufferProblem::Unmapped,
             });
         }
         Ok(Some(out))

@@ -296,7 +296,8 @@ impl Runner {
             live,
             trace,
         };
-        let result = play.run(&mut session);
+        // The case's failure line.
+        let result = play.run(&mut session).map_err(|e| e.to_string());
         self.canvas = session.into_canvas();
         result
     }

@@ -24,8 +24,20 @@ pub(super) struct Play<'a> {
     pub trace: &'a mut dyn FnMut(Step),
 }
 
+/// Why a test script's play failed as a whole (its case's failure line is made from it).
+#[derive(Debug, thiserror::Error)]
+pub enum PlayError {
+    #[error("{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)", .0.display())]
+    Endless(PathBuf),
+    /// A still that could not be taken or compared.
+    #[error(transparent)]
+    Stopped(FrameError),
+    #[error("{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)", .0.display())]
+    NothingToCheck(PathBuf),
+}
+
 impl Play<'_> {
-    pub fn run(self, session: &mut Session) -> Result<(), String> {
+    pub fn run(self, session: &mut Session) -> Result<(), PlayError> {
         let Play {
             script,
             case,
@@ -51,24 +63,17 @@ impl Play<'_> {
         // Until the timeline ends, as it plays: closures may schedule past the first end.
         while !session.player().finished() {
             if session.player().now() > MAX_UNTIL_END {
-                return Err(format!(
-                    "{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)",
-                    script.display()
-                ));
+                return Err(PlayError::Endless(script.to_path_buf()));
             }
             match session.play(session.player().end(), &mut goldens) {
                 Played::Reached => {}
                 Played::Quit => break,
                 Played::Reload => goldens.reload(session, &mut live, &mut workspace),
-                // The case's failure line.
-                Played::Stopped(e) => return Err(e.to_string()),
+                Played::Stopped(e) => return Err(PlayError::Stopped(e)),
             }
         }
         if goldens.case.screenshots == 0 && session.player().asserts_run() == 0 {
-            return Err(format!(
-                "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
-                script.display()
-            ));
+            return Err(PlayError::NothingToCheck(script.to_path_buf()));
         }
         Ok(())
     }
