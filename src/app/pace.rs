@@ -47,20 +47,21 @@ pub(super) enum Setting {
     Rate(f64),
 }
 
+/// A `RELIEF_PACE` that names no setting: its text.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("RELIEF_PACE={0:?} is not `auto`, `on`, `off` or a rate from 1 to 1000 frames a second; using `auto`")]
+pub struct BadPace(pub String);
+
 impl Setting {
-    /// The setting named by `value` (`RELIEF_PACE`'s text), or the line that says what is
-    /// wrong with it.
-    pub fn parse(value: Option<&str>) -> Result<Setting, String> {
+    /// The setting named by `value` (`RELIEF_PACE`'s text), or what is wrong with it.
+    pub fn parse(value: Option<&str>) -> Result<Setting, BadPace> {
         match value.map(str::trim) {
             None | Some("" | "auto") => Ok(Setting::Auto),
             Some("on") => Ok(Setting::On),
             Some("off") => Ok(Setting::Off),
             Some(text) => match text.parse::<f64>() {
                 Ok(hz) if hz.is_finite() && (1.0..=1000.0).contains(&hz) => Ok(Setting::Rate(hz)),
-                _ => Err(format!(
-                    "RELIEF_PACE={text:?} is not `auto`, `on`, `off` or a rate from 1 to 1000 \
-                     frames a second; using `auto`"
-                )),
+                _ => Err(BadPace(text.to_string())),
             },
         }
     }
@@ -266,7 +267,7 @@ mod tests {
         assert_eq!(Setting::parse(Some(" off ")), Ok(Setting::Off));
         assert_eq!(Setting::parse(Some("30")), Ok(Setting::Rate(30.0)));
         for bad in ["fast", "0", "-5", "inf", "1e9"] {
-            let line = Setting::parse(Some(bad)).unwrap_err();
+            let line = Setting::parse(Some(bad)).unwrap_err().to_string();
             assert!(line.contains(&format!("RELIEF_PACE={bad:?}")), "{line}");
         }
     }
