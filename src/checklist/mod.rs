@@ -33,16 +33,10 @@ struct Request {
 }
 
 enum Update {
-    Started {
-        total: usize,
-    },
-    Progress {
-        done: usize,
-        total: usize,
-    },
+    Started { total: usize },
+    Progress { done: usize, total: usize },
     Finished(Results),
     Note(String),
-    /// A line for stderr, not the panel: a texture the runner skips.
     Warning(String),
 }
 
@@ -57,7 +51,8 @@ pub struct Checklist {
     /// the textures changed.
     deferred: Option<bool>,
     worker: Option<std::thread::JoinHandle<()>>,
-    /// The runner's warnings not yet taken ([`Checklist::take_warnings`]).
+    /// The runner's warnings (a texture it skips: for stderr, not the panel), not yet taken
+    /// ([`Checklist::take_warnings`]).
     warnings: Vec<String>,
 }
 
