@@ -42,8 +42,8 @@ fn bare(out: &Path) -> Result<(), String> {
         (Stage::Fragment, include_str!("shot/quad.frag")),
     ]
     .map(|(stage, text)| (stage, text.to_string()));
-    let image = prototype::frame(&headless.gpu, &sources, SIZE)?;
-    relief::capture::write_png(&image, out)?;
+    let image = prototype::frame(&headless.gpu, &sources, SIZE).map_err(|e| e.to_string())?;
+    relief::capture::write_png(&image, out).map_err(|e| e.to_string())?;
     // Ends as `relief shot` does: the process goes with its context (main: exit_now).
     std::mem::forget(headless);
     Ok(())
@@ -57,11 +57,11 @@ fn bare_frame(out: &Path) -> Result<(), String> {
     let set = ws.load_scripts().map_err(|e| e.to_string())?;
     let scene = set.scene(SIZE.0, SIZE.1, 0);
     let setup = baseline::setup(&ws, &scene)?;
-    let bare = Baseline::new(gpu, &setup)?;
+    let bare = Baseline::new(gpu, &setup).map_err(|e| e.to_string())?;
     let fb =
         Framebuffer::new(gpu, SIZE.0, SIZE.1, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
     bare.draw(gpu, &Target::Offscreen(&fb));
-    relief::capture::write_png(&fb.read_rgba8(), out)?;
+    relief::capture::write_png(&fb.read_rgba8(), out).map_err(|e| e.to_string())?;
     std::mem::forget((bare, fb, headless));
     Ok(())
 }

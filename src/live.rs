@@ -265,9 +265,7 @@ impl Live {
             match workspace.load_scripts_all() {
                 Ok(set) => {
                     self.status.script_errors.clear();
-                    for w in set.warnings() {
-                        eprintln!("{w}");
-                    }
+                    // Its warnings are the mode's to show (`ScriptSet::warnings`).
                     outcome.scripts = Some(set);
                     // The surfaces are shader code: rebuild what changed.
                     shaders = true;

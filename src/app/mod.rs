@@ -18,6 +18,7 @@ pub use input::map_key;
 
 use crate::capture::record::Recorder;
 use crate::gpu::window::WindowGl;
+use crate::gpu::GpuError;
 use crate::live::Live;
 use crate::overlay::Overlay;
 use crate::render::{fitting, Kind, RenderError, Renderer};
@@ -27,6 +28,7 @@ use crate::textures::TextureImage;
 use crate::watch::{Batch, Debounce, Watcher};
 use crate::workspace::Workspace;
 use input::Mouse;
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 use winit::application::ApplicationHandler;
@@ -59,7 +61,7 @@ struct App {
     watcher: Option<Watcher>,
     overlay: Option<Overlay>,
     gl: Option<WindowGl>,
-    fatal: Option<String>,
+    fatal: Option<AppError>,
     mouse: Mouse,
     last_frame: Instant,
     /// Decoded textures, handed to the session's canvas once the context exists.
@@ -77,19 +79,46 @@ struct App {
     checklist: Option<crate::checklist::Checklist>,
     /// The textures changed since the checks last ran (their worker then decodes them again).
     checks_textures: bool,
+    /// Where the window's lines for a person go (saves, recordings, errors): the binary's
+    /// stderr.
+    err: Box<dyn Write>,
 }
 
-/// Opens the window on `session` and runs until it is closed. Returns an error line on
-/// failure.
-/// Opens the window on `session`. `script_errors` are the workspace's script errors at
-/// start-up (the session then plays the embedded defaults): shown like a failed save's.
+/// Writes a line on the window's `err` (the arguments of `writeln!`).
+macro_rules! say {
+    ($app:expr, $($arg:tt)*) => {{
+        let _ = writeln!($app.err, $($arg)*);
+    }};
+}
+pub(crate) use say;
+
+/// Why the window could not open, or stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum AppError {
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+    /// winit's reason alone, without the source location it puts before its OS errors.
+    #[error("cannot open a window: {reason} (`relief shot` renders without one)")]
+    NoWindow { reason: String },
+    #[error("window event loop: {0}")]
+    EventLoop(#[source] winit::error::EventLoopError),
+    /// The renderer could not be made on the window's context, even from the embedded
+    /// shaders.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+}
+
+/// Opens the window on `session` and runs until it is closed. `script_errors` are the
+/// workspace's script errors at start-up (the session then plays the embedded defaults):
+/// shown like a failed save's.
 pub fn run(
     workspace: Workspace,
     session: Session,
     textures: Vec<TextureImage>,
     script_errors: Vec<String>,
-) -> Result<(), String> {
-    crate::gpu::window::require_main_thread().map_err(|e| e.to_string())?;
+    mut err: Box<dyn Write>,
+) -> Result<(), AppError> {
+    crate::gpu::window::require_main_thread()?;
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .map_err(|e| {
@@ -99,7 +128,7 @@ pub fn run(
                 Some((_, rest)) => rest.split_once(": ").map_or(rest, |(_, m)| m).to_string(),
                 None => text,
             };
-            format!("cannot open a window: {reason} (`relief shot` renders without one)")
+            AppError::NoWindow { reason }
         })?;
     event_loop.set_control_flow(ControlFlow::Wait);
     let mut app = App {
@@ -115,17 +144,16 @@ pub fn run(
         last_frame: Instant::now(),
         textures,
         frame_times: frame::FrameTimes::default(),
-        pace: pace::Pacer::new(pace::Setting::from_env()),
+        pace: pace::Pacer::new(pace::Setting::from_env(&mut err)),
         reported: Vec::new(),
         recording: None,
         recordings: 0,
         startup_script_errors: script_errors,
         checklist: None,
         checks_textures: false,
+        err,
     };
-    event_loop
-        .run_app(&mut app)
-        .map_err(|e| format!("window event loop: {e}"))?;
+    event_loop.run_app(&mut app).map_err(AppError::EventLoop)?;
     match app.fatal {
         Some(message) => Err(message),
         None => Ok(()),
@@ -189,7 +217,7 @@ impl App {
         }
         if !errors.is_empty() {
             for e in &errors {
-                eprintln!("{e}");
+                say!(self, "{e}");
             }
             if let Some(live) = &mut self.live {
                 live.status.script_errors = errors;
@@ -203,11 +231,11 @@ impl App {
     }
 
     /// The context, the renderer and the watcher: made on the first resume.
-    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), String> {
+    fn start(&mut self, event_loop: &ActiveEventLoop) -> Result<(), AppError> {
         let attributes = Window::default_attributes()
             .with_title(TITLE)
             .with_inner_size(LogicalSize::new(900.0, 600.0));
-        let gl = WindowGl::new(event_loop, attributes).map_err(|e| e.to_string())?;
+        let gl = WindowGl::new(event_loop, attributes)?;
         // Shaders that fail at start-up: the embedded defaults draw under the error until the
         // first good save (the watcher follows the workspace's files all the same).
         let (mut r, shader_errors) =
@@ -215,14 +243,14 @@ impl App {
                 Ok(r) => (r, Vec::new()),
                 Err(e @ (RenderError::Source(_) | RenderError::Program(_))) => {
                     let fallback = self.workspace.default_shaders();
-                    let r = Renderer::new(&gl.gpu, &fallback).map_err(|e| e.to_string())?;
+                    let r = Renderer::new(&gl.gpu, &fallback)?;
                     (r, crate::panels::error_lines(&e.to_string()))
                 }
-                Err(e) => return Err(e.to_string()),
+                Err(e) => return Err(e.into()),
             };
         let (textures, refused) = fitting(&gl.gpu, std::mem::take(&mut self.textures));
         for e in refused {
-            eprintln!("relief: {e} (skipped)");
+            say!(self, "relief: {e} (skipped)");
         }
         r.set_textures(&gl.gpu, &textures);
         let scene = &mut self.session.scene;
@@ -235,7 +263,10 @@ impl App {
             let _ = proxy.send_event(UserEvent::Files(batch));
         }) {
             Ok(w) => self.watcher = Some(w),
-            Err(e) => eprintln!("relief: {e}; saves will not reload by themselves (press v)"),
+            Err(e) => say!(
+                self,
+                "relief: {e}; saves will not reload by themselves (press v)"
+            ),
         }
         self.live = Some(live);
         let mut canvas = Canvas::new(&gl.gpu, r, textures, &self.workspace);
@@ -250,7 +281,7 @@ impl App {
         self.session.attach(canvas);
         match Overlay::new(&gl.gpu, gl.window()) {
             Ok(o) => self.overlay = Some(o),
-            Err(e) => eprintln!("relief: {e} (running without the overlay)"),
+            Err(e) => say!(self, "relief: {e} (running without the overlay)"),
         }
         let (width, height) = gl.size();
         let scene = &mut self.session.scene;

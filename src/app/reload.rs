@@ -2,7 +2,7 @@
 //! (which applies what changed to the scene); here they are reported: each error once on
 //! stderr, in the title and the overlay's panel, and "all good again" when they clear.
 
-use super::{App, TITLE};
+use super::{say, App, TITLE};
 use crate::live::Outcome;
 use crate::watch::Batch;
 
@@ -78,6 +78,11 @@ impl App {
     /// Reports the reload on stderr (each error once) and in the title, and redraws.
     pub(super) fn after_reload(&mut self, outcome: Outcome) {
         self.checks_after_reload(&outcome);
+        if let Some(set) = &outcome.scripts {
+            for w in set.warnings() {
+                say!(self, "{w}");
+            }
+        }
         let (Some(gl), Some(live)) = (&self.gl, &self.live) else {
             return;
         };
@@ -91,19 +96,22 @@ impl App {
             .collect();
         if errors != self.reported {
             for e in errors.iter().filter(|e| !self.reported.contains(e)) {
-                eprintln!("{e}");
+                say!(self, "{e}");
             }
             if errors.is_empty() {
-                eprintln!("relief: all good again");
+                say!(self, "relief: all good again");
             }
             self.reported = errors;
         }
         if let Some(crate::build::Refresh::Rebuilt { compile_ms, .. }) = outcome.shaders {
-            eprintln!("relief: shaders rebuilt in {compile_ms:.1} ms");
+            say!(self, "relief: shaders rebuilt in {compile_ms:.1} ms");
             // An include from a folder not watched yet: saves there reload from now on.
             if let Some(watcher) = &mut self.watcher {
                 for e in live.follow(watcher) {
-                    eprintln!("relief: {e}; saves there will not reload by themselves (press v)");
+                    say!(
+                        self,
+                        "relief: {e}; saves there will not reload by themselves (press v)"
+                    );
                 }
             }
         }

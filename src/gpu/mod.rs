@@ -30,6 +30,7 @@ use std::sync::Arc;
 pub use framebuffer::{Framebuffer, PixelFormat};
 pub use mesh::{Mesh, Primitive};
 pub use program::{Program, ProgramError, Stage};
+pub use texture::UploadError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum GpuError {
@@ -41,8 +42,27 @@ pub enum GpuError {
     Framebuffer {
         width: u32,
         height: u32,
-        reason: String,
+        reason: FramebufferProblem,
     },
+}
+
+/// What is wrong with an off-screen target of a given size.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FramebufferProblem {
+    #[error("each side must be within 1..={}", framebuffer::MAX_SIZE)]
+    Size,
+    #[error("the driver allows at most {0} pixels a side")]
+    DriverMax(u32),
+    /// The driver refused to make an object (glow's own wording).
+    #[error("{0}")]
+    Driver(String),
+    #[error("incomplete (status 0x{0:x}); out of memory?")]
+    Incomplete(u32),
+    /// An image to blit of another size than the target's.
+    #[error("a {0}x{1} image cannot fill a {2}x{3} target")]
+    ImageSize(u32, u32, u32, u32),
+    #[error("the driver could not map the frame read back (out of memory?)")]
+    Unmapped,
 }
 
 /// What the driver says about itself (for logs and failure messages).

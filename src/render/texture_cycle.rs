@@ -9,7 +9,7 @@
 //! (docs/performance.md).
 
 use super::Renderer;
-use crate::gpu::texture::Texture;
+use crate::gpu::texture::{Texture, UploadError};
 use crate::gpu::Gpu;
 use crate::textures::TextureImage;
 use std::cell::OnceCell;
@@ -55,7 +55,7 @@ impl LiveTexture {
 /// The images of `images` that the driver can hold (their size), in order, and one error
 /// line per image it refuses (too large): what a renderer's texture cycle, a session's CPU
 /// copies and the scene's texture count are all made from.
-pub fn fitting(gpu: &Gpu, images: Vec<TextureImage>) -> (Vec<TextureImage>, Vec<String>) {
+pub fn fitting(gpu: &Gpu, images: Vec<TextureImage>) -> (Vec<TextureImage>, Vec<UploadError>) {
     let mut errors = Vec::new();
     let fit = images
         .into_iter()

@@ -12,13 +12,16 @@ use crate::capture::host::RenderHost;
 use crate::capture::{render_frame, Frame, Offscreen, OffscreenError};
 use crate::gpu::framebuffer::{blit_image, Framebuffer, PixelFormat};
 use crate::gpu::headless::Headless;
-use crate::gpu::{Gpu, Target};
+use crate::gpu::texture::UploadError;
+use crate::gpu::{Gpu, GpuError, Target};
 use crate::render::{Kind, Output, Renderer};
 use crate::scene::{Compare, Scene};
 use crate::script::ScriptSet;
 use crate::textures::TextureImage;
 use crate::workspace::Workspace;
 use image::RgbaImage;
+
+use super::SessionError;
 
 pub struct Canvas {
     pub gpu: Gpu,
@@ -56,14 +59,17 @@ impl Views {
         &mut self,
         gpu: &Gpu,
         textures: &[TextureImage],
-    ) -> Result<&mut (Renderer, Builder), String> {
-        if self.reference.is_none() {
-            let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
-                .map_err(|e| format!("the reference view: {e}"))?;
-            r.set_textures(gpu, textures);
-            self.reference = Some((r, Builder::default()));
-        }
-        self.reference.as_mut().ok_or_else(|| "no reference".into())
+    ) -> Result<&mut (Renderer, Builder), SessionError> {
+        let r = match self.reference.take() {
+            Some(r) => r,
+            None => {
+                let mut r = Renderer::new(gpu, &self.workspace.default_shaders())
+                    .map_err(SessionError::Reference)?;
+                r.set_textures(gpu, textures);
+                (r, Builder::default())
+            }
+        };
+        Ok(self.reference.insert(r))
     }
 
     /// Makes the caption painter now if a frame with `captions` or a legend needs it; true
@@ -73,7 +79,7 @@ impl Views {
         gpu: &Gpu,
         scene: &Scene,
         captions: &[&str],
-    ) -> Result<bool, String> {
+    ) -> Result<bool, SessionError> {
         if captions.is_empty() && scene.compare != Compare::Difference {
             return Ok(false);
         }
@@ -107,7 +113,7 @@ impl Canvas {
     pub fn headless(
         workspace: &Workspace,
         textures: Vec<TextureImage>,
-    ) -> Result<(Canvas, Vec<String>), OffscreenError> {
+    ) -> Result<(Canvas, Vec<UploadError>), OffscreenError> {
         let (offscreen, refused) = Offscreen::new(workspace, &textures)?;
         Ok(Canvas::from_offscreen(offscreen, refused, workspace))
     }
@@ -119,16 +125,16 @@ impl Canvas {
         workspace: &Workspace,
         textures: Vec<TextureImage>,
         kinds: &[Kind],
-    ) -> Result<(Canvas, Vec<String>), OffscreenError> {
+    ) -> Result<(Canvas, Vec<UploadError>), OffscreenError> {
         let (offscreen, refused) = Offscreen::on(headless, workspace, &textures, kinds)?;
         Ok(Canvas::from_offscreen(offscreen, refused, workspace))
     }
 
     fn from_offscreen(
         offscreen: Offscreen,
-        refused: Vec<String>,
+        refused: Vec<UploadError>,
         workspace: &Workspace,
-    ) -> (Canvas, Vec<String>) {
+    ) -> (Canvas, Vec<UploadError>) {
         let Offscreen {
             renderer,
             builder,
@@ -154,7 +160,7 @@ impl Canvas {
         scene: &Scene,
         captions: &[&str],
         target: &Target,
-    ) -> Result<(), String> {
+    ) -> Result<(), SessionError> {
         // The frame's baked variant, if it draws with one (the reference's is made in `draw`).
         if scene.compare == Compare::Yours {
             self.builder
@@ -166,15 +172,15 @@ impl Canvas {
 
     /// The colour frame of `scene` with `captions`, read back: what F12, `screenshot(name)`,
     /// `relief shot` and the golden comparisons write.
-    pub fn frame(&mut self, scene: &Scene, captions: &[&str]) -> Result<RgbaImage, String> {
+    pub fn frame(&mut self, scene: &Scene, captions: &[&str]) -> Result<RgbaImage, SessionError> {
         let (gpu, renderer, textures, views) = self.parts();
         color_frame(gpu, renderer, textures, views, scene, captions)
     }
 
     /// Any output of `scene` from your shaders, without captions (the numeric outputs of
     /// `shot --aov`).
-    pub fn render(&self, scene: &Scene, output: Output) -> Result<Frame, String> {
-        render_frame(&self.gpu, &self.renderer, scene, output).map_err(|e| e.to_string())
+    pub fn render(&self, scene: &Scene, output: Output) -> Result<Frame, GpuError> {
+        render_frame(&self.gpu, &self.renderer, scene, output)
     }
 
     /// The renderer's answers to `probe()` and `height()` for `scripts`.
@@ -201,7 +207,7 @@ pub(super) fn draw(
     scene: &Scene,
     captions: &[&str],
     target: &Target,
-) -> Result<(), String> {
+) -> Result<(), SessionError> {
     // Made before drawing: making the painter sets GL state.
     let painter = views.need_painter(gpu, scene, captions);
     let differs = match scene.compare {
@@ -220,7 +226,7 @@ pub(super) fn draw(
             let (reference, _) = views.reference(gpu, textures)?;
             let theirs = color(render_frame(gpu, reference, scene, Output::Color))?;
             let (heat, differs) = difference(&yours, &theirs);
-            blit_image(gpu, &heat, target).map_err(|e| e.to_string())?;
+            blit_image(gpu, &heat, target)?;
             Some(differs)
         }
     };
@@ -233,10 +239,10 @@ pub(super) fn draw(
     Ok(())
 }
 
-fn color(frame: Result<Frame, crate::gpu::GpuError>) -> Result<RgbaImage, String> {
-    match frame.map_err(|e| e.to_string())? {
+fn color(frame: Result<Frame, GpuError>) -> Result<RgbaImage, SessionError> {
+    match frame? {
         Frame::Color(img) => Ok(img),
-        Frame::Float(_) => Err("a colour frame came back as floats".into()),
+        Frame::Float(_) => Err(SessionError::NotColor),
     }
 }
 
@@ -248,9 +254,9 @@ pub(super) fn color_frame(
     views: &mut Views,
     scene: &Scene,
     captions: &[&str],
-) -> Result<RgbaImage, String> {
+) -> Result<RgbaImage, SessionError> {
     let (w, h) = scene.viewport;
-    let fb = Framebuffer::new(gpu, w, h, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
+    let fb = Framebuffer::new(gpu, w, h, PixelFormat::Rgba8)?;
     draw(
         gpu,
         renderer,

@@ -13,10 +13,10 @@ mod junit;
 mod play;
 mod report;
 mod shard;
-pub use files::{collect, golden_dir, suffixed};
+pub use files::{collect, golden_dir, suffixed, CollectError};
 pub use junit::junit;
-pub use report::{write_grades, write_report};
-pub use shard::Shard;
+pub use report::{write_grades, write_report, ReportError};
+pub use shard::{Shard, ShardError};
 
 use crate::capture::golden;
 use crate::live::Live;
@@ -24,7 +24,7 @@ use crate::render::programs::Kind;
 use crate::scene::Effect;
 use crate::session::{Canvas, Session};
 use crate::textures::TextureImage;
-use crate::workspace::Workspace;
+use crate::workspace::{Workspace, WorkspaceError};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
@@ -123,14 +123,17 @@ pub enum Step<'a> {
     Effect(Effect),
     /// A script ended.
     Done(&'a Case),
+    /// A line for the person running the tests, not a failure: a texture that is skipped.
+    Warning(&'a str),
 }
 
-/// Runs every script on one [`Runner`]; `progress` gets each case as it finishes.
+/// Runs every script on one [`Runner`]; `progress` gets each case as it finishes (the
+/// warnings are [`run_traced`]'s).
 pub fn run(
     scripts: &[PathBuf],
     opts: &Options,
     progress: &mut dyn FnMut(&Case),
-) -> Result<Report, String> {
+) -> Result<Report, WorkspaceError> {
     run_traced(scripts, opts, &mut |step| {
         if let Step::Done(case) = step {
             progress(case)
@@ -143,7 +146,7 @@ pub fn run_traced(
     scripts: &[PathBuf],
     opts: &Options,
     trace: &mut dyn FnMut(Step),
-) -> Result<Report, String> {
+) -> Result<Report, WorkspaceError> {
     let mut runner = Runner::new(opts.clone())?;
     let mut report = Report::default();
     for script in scripts {
@@ -168,20 +171,24 @@ pub struct Runner {
     images: Vec<TextureImage>,
     /// The context, renderer and caption painter every script's session draws with.
     canvas: Option<Canvas>,
+    /// Warnings not yet handed to a trace ([`Step::Warning`]).
+    pending: Vec<String>,
 }
 
 impl Runner {
-    pub fn new(opts: Options) -> Result<Runner, String> {
-        let workspace = Workspace::open(&opts.root).map_err(|e| e.to_string())?;
+    pub fn new(opts: Options) -> Result<Runner, WorkspaceError> {
+        let workspace = Workspace::open(&opts.root)?;
         let (images, bad) = workspace.load_textures();
-        for e in bad {
-            eprintln!("relief: {e} (skipped; the other textures stay)");
-        }
+        let pending = bad
+            .iter()
+            .map(|e| format!("relief: {e} (skipped; the other textures stay)"))
+            .collect();
         Ok(Runner {
             opts,
             workspace,
             images,
             canvas: None,
+            pending,
         })
     }
 
@@ -208,7 +215,10 @@ impl Runner {
             ..Case::default()
         };
         let mut lab = LabLines::default();
-        if let Err(e) = self.play(script, &mut case, &mut lab, trace) {
+        self.warn(trace);
+        let played = self.play(script, &mut case, &mut lab, trace);
+        self.warn(trace);
+        if let Err(e) = played {
             case.failures.push(e);
         }
         if !case.failures.is_empty() {
@@ -286,7 +296,8 @@ impl Runner {
             live,
             trace,
         };
-        let result = play.run(&mut session);
+        // The case's failure line.
+        let result = play.run(&mut session).map_err(|e| e.to_string());
         self.canvas = session.into_canvas();
         result
     }
@@ -337,6 +348,13 @@ struct LabLines {
 }
 
 impl Runner {
+    /// Hands the warnings gathered so far to `trace`.
+    fn warn(&mut self, trace: &mut dyn FnMut(Step)) {
+        for line in std::mem::take(&mut self.pending) {
+            trace(Step::Warning(&line));
+        }
+    }
+
     /// Brings the run's context to `workspace`'s shaders: made on the first script, then
     /// rebuilt where the assembled text changed.
     fn compile(&mut self, workspace: &Workspace) -> Result<(), String> {
@@ -356,9 +374,8 @@ impl Runner {
                         return Err(e.to_string());
                     }
                 };
-                for e in refused {
-                    eprintln!("relief: {e} (skipped)");
-                }
+                let refused = refused.iter().map(|e| format!("relief: {e} (skipped)"));
+                self.pending.extend(refused);
                 c.builder.keep_programs(KEPT);
                 self.canvas = Some(c);
             }
@@ -387,6 +404,7 @@ mod tests {
         );
         assert!(collect(&[PathBuf::from("/nonexistent/x.rhai")])
             .unwrap_err()
+            .to_string()
             .contains("no such test script"));
     }
 }

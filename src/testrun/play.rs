@@ -5,12 +5,12 @@
 
 use super::{golden_dir, Case, Options, Shot, Step};
 use crate::capture::golden;
-use crate::capture::record::MAX_UNTIL_END;
+use crate::capture::record::{RecordError, MAX_UNTIL_END};
 use crate::capture::Frame;
 use crate::live::Live;
 use crate::scene::Effect;
 use crate::script::ScriptError;
-use crate::session::{Frames, Moment, Played, Session};
+use crate::session::{FrameError, Frames, Moment, Played, Session};
 use crate::tolerance::Tolerance;
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -24,8 +24,20 @@ pub(super) struct Play<'a> {
     pub trace: &'a mut dyn FnMut(Step),
 }
 
+/// Why a test script's play failed as a whole (its case's failure line is made from it).
+#[derive(Debug, thiserror::Error)]
+pub enum PlayError {
+    #[error("{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)", .0.display())]
+    Endless(PathBuf),
+    /// A still that could not be taken or compared.
+    #[error(transparent)]
+    Stopped(FrameError),
+    #[error("{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)", .0.display())]
+    NothingToCheck(PathBuf),
+}
+
 impl Play<'_> {
-    pub fn run(self, session: &mut Session) -> Result<(), String> {
+    pub fn run(self, session: &mut Session) -> Result<(), PlayError> {
         let Play {
             script,
             case,
@@ -51,23 +63,17 @@ impl Play<'_> {
         // Until the timeline ends, as it plays: closures may schedule past the first end.
         while !session.player().finished() {
             if session.player().now() > MAX_UNTIL_END {
-                return Err(format!(
-                    "{}: the timeline is still going after {MAX_UNTIL_END} s (does a closure keep scheduling itself?)",
-                    script.display()
-                ));
+                return Err(PlayError::Endless(script.to_path_buf()));
             }
             match session.play(session.player().end(), &mut goldens) {
                 Played::Reached => {}
                 Played::Quit => break,
                 Played::Reload => goldens.reload(session, &mut live, &mut workspace),
-                Played::Stopped(e) => return Err(e),
+                Played::Stopped(e) => return Err(PlayError::Stopped(e)),
             }
         }
         if goldens.case.screenshots == 0 && session.player().asserts_run() == 0 {
-            return Err(format!(
-                "{}: nothing to check: a test script calls screenshot(name) or assert(cond, message)",
-                script.display()
-            ));
+            return Err(PlayError::NothingToCheck(script.to_path_buf()));
         }
         Ok(())
     }
@@ -107,7 +113,7 @@ impl Frames for Goldens<'_> {
         moment: &mut Moment,
         name: &str,
         tolerance: &Tolerance,
-    ) -> Result<(), String> {
+    ) -> Result<(), FrameError> {
         if self.taken.iter().any(|n| n == name) {
             self.case.failures.push(format!(
                 "{}: screenshot({name:?}) is taken twice in one run; give each a name of its own",
@@ -168,13 +174,9 @@ impl Frames for Goldens<'_> {
     }
 
     /// F12: the frame of that moment, captions included, as the window saves it.
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         let path = self.out.join(name);
-        let saved = std::fs::create_dir_all(&self.out)
-            .map_err(|e| format!("{}: {e}", self.out.display()))
-            .and_then(|()| moment.frame())
-            .and_then(|img| Frame::Color(img).save(&path).map_err(|e| e.to_string()));
-        match saved {
+        match save_f12(&self.out, &path, moment) {
             Ok(()) => self.case.saved.push(path),
             Err(e) => self.case.failures.push(format!("F12: {e}")),
         }
@@ -188,4 +190,15 @@ impl Frames for Goldens<'_> {
     fn effect(&mut self, effect: Effect) {
         (self.trace)(Step::Effect(effect));
     }
+}
+
+/// An F12 frame of `moment` written to `path` in the folder `out` (made if need be).
+fn save_f12(out: &Path, path: &Path, moment: &mut Moment) -> Result<(), FrameError> {
+    std::fs::create_dir_all(out).map_err(|source| RecordError::File {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    let img = moment.frame()?;
+    Frame::Color(img).save(path)?;
+    Ok(())
 }

@@ -7,7 +7,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Checks `paths` (workspace folders, shaders/ folders or shader files; none: `root`).
-pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), Failure> {
+pub fn check(
+    root: &Path,
+    paths: &[PathBuf],
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
     let targets: Vec<(PathBuf, Option<PathBuf>)> = if paths.is_empty() {
         vec![(root.to_path_buf(), None)]
     } else {
@@ -20,8 +25,7 @@ pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), 
     let mut workspaces: Vec<(Workspace, Option<PathBuf>)> = targets
         .into_iter()
         .map(|(r, f)| Workspace::open(&r).map(|w| (w, f)))
-        .collect::<Result<_, _>>()
-        .map_err(usage)?;
+        .collect::<Result<_, _>>()?;
     let headless = crate::gpu::headless::Headless::new().map_err(usage)?;
     let mut report = crate::shader_check::Report::default();
     for (ws, file) in &mut workspaces {
@@ -37,6 +41,6 @@ pub fn check(root: &Path, paths: &[PathBuf], out: &mut dyn Write) -> Result<(), 
     if report.errors > 0 {
         return Err(failed(summary));
     }
-    eprintln!("{summary}");
+    let _ = writeln!(err, "{summary}");
     Ok(())
 }

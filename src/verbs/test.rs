@@ -6,9 +6,9 @@
 //! isolated: each workspace in child processes bounded in time and memory
 //! ([`testrun::isolate`]); one workspace with no limit runs in this process.
 
-use super::{failed, usage, Failure};
+use super::{failed, io, usage, Failure};
 use crate::testrun::isolate::{default_jobs, Isolation, Limits};
-use crate::testrun::{self, Case, Report};
+use crate::testrun::{self, Case, Report, Step};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -46,14 +46,18 @@ impl TestOptions {
     /// several workspaces, or any limit given, run in child processes of this executable,
     /// bounded by the limits given and the defaults for the others; one workspace with no
     /// limit, and a grading run's child itself, run in this process.
-    pub fn limited(mut self, limits: Limits) -> Result<TestOptions, Failure> {
+    /// A limit this platform cannot enforce is said on `err`.
+    pub fn limited(mut self, limits: Limits, err: &mut dyn Write) -> Result<TestOptions, Failure> {
         self.jobs = limits.jobs.map_or_else(default_jobs, |n| n as usize);
         if (self.roots.len() > 1 || limits.given()) && !self.child {
-            let exe = std::env::current_exe()
-                .map_err(|e| usage(format!("cannot find relief's executable: {e}")))?;
+            let exe =
+                std::env::current_exe().map_err(|e| io("cannot find relief's executable", e))?;
             self.isolation = Some(Isolation::within(exe, &limits));
             if limits.memory_mb.is_some() && cfg!(windows) {
-                eprintln!("relief: --memory is not enforced on Windows (--timeout is)");
+                let _ = writeln!(
+                    err,
+                    "relief: --memory is not enforced on Windows (--timeout is)"
+                );
             }
         }
         Ok(self)
@@ -68,21 +72,25 @@ fn name_of(root: &Path) -> String {
         .unwrap_or_else(|| crate::paths::shown(root))
 }
 
-pub fn test(options: &TestOptions, out: &mut dyn Write) -> Result<(), Failure> {
+pub fn test(
+    options: &TestOptions,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
     let first = options
         .roots
         .first()
         .ok_or_else(|| usage("test: no workspace"))?;
     let paths = test_paths(options, first)?;
     if options.child {
-        let scripts = testrun::collect(&paths).map_err(usage)?;
-        testrun::isolate::serve(&scripts, &workspace_options(options, first, ""), out);
+        let scripts = testrun::collect(&paths)?;
+        testrun::isolate::serve(&scripts, &workspace_options(options, first, ""), out, err);
         return Ok(());
     }
     check_grades_paths(&options.grades)?;
     let scripts = pick_scripts(options, &paths, out)?;
     let names: Vec<String> = options.roots.iter().map(|r| name_of(r)).collect();
-    let reports = run_workspaces(options, &scripts, &names, out)?;
+    let reports = run_workspaces(options, &scripts, &names, out, err)?;
     let graded = write_junit(options, names, reports)?;
     let grades = testrun::grades::grade(&graded);
     report_grades(options, &graded, &grades, out)?;
@@ -131,7 +139,7 @@ fn workspace_options(options: &TestOptions, root: &Path, name: &str) -> testrun:
 /// Bad --grades files fail before anything runs.
 fn check_grades_paths(grades: &[PathBuf]) -> Result<(), Failure> {
     for path in grades {
-        testrun::grades::Format::of(path).map_err(usage)?;
+        testrun::grades::Format::of(path)?;
         let missing = path
             .parent()
             .filter(|p| !p.as_os_str().is_empty() && !p.is_dir());
@@ -152,7 +160,7 @@ fn pick_scripts(
     paths: &[PathBuf],
     out: &mut dyn Write,
 ) -> Result<Vec<PathBuf>, Failure> {
-    let mut scripts = testrun::collect(paths).map_err(usage)?;
+    let mut scripts = testrun::collect(paths)?;
     if let Some(shard) = options.shard {
         let all = scripts.len();
         scripts = shard.pick(&scripts);
@@ -167,6 +175,7 @@ fn run_workspaces(
     scripts: &[PathBuf],
     names: &[String],
     out: &mut dyn Write,
+    err: &mut dyn Write,
 ) -> Result<Vec<Report>, Failure> {
     let grading = options.roots.len() > 1;
     let workspaces: Vec<testrun::Options> = (options.roots.iter().zip(names))
@@ -192,8 +201,12 @@ fn run_workspaces(
     let mut reports = Vec::new();
     for (i, opts) in workspaces.iter().enumerate() {
         print(out, &[header(i)]);
-        let report = testrun::run(scripts, opts, &mut |case| print(out, &lines(case)));
-        reports.push(report.map_err(usage)?);
+        let report = testrun::run_traced(scripts, opts, &mut |step| match step {
+            Step::Done(case) => print(out, &lines(case)),
+            Step::Warning(line) => print(err, &[line.to_string()]),
+            _ => {}
+        });
+        reports.push(report?);
     }
     Ok(reports)
 }
@@ -218,7 +231,7 @@ fn write_junit(
                 path.clone()
             };
             std::fs::write(&path, testrun::junit(&report))
-                .map_err(|e| usage(format!("--junit {}: {e}", path.display())))?;
+                .map_err(|e| io(format!("--junit {}", path.display()), e))?;
         }
         graded.push((name, report));
     }
@@ -236,8 +249,7 @@ fn report_grades(
         match graded {
             [(_, one)] => testrun::write_report(dir, one),
             many => testrun::write_grades(dir, many, grades),
-        }
-        .map_err(usage)?;
+        }?;
     }
     for conflict in &grades.conflicts {
         let _ = writeln!(out, "{conflict}");
@@ -252,7 +264,7 @@ fn report_grades(
         }
     }
     for path in &options.grades {
-        testrun::grades::write(path, grades, options.roots.len() > 1).map_err(usage)?;
+        testrun::grades::write(path, grades, options.roots.len() > 1)?;
     }
     step_summary(grades)
 }
@@ -270,10 +282,10 @@ fn step_summary(grades: &testrun::grades::Grades) -> Result<(), Failure> {
         .open(&summary)
         .and_then(|mut f| f.write_all(grades.markdown().as_bytes()));
     appended.map_err(|e| {
-        usage(format!(
-            "GITHUB_STEP_SUMMARY={}: {e}",
-            Path::new(&summary).display()
-        ))
+        io(
+            format!("GITHUB_STEP_SUMMARY={}", Path::new(&summary).display()),
+            e,
+        )
     })
 }
 

@@ -152,17 +152,20 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
     let shown = relief::paths::shown(&script);
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let record = |out: &str| {
-        let result = verbs::record(&RecordOptions {
-            root: root.clone(),
-            script: script.clone(),
-            output: dir.join(out),
-            fps: 10.0,
-            duration: Some(0.3),
-            size: None,
-            scene: SceneOptions::default(),
-        });
+        let result = verbs::record(
+            &RecordOptions {
+                root: root.clone(),
+                script: script.clone(),
+                output: dir.join(out),
+                fps: 10.0,
+                duration: Some(0.3),
+                size: None,
+                scene: SceneOptions::default(),
+            },
+            &mut std::io::stderr(),
+        );
         (
-            result.map_err(|f| (f.code, f.message)),
+            result.map_err(|f| (f.code(), f.to_string())),
             frames(&dir.join(out)),
         )
     };
@@ -191,6 +194,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
                 ..TestOptions::default()
             },
             &mut out,
+            &mut std::io::stderr(),
         );
         let text = String::from_utf8_lossy(&out).into_owned();
         // Timings differ from run to run; nothing else may.
@@ -203,7 +207,7 @@ fn play(dir: &Path, source: &str) -> Result<(), TestCaseError> {
                     .join(", ")
             })
             .collect();
-        (result.map_err(|f| f.code), text)
+        (result.map_err(|f| f.code()), text)
     };
     let (r1, t1) = test();
     let (r2, t2) = test();

@@ -436,6 +436,35 @@ fn public_signatures(source: &str) -> Vec<(usize, String)> {
     out
 }
 
+/// ARCHITECTURE.md, "Layers": each layer has its error type; a string is made only where a
+/// message reaches a person, so no public function returns `Result<_, String>`.
+#[test]
+fn no_public_function_returns_a_string_error() {
+    let mut wrong = Vec::new();
+    for (path, source) in sources() {
+        for (line, signature) in public_signatures(&source) {
+            let Some(ret) = signature.split("->").nth(1) else {
+                continue;
+            };
+            let ret = ret.split(" where ").next().unwrap();
+            let strings = ret
+                .match_indices("Result<")
+                .filter_map(|(at, _)| result_error(&ret[at + "Result<".len()..]))
+                .any(|e| e == "String" || e == "std::string::String");
+            if strings {
+                let shown = signature.split('{').next().unwrap().trim();
+                wrong.push(format!("{path}:{line}: {shown}"));
+            }
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} public function(s) return Result<_, String> (give the layer's error type):\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}
+
 #[test]
 fn the_rule_checkers_see_what_they_must() {
     let source = "pub fn a() -> Result<u8, String> {\n}\n\

@@ -7,7 +7,7 @@
 
 use relief::scene::Effect;
 use relief::script::ScriptError;
-use relief::session::{Canvas, Frames, Moment, Played, Session};
+use relief::session::{Canvas, FrameError, Frames, Moment, Played, Session};
 use relief::testrun::{Options, Runner};
 use relief::tolerance::Tolerance;
 use relief::verbs::{self, SceneOptions, ShotOptions, TestOptions};
@@ -51,7 +51,8 @@ fn shot_writes_the_sessions_frame_with_its_captions_and_prints_the_state_to_out(
             ..SceneOptions::default()
         },
     };
-    let drawn = verbs::shot(&options, &mut out).unwrap_or_else(|f| panic!("{f:?}"));
+    let drawn =
+        verbs::shot(&options, &mut out, &mut std::io::stderr()).unwrap_or_else(|f| panic!("{f:?}"));
     assert!(drawn.drew());
     let state = String::from_utf8(out).unwrap();
     assert!(
@@ -126,8 +127,8 @@ fn test_prints_a_line_per_script_and_the_summary_and_fails_with_code_1() {
         grades: Vec::new(),
         ..TestOptions::default()
     };
-    let failure = verbs::test(&options, &mut out).unwrap_err();
-    assert_eq!(failure.code, 1);
+    let failure = verbs::test(&options, &mut out, &mut std::io::stderr()).unwrap_err();
+    assert_eq!(failure.code(), 1);
     let shown = relief::paths::shown(&script);
     assert_eq!(
         String::from_utf8(out).unwrap(),
@@ -187,13 +188,13 @@ struct Log {
 }
 
 impl Frames for Log {
-    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
+    fn still(&mut self, moment: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
         let z = moment.scene.z_scale;
         self.calls.push(format!("still {name} z={z}"));
         Ok(())
     }
 
-    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), String> {
+    fn f12(&mut self, moment: &mut Moment, name: &str) -> Result<(), FrameError> {
         let z = moment.scene.z_scale;
         self.calls.push(format!("f12 {name} z={z}"));
         Ok(())
@@ -262,8 +263,8 @@ wait(1);
     // A still that cannot go where the mode puts it stops the play with the reason.
     struct Full;
     impl Frames for Full {
-        fn still(&mut self, _: &mut Moment, name: &str, _: &Tolerance) -> Result<(), String> {
-            Err(format!("{name}: no room"))
+        fn still(&mut self, _: &mut Moment, name: &str, _: &Tolerance) -> Result<(), FrameError> {
+            Err(format!("{name}: no room").into())
         }
         fn error(&mut self, e: &ScriptError) {
             panic!("{e}");

@@ -6,6 +6,7 @@
 //! Every uniform is set once up front and the loop issues only the draw calls.
 //! `benches/render.rs` times this against `Renderer::draw` to price the renderer's structure.
 
+use super::BenchError;
 use crate::gpu::{Gpu, Mesh, Primitive, Stage, Target};
 use glam::{Mat4, Vec3, Vec4};
 use glow::HasContext;
@@ -74,10 +75,10 @@ pub struct Baseline {
 pub(super) fn compile(
     gl: &glow::Context,
     stages: &[(Stage, String)],
-) -> Result<glow::Program, String> {
+) -> Result<glow::Program, BenchError> {
     // SAFETY: object creation on the current context; failures return before use.
     unsafe {
-        let program = gl.create_program()?;
+        let program = gl.create_program().map_err(BenchError::Program)?;
         let mut shaders = Vec::new();
         let mut result = Ok(());
         for (stage, source) in stages {
@@ -111,7 +112,7 @@ pub(super) fn compile(
             Ok(()) => Ok(program),
             Err(e) => {
                 gl.delete_program(program);
-                Err(e)
+                Err(BenchError::Program(e))
             }
         }
     }
@@ -147,7 +148,7 @@ unsafe fn set_uniform(gl: &glow::Context, program: glow::Program, name: &str, va
 
 impl Baseline {
     /// Compiles the programs, sets every uniform once and uploads the geometry.
-    pub fn new(gpu: &Gpu, setup: &Setup) -> Result<Baseline, String> {
+    pub fn new(gpu: &Gpu, setup: &Setup) -> Result<Baseline, BenchError> {
         let gl = &*gpu.gl;
         let surface = compile(gl, &setup.surface)?;
         let deco = compile(gl, &setup.deco)?;
@@ -187,7 +188,7 @@ impl Baseline {
     /// Replaces the surface program with one compiled from `setup.surface` and sets its
     /// uniforms again: what a save of a surface shader costs a bare program (the floor that
     /// `cargo bench --bench reload` sets relief's reload against).
-    pub fn rebuild_surface(&mut self, gpu: &Gpu, setup: &Setup) -> Result<(), String> {
+    pub fn rebuild_surface(&mut self, gpu: &Gpu, setup: &Setup) -> Result<(), BenchError> {
         let gl = &*gpu.gl;
         let surface = compile(gl, &setup.surface)?;
         // SAFETY: the old program is this baseline's own; the new one was linked just above.

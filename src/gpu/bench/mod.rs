@@ -5,3 +5,19 @@
 
 pub mod baseline;
 pub mod prototype;
+
+use super::texture::UploadError;
+use super::GpuError;
+
+/// Why a bench renderer could not be made or draw.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The driver refused a program: its compile or link log (or glow's word for an object
+    /// it could not make).
+    #[error("{0}")]
+    Program(String),
+    #[error(transparent)]
+    Upload(#[from] UploadError),
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+}

@@ -5,6 +5,7 @@
 //! Built only with the `bench` feature.
 
 use super::baseline::compile;
+use super::BenchError;
 use crate::gpu::{Framebuffer, Gpu, Mesh, PixelFormat, Primitive, Stage, Target};
 use glow::HasContext;
 use image::RgbaImage;
@@ -14,11 +15,10 @@ pub fn frame(
     gpu: &Gpu,
     sources: &[(Stage, String)],
     size: (u32, u32),
-) -> Result<RgbaImage, String> {
+) -> Result<RgbaImage, BenchError> {
     let gl = &*gpu.gl;
     let program = compile(gl, sources)?;
-    let fb =
-        Framebuffer::new(gpu, size.0, size.1, PixelFormat::Rgba8).map_err(|e| e.to_string())?;
+    let fb = Framebuffer::new(gpu, size.0, size.1, PixelFormat::Rgba8)?;
     gpu.bind_target(&Target::Offscreen(&fb));
     let corners: [f32; 8] = [-1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0, 1.0];
     let patch = Mesh::new(gpu, Primitive::Patches4, &corners, &[2], None)?;

@@ -82,9 +82,10 @@ impl Calls {
         self.timeline(|tl| {
             for f in &mut frames {
                 f.t += tl.cursor;
-                within_limit("camera_path", f.t)?;
+                within_limit("camera_path", f.t).map_err(|e| e.to_string())?;
             }
-            tl.paths.push(CameraPath::new(frames, ease)?);
+            tl.paths
+                .push(CameraPath::new(frames, ease).map_err(|e| e.to_string())?);
             Ok(())
         })
     }
@@ -155,7 +156,8 @@ fn scene_calls(engine: &mut Engine, calls: &Calls) {
             let Reply::Counters(result) = c.ask("get", Request::Counters)? else {
                 return Err("get(): the renderer answered something else".into());
             };
-            let value = result?
+            let value = result
+                .map_err(|e| e.to_string())?
                 .into_iter()
                 .find(|(n, _)| *n == name)
                 .map(|(_, v)| v)
@@ -258,7 +260,7 @@ fn timeline_calls(engine: &mut Engine, calls: &Calls) {
             );
         }
         c.timeline(|tl| {
-            within_limit("wait", tl.cursor + dt)?;
+            within_limit("wait", tl.cursor + dt).map_err(|e| e.to_string())?;
             tl.cursor += dt;
             Ok(())
         })
@@ -336,7 +338,8 @@ fn script_calls(engine: &mut Engine, calls: &Calls) {
                 return Err("requirement() belongs at the top level of the script".into());
             }
             let line = ctx.call_position().line().unwrap_or(0);
-            let declared = Requirement::new(id, title, number(&points)?, line)?;
+            let declared =
+                Requirement::new(id, title, number(&points)?, line).map_err(|e| e.to_string())?;
             c.timeline(|tl| {
                 if let Some(e) = tl
                     .requirements
@@ -370,7 +373,7 @@ fn renderer_calls(engine: &mut Engine, calls: &Calls) {
         let Reply::Probe(result) = c.ask("probe", |scene| Request::Probe(scene, px, py))? else {
             return Err("probe(): the renderer answered something else".into());
         };
-        Ok(probe_map(&result?))
+        Ok(probe_map(&result.map_err(|e| e.to_string())?))
     });
     let c = calls.clone();
     engine.register_fn("height", move |x: Dynamic, y: Dynamic| -> Res<f64> {
@@ -378,7 +381,7 @@ fn renderer_calls(engine: &mut Engine, calls: &Calls) {
         let Reply::Height(result) = c.ask("height", |scene| Request::Height(scene, x, y))? else {
             return Err("height(): the renderer answered something else".into());
         };
-        Ok(result?)
+        Ok(result.map_err(|e| e.to_string())?)
     });
     let c = calls.clone();
     engine.register_fn(
