@@ -82,6 +82,9 @@ impl App {
             for w in set.warnings() {
                 say!(self, "{w}");
             }
+            // The window's timeline follows the new scripts (bound keys press them); a test
+            // run's plays on with the script it started (testrun/play.rs).
+            self.session.follow(set);
         }
         let (Some(gl), Some(live)) = (&self.gl, &self.live) else {
             return;

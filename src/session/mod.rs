@@ -183,8 +183,6 @@ impl Session {
             self.scene.apply(Command::Surfaces(set.names.clone()));
             self.scene.apply(Command::Params(set.param_values()));
             self.scene.apply(Command::Bindings(set.bound_keys()));
-            // The timeline follows it (bound keys press the new scripts).
-            self.follow(set);
         }
         outcome
     }
