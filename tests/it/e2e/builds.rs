@@ -72,8 +72,10 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
         win.stderr()
     );
     let from = win.lines().len();
-    // Still compiling when the green save below comes, about two seconds later.
-    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 6000));
+    // Still compiling when the green save below comes: the eight build ticks, the frame
+    // after f and the pause come first, two seconds or more on a loaded machine, so the
+    // compile takes several times that.
+    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 18000));
     win.wait_stderr("seeing the slow save", seen);
     // At rest with the HUD off, nothing on screen changes until the compile is done: no
     // frame is drawn meanwhile, from the reload that starts the build (the one its first
