@@ -56,17 +56,19 @@ pub enum GoldenError {
         #[source]
         source: std::io::Error,
     },
+    // The image errors are boxed: unboxed, they make every GoldenError (and so every
+    // comparison's result) larger than clippy allows on some targets.
     #[error("{}: cannot write golden: {source}", path.display())]
     Write {
         path: PathBuf,
         #[source]
-        source: image::ImageError,
+        source: Box<image::ImageError>,
     },
     #[error("{}: cannot read golden ({source}); the actual image is {}; write it with --bless (RELIEF_BLESS=1 in cargo test)", golden.display(), actual.display())]
     Unreadable {
         golden: PathBuf,
         #[source]
-        source: image::ImageError,
+        source: Box<image::ImageError>,
         actual: PathBuf,
     },
     #[error(transparent)]
@@ -174,7 +176,7 @@ pub fn compare_or_bless(
         }
         actual.save(golden).map_err(|source| GoldenError::Write {
             path: golden.to_path_buf(),
-            source,
+            source: Box::new(source),
         })?;
         Ok(Comparison {
             score: 1.0,
@@ -193,7 +195,7 @@ pub fn compare_or_bless(
             let _ = actual.save(&actual_path);
             return Err(GoldenError::Unreadable {
                 golden: golden.to_path_buf(),
-                source,
+                source: Box::new(source),
                 actual: actual_path,
             });
         }
