@@ -35,6 +35,7 @@ mod readme;
 mod reload;
 mod render;
 mod report;
+mod rules;
 mod scenes;
 mod script;
 mod session;
