@@ -36,27 +36,24 @@ pub struct Outcome {
 impl Outcome {
     /// Nothing changed, and nothing failed.
     pub fn is_nothing(&self) -> bool {
-        let Outcome {
-            scripts,
-            shaders,
-            shaders_failed,
-            scripts_failed,
-            textures,
-        } = self;
-        scripts.is_none()
-            && shaders.is_none()
-            && !shaders_failed
-            && !scripts_failed
-            && textures.is_none()
+        self.shaders.is_none() && self.nothing_but_shaders()
     }
 
     /// A save that has only started building in the background, and nothing else.
     pub fn only_started_building(&self) -> bool {
-        let building = Outcome {
-            shaders: None,
-            ..self.clone()
-        };
-        self.shaders == Some(Refresh::Building) && building.is_nothing()
+        self.shaders == Some(Refresh::Building) && self.nothing_but_shaders()
+    }
+
+    /// No script, texture or failure news (whatever the shaders did).
+    fn nothing_but_shaders(&self) -> bool {
+        let Outcome {
+            scripts,
+            shaders: _,
+            shaders_failed,
+            scripts_failed,
+            textures,
+        } = self;
+        scripts.is_none() && !shaders_failed && !scripts_failed && textures.is_none()
     }
 }
 

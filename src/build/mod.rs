@@ -388,11 +388,11 @@ impl Builder {
             return;
         }
         let key = renderer.baked_flags(scene);
-        let general = renderer.live(Kind::Surface).sources.clone();
+        let general = &renderer.live(Kind::Surface).sources;
         let now = renderer.bakes_everything();
         let program = self
             .baked
-            .get(gpu, key, &general, self.background.as_mut(), now);
+            .get(gpu, key, general, self.background.as_mut(), now);
         renderer.set_baked(program.map(|p| (key, p)));
     }
 
