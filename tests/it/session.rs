@@ -277,3 +277,38 @@ wait(1);
     );
     assert_eq!(session.player().now(), 0.1);
 }
+
+/// A texture saved while a session runs reaches the session's CPU copies (what `height()`
+/// samples) as well as the renderer's cycle, both from the reload's one decode
+/// (ARCHITECTURE.md, "Shaders").
+#[test]
+fn a_texture_reload_reaches_the_sessions_cpu_copies() {
+    let dir = crate::common::fresh("session", "texture-reload");
+    Workspace::init(&dir, false).unwrap();
+    let mut ws = Workspace::open(&dir).unwrap();
+    let set = ws.load_scripts().unwrap();
+    let (images, _) = ws.load_textures();
+    let (canvas, refused) = Canvas::headless(&ws, images).unwrap();
+    assert!(refused.is_empty(), "{refused:?}");
+    let scene = set.scene(64, 64, canvas.textures.len());
+    let mut session = Session::new(set, scene).with_canvas(canvas);
+    let mut live = relief::live::Live::new(&ws, &session.canvas().unwrap().renderer);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir.join("textures"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    let first = &files[0];
+    image::RgbaImage::from_pixel(4, 4, image::Rgba([255, 255, 255, 255]))
+        .save_with_format(first, image::ImageFormat::Png)
+        .unwrap();
+    let hash = relief::textures::hash_bytes(&std::fs::read(first).unwrap());
+    let outcome = session.reload(&mut live, &mut ws, None);
+    assert!(outcome.textures.is_some(), "{outcome:?}");
+    let c = session.canvas().unwrap();
+    assert_eq!(c.textures.len(), c.renderer.texture_count());
+    assert_eq!(c.textures.len(), files.len());
+    let copy = &c.textures[0];
+    assert_eq!((copy.hash, copy.width, copy.height), (hash, 4, 4));
+    assert_eq!(session.scene.texture_count, files.len());
+}
