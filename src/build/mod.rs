@@ -59,6 +59,8 @@ pub struct Builder {
 /// A save building in the background: what it compiles (for the HUD), since when, what it
 /// swaps in once the programs linked now are all back, and their time so far.
 struct Pending {
+    /// The programs it changes, by their sources' hashes.
+    changes: Vec<(Kind, u64)>,
     label: String,
     started: Instant,
     later: Vec<(Kind, Arc<Sources>)>,
@@ -125,6 +127,19 @@ impl Builder {
             .zip(&live)
             .map(|(s, live)| force || s.hash != live.hash)
             .collect();
+        let changes: Vec<(Kind, u64)> = Kind::ALL
+            .into_iter()
+            .zip(&sources)
+            .zip(&changed)
+            .filter(|(_, &changed)| changed)
+            .map(|((kind, s), _)| (kind, s.hash))
+            .collect();
+        // The save building already has these very sources (a save that reaches the window
+        // in two batches): it goes on rather than starting over on a new worker.
+        if !force && self.pending.as_ref().is_some_and(|p| p.changes == changes) {
+            log::debug!("the save building has these sources already");
+            return Ok(Refresh::Building);
+        }
         // A save still building is superseded, or dropped below: so is its early variant.
         self.baked.drop_early();
         if !changed.contains(&true) {
@@ -162,6 +177,7 @@ impl Builder {
             match background.request(slots) {
                 Ok(()) => {
                     self.pending = Some(Pending {
+                        changes,
                         label,
                         started: Instant::now(),
                         linked: items.len(),

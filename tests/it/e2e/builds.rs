@@ -141,11 +141,29 @@ fn a_slow_compile_never_freezes_the_window_and_the_newest_save_wins() {
     win.keys(&["F1"]);
     win.settle(Some(&after), "hud");
     let from = win.lines().len();
-    save(&frag, &slow(&source, "1.0, 0.0, 0.0", 200_000));
+    let endless = slow(&source, "1.0, 0.0, 0.0", 200_000);
+    save(&frag, &endless);
     win.wait_lines(
         "three build ticks each answered by a frame, with the HUD on",
         STEP_TIMEOUT,
         |l| ticks_answered(&l[from..]) >= 3,
+    );
+    // The same text saved again (a second batch of one save, or an editor's save-all) does
+    // not start that compile over on a new context: the save building goes on. The worker
+    // is stuck well past the time after which a superseded compile is abandoned.
+    let again = win.lines().len();
+    save(&frag, &endless);
+    let log = win.wait_lines("the same save again, then build ticks", STEP_TIMEOUT, |l| {
+        l[again..].iter().any(|l| seen(l))
+            && l[again..].iter().filter(|l| is_build_tick(l)).count() >= 8
+    });
+    let restarted = log[from..]
+        .iter()
+        .any(|l| l.contains("superseded compile is still running"));
+    assert!(
+        !restarted,
+        "the same sources saved again superseded the save building{}",
+        win.stderr()
     );
     save(&frag, &flat(&source, "0.0, 0.0, 1.0", ""));
     let blue = win.wait_for("blue", |f| coloured(f, 2) > 20_000);
