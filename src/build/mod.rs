@@ -162,35 +162,53 @@ impl Builder {
         let (items, later): (Vec<_>, Vec<_>) = sources
             .into_iter()
             .partition(|(kind, _)| now.contains(kind));
-        if let Some(background) = &mut self.background {
-            // What the next frame draws comes first: the variant of the state the window
-            // draws with, made from the new surface sources (see `Baked`).
-            let early = items
-                .iter()
-                .find(|(kind, _)| *kind == Kind::Surface)
-                .and_then(|(_, s)| Some((self.baked.drawn()?, s)))
-                .map(|(key, s)| (Slot::Baked(key), Arc::new(key.apply(s))));
-            let slots = early
-                .into_iter()
-                .chain(items.iter().map(|(kind, s)| (Slot::Kind(*kind), s.clone())))
-                .collect();
-            match background.request(slots) {
-                Ok(()) => {
-                    self.pending = Some(Pending {
-                        changes,
-                        label,
-                        started: Instant::now(),
-                        linked: items.len(),
-                        later,
-                        compile_ms: 0.0,
-                    });
-                    return Ok(Refresh::Building);
-                }
-                Err(e) => self.stop_background(&e),
+        let pending = Pending {
+            changes,
+            label,
+            started: Instant::now(),
+            linked: items.len(),
+            later,
+            compile_ms: 0.0,
+        };
+        match self.build_in_the_background(&items, pending) {
+            Ok(()) => Ok(Refresh::Building),
+            Err(pending) => self.link_inline(gpu, renderer, items, pending.later),
+        }
+    }
+
+    /// Asks the background builds for `items`, the variant of the state on screen first;
+    /// `pending` is the save building from then on. Without background builds (or when they
+    /// fail), `pending` comes back for the refresh to link here and now.
+    fn build_in_the_background(
+        &mut self,
+        items: &[(Kind, Arc<Sources>)],
+        pending: Pending,
+    ) -> Result<(), Pending> {
+        self.pending = None;
+        let Some(background) = &mut self.background else {
+            return Err(pending);
+        };
+        // What the next frame draws comes first: the variant of the state the window draws
+        // with, made from the new surface sources (see `Baked`).
+        let early = items
+            .iter()
+            .find(|(kind, _)| *kind == Kind::Surface)
+            .and_then(|(_, s)| Some((self.baked.drawn()?, s)))
+            .map(|(key, s)| (Slot::Baked(key), Arc::new(key.apply(s))));
+        let slots = early
+            .into_iter()
+            .chain(items.iter().map(|(kind, s)| (Slot::Kind(*kind), s.clone())))
+            .collect();
+        match background.request(slots) {
+            Ok(()) => {
+                self.pending = Some(pending);
+                Ok(())
+            }
+            Err(e) => {
+                self.stop_background(&e);
+                Err(pending)
             }
         }
-        self.pending = None;
-        self.link_inline(gpu, renderer, items, later)
     }
 
     /// Links `items` here and now, and swaps them in with `later` (linked on first use) if
