@@ -184,7 +184,7 @@ impl Cutter {
                 let Some((id, say)) = text.split_once(' ').filter(|(id, _)| is_id(id)) else {
                     return Err(fail(
                         n,
-                        "//@lab needs a requirement (E1…E12) and what to write",
+                        "//@lab needs a requirement id (such as E3) and what to write",
                     ));
                 };
                 self.out.push_str(&format!("{indent}// TODO {id}: {say}\n"));
@@ -259,11 +259,9 @@ impl Block {
     }
 }
 
-/// E1 … E12.
+/// A requirement's id as a check's `requirement()` declares it: E3, T1, E3a.
 fn is_id(id: &str) -> bool {
-    id.strip_prefix('E')
-        .and_then(|n| n.parse::<u32>().ok())
-        .is_some_and(|n| (1..=12).contains(&n))
+    crate::script::requirement::Requirement::new(id, "-", 0.0, 0).is_ok()
 }
 
 #[cfg(test)]
@@ -297,7 +295,7 @@ mod tests {
             ("//@lab E3 x\nreal();\n//@stub s;\n", 1, "never closed"),
             ("//@stub s;\n", 1, "outside"),
             ("//@end\n", 1, "outside"),
-            ("//@lab E13 x\n", 1, "requirement"),
+            ("//@lab 3E x\n", 1, "requirement"),
             ("//@lab x\n", 1, "requirement"),
             ("//@lab E3 x\n//@stub s;\n//@end\n", 3, "no reference"),
             ("//@lab E3 x\nreal();\n//@end\n", 3, "no //@stub"),
