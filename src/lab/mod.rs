@@ -17,6 +17,7 @@
 //! stub must compile on its own. The student's part is what stands between `// TODO E3` and
 //! `// END E3`: grading puts the reference's code in every other part ([`splice`]).
 
+pub mod mutate;
 pub mod splice;
 
 use std::collections::BTreeMap;
