@@ -20,14 +20,16 @@ pub enum Kind {
     /// `+`↔`-`, `*`↔`/`, a sum for a product and back (`+`↔`*`), and the compound
     /// assignments `+=`↔`-=`, `*=`↔`/=`.
     Operator,
-    /// `<`↔`>`, a strict comparison for a loose one and back, `==`↔`!=`, `&&`↔`||`.
+    /// `<`↔`>`, a strict comparison for a loose one and back, `==`↔`!=`, `&&`↔`||`, and the
+    /// branches of a `c ? a : b` swapped (its condition inverted).
     Comparison,
     /// A float doubled (0 becomes 1), an integer plus one, an array index moved to its
     /// neighbour (down, or up from 0, so it stays in bounds).
     Constant,
     /// `normalize`, `abs`, `max`, `min`, `clamp` or `mix` replaced by one of its arguments.
     CallDropped,
-    /// A term of a sum or difference dropped, or a factor of a product (or a divisor).
+    /// A term of a sum or difference dropped, a factor of a product (or a divisor), or a
+    /// `c ? a : b` left as one of its branches.
     TermDropped,
     /// A unary minus removed, or one put before an assigned or returned expression.
     SignFlipped,
@@ -45,15 +47,16 @@ pub struct Mutant {
 }
 
 /// Every mutant of the lines first..=last of `source` (a whole shader file's text), in a
-/// deterministic order (by line, then by kind, then left to right), no two with the same
-/// resulting line, none equal to the original.
+/// deterministic order (by line, then by kind, then mostly left to right), no two with the
+/// same resulting line, none equal to the original.
 pub fn mutants(source: &str, first: usize, last: usize) -> Vec<Mutant> {
     let mut out = Vec::new();
     let mut seen = HashSet::new();
     // A `/* */` comment opened before the part still hides its start.
     let mut in_block = false;
     for (n, text) in (1..).zip(source.lines()).take_while(|(n, _)| *n <= last) {
-        let (toks, open) = tokenize(text, in_block);
+        let was = in_block;
+        let (toks, open) = tokenize(text, was);
         in_block = open;
         let skipped = toks.first().is_some_and(|t| t.is("#"));
         if n < first || skipped {
@@ -62,7 +65,7 @@ pub fn mutants(source: &str, first: usize, last: usize) -> Vec<Mutant> {
         let before = balance(&toks);
         let line = Line::new(text, toks);
         for (kind, to) in line.mutants() {
-            let kept = balance(&tokenize(&to, false).0) == before;
+            let kept = balance(&tokenize(&to, was).0) == before;
             if to != text && kept && seen.insert((n, to.clone())) {
                 out.push(Mutant {
                     line: n,
@@ -159,6 +162,9 @@ impl Line<'_> {
         }
     }
 
+    /// What a binary operator may become. Besides the swap within a level, a sum and a
+    /// product trade places: a factor added instead of multiplied (`uZScale + Fct(…)`) is a
+    /// slip students make, and it gives a lone product a second operator mutant.
     fn operator(&self, i: usize, t: &Token) -> &'static [&'static str] {
         match t.text {
             "+" | "-" if self.operand_before(i) != Some(true) => &[],

@@ -214,14 +214,14 @@ fn swizzles_change_a_component_or_swap_the_first_two() {
 
 #[test]
 fn comments_preprocessor_lines_and_marks_are_never_mutated() {
-    let source = "#define K (a + 1)\n//@lab E1 a * b\nx = 1; // a * b - 2.0\n/* c + d\n e * f */ y = 2; /* g / h */\n";
+    let source = "#define K (a + 1)\n//@lab E1 a * b\nx = 1; // a * b - 2.0\n/* c + d\n e * (f */ y = 2; /* g / h */\n";
     let all = mutants(source, 1, 5);
     assert!(all.iter().all(|m| m.line == 3 || m.line == 5), "{all:#?}");
     for m in &all {
         let kept = match m.line {
             3 => m.to.ends_with("; // a * b - 2.0"),
             // The block comment opened on line 4 still hides the start of line 5.
-            _ => m.to.starts_with(" e * f */ y = ") && m.to.ends_with("; /* g / h */"),
+            _ => m.to.starts_with(" e * (f */ y = ") && m.to.ends_with("; /* g / h */"),
         };
         assert!(kept, "{m:#?}");
     }
