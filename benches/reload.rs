@@ -42,7 +42,7 @@ fn main() {
         .unwrap_or(25);
     let dir = std::env::temp_dir().join(format!("relief-bench-reload-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    Workspace::init(&dir, false).expect("temp workspace");
+    Workspace::init(&dir).expect("temp workspace");
     let mut ws = Workspace::open(&dir).unwrap();
     ws.load_scripts().unwrap_or_else(|e| panic!("{e}"));
     let (mut off, _) = Offscreen::new(&ws, &[]).unwrap_or_else(|e| panic!("no headless GL: {e}"));

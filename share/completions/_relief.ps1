@@ -35,6 +35,7 @@ Register-ArgumentCompleter -Native -CommandName 'relief' -ScriptBlock {
             [CompletionResult]::new('transpile', 'transpile', [CompletionResultType]::ParameterValue, 'Print the GLSL that relief generates from a script''s surfaces')
             [CompletionResult]::new('check', 'check', [CompletionResultType]::ParameterValue, 'Compile every shader program headless and print all diagnostics (exit 1 on errors)')
             [CompletionResult]::new('init', 'init', [CompletionResultType]::ParameterValue, 'Write the default shaders/, scripts/ and textures/ into DIR to edit')
+            [CompletionResult]::new('lab', 'lab', [CompletionResultType]::ParameterValue, 'Labs as data: write a lab out as a folder, or prove a lab folder''s checks')
             [CompletionResult]::new('completions', 'completions', [CompletionResultType]::ParameterValue, 'Print the completions of relief''s verbs and options for a shell, e.g. `relief completions bash > ~/.local/share/bash-completion/completions/relief`')
             [CompletionResult]::new('man', 'man', [CompletionResultType]::ParameterValue, 'Print relief''s man page (roff), e.g. `relief man > relief.1`')
             [CompletionResult]::new('help', 'help', [CompletionResultType]::ParameterValue, 'Print this message or the help of the given subcommand(s)')
@@ -79,6 +80,7 @@ Register-ArgumentCompleter -Native -CommandName 'relief' -ScriptBlock {
             [CompletionResult]::new('--memory', '--memory', [CompletionResultType]::ParameterName, 'Kill a workspace''s child over MB megabytes resident (default 2048; Linux, macOS)')
             [CompletionResult]::new('--jobs', '--jobs', [CompletionResultType]::ParameterName, 'Isolated workspaces run N side by side (default 2, or 1 on a one-core machine)')
             [CompletionResult]::new('--out-dir', '--out-dir', [CompletionResultType]::ParameterName, 'Where failure images go (a grading run''s child)')
+            [CompletionResult]::new('--lab', '--lab', [CompletionResultType]::ParameterName, 'Grade with this lab''s reference (a built-in lab''s name or a lab folder), each requirement on its own code; default: the lab each workspace''s lab.toml names')
             [CompletionResult]::new('--root', '--root', [CompletionResultType]::ParameterName, 'The workspace folder (shaders/, scripts/, textures/); default: the current directory. `relief test` takes several, to run the same tests against each (grading)')
             [CompletionResult]::new('--bless', '--bless', [CompletionResultType]::ParameterName, 'Write the goldens (new or differing) instead of failing')
             [CompletionResult]::new('--child', '--child', [CompletionResultType]::ParameterName, 'A grading run''s child: steps as JSON lines on stdout')
@@ -99,10 +101,49 @@ Register-ArgumentCompleter -Native -CommandName 'relief' -ScriptBlock {
             break
         }
         'relief;init' {
-            [CompletionResult]::new('--lab', '--lab', [CompletionResultType]::ParameterName, 'A student''s starter instead of the finished lab: the parts the lab asks for are cut out, each left as a stub that compiles between `// TODO E3: …` and `// END E3` (labs: tp6)')
+            [CompletionResult]::new('--lab', '--lab', [CompletionResultType]::ParameterName, 'A student''s starter instead of the finished lab: the parts the lab asks for are cut out, each left as a stub that compiles between `// TODO E3: …` and `// END E3`. A built-in lab (tp6, tess) or a lab folder')
             [CompletionResult]::new('--root', '--root', [CompletionResultType]::ParameterName, 'The workspace folder (shaders/, scripts/, textures/); default: the current directory. `relief test` takes several, to run the same tests against each (grading)')
             [CompletionResult]::new('-h', '-h', [CompletionResultType]::ParameterName, 'Print help')
             [CompletionResult]::new('--help', '--help', [CompletionResultType]::ParameterName, 'Print help')
+            break
+        }
+        'relief;lab' {
+            [CompletionResult]::new('--root', '--root', [CompletionResultType]::ParameterName, 'The workspace folder (shaders/, scripts/, textures/); default: the current directory. `relief test` takes several, to run the same tests against each (grading)')
+            [CompletionResult]::new('-h', '-h', [CompletionResultType]::ParameterName, 'Print help')
+            [CompletionResult]::new('--help', '--help', [CompletionResultType]::ParameterName, 'Print help')
+            [CompletionResult]::new('export', 'export', [CompletionResultType]::ParameterValue, 'Write a lab (a built-in one''s name, or a folder) as a lab folder: lab.toml, reference/, checks/; mark your own reference in it')
+            [CompletionResult]::new('check', 'check', [CompletionResultType]::ParameterValue, 'Prove a lab: its marks and checks agree, the reference earns full marks, the starter loses exactly the parts it cuts, and each part''s mutants are killed by its own checks')
+            [CompletionResult]::new('help', 'help', [CompletionResultType]::ParameterValue, 'Print this message or the help of the given subcommand(s)')
+            break
+        }
+        'relief;lab;export' {
+            [CompletionResult]::new('--root', '--root', [CompletionResultType]::ParameterName, 'The workspace folder (shaders/, scripts/, textures/); default: the current directory. `relief test` takes several, to run the same tests against each (grading)')
+            [CompletionResult]::new('-h', '-h', [CompletionResultType]::ParameterName, 'Print help')
+            [CompletionResult]::new('--help', '--help', [CompletionResultType]::ParameterName, 'Print help')
+            break
+        }
+        'relief;lab;check' {
+            [CompletionResult]::new('--max-mutants', '--max-mutants', [CompletionResultType]::ParameterName, 'At most N mutants of each marked part, spread over the kinds of mutation')
+            [CompletionResult]::new('--jobs', '--jobs', [CompletionResultType]::ParameterName, 'Mutants graded N side by side, each in a child process (default 2, or 1 on a one-core machine)')
+            [CompletionResult]::new('--root', '--root', [CompletionResultType]::ParameterName, 'The workspace folder (shaders/, scripts/, textures/); default: the current directory. `relief test` takes several, to run the same tests against each (grading)')
+            [CompletionResult]::new('--json', '--json', [CompletionResultType]::ParameterName, 'Print the result as JSON (for CI) instead of the table')
+            [CompletionResult]::new('-h', '-h', [CompletionResultType]::ParameterName, 'Print help')
+            [CompletionResult]::new('--help', '--help', [CompletionResultType]::ParameterName, 'Print help')
+            break
+        }
+        'relief;lab;help' {
+            [CompletionResult]::new('export', 'export', [CompletionResultType]::ParameterValue, 'Write a lab (a built-in one''s name, or a folder) as a lab folder: lab.toml, reference/, checks/; mark your own reference in it')
+            [CompletionResult]::new('check', 'check', [CompletionResultType]::ParameterValue, 'Prove a lab: its marks and checks agree, the reference earns full marks, the starter loses exactly the parts it cuts, and each part''s mutants are killed by its own checks')
+            [CompletionResult]::new('help', 'help', [CompletionResultType]::ParameterValue, 'Print this message or the help of the given subcommand(s)')
+            break
+        }
+        'relief;lab;help;export' {
+            break
+        }
+        'relief;lab;help;check' {
+            break
+        }
+        'relief;lab;help;help' {
             break
         }
         'relief;completions' {
@@ -124,6 +165,7 @@ Register-ArgumentCompleter -Native -CommandName 'relief' -ScriptBlock {
             [CompletionResult]::new('transpile', 'transpile', [CompletionResultType]::ParameterValue, 'Print the GLSL that relief generates from a script''s surfaces')
             [CompletionResult]::new('check', 'check', [CompletionResultType]::ParameterValue, 'Compile every shader program headless and print all diagnostics (exit 1 on errors)')
             [CompletionResult]::new('init', 'init', [CompletionResultType]::ParameterValue, 'Write the default shaders/, scripts/ and textures/ into DIR to edit')
+            [CompletionResult]::new('lab', 'lab', [CompletionResultType]::ParameterValue, 'Labs as data: write a lab out as a folder, or prove a lab folder''s checks')
             [CompletionResult]::new('completions', 'completions', [CompletionResultType]::ParameterValue, 'Print the completions of relief''s verbs and options for a shell, e.g. `relief completions bash > ~/.local/share/bash-completion/completions/relief`')
             [CompletionResult]::new('man', 'man', [CompletionResultType]::ParameterValue, 'Print relief''s man page (roff), e.g. `relief man > relief.1`')
             [CompletionResult]::new('help', 'help', [CompletionResultType]::ParameterValue, 'Print this message or the help of the given subcommand(s)')
@@ -145,6 +187,17 @@ Register-ArgumentCompleter -Native -CommandName 'relief' -ScriptBlock {
             break
         }
         'relief;help;init' {
+            break
+        }
+        'relief;help;lab' {
+            [CompletionResult]::new('export', 'export', [CompletionResultType]::ParameterValue, 'Write a lab (a built-in one''s name, or a folder) as a lab folder: lab.toml, reference/, checks/; mark your own reference in it')
+            [CompletionResult]::new('check', 'check', [CompletionResultType]::ParameterValue, 'Prove a lab: its marks and checks agree, the reference earns full marks, the starter loses exactly the parts it cuts, and each part''s mutants are killed by its own checks')
+            break
+        }
+        'relief;help;lab;export' {
+            break
+        }
+        'relief;help;lab;check' {
             break
         }
         'relief;help;completions' {

@@ -28,6 +28,9 @@ _relief() {
             relief,init)
                 cmd="relief__subcmd__init"
                 ;;
+            relief,lab)
+                cmd="relief__subcmd__lab"
+                ;;
             relief,man)
                 cmd="relief__subcmd__man"
                 ;;
@@ -55,6 +58,9 @@ _relief() {
             relief__subcmd__help,init)
                 cmd="relief__subcmd__help__subcmd__init"
                 ;;
+            relief__subcmd__help,lab)
+                cmd="relief__subcmd__help__subcmd__lab"
+                ;;
             relief__subcmd__help,man)
                 cmd="relief__subcmd__help__subcmd__man"
                 ;;
@@ -70,6 +76,30 @@ _relief() {
             relief__subcmd__help,transpile)
                 cmd="relief__subcmd__help__subcmd__transpile"
                 ;;
+            relief__subcmd__help__subcmd__lab,check)
+                cmd="relief__subcmd__help__subcmd__lab__subcmd__check"
+                ;;
+            relief__subcmd__help__subcmd__lab,export)
+                cmd="relief__subcmd__help__subcmd__lab__subcmd__export"
+                ;;
+            relief__subcmd__lab,check)
+                cmd="relief__subcmd__lab__subcmd__check"
+                ;;
+            relief__subcmd__lab,export)
+                cmd="relief__subcmd__lab__subcmd__export"
+                ;;
+            relief__subcmd__lab,help)
+                cmd="relief__subcmd__lab__subcmd__help"
+                ;;
+            relief__subcmd__lab__subcmd__help,check)
+                cmd="relief__subcmd__lab__subcmd__help__subcmd__check"
+                ;;
+            relief__subcmd__lab__subcmd__help,export)
+                cmd="relief__subcmd__lab__subcmd__help__subcmd__export"
+                ;;
+            relief__subcmd__lab__subcmd__help,help)
+                cmd="relief__subcmd__lab__subcmd__help__subcmd__help"
+                ;;
             *)
                 ;;
         esac
@@ -77,7 +107,7 @@ _relief() {
 
     case "${cmd}" in
         relief)
-            opts="-h -V --root --keys --set --time --help --version shot record test transpile check init completions man help"
+            opts="-h -V --root --keys --set --time --help --version shot record test transpile check init lab completions man help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -143,7 +173,7 @@ _relief() {
             return 0
             ;;
         relief__subcmd__help)
-            opts="shot record test transpile check init completions man help"
+            opts="shot record test transpile check init lab completions man help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -201,6 +231,48 @@ _relief() {
         relief__subcmd__help__subcmd__init)
             opts=""
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__help__subcmd__lab)
+            opts="export check"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__help__subcmd__lab__subcmd__check)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__help__subcmd__lab__subcmd__export)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
             fi
@@ -297,6 +369,124 @@ _relief() {
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab)
+            opts="-h --root --help export check help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                --root)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab__subcmd__check)
+            opts="-h --json --max-mutants --jobs --root --help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                --max-mutants)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --jobs)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --root)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab__subcmd__export)
+            opts="-h --root --help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                --root)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab__subcmd__help)
+            opts="export check help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab__subcmd__help__subcmd__check)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab__subcmd__help__subcmd__export)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        relief__subcmd__lab__subcmd__help__subcmd__help)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
                 *)
                     COMPREPLY=()
                     ;;
@@ -423,7 +613,7 @@ _relief() {
             return 0
             ;;
         relief__subcmd__test)
-            opts="-h --bless --junit --shard --report --grades --timeout --memory --jobs --child --out-dir --root --help"
+            opts="-h --bless --junit --shard --report --grades --timeout --memory --jobs --child --out-dir --lab --root --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -458,6 +648,10 @@ _relief() {
                     return 0
                     ;;
                 --out-dir)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --lab)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;

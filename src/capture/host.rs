@@ -27,6 +27,19 @@ pub struct RenderHost<'a> {
     /// between two states (a key pressed and pressed again) renders each once. Position,
     /// normal, surface position, surface normal and texture coordinates, then colour.
     cache: Vec<Probed>,
+    /// What the closure has read from the GPU so far, folded ([`mixed`]): its probes and
+    /// triangle counts. Two shaders that draw the same read the same.
+    seen: u64,
+}
+
+/// `seed` with `bytes` folded in: a fingerprint of what a run read, in order. The same
+/// build of relief gives the same value for the same reads in any process.
+pub fn mixed(seed: u64, bytes: &[u8]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::hash::DefaultHasher::new();
+    seed.hash(&mut h);
+    bytes.hash(&mut h);
+    h.finish()
 }
 
 type Probed = (Scene, [Framebuffer; 6]);
@@ -47,7 +60,13 @@ impl<'a> RenderHost<'a> {
             scripts,
             textures,
             cache: Vec::new(),
+            seen: 0,
         }
+    }
+
+    /// What the closure has read from the GPU through this host, folded.
+    pub fn seen(&self) -> u64 {
+        self.seen
     }
 
     fn frames(&mut self, scene: &Scene) -> Result<&Probed, HostCallError> {
@@ -111,6 +130,8 @@ impl Host for RenderHost<'_> {
             .renderer
             .wait_stats()
             .ok_or(HostCallError::NoCounters)?;
+        // The count is what was drawn; the times are not.
+        self.seen = mixed(self.seen, &s.primitives.to_le_bytes());
         let values = [s.primitives as f64, s.surface_ms, s.deco_ms, s.frame_ms];
         Ok(COUNTERS.into_iter().zip(values).collect())
     }
@@ -129,6 +150,12 @@ impl Host for RenderHost<'_> {
         let (_, [p, n, sp, sn, t, c]) = self.frames(scene)?;
         let [p, n, sp, sn, t] = [p, n, sp, sn, t].map(|fb| fb.pixel_rgba32f(x, y));
         let c = c.pixel_rgba8(x, y);
+        let read: Vec<u8> = [p, n, sp, sn, t]
+            .iter()
+            .flat_map(|v| v.iter().flat_map(|f| f.to_le_bytes()))
+            .chain(c)
+            .collect();
+        self.seen = mixed(self.seen, &read);
         Ok(Probe {
             hit: p[3] > 0.0,
             position: [p[0], p[1], p[2]],

@@ -17,32 +17,15 @@
 //! stub must compile on its own. The student's part is what stands between `// TODO E3` and
 //! `// END E3`: grading puts the reference's code in every other part ([`splice`]).
 
+pub mod folder;
 pub mod mutate;
+pub mod proof;
 pub mod splice;
+
+pub use folder::{Lab, LabError};
 
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// The labs `relief init --lab` knows.
-pub const LABS: &[&str] = &["tp6"];
-
-/// The tp6 kit's checks, one script per requirement E1–E12 (`checks/tp6/` in the
-/// repository), written into a starter's `checks/`. A unit test keeps this list equal to the
-/// folder.
-pub const TP6_CHECKS: &[(&str, &[u8])] = &[
-    ("e01.rhai", include_bytes!("../../checks/tp6/e01.rhai")),
-    ("e02.rhai", include_bytes!("../../checks/tp6/e02.rhai")),
-    ("e03.rhai", include_bytes!("../../checks/tp6/e03.rhai")),
-    ("e04.rhai", include_bytes!("../../checks/tp6/e04.rhai")),
-    ("e05.rhai", include_bytes!("../../checks/tp6/e05.rhai")),
-    ("e06.rhai", include_bytes!("../../checks/tp6/e06.rhai")),
-    ("e07.rhai", include_bytes!("../../checks/tp6/e07.rhai")),
-    ("e08.rhai", include_bytes!("../../checks/tp6/e08.rhai")),
-    ("e09.rhai", include_bytes!("../../checks/tp6/e09.rhai")),
-    ("e10.rhai", include_bytes!("../../checks/tp6/e10.rhai")),
-    ("e11.rhai", include_bytes!("../../checks/tp6/e11.rhai")),
-    ("e12.rhai", include_bytes!("../../checks/tp6/e12.rhai")),
-];
 
 /// A workspace's shaders graded for some requirements ([`graded`]).
 #[derive(Debug, Default, Clone, PartialEq, Eq)]
@@ -57,14 +40,14 @@ pub struct Graded {
     pub given: Vec<String>,
 }
 
-/// The workspace `root`'s shaders as the lab grades the requirements `keep`: every marked part
+/// The workspace `root`'s shaders as `lab` grades the requirements `keep`: every marked part
 /// of another requirement holds the reference's code, `keep`'s hold the student's. None when
 /// the workspace has no shaders/ or no lab marks in it (not a lab workspace).
-pub fn graded(root: &Path, keep: &[String]) -> Option<Graded> {
+pub fn graded(root: &Path, keep: &[String], lab: &Lab) -> Option<Graded> {
     let dir = root.join("shaders");
     let mut out = Graded::default();
     let mut marked = false;
-    for (name, reference) in crate::workspace::SHADERS {
+    for (name, reference) in &lab.shaders {
         let path = dir.join(name);
         // A file that leaves the workspace (a link) is the loader's error, never read here.
         if !crate::confine::within(&path, root) {
@@ -142,13 +125,34 @@ fn fail(line: usize, what: impl Into<String>) -> MarkError {
 
 /// The starter's text of `source`, and the parts it cut. The marks' indentation is kept.
 pub fn starter(source: &str) -> Result<(String, Vec<Part>), MarkError> {
+    cut(source).map(|c| (c.out, c.parts))
+}
+
+/// For each line of `source`'s starter, the line of `source` it comes from (1-based): a
+/// starter's compile error named at its reference line.
+pub fn starter_origins(source: &str) -> Result<Vec<usize>, MarkError> {
+    let c = cut(source)?;
+    let mut origins = Vec::with_capacity(c.out.len() / 32);
+    let mut from = c.origins.iter();
+    for _ in c.out.lines() {
+        origins.push(from.next().copied().unwrap_or(0));
+    }
+    Ok(origins)
+}
+
+fn cut(source: &str) -> Result<Cutter, MarkError> {
     let mut cut = Cutter {
         out: String::with_capacity(source.len()),
         parts: Vec::new(),
         state: State::Outside,
+        origins: Vec::new(),
     };
     for (i, line) in source.lines().enumerate() {
+        let before = cut.out.len();
         cut.line(i + 1, line)?;
+        if cut.out.len() > before {
+            cut.origins.push(i + 1);
+        }
     }
     if let State::Lab(Block { id, opened, .. }) = cut.state {
         return Err(fail(
@@ -156,7 +160,7 @@ pub fn starter(source: &str) -> Result<(String, Vec<Part>), MarkError> {
             format!("the {id} block is never closed with //@end"),
         ));
     }
-    Ok((cut.out, cut.parts))
+    Ok(cut)
 }
 
 /// The starter as it is written, a line of the reference at a time.
@@ -164,6 +168,8 @@ struct Cutter {
     out: String,
     parts: Vec<Part>,
     state: State,
+    /// The source line of each line written so far.
+    origins: Vec<usize>,
 }
 
 impl Cutter {
@@ -177,7 +183,11 @@ impl Cutter {
             }
             (None, State::Lab(block)) => {
                 if block.stubs > 0 {
-                    return Err(fail(n, "a reference line after the //@stub lines"));
+                    let (id, opened) = (&block.id, block.opened);
+                    return Err(fail(
+                        n,
+                        format!("the {id} block opened at line {opened} needs its //@end here, after its //@stub lines"),
+                    ));
                 }
                 block.reference = Some(block.reference.map_or((n, n), |(first, _)| (first, n)));
             }
@@ -303,7 +313,7 @@ mod tests {
             (
                 "//@lab E3 x\nreal();\n//@stub s;\nreal();\n//@end\n",
                 4,
-                "after the //@stub",
+                "needs its //@end here, after its //@stub",
             ),
             (
                 "//@lab E3 x\nreal();\n//@lab E4 y\n",
@@ -341,7 +351,7 @@ mod tests {
             "vec3 world = surfacePoint(-xy);",
         );
         std::fs::write(&tese, changed).unwrap();
-        let g = graded(&root, &["E2".to_string()]).expect("a lab workspace");
+        let g = graded(&root, &["E2".to_string()], &tp6()).expect("a lab workspace");
         // E2's part stays the stub; E3's part in the same file gets the reference's code.
         let spliced = &g.overrides["surface.tese"];
         assert!(spliced.contains("gl_ClipDistance[0] = 1.0;"), "{spliced}");
@@ -358,7 +368,7 @@ mod tests {
         let plain = root.join("plain");
         std::fs::create_dir_all(plain.join("shaders")).unwrap();
         std::fs::write(plain.join("shaders/surface.tese"), "void main() {}\n").unwrap();
-        assert_eq!(graded(&plain, &["E2".to_string()]), None);
+        assert_eq!(graded(&plain, &["E2".to_string()], &tp6()), None);
         let _ = std::fs::remove_dir_all(&root);
     }
 
@@ -371,36 +381,31 @@ mod tests {
         let tese = root.join("shaders/surface.tese");
         std::fs::remove_file(&tese).unwrap();
         std::os::unix::fs::symlink(&outside, &tese).unwrap();
-        let g = graded(&root, &["E2".to_string()]).expect("the other files are marked");
+        let g = graded(&root, &["E2".to_string()], &tp6()).expect("the other files are marked");
         let said = format!("{:?}", g);
         assert!(!said.contains("secret"), "{said}");
         let _ = std::fs::remove_dir_all(&root);
         let _ = std::fs::remove_file(&outside);
     }
 
+    fn tp6() -> Lab {
+        folder::built_in("tp6").unwrap().unwrap()
+    }
+
     #[test]
-    fn the_embedded_checks_are_the_folders_files() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("checks/tp6");
-        let mut on_disk = Vec::new();
-        let mut dirs = vec![root.clone()];
-        while let Some(dir) = dirs.pop() {
-            for entry in std::fs::read_dir(&dir).unwrap() {
-                let path = entry.unwrap().path();
-                if path.is_dir() {
-                    dirs.push(path);
-                } else {
-                    let rel = path.strip_prefix(&root).unwrap();
-                    on_disk.push(rel.to_string_lossy().replace('\\', "/"));
-                }
-            }
+    fn the_built_in_tp6_is_relief_s_shaders_and_its_checks() {
+        let lab = tp6();
+        assert_eq!((lab.id.as_str(), lab.shown.as_str()), ("tp6", "tp6"));
+        for (name, text) in crate::workspace::SHADERS {
+            assert_eq!(
+                lab.shaders[*name], *text,
+                "{name}: tp6's reference is relief's own"
+            );
         }
-        on_disk.sort();
-        let mut embedded: Vec<String> = TP6_CHECKS.iter().map(|(p, _)| p.to_string()).collect();
-        embedded.sort();
-        assert_eq!(
-            embedded, on_disk,
-            "src/lab.rs's TP6_CHECKS must list checks/tp6/"
-        );
+        let checks: Vec<&str> = lab.checks.keys().map(String::as_str).collect();
+        assert_eq!(checks.len(), 12, "{checks:?}");
+        assert!(checks.iter().all(|c| c.ends_with(".rhai")), "{checks:?}");
+        assert!(folder::built_in_names().contains(&"tp6"));
     }
 
     #[test]

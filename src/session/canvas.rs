@@ -30,6 +30,10 @@ pub struct Canvas {
     pub builder: Builder,
     /// The decoded textures, in the renderer's order (texture displacement on the CPU).
     pub textures: Vec<TextureImage>,
+    /// What the timeline's closures have read from the GPU (probes, counts), folded
+    /// (`capture::host::mixed`): a test run compares runs by it (`relief lab check`'s
+    /// equivalent mutants).
+    pub observed: u64,
     views: Views,
 }
 
@@ -104,6 +108,7 @@ impl Canvas {
             renderer,
             builder: Builder::default(),
             textures,
+            observed: 0,
             views: Views::new(workspace),
         }
     }

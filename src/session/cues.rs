@@ -153,7 +153,7 @@ impl Session {
             Some(canvas) => {
                 let (gpu, renderer, textures, views) = canvas.parts();
                 let mut host = RenderHost::new(gpu, renderer, scripts, textures);
-                player.advance_each(
+                let going = player.advance_each(
                     scripts,
                     scene,
                     t,
@@ -166,7 +166,13 @@ impl Session {
                         };
                         on_cue(moment, cue)
                     },
-                )
+                );
+                let seen = host.seen();
+                if seen != 0 {
+                    canvas.observed =
+                        crate::capture::host::mixed(canvas.observed, &seen.to_le_bytes());
+                }
+                going
             }
         };
         match stopped {

@@ -19,6 +19,7 @@ pub use report::{write_grades, write_report, ReportError};
 pub use shard::{Shard, ShardError};
 
 use crate::capture::golden;
+use crate::capture::host::mixed;
 use crate::live::Live;
 use crate::render::programs::Kind;
 use crate::scene::Effect;
@@ -41,13 +42,19 @@ pub struct Options {
     /// Where the runner writes, under `<script-stem>/`: a failing comparison's
     /// `<name>.actual.png` and `<name>.diff.png`, and the frames F12 saves (`relief-NNN.png`).
     pub out_dir: PathBuf,
+    /// The lab whose reference grades the workspace's requirements, each on its own code
+    /// (`lab::graded`). None: every script runs on the workspace's files as they are.
+    pub lab: Option<Arc<crate::lab::Lab>>,
 }
 
 impl Options {
-    /// The workspace `root`, no blessing, writing into `target/relief-test/`.
+    /// The workspace `root`, no blessing, writing into `target/relief-test/`, graded by the
+    /// lab it is (`lab::folder::of_workspace`).
     pub fn new(root: impl Into<PathBuf>) -> Options {
+        let root = root.into();
         Options {
-            root: root.into(),
+            lab: crate::lab::folder::of_workspace(&root).map(Arc::new),
+            root,
             bless: false,
             out_dir: golden::failure_dir(),
         }
@@ -68,6 +75,13 @@ pub struct Case {
     pub shots: Vec<Shot>,
     /// What the script declared it checks (`requirement()`), for grading.
     pub requirements: Vec<crate::script::requirement::Requirement>,
+    /// What the script read from what was drawn (its probes, counts and screenshots),
+    /// folded: two runs that drew the same for it read the same.
+    #[serde(default)]
+    pub observed: u64,
+    /// The workspace's shaders did not compile for it.
+    #[serde(default)]
+    pub uncompiled: bool,
 }
 
 /// One screenshot's comparison with its golden.
@@ -251,9 +265,9 @@ impl Runner {
         }
         // A lab's requirement is graded with the reference's code in the other parts.
         let ids: Vec<String> = case.requirements.iter().map(|r| r.id.clone()).collect();
-        let graded = (!ids.is_empty())
-            .then(|| crate::lab::graded(&self.opts.root, &ids))
-            .flatten()
+        let reference = self.opts.lab.as_deref().filter(|_| !ids.is_empty());
+        let graded = reference
+            .and_then(|reference| crate::lab::graded(&self.opts.root, &ids, reference))
             .unwrap_or_default();
         lab.given = graded.given;
         lab.notes = graded.marks;
@@ -267,7 +281,8 @@ impl Runner {
                     Ok(()) => with,
                     Err(e) => {
                         // Your own files' error, when they have one, is the failure.
-                        self.compile(&workspace)?;
+                        self.compile(&workspace)
+                            .inspect_err(|_| case.uncompiled = true)?;
                         lab.notes.push(format!(
                             "{}: graded on your files as they are: with the reference's code in the other parts they do not compile ({})",
                             ids.join(", "),
@@ -278,12 +293,14 @@ impl Runner {
                 }
             }
             None => {
-                self.compile(&workspace)?;
+                self.compile(&workspace)
+                    .inspect_err(|_| case.uncompiled = true)?;
                 workspace
             }
         };
         trace(Step::Playing);
-        let canvas = self.canvas.take().ok_or("no off-screen context")?;
+        let mut canvas = self.canvas.take().ok_or("no off-screen context")?;
+        canvas.observed = 0;
         let live = Live::new(&workspace, &canvas.renderer);
         let (w, h) = set.size().unwrap_or(DEFAULT_SIZE);
         let scene = set.scene(w, h, canvas.textures.len());
@@ -299,6 +316,9 @@ impl Runner {
         // The case's failure line.
         let result = play.run(&mut session).map_err(|e| e.to_string());
         self.canvas = session.into_canvas();
+        if let Some(canvas) = &self.canvas {
+            case.observed = mixed(case.observed, &canvas.observed.to_le_bytes());
+        }
         result
     }
 }

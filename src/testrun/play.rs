@@ -125,6 +125,7 @@ impl Frames for Goldens<'_> {
         (self.trace)(Step::Screenshot(name));
         self.case.screenshots += 1;
         let img = moment.frame()?;
+        self.case.observed = crate::capture::host::mixed(self.case.observed, img.as_raw());
         let golden = self.golden_dir.join(format!("{name}.png"));
         let existed = golden.exists();
         let named = format!("{}/{name}", self.stem);

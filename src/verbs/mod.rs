@@ -5,6 +5,7 @@
 //! textures, summaries meant for a person) to its `err`.
 
 mod check;
+pub mod lab;
 mod record;
 mod shot;
 mod test;
@@ -87,7 +88,7 @@ pub fn failed(message: impl ToString) -> Failure {
 impl From<WorkspaceError> for Failure {
     fn from(e: WorkspaceError) -> Failure {
         match e {
-            WorkspaceError::NotADirectory(_) | WorkspaceError::Starter { .. } => usage(e),
+            WorkspaceError::NotADirectory(_) => usage(e),
             WorkspaceError::Write { .. } => Failure::Io(Box::new(e)),
         }
     }
@@ -261,32 +262,5 @@ pub fn transpile(script: &Path, out: &mut dyn Write) -> Result<(), Failure> {
         );
     }
     let _ = writeln!(out, "{}", loaded.glsl);
-    Ok(())
-}
-
-/// `relief init [--lab LAB] DIR`: the default shaders, scripts and textures to edit, or a
-/// lab's starter. Existing files are kept, and named.
-pub fn init(dir: &Path, lab: Option<&str>, out: &mut dyn Write) -> Result<(), Failure> {
-    if let Some(lab) = lab {
-        if !crate::lab::LABS.contains(&lab) {
-            return Err(usage(format!(
-                "--lab {lab}: no such lab; the labs are: {}",
-                crate::lab::LABS.join(", ")
-            )));
-        }
-    }
-    let (written, kept) = Workspace::init(dir, lab.is_some())?;
-    let what = lab.map_or(String::new(), |lab| format!("the {lab} starter: "));
-    let _ = writeln!(
-        out,
-        "relief: wrote {what}{} files into {} ({} existing kept); run `relief --root {}` to edit them live",
-        written.len(),
-        dir.display(),
-        kept.len(),
-        dir.display()
-    );
-    for path in &kept {
-        let _ = writeln!(out, "relief: kept {path} (not overwritten)");
-    }
     Ok(())
 }

@@ -39,6 +39,9 @@ pub struct TestOptions {
     pub child: bool,
     /// Where failure images and F12 frames go, instead of `target/relief-test/`.
     pub out_dir: Option<PathBuf>,
+    /// `--lab`: the lab whose reference grades every workspace; None: the lab each workspace
+    /// is (its `lab.toml`; tp6 without one).
+    pub lab: Option<std::sync::Arc<crate::lab::Lab>>,
 }
 
 impl TestOptions {
@@ -128,6 +131,9 @@ fn workspace_options(options: &TestOptions, root: &Path, name: &str) -> testrun:
     };
     if let Some(dir) = &options.out_dir {
         opts.out_dir = dir.clone();
+    }
+    if let Some(lab) = &options.lab {
+        opts.lab = Some(lab.clone());
     }
     if options.roots.len() > 1 {
         // Each workspace's failure images apart from the others'.

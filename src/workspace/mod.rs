@@ -60,13 +60,6 @@ pub enum WorkspaceError {
         #[source]
         source: std::io::Error,
     },
-    /// An embedded shader whose lab marks do not cut into a starter.
-    #[error("<embedded>/shaders/{name}: {source}")]
-    Starter {
-        name: String,
-        #[source]
-        source: crate::lab::MarkError,
-    },
 }
 
 #[derive(Clone, Debug)]
@@ -276,61 +269,52 @@ impl Workspace {
         format!("{root}: {}", parts.join(" "))
     }
 
-    /// Writes the embedded defaults into `dir` (created if needed): the reference shaders,
-    /// or with `starter` the lab's starter made from them ([`crate::lab`]). Existing files
-    /// are kept and reported, never overwritten. Returns (written, kept) paths.
-    pub fn init(dir: &Path, starter: bool) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
-        let mut written = Vec::new();
-        let mut kept = Vec::new();
-        let werr = |p: &Path, source| WorkspaceError::Write {
-            path: display(p),
-            source,
-        };
-        let mut files: Vec<(&str, &str, Cow<[u8]>)> = Vec::new();
-        for (name, text) in SHADERS {
-            let text: Cow<[u8]> = if starter {
-                // A unit test of crate::lab keeps the embedded marks well formed.
-                let (cut, _) =
-                    crate::lab::starter(text).map_err(|source| WorkspaceError::Starter {
-                        name: name.to_string(),
-                        source,
-                    })?;
-                cut.into_bytes().into()
-            } else {
-                text.as_bytes().into()
-            };
-            files.push(("shaders", name, text));
-        }
-        files.extend(
-            SCRIPTS
-                .iter()
-                .map(|(n, t)| ("scripts", *n, t.as_bytes().into())),
-        );
-        files.extend(
-            textures::EMBEDDED
-                .iter()
-                .map(|(n, b)| ("textures", *n, (*b).into())),
-        );
-        if starter {
-            // The requirement checks, with their goldens in checks/golden/.
-            let checks = crate::lab::TP6_CHECKS.iter();
-            files.extend(checks.map(|(n, b)| ("checks", *n, (*b).into())));
-        }
-        for (sub, name, bytes) in files {
-            let path = dir.join(sub).join(name);
-            // checks/ has a golden/ folder of its own.
-            if let Some(parent) = path.parent() {
-                std::fs::create_dir_all(parent).map_err(|e| werr(parent, e))?;
-            }
-            if path.exists() {
-                kept.push(display(&path));
-                continue;
-            }
-            std::fs::write(&path, bytes).map_err(|e| werr(&path, e))?;
-            written.push(display(&path));
-        }
-        Ok((written, kept))
+    /// Writes the embedded defaults into `dir` (created if needed). Existing files are kept
+    /// and reported, never overwritten. Returns (written, kept) paths.
+    pub fn init(dir: &Path) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
+        let mut files: Vec<(String, Cow<[u8]>)> = Vec::new();
+        let shaders = SHADERS
+            .iter()
+            .map(|(n, t)| (format!("shaders/{n}"), t.as_bytes().into()));
+        files.extend(shaders);
+        let scripts = SCRIPTS
+            .iter()
+            .map(|(n, t)| (format!("scripts/{n}"), t.as_bytes().into()));
+        files.extend(scripts);
+        let textures = textures::EMBEDDED.iter();
+        files.extend(textures.map(|(n, b)| (format!("textures/{n}"), (*b).into())));
+        write_files(dir, files)
     }
+}
+
+/// Writes `files` (a path inside `dir` with `/`, and its bytes) into `dir`, making folders as
+/// needed: a starter, a lab folder, relief's defaults. Existing files are kept and reported,
+/// never overwritten. Returns (written, kept) paths.
+pub fn write_files<'a>(
+    dir: &Path,
+    files: impl IntoIterator<Item = (String, Cow<'a, [u8]>)>,
+) -> Result<(Vec<String>, Vec<String>), WorkspaceError> {
+    let mut written = Vec::new();
+    let mut kept = Vec::new();
+    let werr = |p: &Path, source| WorkspaceError::Write {
+        path: display(p),
+        source,
+    };
+    for (rel, bytes) in files {
+        let path = rel
+            .split('/')
+            .fold(dir.to_path_buf(), |p, part| p.join(part));
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| werr(parent, e))?;
+        }
+        if path.exists() {
+            kept.push(display(&path));
+            continue;
+        }
+        std::fs::write(&path, bytes).map_err(|e| werr(&path, e))?;
+        written.push(display(&path));
+    }
+    Ok((written, kept))
 }
 
 #[cfg(test)]
@@ -351,7 +335,7 @@ mod tests {
         let ws = Workspace::open(&d).unwrap();
         let (text, shown) = ws.load("surface.tese").unwrap();
         assert!(shown.starts_with("<embedded>"));
-        let (written, kept) = Workspace::init(&d, false).unwrap();
+        let (written, kept) = Workspace::init(&d).unwrap();
         assert_eq!(
             written.len(),
             SHADERS.len() + SCRIPTS.len() + textures::EMBEDDED.len()
@@ -361,7 +345,7 @@ mod tests {
         assert_eq!(text, text2);
         assert!(shown2.ends_with("shaders/surface.tese"), "{shown2}");
         std::fs::write(d.join("shaders/surface.frag"), "edited").unwrap();
-        let (_, kept) = Workspace::init(&d, false).unwrap();
+        let (_, kept) = Workspace::init(&d).unwrap();
         assert_eq!(
             kept.len(),
             SHADERS.len() + SCRIPTS.len() + textures::EMBEDDED.len()
@@ -382,7 +366,7 @@ mod tests {
     #[test]
     fn an_older_workspace_gets_the_added_shaders_from_the_binary() {
         let d = temp_dir("older");
-        Workspace::init(&d, false).unwrap();
+        Workspace::init(&d).unwrap();
         let ws = Workspace::open(&d).unwrap();
         for name in ADDED_SHADERS {
             std::fs::remove_file(d.join("shaders").join(name)).unwrap();

@@ -19,7 +19,7 @@ fn fresh(name: &str) -> PathBuf {
 /// A starter with three of the lab's checks and their goldens.
 fn starter(name: &str) -> PathBuf {
     let dir = fresh(name);
-    Workspace::init(&dir, true).unwrap();
+    crate::common::init_starter(&dir);
     for entry in std::fs::read_dir(dir.join("checks")).unwrap() {
         let path = entry.unwrap().path();
         let keep = ["e01.rhai", "e10.rhai", "e11.rhai"];
@@ -90,7 +90,7 @@ fn grades_the_workspace_per_requirement_and_follows_its_files() {
     // The student writes E1 (the reference's tessellation control stage): the next run
     // sees it.
     let reference = fresh("follows-reference");
-    Workspace::init(&reference, false).unwrap();
+    Workspace::init(&reference).unwrap();
     let tesc = Path::new("shaders/surface.tesc");
     std::fs::copy(reference.join(tesc), dir.join(tesc)).unwrap();
     list.request(false);
@@ -127,7 +127,7 @@ fn only_the_newest_request_is_shown() {
 #[test]
 fn a_workspace_without_checks_says_how_to_get_them() {
     let dir = fresh("none");
-    Workspace::init(&dir, false).unwrap();
+    Workspace::init(&dir).unwrap();
     std::fs::remove_dir_all(dir.join("checks")).ok();
     let (mut list, rx) = start(&dir);
     list.request(false);

@@ -51,9 +51,9 @@ fn in_legend(_x: u32, y: u32, _w: u32) -> bool {
 #[test]
 fn the_reference_is_the_built_in_solution_and_the_difference_its_heat() {
     let reference = fresh("reference");
-    Workspace::init(&reference, false).unwrap();
+    Workspace::init(&reference).unwrap();
     let starter = fresh("starter");
-    Workspace::init(&starter, true).unwrap();
+    crate::common::init_starter(&starter);
 
     let theirs = image(&reference, "yours", &[]);
     let mine = image(&starter, "yours", &[]);
@@ -114,7 +114,7 @@ fn the_reference_is_the_built_in_solution_and_the_difference_its_heat() {
 #[test]
 fn a_view_with_a_numeric_output_is_one_line_and_exit_2() {
     let dir = fresh("aov");
-    Workspace::init(&dir, false).unwrap();
+    Workspace::init(&dir).unwrap();
     let run = shot(
         &dir,
         &dir.join("p.exr"),

@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 fn checks() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("checks/tp6")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("labs/tp6/checks")
 }
 
 /// Three of the lab's checks: two asserts-only, one with screenshots.

@@ -15,7 +15,7 @@ const RED: &str = "fragColor = vec4(1.0, 0.0, 0.0, 1.0);";
 fn workspace(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("relief-keys-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    Workspace::init(&dir, false).unwrap();
+    Workspace::init(&dir).unwrap();
     dir
 }
 

@@ -124,10 +124,13 @@ fn init_lab_keeps_existing_files_and_refuses_an_unknown_lab() {
 
     let o = relief(&["init", "--lab", "tp7", fresh("tp7").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(
-        text(&o).trim(),
-        "relief: --lab tp7: no such lab; the labs are: tp6"
+    let said = text(&o);
+    assert!(
+        said.trim()
+            .starts_with("relief: --lab tp7: no such lab; the labs are: tp6"),
+        "{said}"
     );
+    assert_eq!(said.trim().lines().count(), 1, "{said}");
     assert!(!fresh("tp7").exists());
 }
 
@@ -322,7 +325,7 @@ fn bad_declarations_and_bad_grade_files_are_one_line_each() {
     }
 }
 
-/// The kit's own checks (checks/tp6/, written into the starter's checks/): the reference
+/// The kit's own checks (labs/tp6/checks/, written into the starter's checks/): the reference
 /// earns every point, and the starter fails exactly the requirements whose parts it cut.
 #[test]
 fn the_reference_passes_every_check_and_the_starter_fails_exactly_what_it_cut() {

@@ -201,6 +201,7 @@ fn the_checker_sees_what_it_must() {
             "app".to_string(),
             "verbs".to_string(),
             "src/main.rs".to_string(),
+            "src/cli.rs".to_string(),
             "src/process.rs".to_string()
         ])
     );

@@ -26,6 +26,7 @@ mod hidpi;
 mod isolation;
 mod keys_v_f12;
 mod lab;
+mod lab_folder;
 mod lab_solutions;
 mod layers;
 mod links;

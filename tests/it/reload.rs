@@ -41,7 +41,7 @@ impl Harness {
     fn new(name: &str) -> Harness {
         let dir = std::env::temp_dir().join(format!("relief-reload-{}-{name}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        Workspace::init(&dir, false).unwrap();
+        Workspace::init(&dir).unwrap();
         std::fs::write(dir.join("shaders/tint.glsl"), TINT).unwrap();
         std::fs::write(dir.join("shaders/surface.frag"), frag([10, 20, 30])).unwrap();
         let common::live::Rig {

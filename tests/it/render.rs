@@ -416,7 +416,7 @@ fn keys_and_sets_render_the_same_scene() {
 fn a_program_linked_on_first_use_that_fails_is_a_diagnostic() {
     use relief::render::programs::{Kind, Linked, Sources};
     let dir = fresh("render", "lazy-link");
-    relief::workspace::Workspace::init(&dir, false).unwrap();
+    relief::workspace::Workspace::init(&dir).unwrap();
     let frag = dir.join("shaders/deco.frag");
     let text = std::fs::read_to_string(&frag).unwrap();
     std::fs::write(&frag, format!("{text}\nvoid broken() {{ oops; }}\n")).unwrap();

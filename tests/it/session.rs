@@ -18,7 +18,7 @@ use std::sync::Arc;
 fn workspace(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("relief-session-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    Workspace::init(&dir, false).unwrap();
+    Workspace::init(&dir).unwrap();
     dir
 }
 
@@ -284,7 +284,7 @@ wait(1);
 #[test]
 fn a_texture_reload_reaches_the_sessions_cpu_copies() {
     let dir = crate::common::fresh("session", "texture-reload");
-    Workspace::init(&dir, false).unwrap();
+    Workspace::init(&dir).unwrap();
     let mut ws = Workspace::open(&dir).unwrap();
     let set = ws.load_scripts().unwrap();
     let (images, _) = ws.load_textures();

@@ -213,7 +213,7 @@ fn crc32(data: &[u8]) -> u32 {
 /// A workspace with the nine good textures and five bad files among them.
 fn workspace_with_bad_textures() -> PathBuf {
     let dir = temp("bad");
-    Workspace::init(&dir, false).unwrap();
+    Workspace::init(&dir).unwrap();
     let t = dir.join("textures");
     let good = std::fs::read(t.join("05-rock.png")).unwrap();
     std::fs::write(t.join("03a-empty.png"), b"").unwrap();

@@ -33,7 +33,7 @@ impl Harness {
     pub(crate) fn new(cycles: usize) -> Harness {
         let dir = std::env::temp_dir().join(format!("relief-soak-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        Workspace::init(&dir, false).unwrap();
+        Workspace::init(&dir).unwrap();
         std::fs::write(dir.join("shaders/soak_tint.glsl"), TINT).unwrap();
         std::fs::write(dir.join("shaders/surface.frag"), frag([10, 20, 30])).unwrap();
         let common::live::Rig {

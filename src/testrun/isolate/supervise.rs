@@ -155,6 +155,9 @@ fn spawn(iso: &Isolation, scripts: &[PathBuf], opts: &Options) -> std::io::Resul
         .arg(&opts.root)
         .arg("--out-dir")
         .arg(&opts.out_dir);
+    if let Some(lab) = &opts.lab {
+        command.arg("--lab").arg(&lab.source);
+    }
     if opts.bless {
         command.arg("--bless");
     }

@@ -73,3 +73,11 @@ pub fn floats(o: &Offscreen, s: &Scene, output: Output) -> Rgba32FImage {
 pub fn is_background(p: &image::Rgba<u8>) -> bool {
     p[0] == 51 && p[1] == 51 && p[2] == 51
 }
+
+/// The tp6 starter (`relief init --lab tp6 DIR`) written into `dir`.
+pub fn init_starter(dir: &std::path::Path) {
+    let lab = relief::lab::folder::built_in("tp6").unwrap().unwrap();
+    let files = lab.starter_files().into_iter();
+    let files = files.map(|(p, b)| (p, std::borrow::Cow::Owned(b)));
+    relief::workspace::write_files(dir, files).unwrap();
+}

@@ -1,4 +1,4 @@
-//! The kit's checks (checks/tp6/) against other students' work than relief's own, graded as a
+//! The kit's checks (labs/tp6/checks/) against other students' work than relief's own, graded as a
 //! class is (docs/instructors.md, "One mistake, one requirement"): every check runs on a
 //! student's workspace, made from the starter with each TODO part written in, and the
 //! requirements lost are compared with those the work gets wrong.
@@ -31,7 +31,7 @@ fn repo() -> PathBuf {
 }
 
 fn checks() -> Vec<PathBuf> {
-    testrun::collect(&[repo().join("checks/tp6")]).unwrap()
+    testrun::collect(&[repo().join("labs/tp6/checks")]).unwrap()
 }
 
 /// The reference's `text` as a student who wrote each part as the reference has it hands it
