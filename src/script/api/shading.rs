@@ -1,7 +1,9 @@
-//! `shade` and `texel`: the lab's lighting and its textures on the CPU, for checks that hold
-//! what was drawn to an independent evaluation (docs/instructors.md, "Write your own checks").
+//! `shade`, `texel` and `project`: the lab's lighting, its textures and its camera on the CPU,
+//! for checks that hold what was drawn to an independent evaluation (docs/instructors.md,
+//! "Write your own checks").
 
 use super::{Calls, Reply, Request, Res};
+use crate::scene::camera::{self, Eye};
 use crate::scene::shading::blinn_phong;
 use crate::scene::MATERIAL_DIFFUSE;
 use crate::script::number;
@@ -50,6 +52,32 @@ impl Calls {
         // The framebuffer keeps [0, 1].
         Ok(out(s.color.clamp(Vec3::ZERO, Vec3::ONE), s.specular_slope))
     }
+
+    /// The world point `p` on screen: `px`, `py` in logical pixels from the top left (as
+    /// `probe` counts them), `depth` in NDC and the clip-space `w`, through the centre eye
+    /// over the whole frame, the view that adaptive and deviation levels measure with
+    /// (render/surface.rs).
+    fn project(&self, p: Vec3) -> Res<Map> {
+        let seen = self.session(|s| {
+            let scene = &s.scene;
+            let (w, h) = scene.logical_size(scene.viewport.0, scene.viewport.1);
+            let view_proj = scene.projection(Eye::Mono) * scene.view();
+            let clip_w = (view_proj * p.extend(1.0)).w;
+            Ok(camera::project(view_proj, w, h, p).map(|(x, y, depth)| (x, y, depth, clip_w)))
+        })?;
+        let seen = seen.ok_or("project() works inside at() and bind() closures")?;
+        let (px, py, depth, w) = seen.ok_or_else(|| {
+            format!(
+                "project({}, {}, {}): the point is behind the camera, it has no pixel",
+                p.x, p.y, p.z
+            )
+        })?;
+        let mut m = Map::new();
+        for (name, v) in [("px", px), ("py", py), ("depth", depth), ("w", w)] {
+            m.insert(name.into(), Dynamic::from_float(v as f64));
+        }
+        Ok(m)
+    }
 }
 
 pub(super) fn register(engine: &mut Engine, calls: &Calls) {
@@ -61,6 +89,14 @@ pub(super) fn register(engine: &mut Engine, calls: &Calls) {
     engine.register_fn("shade", move |probe: Map, diffuse: Array| -> Res<Map> {
         c.shade(&probe, colour("shade()", &diffuse)?)
     });
+    let c = calls.clone();
+    engine.register_fn(
+        "project",
+        move |x: Dynamic, y: Dynamic, z: Dynamic| -> Res<Map> {
+            let p = Vec3::new(number(&x)? as f32, number(&y)? as f32, number(&z)? as f32);
+            c.project(p)
+        },
+    );
     let c = calls.clone();
     engine.register_fn(
         "texel",
