@@ -27,6 +27,7 @@ mod isolation;
 mod keys_v_f12;
 mod lab;
 mod lab_solutions;
+mod lab_tess;
 mod layers;
 mod links;
 mod mutants;

@@ -94,7 +94,7 @@ fn no_crack_at(k, along_y) {
 set("decorations", false);
 set("function", "sombrero");
 set("patches", 4);
-set("camera_phi", 50);
+set("camera_phi", 35);
 
 // Coarse adaptive levels (long target edges) leave long chords, so levels that disagree part
 // visibly; the camera looks at two other sides of the square in the second view. Each seam is
