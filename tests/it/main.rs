@@ -28,6 +28,7 @@ mod keys_v_f12;
 mod lab;
 mod lab_folder;
 mod lab_solutions;
+mod lab_tess;
 mod layers;
 mod links;
 mod mutants;
