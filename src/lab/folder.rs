@@ -7,6 +7,8 @@
 //! - `checks/`: the check scripts, with their goldens in `checks/golden/`;
 //! - optionally a `README.md`, the lab statement given to the students with the starter.
 //!
+//! Anything else in the folder (hidden files, notes) is not read.
+//!
 //! A shader or a folder the reference lacks is relief's own (embedded), with relief's marks
 //! removed, so a lab marks only the files it is about. The built-in labs are such folders,
 //! embedded from the repository's `labs/`; tp6's reference is relief's own shaders, which
@@ -74,12 +76,18 @@ pub fn built_in_names() -> Vec<&'static str> {
         .filter_map(|d| d.path().to_str())
         .filter(|n| BUILT_IN.get_file(format!("{n}/lab.toml")).is_some())
         .collect();
-    names.sort();
+    // The course's own lab first.
+    names.sort_by_key(|n| (*n != OWN_MARKS, *n));
     names
 }
 
 /// The lab that `--lab` names: a built-in lab's name, else a lab folder.
 pub fn resolve(spec: &str) -> Result<Lab, LabError> {
+    resolve_as(spec, &format!("--lab {spec}"))
+}
+
+/// [`resolve`], for an argument shown as `arg` in its error.
+pub fn resolve_as(spec: &str, arg: &str) -> Result<Lab, LabError> {
     if let Some(lab) = built_in(spec) {
         return lab;
     }
@@ -88,7 +96,7 @@ pub fn resolve(spec: &str) -> Result<Lab, LabError> {
         return open(dir);
     }
     Err(error(
-        format!("--lab {spec}"),
+        arg,
         format!(
             "no such lab; the labs are: {} (or give a lab folder: lab.toml, reference/, checks/)",
             built_in_names().join(", ")
@@ -143,6 +151,13 @@ fn collect_folder(dir: &Path, top: &Path, shown: &str, tree: &mut Tree) -> Resul
             .map_err(|e| error(shown_in(shown, &rel_of(dir)), e.to_string()))?
             .path();
         let rel = rel_of(&path);
+        // A lab kept in a repository has its .git, an editor its swap files: not the lab's.
+        if path
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+        {
+            continue;
+        }
         if path.is_dir() {
             collect_folder(&path, top, shown, tree)?;
         } else {
@@ -191,12 +206,8 @@ fn assemble(shown: &str, source: &str, tree: Tree, own_marks: bool) -> Result<La
             lab.files.insert(path.to_string(), bytes);
         } else if let Some(path) = rel.strip_prefix("checks/") {
             lab.checks.insert(path.to_string(), bytes);
-        } else {
-            return Err(error(
-                at(&rel),
-                "not part of a lab: a lab folder has lab.toml, reference/, checks/ and a README.md",
-            ));
         }
+        // Anything else beside them (notes, a course's own files) is the instructor's.
     }
     if !lab.checks.keys().any(|p| p.ends_with(".rhai")) {
         return Err(error(
@@ -239,6 +250,12 @@ fn manifest_of(shown: &str, bytes: &[u8]) -> Result<Manifest, LabError> {
         let line = key
             .and_then(|k| text.lines().position(|l| l.trim_start().starts_with(k)))
             .map_or(line, |i| i + 1);
+        let what = match key {
+            Some(k) => format!(
+                "unknown key {k:?}: a lab.toml has id and title only (the checks say the rest)"
+            ),
+            None => what,
+        };
         error(format!("{shown}:{line}"), what)
     })?;
     let line_of = |key: &str| {

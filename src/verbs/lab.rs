@@ -50,7 +50,7 @@ pub fn init(dir: &Path, lab: Option<&str>, out: &mut dyn Write) -> Result<(), Fa
 
 /// `relief lab export LAB DIR`: the lab as a folder to start one's own from.
 pub fn export(spec: &str, dir: &Path, out: &mut dyn Write) -> Result<(), Failure> {
-    let lab = folder::resolve(spec)?;
+    let lab = folder::resolve_as(spec, spec)?;
     let files = lab.folder_files().into_iter().map(owned);
     let (written, kept) = workspace::write_files(dir, files)?;
     let _ = writeln!(
@@ -86,7 +86,7 @@ pub fn check(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> Result<(), Failure> {
-    let lab = folder::resolve(spec)?;
+    let lab = folder::resolve_as(spec, spec)?;
     let exe =
         std::env::current_exe().map_err(|e| super::io("cannot find relief's executable", e))?;
     let scratch = std::env::temp_dir().join(format!("relief-lab-check-{}", std::process::id()));

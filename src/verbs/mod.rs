@@ -225,7 +225,7 @@ pub fn window(
         // `relief shoot`: a mistyped verb, not a script.
         if !s.exists() && s.extension().is_none() && s.components().count() == 1 {
             return Err(usage(format!(
-                "{}: not a verb (shot, record, test, check, transpile, init) nor a script file",
+                "{}: not a verb (shot, record, test, check, transpile, init, lab) nor a script file",
                 s.display()
             )));
         }

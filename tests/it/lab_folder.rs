@@ -235,8 +235,49 @@ fn every_mistake_in_a_lab_folder_is_one_line_at_its_file_and_line() {
     let said = text(&o);
     assert_eq!(o.status.code(), Some(2), "{said}");
     assert!(
-        said.contains(&format!("{}:3: unknown field `points`", shown("lab.toml"))),
+        said.contains(&format!("{}:3: unknown key \"points\"", shown("lab.toml"))),
         "{said}"
     );
     assert_eq!(said.trim().lines().count(), 1, "{said}");
+}
+
+/// Both shipped labs prove themselves, a mutant per part (the whole run, every mutant, is
+/// `relief lab check tp6 --max-mutants 1000`: docs/instructors.md, "Prove your lab").
+#[test]
+fn the_shipped_labs_prove_themselves() {
+    for (lab, marked) in [
+        ("tess", &["T1", "T2", "T3"][..]),
+        (
+            "tp6",
+            &["E1", "E2", "E3", "E4", "E5", "E6", "E7", "E8", "E9"][..],
+        ),
+    ] {
+        let o = relief(&["lab", "check", lab, "--max-mutants", "1"]);
+        let said = text(&o);
+        assert!(o.status.success(), "{lab}: {said}");
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(stdout.contains("reference: 100 of 100"), "{said}");
+        assert!(
+            stdout.contains(&format!("starter: loses {}", marked.join(", "))),
+            "{said}"
+        );
+        for id in marked {
+            let row = stdout
+                .lines()
+                .find(|l| l.starts_with(&format!("{id} ")))
+                .unwrap_or_else(|| panic!("no row for {id}: {said}"));
+            let cells: Vec<&str> = row.split_whitespace().collect();
+            assert_eq!(cells.len(), 9, "{row}");
+        }
+    }
+    let ws = common::fresh("lab-folder", "tess-starter");
+    let o = relief(&["init", "--lab", "tess", s(&ws)]);
+    assert!(o.status.success(), "{}", text(&o));
+    let tesc = std::fs::read_to_string(ws.join("shaders/surface.tesc")).unwrap();
+    for id in ["T1", "T2", "T3"] {
+        assert!(tesc.contains(&format!("// TODO {id}:")), "{id}: {tesc}");
+    }
+    assert!(ws.join("README.md").is_file() && ws.join("checks/t1.rhai").is_file());
+    let toml = std::fs::read_to_string(ws.join("lab.toml")).unwrap();
+    assert!(toml.contains("id = \"tess\""), "{toml}");
 }
