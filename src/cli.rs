@@ -250,6 +250,9 @@ pub(crate) struct ShotArgs {
     /// gpu_frame_ms= (renders even without -o).
     #[arg(long)]
     pub(crate) stats: bool,
+    /// The frame where the timeline's step N (from 1) or TITLE begins, instead of --time.
+    #[arg(long, value_name = "N|TITLE", conflicts_with = "time")]
+    pub(crate) step: Option<String>,
     #[command(flatten)]
     pub(crate) scene: SceneArgs,
 }
@@ -326,6 +329,7 @@ impl ShotArgs {
             aov: self.aov.into(),
             print_state: self.print_state,
             stats: self.stats,
+            step: self.step,
             scene: view_options(self.scene.options(), self.view, self.aov)?,
         })
     }

@@ -47,6 +47,7 @@ Register-ArgumentCompleter -Native -CommandName 'relief' -ScriptBlock {
             [CompletionResult]::new('--size', '--size', [CompletionResultType]::ParameterName, 'Image size in pixels')
             [CompletionResult]::new('--aov', '--aov', [CompletionResultType]::ParameterName, 'What to write: the lit colour image, or world position/normal per pixel')
             [CompletionResult]::new('--view', '--view', [CompletionResultType]::ParameterName, 'Which of key r''s views to draw (the same as --set compare=VIEW)')
+            [CompletionResult]::new('--step', '--step', [CompletionResultType]::ParameterName, 'The frame where the timeline''s step N (from 1) or TITLE begins, instead of --time')
             [CompletionResult]::new('--keys', '--keys', [CompletionResultType]::ParameterName, 'Key presses applied in order, e.g. "f f g PAGEUP" (the window''s key names)')
             [CompletionResult]::new('--set', '--set', [CompletionResultType]::ParameterName, 'Set a scene property, e.g. --set z_scale=2 (repeatable)')
             [CompletionResult]::new('--time', '--time', [CompletionResultType]::ParameterName, 'Scene time in seconds (runs the animation when it is unpaused)')

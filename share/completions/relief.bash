@@ -563,7 +563,7 @@ _relief() {
             return 0
             ;;
         relief__subcmd__shot)
-            opts="-o -h --output --size --aov --view --print-state --stats --keys --set --time --root --help"
+            opts="-o -h --output --size --aov --view --print-state --stats --step --keys --set --time --root --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -587,6 +587,10 @@ _relief() {
                     ;;
                 --view)
                     COMPREPLY=($(compgen -W "yours reference difference" -- "${cur}"))
+                    return 0
+                    ;;
+                --step)
+                    COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
                 --keys)

@@ -51,6 +51,7 @@ texcoord\t'The texture coordinates at the drawn point (red u, green v)'"
 complete -c relief -n "__fish_relief_using_subcommand shot" -l view -d 'Which of key r\'s views to draw (the same as --set compare=VIEW)' -r -f -a "yours\t'The workspace\'s shaders'
 reference\t'The built-in reference solution, on the same scene'
 difference\t'Yours against the reference: a heat image with its legend'"
+complete -c relief -n "__fish_relief_using_subcommand shot" -l step -d 'The frame where the timeline\'s step N (from 1) or TITLE begins, instead of --time' -r
 complete -c relief -n "__fish_relief_using_subcommand shot" -l keys -d 'Key presses applied in order, e.g. "f f g PAGEUP" (the window\'s key names)' -r
 complete -c relief -n "__fish_relief_using_subcommand shot" -l set -d 'Set a scene property, e.g. --set z_scale=2 (repeatable)' -r
 complete -c relief -n "__fish_relief_using_subcommand shot" -l time -d 'Scene time in seconds (runs the animation when it is unpaused)' -r

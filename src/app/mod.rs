@@ -226,7 +226,7 @@ impl App {
         match played {
             Played::Quit => event_loop.exit(),
             Played::Reload => self.reload(),
-            Played::Reached | Played::Stopped(_) => {}
+            Played::Reached | Played::Stopped(_) | Played::Held => {}
         }
     }
 

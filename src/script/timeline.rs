@@ -176,6 +176,12 @@ pub enum Action {
         name: String,
         tolerance: Tolerance,
     },
+    /// `step(title)`: a presenter's step begins here; with `hold`, the window's timeline
+    /// waits here for the next key.
+    Step {
+        title: String,
+        hold: bool,
+    },
     /// A top-level `assert` that failed when the script loaded.
     Fail(String),
 }
@@ -192,6 +198,7 @@ impl Action {
             Action::Tween { .. } => "tween",
             Action::Caption { .. } => "caption",
             Action::Screenshot { .. } => "screenshot",
+            Action::Step { .. } => "step",
             Action::Fail(_) => "assert",
         }
     }
@@ -254,6 +261,14 @@ impl Timeline {
         events
             .chain(self.paths.iter().map(CameraPath::end))
             .fold(self.cursor, f64::max)
+    }
+
+    /// The steps the script declared at its top level: (time, title, hold), in call order.
+    pub fn steps(&self) -> impl Iterator<Item = (f64, &str, bool)> {
+        self.events.iter().filter_map(|e| match &e.action {
+            Action::Step { title, hold } => Some((e.t, title.as_str(), *hold)),
+            _ => None,
+        })
     }
 
     pub fn screenshots(&self) -> impl Iterator<Item = &str> {

@@ -64,6 +64,22 @@ pub trait Frames {
     fn effect(&mut self, effect: Effect) {
         let _ = effect;
     }
+
+    /// A step begins at this moment (a recording's chapter, the test runner's failure
+    /// lines). An Err stops the play as for `still`.
+    fn step(&mut self, moment: &mut Moment, step: &StepBegun) -> Result<(), FrameError> {
+        let _ = (moment, step);
+        Ok(())
+    }
+}
+
+/// A presenter's step as it begins.
+pub struct StepBegun<'a> {
+    /// Its place in the play, from 0.
+    pub index: usize,
+    pub title: &'a str,
+    /// Its moment, in timeline seconds.
+    pub t: f64,
 }
 
 /// Why [`Session::play`] returned.
@@ -77,6 +93,9 @@ pub enum Played {
     Reload,
     /// A frame could not go where the mode puts it; the play stopped there.
     Stopped(FrameError),
+    /// The play stopped at the moment a step began: a hold in a presenting session, or the
+    /// step [`Session::go_to_step`] plays to.
+    Held,
 }
 
 /// Two plays ended alike; a stop is alike when its reason reads the same (the errors of
@@ -129,6 +148,7 @@ impl Session {
             canvas,
             shots,
             reported,
+            stops,
             ..
         } = self;
         let scripts: &crate::script::ScriptSet = scripts;
@@ -138,7 +158,7 @@ impl Session {
             if stopped.is_some() {
                 return false;
             }
-            stopped = meaning(cue, &mut moment, frames, shots, reported);
+            stopped = meaning(cue, &mut moment, frames, (shots, reported, stops));
             stopped.is_none()
         };
         let going = match canvas {
@@ -176,6 +196,12 @@ impl Session {
             }
         };
         match stopped {
+            // A step's frame is its instant's: the events at the same moment after it (the
+            // changes the step is about) fire before the play stops.
+            Some(Played::Held) => match self.play(self.player.now(), frames) {
+                Played::Reached | Played::Held => Played::Held,
+                other => other,
+            },
             Some(why) => why,
             None => {
                 debug_assert!(going, "the player stops only when a cue says so");
@@ -207,10 +233,25 @@ fn meaning(
     cue: Cue,
     moment: &mut Moment,
     frames: &mut dyn Frames,
-    shots: &mut usize,
-    reported: &mut HashSet<String>,
+    (shots, reported, stops): (&mut usize, &mut HashSet<String>, &mut super::steps::Stops),
 ) -> Option<Played> {
     match cue {
+        Cue::Step {
+            index,
+            title,
+            hold,
+            t,
+        } => match frames.step(
+            moment,
+            &StepBegun {
+                index,
+                title: &title,
+                t,
+            },
+        ) {
+            Err(e) => Some(Played::Stopped(e)),
+            Ok(()) => stops.stop_at(index, &title, hold).then_some(Played::Held),
+        },
         Cue::Screenshot {
             name, tolerance, ..
         } => frames

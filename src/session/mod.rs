@@ -9,10 +9,12 @@ pub mod canvas;
 pub mod cues;
 mod error;
 pub mod record;
+mod steps;
 
 pub use canvas::Canvas;
-pub use cues::{FrameError, Frames, Moment, Played};
+pub use cues::{FrameError, Frames, Moment, Played, StepBegun};
 pub use error::SessionError;
+pub use steps::{StepEntry, StepError, StepTarget};
 
 /// The file F12 saves its `n`th frame as (from 1): `relief-001.png`, in the window's
 /// workspace and in `relief test`'s output folder alike.
@@ -46,12 +48,18 @@ pub struct Session {
     shots: usize,
     /// The script errors reported so far, so that each line is reported once.
     reported: HashSet<String>,
+    /// The scene as the session began: going to a step plays from it again.
+    start: Scene,
+    /// How the play stops at steps: a presenting session (the window) waits at a hold; going
+    /// to a step stops at that one.
+    stops: steps::Stops,
 }
 
 impl Session {
     /// `scene` with the timeline of `scripts` at time 0, and nothing to draw with yet.
     pub fn new(scripts: Arc<ScriptSet>, scene: Scene) -> Session {
         Session {
+            start: scene.clone(),
             scene,
             player: Player::new(&scripts),
             scripts,
@@ -59,6 +67,7 @@ impl Session {
             canvas: None,
             shots: 0,
             reported: HashSet::new(),
+            stops: steps::Stops::default(),
         }
     }
 
@@ -119,6 +128,9 @@ impl Session {
     /// (it drives the scene clock, as in `relief record`); without one, or once it has
     /// ended, the scene's own animation runs.
     pub fn tick(&mut self, dt: f64, frames: &mut dyn Frames) -> Played {
+        if self.stops.held {
+            return Played::Reached;
+        }
         if !self.running() {
             self.scene.apply(Command::Advance(dt));
         } else if self.playing {
@@ -175,14 +187,19 @@ impl Session {
         if outcome.textures.is_some() || outcome.scripts.is_some() {
             c.reload_reference(workspace);
         }
+        // The scene a step is played from again follows too.
+        for scene in [&mut self.scene, &mut self.start] {
+            if let Some(images) = &outcome.textures {
+                scene.apply(Command::TextureCount(images.len()));
+            }
+            if let Some(set) = &outcome.scripts {
+                scene.apply(Command::Surfaces(set.names.clone()));
+                scene.apply(Command::Params(set.param_values()));
+                scene.apply(Command::Bindings(set.bound_keys()));
+            }
+        }
         if let Some(images) = &outcome.textures {
             c.textures = images.clone();
-            self.scene.apply(Command::TextureCount(images.len()));
-        }
-        if let Some(set) = &outcome.scripts {
-            self.scene.apply(Command::Surfaces(set.names.clone()));
-            self.scene.apply(Command::Params(set.param_values()));
-            self.scene.apply(Command::Bindings(set.bound_keys()));
         }
         outcome
     }

@@ -2,7 +2,8 @@
 //! drawn by the session into the recorder (the writer threads are in
 //! [`crate::capture::record`]), each `screenshot(name)` written as a still.
 
-use super::{FrameError, Frames, Moment, Played, Session, SessionError};
+use super::{FrameError, Frames, Moment, Played, Session, SessionError, StepBegun};
+use crate::capture::record::chapters::Chapter;
 use crate::capture::record::{frame_count, RecordError, Recorder, Writer, MAX_UNTIL_END};
 use crate::script::ScriptError;
 use crate::tolerance::Tolerance;
@@ -27,6 +28,8 @@ pub struct Recorded {
     pub seconds: f64,
     /// Events that failed and asserts that did not hold (each was also reported).
     pub errors: usize,
+    /// The presenter's steps, as chapters from the recording's start.
+    pub chapters: Vec<Chapter>,
 }
 
 impl Session {
@@ -57,6 +60,8 @@ impl Session {
             dir: &take.stills,
             report,
             errors: 0,
+            from: self.player.now(),
+            chapters: Vec::new(),
         };
         let mut i = 0;
         loop {
@@ -75,7 +80,7 @@ impl Session {
                 return Err(SessionError::Endless);
             }
             match self.play_on(t, &mut stills) {
-                Played::Reached | Played::Reload => {}
+                Played::Reached | Played::Reload | Played::Held => {}
                 // q stops the recording: nothing after it runs.
                 Played::Quit => break,
                 Played::Stopped(e) => return Err(SessionError::Stopped(e)),
@@ -89,6 +94,7 @@ impl Session {
             frames,
             seconds: frames.saturating_sub(1) as f64 / take.fps,
             errors: stills.errors,
+            chapters: stills.chapters,
         })
     }
 }
@@ -98,6 +104,9 @@ struct Stills<'a> {
     dir: &'a Path,
     report: &'a mut dyn FnMut(&ScriptError),
     errors: usize,
+    /// The timeline's time when the recording began.
+    from: f64,
+    chapters: Vec<Chapter>,
 }
 
 impl Stills<'_> {
@@ -126,5 +135,13 @@ impl Frames for Stills<'_> {
     fn error(&mut self, e: &ScriptError) {
         self.errors += 1;
         (self.report)(e);
+    }
+
+    fn step(&mut self, _: &mut Moment, step: &StepBegun) -> Result<(), FrameError> {
+        self.chapters.push(Chapter {
+            title: step.title.to_string(),
+            start: (step.t - self.from).max(0.0),
+        });
+        Ok(())
     }
 }

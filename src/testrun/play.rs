@@ -10,7 +10,7 @@ use crate::capture::Frame;
 use crate::live::Live;
 use crate::scene::Effect;
 use crate::script::ScriptError;
-use crate::session::{FrameError, Frames, Moment, Played, Session};
+use crate::session::{FrameError, Frames, Moment, Played, Session, StepBegun};
 use crate::tolerance::Tolerance;
 use crate::workspace::Workspace;
 use std::path::{Path, PathBuf};
@@ -59,6 +59,7 @@ impl Play<'_> {
             case,
             trace,
             taken: Vec::new(),
+            step: None,
         };
         // Until the timeline ends, as it plays: closures may schedule past the first end.
         while !session.player().finished() {
@@ -66,7 +67,7 @@ impl Play<'_> {
                 return Err(PlayError::Endless(script.to_path_buf()));
             }
             match session.play(session.player().end(), &mut goldens) {
-                Played::Reached => {}
+                Played::Reached | Played::Held => {}
                 Played::Quit => break,
                 Played::Reload => goldens.reload(session, &mut live, &mut workspace),
                 Played::Stopped(e) => return Err(PlayError::Stopped(e)),
@@ -91,9 +92,19 @@ struct Goldens<'a> {
     trace: &'a mut dyn FnMut(Step),
     /// The screenshot names taken so far (each name once per run).
     taken: Vec<String>,
+    /// The presenter's step the play is in (`step 2 "Lighting"`), for the failure lines.
+    step: Option<String>,
 }
 
 impl Goldens<'_> {
+    /// A failure line, with the step it happened in when the timeline has steps.
+    fn in_step(&self, line: String) -> String {
+        match &self.step {
+            Some(step) => format!("{line} (in {step})"),
+            None => line,
+        }
+    }
+
     /// `v`: the workspace re-read, its errors failures of the script.
     fn reload(&mut self, session: &mut Session, live: &mut Live, workspace: &mut Workspace) {
         (self.trace)(Step::Compiling);
@@ -167,6 +178,7 @@ impl Frames for Goldens<'_> {
                     ),
                     _ => format!("{e} [{renderer}]"),
                 };
+                let line = self.in_step(line);
                 self.case.failures.push(line);
             }
         }
@@ -185,7 +197,13 @@ impl Frames for Goldens<'_> {
     }
 
     fn error(&mut self, e: &ScriptError) {
-        self.case.failures.push(e.to_string());
+        let line = self.in_step(e.to_string());
+        self.case.failures.push(line);
+    }
+
+    fn step(&mut self, _: &mut Moment, step: &StepBegun) -> Result<(), FrameError> {
+        self.step = Some(format!("step {} {:?}", step.index + 1, step.title));
+        Ok(())
     }
 
     fn effect(&mut self, effect: Effect) {

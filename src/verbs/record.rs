@@ -68,6 +68,16 @@ pub fn record(options: &RecordOptions, err: &mut dyn Write) -> Result<(), Failur
         &mut |e| bar.suspend(|| say(err, [e])),
     )?;
     bar.finish_and_clear();
+    if !recorded.chapters.is_empty() {
+        let chapters = &recorded.chapters;
+        match Sink::for_output(&options.output) {
+            Sink::Video(path) => {
+                let end = recorded.frames as f64 / fps;
+                record::chapters::into_video(&path, chapters, end)?;
+            }
+            Sink::Pngs(dir) => record::chapters::into_folder(&dir, chapters, fps)?,
+        }
+    }
     summary(
         options,
         size,

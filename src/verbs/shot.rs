@@ -11,7 +11,7 @@ use crate::render::{Kind, Output};
 use crate::scene::{Scene, View};
 use crate::script::ScriptError;
 use crate::script::ScriptSet;
-use crate::session::{Canvas, Frames, Session, SessionError};
+use crate::session::{Canvas, Frames, Session, SessionError, StepTarget};
 use crate::textures::TextureImage;
 use crate::workspace::Workspace;
 use std::io::Write;
@@ -32,6 +32,9 @@ pub struct ShotOptions {
     pub print_state: bool,
     /// Print the frame's GPU counters as `name=value` (primitives, gpu_*_ms).
     pub stats: bool,
+    /// `--step N|TITLE`: the frame where that step of the timeline begins, instead of
+    /// `--time`.
+    pub step: Option<String>,
     pub scene: SceneOptions,
 }
 
@@ -60,18 +63,35 @@ fn check_extension(path: &Path, aov: Output) -> Result<(), Failure> {
     }))
 }
 
-/// Plays the session's timeline to `t` seconds; its errors go to stderr (each event that
-/// fails changes nothing), and q stops it there. A shot has one frame, `-o`: the
-/// timeline's stills and F12 frames are `relief record`'s and `relief test`'s.
-fn play_to(session: &mut Session, t: f64, err: &mut dyn Write) {
+/// Plays the session's timeline to `t` seconds, or to where `--step` begins; its errors go
+/// to stderr (each event that fails changes nothing), and q stops it there. A shot has one
+/// frame, `-o`: the timeline's stills and F12 frames are `relief record`'s and `relief
+/// test`'s.
+fn play_to(
+    session: &mut Session,
+    t: f64,
+    step: Option<&str>,
+    err: &mut dyn Write,
+) -> Result<(), Failure> {
     struct Stderr<'a>(&'a mut dyn Write);
     impl Frames for Stderr<'_> {
         fn error(&mut self, e: &ScriptError) {
             let _ = writeln!(self.0, "{e}");
         }
     }
-    // Played::Stopped comes only from a still or an F12 frame, which a shot does not take.
-    let _ = session.play_on(t, &mut Stderr(err));
+    let Some(step) = step else {
+        // Played::Stopped comes only from a still or an F12 frame, which a shot does not take.
+        let _ = session.play_on(t, &mut Stderr(err));
+        return Ok(());
+    };
+    let target = match step.parse::<usize>() {
+        Ok(0) => return Err(usage("--step 0: steps count from 1")),
+        Ok(n) => StepTarget::Index(n - 1),
+        Err(_) => StepTarget::Title(step.to_string()),
+    };
+    session
+        .go_to_step(target, &mut Stderr(err))
+        .map_err(|e| usage(format!("--step {step}: {e}")))
 }
 
 /// What a shot drew with, handed back so that the caller decides when the GL context goes:
@@ -103,6 +123,11 @@ pub fn shot(
     let mut session = Session::new(surfaces.clone(), Scene::default());
     // A script's timeline plays to --time (timeline seconds) instead of the clock jumping.
     let timeline = session.player().has_timeline();
+    if options.step.is_some() && !timeline {
+        return Err(usage(
+            "--step: the scripts have no timeline, so no steps (docs/scripting.md, \"Presenting\")",
+        ));
+    }
     let time = options.scene.time.unwrap_or(0.0);
     let args = &SceneOptions {
         time: if timeline { None } else { options.scene.time },
@@ -132,7 +157,7 @@ pub fn shot(
     }
     session.attach(canvas);
     if timeline {
-        play_to(&mut session, time, err);
+        play_to(&mut session, time, options.step.as_deref(), err)?;
     }
     write_frame(options, &mut session, &since)?;
     if options.print_state {
@@ -201,7 +226,7 @@ fn state_only(
     }
     if timeline {
         // No renderer: probe() in the timeline reports that it needs one.
-        play_to(&mut session, time, err);
+        play_to(&mut session, time, options.step.as_deref(), err)?;
     }
     print_state(&session.scene, out);
     Ok(Drawn(None))

@@ -42,6 +42,7 @@ mod scenes;
 mod script;
 mod session;
 mod stats;
+mod steps;
 mod tessellation;
 mod textures;
 mod timeline;

@@ -46,6 +46,7 @@ fn shot_writes_the_sessions_frame_with_its_captions_and_prints_the_state_to_out(
         aov: relief::render::Output::Color,
         print_state: true,
         stats: false,
+        step: None,
         scene: SceneOptions {
             time: Some(2.0),
             ..SceneOptions::default()

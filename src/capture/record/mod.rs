@@ -3,6 +3,7 @@
 //! to ffmpeg). Drawing frame N, reading back frame N-1 and encoding frame N-2 overlap. What is
 //! drawn comes from the caller (a [`crate::session::Session`]: the scene with its captions).
 
+pub mod chapters;
 mod writer;
 
 pub use writer::{clear_frames, encode_png, frame_path, Sink, Writer};

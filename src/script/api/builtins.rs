@@ -121,6 +121,7 @@ pub(crate) fn register(engine: &mut Engine, slot: &Slot, rec: &TimelineSlot) {
     script_calls(engine, &calls);
     renderer_calls(engine, &calls);
     super::shading::register(engine, &calls);
+    super::steps::register(engine, &calls);
 }
 
 /// press, set, get and camera: the scene now inside a closure, or at their time.

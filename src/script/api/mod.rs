@@ -11,6 +11,7 @@
 mod builtins;
 mod convert;
 mod shading;
+mod steps;
 
 pub use super::bridge::{Host, Probe};
 use super::bridge::{Link, Reply, Request};

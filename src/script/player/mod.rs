@@ -28,6 +28,13 @@ pub enum Cue {
     Failure(ScriptError),
     /// An event that could not run (its change was not made).
     Error(ScriptError),
+    /// `step(title)`: the `index`-th step of the play (from 0) begins, at `t` s.
+    Step {
+        index: usize,
+        title: String,
+        hold: bool,
+        t: f64,
+    },
 }
 
 struct Pending {
@@ -57,6 +64,8 @@ pub struct Player {
     instant: (f64, usize),
     /// Asserts that ran so far, held or failed (top-level ones that held at load included).
     asserts: usize,
+    /// The steps that have begun, in order.
+    steps: Vec<StepMark>,
 }
 
 impl Player {
@@ -87,6 +96,7 @@ impl Player {
             paths,
             instant: (f64::NAN, 0),
             asserts: set.scripts.iter().map(|s| s.timeline.passed).sum(),
+            steps: Vec::new(),
         }
     }
 
@@ -319,6 +329,10 @@ impl Player {
                 name,
                 tolerance,
             }),
+            Action::Step { title, hold } => {
+                let cue = self.begin_step(&s.file, pos, title, hold);
+                to.cues.push(cue);
+            }
             Action::Fail(message) => {
                 self.asserts += 1;
                 to.cues
@@ -430,3 +444,7 @@ fn reborrow<'a>(host: &'a mut Option<&mut dyn Host>) -> Option<&'a mut dyn Host>
 
 #[cfg(test)]
 mod tests;
+
+mod steps;
+
+pub use steps::{declared as steps_declared, StepMark};
