@@ -225,6 +225,21 @@ fn every_mistake_in_a_lab_folder_is_one_line_at_its_file_and_line() {
     );
     assert!(said.contains(&want), "{want:?} in {said}");
     std::fs::write(&tese, &good).unwrap();
+    // A check that does not load: named in the lab folder, at its line.
+    std::fs::write(
+        dir.join("checks/e99.rhai"),
+        "requirement(\"E9\", \"x\", 1);\nlet x = ;\n",
+    )
+    .unwrap();
+    let o = relief(&["lab", "check", s(&dir), "--max-mutants", "0"]);
+    let said = String::from_utf8_lossy(&o.stdout).to_string();
+    let want = format!("{}:2:", shown("checks/e99.rhai"));
+    assert!(said.contains(&want), "{want:?} in {said}");
+    assert!(
+        !said.contains("relief-lab-check-"),
+        "no scratch path: {said}"
+    );
+    std::fs::remove_file(dir.join("checks/e99.rhai")).unwrap();
     // lab.toml: a key it does not have, at its line.
     std::fs::write(
         dir.join("lab.toml"),

@@ -46,9 +46,9 @@ const MUTANTS: &[Mutant] = &[
 const CONTROL: &str = "e01_default";
 
 /// What the crate's build reads besides Cargo.toml and Cargo.lock: src/, the shaders,
-/// scripts, textures and lab checks it embeds (`include_str!`/`include_bytes!`) and the benches its
+/// scripts, textures and labs it embeds (`include_str!`, `include_dir!`) and the benches its
 /// manifest names (build.rs is copied on its own).
-const TREES: &[&str] = &["src", "shaders", "scripts", "textures", "checks", "benches"];
+const TREES: &[&str] = &["src", "shaders", "scripts", "textures", "labs", "benches"];
 
 /// The empty integration test built beside the binary (see the module comment).
 const UNIFY: &str = "unify_dev_features";

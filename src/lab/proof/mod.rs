@@ -137,10 +137,21 @@ pub fn prove(lab: &Lab, opts: &ProofOptions, say: &mut dyn FnMut(&str)) -> Proof
         proof
             .problems
             .push("mutation: not run, since the reference does not pass its own checks".into());
+        relabel(&mut proof, &lab, opts);
         return proof;
     }
     mutation::run(&lab, &declared, &reference, &scripts, opts, say, &mut proof);
+    relabel(&mut proof, &lab, opts);
     proof
+}
+
+/// The lines name the lab's own files, not their copies in the scratch folder.
+fn relabel(proof: &mut Proof, lab: &Lab, opts: &ProofOptions) {
+    let copy = crate::paths::shown(&opts.scratch.join("checks"));
+    let own = folder::shown_in(&lab.shown, "checks");
+    for line in &mut proof.problems {
+        *line = line.replace(&copy, &own);
+    }
 }
 
 fn prepare(scratch: &Path) -> Result<(), String> {
