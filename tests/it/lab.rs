@@ -125,11 +125,12 @@ fn init_lab_keeps_existing_files_and_refuses_an_unknown_lab() {
     let o = relief(&["init", "--lab", "tp7", fresh("tp7").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let said = text(&o);
-    assert!(
-        said.trim()
-            .starts_with("relief: --lab tp7: no such lab; the labs are: tp6"),
-        "{said}"
-    );
+    // The labs relief has, listed by name (tp6 among them).
+    let listed = said
+        .trim()
+        .strip_prefix("relief: --lab tp7: no such lab; the labs are: ")
+        .unwrap_or_else(|| panic!("{said}"));
+    assert!(listed.split([',', ' ']).any(|l| l == "tp6"), "{said}");
     assert_eq!(said.trim().lines().count(), 1, "{said}");
     assert!(!fresh("tp7").exists());
 }
