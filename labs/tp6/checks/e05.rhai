@@ -11,7 +11,7 @@
 // colour texture as the diffuse colour (E9's part, graded here as the reference has it),
 // seen from above and close enough that a texel covers more than a pixel, so the GPU reads
 // level 0 as texel() does. relief's lighting agrees there within half a level too (another
-// GPU's within 2); a diffuse colour left out or divided by is off by tens of levels.
+// GPU's within 2); a diffuse colour left out or divided by is off by over 150 levels.
 requirement("E5", "Blinn-Phong lighting, positional and directional", 15);
 
 size(450, 300);

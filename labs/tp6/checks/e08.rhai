@@ -5,7 +5,7 @@
 // (the evaluation stage's outputs are interpolated, on any rasteriser, wherever it puts the
 // vertices on screen). So its z is the blend of height() (the texture sampled on the CPU as
 // GL_LINEAR samples level 0) at its triangle's corners, for one of the two cuts of its cell:
-// relief draws it within float rounding (about 1e-6), and so does a GPU that puts every
+// relief draws it within float rounding (a few 1e-6), and so does a GPU that puts every
 // vertex 0.9 pixel away. The bound, facteurZ·(3/30)·(2/256), is what another GPU's bilinear
 // weights, kept to 1/256 of a texel in each direction, can move a corner by when the texel
 // beside it differs by all 255 levels in r, g and b. Read at level 1 (the 2×2 texels
