@@ -1,6 +1,7 @@
 //! What the window's panels show, as plain data: the reload machinery's status (filled in
-//! by `live`) and the checklist's results (filled in by `checklist`'s worker). `overlay`
-//! paints them and needs neither of the modules that fill them (ARCHITECTURE.md, "Layers").
+//! by `live`), the checklist's results (filled in by `checklist`'s worker) and the
+//! timeline's steps (filled in by the window from its session). `overlay` paints them and
+//! needs none of the modules that fill them (ARCHITECTURE.md, "Layers").
 
 /// What the user sees of the reload machinery (overlay, title, HUD).
 #[derive(Clone, Debug, Default)]
@@ -17,6 +18,30 @@ pub struct Status {
     pub last_reload: Option<std::time::Instant>,
     /// A save building in the background: what it compiles, and for how long so far.
     pub compiling: Option<(String, std::time::Duration)>,
+    /// The last step key, when it could not go where it asked (a step the timeline does not
+    /// have). Apart from `script_errors`: the scripts are fine, and the checklist runs.
+    pub step_error: Option<String>,
+}
+
+/// One step of the timeline, as the step list (F3) shows it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    pub title: String,
+    /// When it begins, in timeline seconds.
+    pub t: f64,
+    /// The play waits there for the next key.
+    pub hold: bool,
+    /// The step the play is in.
+    pub current: bool,
+}
+
+/// What the step list shows.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Steps {
+    /// In the order of the play.
+    pub steps: Vec<Step>,
+    /// The play waits at the current step's hold.
+    pub held: bool,
 }
 
 /// The lines of an error's text, each distinct line once, in order: a file that several

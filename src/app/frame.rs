@@ -52,12 +52,10 @@ impl App {
         if self.gl.is_none() || self.session.canvas().is_none() {
             return;
         }
-        let mut frames = WindowFrames {
-            root: self.workspace.root(),
-            effects: Vec::new(),
-            errors: Vec::new(),
-            saved: Vec::new(),
-        };
+        // A script with steps, even one whose first step is in a closure that has just begun,
+        // makes the window a presenter's: it waits at the holds (app/present.rs).
+        self.session.present(self.presenting());
+        let mut frames = WindowFrames::new(self.workspace.root());
         let played = self.session.tick(dt, &mut frames);
         let WindowFrames {
             effects,
@@ -113,6 +111,7 @@ impl App {
             }
         }
         let workspace = self.workspace.describe();
+        let steps = overlay.steps.then(|| super::present::panel(&self.session));
         let figures = Figures {
             status: &live.status,
             frame_ms: self.frame_times.frame_ms,
@@ -122,6 +121,7 @@ impl App {
             texture_names: &names,
             workspace: &workspace,
             checklist: self.checklist.as_ref().map(|c| &c.state),
+            steps: steps.as_ref(),
         };
         let painted = overlay.paint(gl.window(), size, &self.session.scene, &figures);
         if let Some(c) = canvas {
@@ -188,12 +188,23 @@ impl App {
 /// The window's place for what the timeline asks: stills and F12 frames go into the
 /// workspace as they fire; the panels, the recording and the errors wait for the frame's end
 /// (they need the whole window).
-struct WindowFrames<'a> {
+pub(super) struct WindowFrames<'a> {
     root: &'a Path,
     effects: Vec<Effect>,
-    errors: Vec<String>,
+    pub(super) errors: Vec<String>,
     /// Where each still and F12 frame went, or why not: a line each, said at the frame's end.
     saved: Vec<String>,
+}
+
+impl WindowFrames<'_> {
+    pub(super) fn new(root: &Path) -> WindowFrames<'_> {
+        WindowFrames {
+            root,
+            effects: Vec::new(),
+            errors: Vec::new(),
+            saved: Vec::new(),
+        }
+    }
 }
 
 impl Frames for WindowFrames<'_> {
@@ -218,9 +229,15 @@ impl Frames for WindowFrames<'_> {
     }
 
     fn effect(&mut self, effect: Effect) {
+        // The step keys are not among them: a timeline does not go to its own steps
+        // (session/cues.rs).
         if matches!(
             effect,
-            Effect::ToggleHud | Effect::ToggleChecklist | Effect::Record
+            Effect::ToggleHud
+                | Effect::ToggleChecklist
+                | Effect::ToggleSteps
+                | Effect::FullScreen
+                | Effect::Record
         ) {
             self.effects.push(effect);
         }

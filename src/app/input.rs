@@ -1,6 +1,7 @@
 //! The window's input: winit keys mapped to the key table, key presses through the session
-//! (a script's binding, else the table; SPACE holds a running timeline), and the mouse turned
-//! into the scene's commands in logical pixels.
+//! (a script's binding, else the table; SPACE holds a running timeline, PAGEDOWN and PAGEUP
+//! go to steps while the window presents, app/present.rs), and the mouse turned into the
+//! scene's commands in logical pixels.
 
 use super::{say, App};
 use crate::scene::{Command, Key};
@@ -32,7 +33,9 @@ pub fn map_key(event: &KeyEvent) -> Option<Key> {
             NamedKey::Escape => Key::Escape,
             NamedKey::F1 => Key::F1,
             NamedKey::F2 => Key::F2,
+            NamedKey::F3 => Key::F3,
             NamedKey::F9 => Key::F9,
+            NamedKey::F11 => Key::F11,
             NamedKey::F12 => Key::F12,
             _ => return None,
         }),
@@ -64,7 +67,9 @@ impl App {
             return;
         }
         if let Some(key) = map_key(event) {
-            if !event.repeat || key.repeats() {
+            // A held PAGEDOWN moves a light on and on, but goes one step only.
+            let repeats = key.repeats() && self.remote(key).is_none();
+            if !event.repeat || repeats {
                 self.key(event_loop, key);
             }
         }
@@ -86,6 +91,9 @@ impl App {
             self.last_frame = Instant::now();
             self.redraw();
             return;
+        }
+        if let Some(step) = self.remote(key) {
+            return self.effect(event_loop, step);
         }
         let bound = self.session.scene.bindings.contains(&key);
         match self.session.press(key) {

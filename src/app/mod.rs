@@ -10,6 +10,7 @@ mod checks;
 mod frame;
 mod input;
 mod pace;
+mod present;
 mod recording;
 mod reload;
 mod shots;
@@ -79,6 +80,8 @@ struct App {
     checklist: Option<crate::checklist::Checklist>,
     /// The textures changed since the checks last ran (their worker then decodes them again).
     checks_textures: bool,
+    /// F11: full screen, with the panels that were shown before it (app/present.rs).
+    full_screen: Option<crate::overlay::Shown>,
     /// Where the window's lines for a person go (saves, recordings, errors): the binary's
     /// stderr.
     err: Box<dyn Write>,
@@ -151,6 +154,7 @@ pub fn run(
         startup_script_errors: script_errors,
         checklist: None,
         checks_textures: false,
+        full_screen: None,
         err,
     };
     event_loop.run_app(&mut app).map_err(AppError::EventLoop)?;
@@ -199,6 +203,15 @@ impl App {
             Effect::ToggleChecklist => self.toggle_checklist(),
             Effect::Screenshot => self.screenshot(),
             Effect::Record => self.toggle_recording(),
+            Effect::NextStep | Effect::PreviousStep | Effect::FirstStep => {
+                self.go_to_step(event_loop, effect)
+            }
+            Effect::ToggleSteps => {
+                if let Some(o) = &mut self.overlay {
+                    o.steps = !o.steps;
+                }
+            }
+            Effect::FullScreen => self.toggle_full_screen(),
         }
     }
 
@@ -226,7 +239,8 @@ impl App {
         match played {
             Played::Quit => event_loop.exit(),
             Played::Reload => self.reload(),
-            Played::Reached | Played::Stopped(_) | Played::Held => {}
+            Played::Held => self.say_step(),
+            Played::Reached | Played::Stopped(_) => {}
         }
     }
 

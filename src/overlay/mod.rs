@@ -1,9 +1,10 @@
 //! The window's overlay (egui): the shader-error panel, shown whenever the live build has
-//! errors, the F1 HUD with the scene state and reload figures, and the F2 checklist
-//! (`checklist`). Shots and recordings never contain the panels. The timeline's captions are not the overlay's: they are part of the
+//! errors, the F1 HUD with the scene state and reload figures, the F2 checklist
+//! (`checklist`) and the F3 step list (`steps`). Shots and recordings never contain the panels. The timeline's captions are not the overlay's: they are part of the
 //! frame the session draws ([`crate::caption`]), in the window as in every shot.
 
 mod checklist;
+mod steps;
 
 use crate::gpu::Gpu;
 use crate::panels::Status;
@@ -30,6 +31,17 @@ pub struct Overlay {
     pub hud: bool,
     /// F2: the checklist panel is shown.
     pub checklist: bool,
+    /// F3: the step list is shown.
+    pub steps: bool,
+}
+
+/// Which of the panels the keys toggle are shown (F1, F2, F3): full screen hides them and
+/// puts them back.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Shown {
+    pub hud: bool,
+    pub checklist: bool,
+    pub steps: bool,
 }
 
 /// What the HUD shows besides the scene.
@@ -47,6 +59,8 @@ pub struct Figures<'a> {
     pub workspace: &'a str,
     /// The live checklist, once F2 started it.
     pub checklist: Option<&'a crate::panels::State>,
+    /// The timeline's steps, while F3 shows them.
+    pub steps: Option<&'a crate::panels::Steps>,
 }
 
 /// egui's painter could not start on the window's context.
@@ -74,7 +88,25 @@ impl Overlay {
             _gpu: gpu.clone(),
             hud: false,
             checklist: false,
+            steps: false,
         })
+    }
+
+    /// Hides the panels the keys toggle, and says which were shown.
+    pub fn hide_panels(&mut self) -> Shown {
+        let shown = Shown {
+            hud: self.hud,
+            checklist: self.checklist,
+            steps: self.steps,
+        };
+        self.show_panels(Shown::default());
+        shown
+    }
+
+    pub fn show_panels(&mut self, shown: Shown) {
+        self.hud = shown.hud;
+        self.checklist = shown.checklist;
+        self.steps = shown.steps;
     }
 
     /// Feeds a window event to egui; true when egui used it (a slider being dragged), so the
@@ -94,9 +126,11 @@ impl Overlay {
         let st = figures.status;
         let quiet = st.shader_errors.is_empty()
             && st.texture_errors.is_empty()
-            && st.script_errors.is_empty();
+            && st.script_errors.is_empty()
+            && st.step_error.is_none();
         let checks = figures.checklist.filter(|_| self.checklist);
-        if !self.hud && quiet && checks.is_none() {
+        let steps = figures.steps.filter(|_| self.steps);
+        if !self.hud && quiet && checks.is_none() && steps.is_none() {
             return Painted::default();
         }
         let input = self.state.take_egui_input(window);
@@ -108,6 +142,9 @@ impl Overlay {
             }
             if let Some(state) = checks {
                 checklist::window(ctx, state);
+            }
+            if let Some(list) = steps {
+                steps::window(ctx, list);
             }
             errors_window(ctx, figures.status);
         });
@@ -320,6 +357,7 @@ fn errors_window(ctx: &egui::Context, status: &Status) {
     if status.shader_errors.is_empty()
         && status.texture_errors.is_empty()
         && status.script_errors.is_empty()
+        && status.step_error.is_none()
     {
         return;
     }
@@ -345,6 +383,7 @@ fn errors_window(ctx: &egui::Context, status: &Status) {
                         .iter()
                         .chain(&status.shader_errors)
                         .chain(&status.texture_errors)
+                        .chain(&status.step_error)
                     {
                         ui.label(
                             RichText::new(line)

@@ -26,8 +26,12 @@ pub enum Key {
     F1,
     /// Shows or hides the live checklist of the workspace's checks (added key).
     F2,
+    /// Shows or hides the list of a timeline's steps (added key).
+    F3,
     /// Starts or stops recording the window's frames (added key).
     F9,
+    /// Full screen on or off (added key).
+    F11,
     /// Saves a screenshot of the window (added key).
     F12,
 }
@@ -47,15 +51,21 @@ const NAMED: &[(&str, Key)] = &[
     ("ESCAPE", Key::Escape),
     ("F1", Key::F1),
     ("F2", Key::F2),
+    ("F3", Key::F3),
     ("F9", Key::F9),
+    ("F11", Key::F11),
     ("F12", Key::F12),
 ];
 
-/// The single-character keys that mean something (README, Keys and mouse).
-pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnzhamr";
+/// The single-character keys that mean something (README, Keys and mouse): the lab's
+/// letters and digit, then the presenter's steps (`]` next, `[` previous, `\` first), which
+/// the lab's table leaves free.
+pub const CHAR_KEYS: &str = "qxvikolujpws0ftcegnzhamr[]\\";
 
+/// The error spells the step keys apart: inside the quotes a backslash would read as an
+/// escape.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnzhamr\" or {named}")]
+#[error("unknown key {name:?}: use one of the characters \"qxvikolujpws0ftcegnzhamr\", [ ] \\ or {named}")]
 pub struct UnknownKey {
     pub name: String,
     named: String,
@@ -189,8 +199,23 @@ mod tests {
     }
 
     #[test]
+    fn the_step_keys_are_characters_of_the_table() {
+        for (name, c) in [("]", ']'), ("[", '['), ("\\", '\\')] {
+            assert_eq!(Key::parse(name), Ok(Key::Char(c)));
+            assert!(Key::Char(c).in_table() && !Key::Char(c).repeats(), "{name}");
+        }
+        // The error names every character the table takes.
+        let err = Key::parse("y").unwrap_err().to_string();
+        for c in CHAR_KEYS.chars() {
+            assert!(err.contains(c), "{c} in {err}");
+        }
+    }
+
+    #[test]
     fn display_round_trips() {
-        for name in ["f", "PLUS", "PAGEDOWN", "SPACE", "F12", "0"] {
+        for name in [
+            "f", "PLUS", "PAGEDOWN", "SPACE", "F3", "F11", "F12", "0", "]", "\\",
+        ] {
             assert_eq!(Key::parse(name).unwrap().to_string(), name);
         }
     }

@@ -6,6 +6,7 @@
 
 pub mod camera;
 pub mod compare;
+mod effect;
 pub mod functions;
 pub mod keys;
 pub mod props;
@@ -16,6 +17,8 @@ pub mod tess;
 
 use camera::{Camera, Eye};
 pub use compare::Compare;
+use effect::effect_of;
+pub use effect::Effect;
 use glam::Vec3;
 pub use keys::Key;
 pub use setup::{BindingError, SetupError};
@@ -139,20 +142,6 @@ pub enum Command {
     Params(Vec<ParamValue>),
     /// The keys that the scripts bind, after a (re)load.
     Bindings(Vec<Key>),
-}
-
-/// What a command asks of the program around the scene (things that are not scene state).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Effect {
-    None,
-    Quit,
-    Reload,
-    ToggleHud,
-    /// Show or hide the live checklist (the window's).
-    ToggleChecklist,
-    Screenshot,
-    /// Start or stop recording the window's frames.
-    Record,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -332,13 +321,10 @@ impl Scene {
     }
 
     fn key(&mut self, key: Key) -> Effect {
+        if let Some(effect) = effect_of(key) {
+            return effect;
+        }
         match key {
-            Key::Char('q') | Key::Escape => return Effect::Quit,
-            Key::Char('v') => return Effect::Reload,
-            Key::F1 => return Effect::ToggleHud,
-            Key::F2 => return Effect::ToggleChecklist,
-            Key::F9 => return Effect::Record,
-            Key::F12 => return Effect::Screenshot,
             Key::Char('x') => self.axes = !self.axes,
             Key::Char('i') => self.tess_inner = step_level(self.tess_inner, 1),
             Key::Char('k') => self.tess_inner = step_level(self.tess_inner, -1),
@@ -404,7 +390,8 @@ impl Scene {
             Key::Char('r') => self.compare = self.compare.next(),
             Key::Char('m') => self.patches = tess::next_patches(self.patches),
             Key::Space => self.paused = !self.paused,
-            Key::Char(_) => {}
+            // Those of `effect_of`, and the characters the table leaves free.
+            _ => {}
         }
         Effect::None
     }

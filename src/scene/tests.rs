@@ -41,15 +41,20 @@ fn defaults_follow_the_course() {
 fn quit_reload_and_added_keys_are_effects() {
     let mut s = Scene::default();
     assert_eq!(
-        press(&mut s, "q ESCAPE v F1 F2 F9 F12"),
+        press(&mut s, "q ESCAPE v F1 F2 F3 F9 F11 F12 ] [ \\"),
         vec![
             Effect::Quit,
             Effect::Quit,
             Effect::Reload,
             Effect::ToggleHud,
             Effect::ToggleChecklist,
+            Effect::ToggleSteps,
             Effect::Record,
-            Effect::Screenshot
+            Effect::FullScreen,
+            Effect::Screenshot,
+            Effect::NextStep,
+            Effect::PreviousStep,
+            Effect::FirstStep,
         ]
     );
     assert_eq!(s, Scene::default(), "effects leave the state alone");

@@ -9,7 +9,10 @@
 //! - q: the timeline stops and nothing after it runs ([`Played::Quit`]);
 //! - v: playing stops there, so that the mode re-reads the workspace before what follows
 //!   ([`Played::Reload`]; the mode calls [`Session::reload`] and plays on);
-//! - F1, F2 and F9: the window's panels and recording, which other modes have not.
+//! - F1, F2, F3, F9 and F11: the window's panels, recording and full screen, which other
+//!   modes have not;
+//! - `]`, `[` and `\`: nothing; going to a step is the presenter's (the window's keys,
+//!   [`Session::next_step`]), never the timeline's own.
 //!
 //! A mode implements [`Frames`] to say only where those frames and lines go.
 
@@ -273,7 +276,17 @@ fn meaning(
                     let name = next_f12(shots, &|n| frames.taken(n));
                     frames.f12(moment, &name).err().map(Played::Stopped)
                 }
-                Effect::ToggleHud | Effect::ToggleChecklist | Effect::Record | Effect::None => None,
+                // The step keys are the presenter's, not a timeline's: a timeline that went to
+                // its own steps would play itself again from within.
+                Effect::ToggleHud
+                | Effect::ToggleChecklist
+                | Effect::ToggleSteps
+                | Effect::FullScreen
+                | Effect::Record
+                | Effect::NextStep
+                | Effect::PreviousStep
+                | Effect::FirstStep
+                | Effect::None => None,
             }
         }
     }

@@ -28,6 +28,7 @@ mod builds;
 mod live_errors;
 mod pace;
 mod pixels;
+mod steps;
 mod timeline;
 
 use pixels::*;
