@@ -64,6 +64,9 @@ pub enum StepError {
     NoIndex(usize, usize),
     #[error("the timeline has no step {0:?} (its steps: {1})")]
     NoTitle(String, String),
+    /// A title asked of a timeline that has no steps at all: no list to name.
+    #[error("the timeline has no step {0:?}: it has no steps (step(\"title\") makes one)")]
+    NoSteps(String),
     #[error("the play stopped before the step: {0}")]
     Stopped(String),
 }
@@ -181,6 +184,7 @@ impl Session {
         let titles: Vec<String> = self.steps().into_iter().map(|s| s.title).collect();
         match target {
             StepTarget::Index(n) => StepError::NoIndex(n + 1, titles.len()),
+            StepTarget::Title(t) if titles.is_empty() => StepError::NoSteps(t.clone()),
             StepTarget::Title(t) => StepError::NoTitle(
                 t.clone(),
                 titles
