@@ -18,6 +18,7 @@ mod checklist;
 mod cli;
 mod compare;
 mod crlf;
+mod demos;
 mod deviation;
 mod e2e;
 mod gl41;
