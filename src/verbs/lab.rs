@@ -36,15 +36,8 @@ pub fn init(dir: &Path, lab: Option<&str>, out: &mut dyn Write) -> Result<(), Fa
         }
         None => (String::new(), Workspace::init(dir)?),
     };
-    let _ = writeln!(
-        out,
-        "relief: wrote {what}{} files into {} ({} existing kept); run `relief --root {}` to edit them live",
-        written.len(),
-        dir.display(),
-        kept.len(),
-        dir.display()
-    );
-    say_kept(&kept, out);
+    let next = format!("run `relief --root {}` to edit them live", dir.display());
+    say_written(&what, (&written, &kept), dir, &next, out);
     Ok(())
 }
 
@@ -53,16 +46,12 @@ pub fn export(spec: &str, dir: &Path, out: &mut dyn Write) -> Result<(), Failure
     let lab = folder::resolve_as(spec, spec)?;
     let files = lab.folder_files().into_iter().map(owned);
     let (written, kept) = workspace::write_files(dir, files)?;
-    let _ = writeln!(
-        out,
-        "relief: wrote the {} lab's {} files into {} ({} existing kept); mark your reference, then run `relief lab check {}`",
-        lab.id,
-        written.len(),
-        dir.display(),
-        kept.len(),
+    let what = format!("the {} lab's ", lab.id);
+    let next = format!(
+        "mark your reference, then run `relief lab check {}`",
         dir.display()
     );
-    say_kept(&kept, out);
+    say_written(&what, (&written, &kept), dir, &next, out);
     Ok(())
 }
 
@@ -70,7 +59,21 @@ fn owned((path, bytes): (String, Vec<u8>)) -> (String, Cow<'static, [u8]>) {
     (path, Cow::Owned(bytes))
 }
 
-fn say_kept(kept: &[String], out: &mut dyn Write) {
+/// What was written into `dir` and what was kept, and what to do next.
+fn say_written(
+    what: &str,
+    (written, kept): (&[String], &[String]),
+    dir: &Path,
+    next: &str,
+    out: &mut dyn Write,
+) {
+    let _ = writeln!(
+        out,
+        "relief: wrote {what}{} files into {} ({} existing kept); {next}",
+        written.len(),
+        dir.display(),
+        kept.len(),
+    );
     for path in kept {
         let _ = writeln!(out, "relief: kept {path} (not overwritten)");
     }

@@ -11,7 +11,7 @@ use relief::workspace::Workspace;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output as Run};
 
-fn relief(args: &[&str]) -> Run {
+pub fn relief(args: &[&str]) -> Run {
     Command::new(env!("CARGO_BIN_EXE_relief"))
         .args(args)
         .env_remove("RELIEF_HEADLESS")
@@ -19,7 +19,7 @@ fn relief(args: &[&str]) -> Run {
         .expect("run relief")
 }
 
-fn text(o: &Run) -> String {
+pub fn text(o: &Run) -> String {
     format!(
         "{}{}",
         String::from_utf8_lossy(&o.stdout),

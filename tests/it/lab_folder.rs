@@ -5,24 +5,8 @@
 //! its file and line.
 
 use crate::common;
+use crate::lab::{relief, text};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn relief(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_relief"))
-        .args(args)
-        .env_remove("RELIEF_HEADLESS")
-        .output()
-        .expect("run relief")
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
