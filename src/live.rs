@@ -358,8 +358,12 @@ fn reread(
     for path in files {
         let name = crate::paths::shown(&path);
         let before = old.remove(name.as_str());
-        let loaded = std::fs::read(&path)
-            .map_err(|e| format!("{name}: {e}"))
+        // As at start-up (textures::load_all): a link out of textures/ is never read.
+        let inside = crate::confine::within(&path, dir)
+            .then_some(())
+            .ok_or_else(|| format!("{name}: a link that leads outside textures/"));
+        let loaded = inside
+            .and_then(|()| std::fs::read(&path).map_err(|e| format!("{name}: {e}")))
             .and_then(|bytes| {
                 let hash = textures::hash_bytes(&bytes);
                 if before.is_some_and(|p| p.hash == hash) {

@@ -352,6 +352,43 @@ fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
     assert_eq!(h.o.renderer.texture_count(), 9);
 }
 
+/// A texture saved as a link out of textures/ is refused on reload as at start-up: its
+/// previous version stays, and the file it leads to is never read.
+#[cfg(unix)]
+#[test]
+fn a_texture_linked_from_outside_is_refused_on_reload() {
+    let mut h = Harness::new("texture-link");
+    std::fs::write(
+        h.path("surface.frag"),
+        include_str!("../../shaders/surface.frag"),
+    )
+    .unwrap();
+    h.wait_until("the lit shader", |h| h.pixel() != [10, 20, 30]);
+    h.scene.set_str("color_texture", "1").unwrap();
+    h.scene.set_str("function", "0").unwrap();
+    h.scene.set_str("camera_phi", "10").unwrap();
+    let before = h.pixel();
+    let outside = h.dir.with_extension("outside.png");
+    image::RgbImage::from_pixel(16, 16, image::Rgb([0, 0, 255]))
+        .save(&outside)
+        .unwrap();
+    let file = h.dir.join("textures/01-dome-small.png");
+    std::fs::remove_file(&file).unwrap();
+    std::os::unix::fs::symlink(&outside, &file).unwrap();
+    h.wait_until("the refused link", |h| {
+        !h.live.status.texture_errors.is_empty()
+    });
+    let errors = h.live.status.texture_errors.join("\n");
+    assert!(
+        errors.contains(
+            "01-dome-small.png: a link that leads outside textures/ (the previous version stays)"
+        ),
+        "{errors}"
+    );
+    assert_eq!(h.pixel(), before, "the blue image outside is never shown");
+    let _ = std::fs::remove_file(&outside);
+}
+
 #[test]
 fn a_saved_script_rebuilds_the_surface_and_a_broken_one_keeps_it() {
     let mut h = Harness::new("script");
