@@ -1,8 +1,9 @@
 //! A presenter's steps in the window (docs/scripting.md, "Presenting"): a script whose four
 //! steps hold makes the window wait at each; `]` goes on, `[` back, `\` to the first, and the
 //! F12 frame of a step is `relief shot SCRIPT --step N`'s, pixel for pixel, however the
-//! window got there. F3 shows the step list, F11 hides it (full screen; under Xvfb, with no
-//! window manager, the window keeps its size) and gives it back.
+//! window got there, the presentation remote's PageDown and PageUp included. F3 shows the
+//! step list, F11 hides it (full screen; under Xvfb, with no window manager, the window
+//! keeps its size) and gives it back; a key past the last step is one line.
 
 use super::*;
 
@@ -140,6 +141,38 @@ fn the_step_keys_go_to_the_frames_relief_shot_step_gives() {
     assert_exact(&mut win, &one, &first, "\\ = relief shot --step 1");
     assert_at(&line, 1);
     assert!(line.ends_with("(held: ] or PAGEDOWN goes on)"), "{line:?}");
+
+    // --- a presentation remote's keys: PageDown goes on to the second step, PageUp (from
+    // that step's own moment) back to the first
+    win.keys(&["Next"]);
+    let line = step_line(&win, 6);
+    let paged = f12(&mut win, 5);
+    assert_exact(&mut win, &paged, &second, "PageDown = relief shot --step 2");
+    assert_at(&line, 2);
+    win.keys(&["Prior"]);
+    let line = step_line(&win, 7);
+    let paged_back = f12(&mut win, 6);
+    assert_exact(
+        &mut win,
+        &paged_back,
+        &first,
+        "PageUp = relief shot --step 1",
+    );
+    assert_at(&line, 1);
+
+    // --- past the last step: one line. A key at a time, each once its step is reached.
+    for (nth, step) in [(8, 2), (9, 3), (10, 4)] {
+        win.keys(&["bracketright"]);
+        assert_at(&step_line(&win, nth), step);
+    }
+    win.keys(&["bracketright"]);
+    win.wait_stderr("on from the last step", |l| {
+        l.starts_with("relief: on from step 4 of 4")
+    });
+    win.keys(&["bracketright"]);
+    win.wait_stderr("no step 5", |l| {
+        l == "relief: ]: the timeline has no step 5 (it has 4; they count from 1)"
+    });
 
     let status = win.quit("q");
     assert_eq!(status.code(), Some(0), "q: relief exits with 0");
