@@ -81,7 +81,7 @@ pub(crate) fn png(c: Rgb) -> Vec<u8> {
 }
 
 /// How a file is saved: in place, or written beside the workspace and renamed over (the
-/// two families of editor saves; tests/it/reload.rs covers each editor's exact steps).
+/// two families of editor saves; tests/it/reload/ covers each editor's exact steps).
 pub(crate) fn save(dir: &Path, target: &Path, bytes: &[u8], cycle: usize) {
     if cycle % 2 == 0 {
         std::fs::write(target, bytes).unwrap();

@@ -5,7 +5,7 @@
 //! whatever steps were taken to get there, so recordings do not depend on the frame rate.
 
 use super::api::Host;
-use super::timeline::{Action, ActiveCaption, ActiveTween, CameraPath, Easing, Event};
+use super::timeline::{Action, ActiveCaption, ActiveTween, CameraPath, Event};
 use super::{position_error, Called, ScriptError, ScriptSet};
 use crate::scene::camera::{PHI_MAX, PHI_MIN};
 use crate::scene::props::Value;
@@ -363,45 +363,6 @@ impl Player {
         }
     }
 
-    /// `tween(name, to, duration, easing)` from the property's value now.
-    fn tween(
-        &mut self,
-        scene: &mut Scene,
-        name: String,
-        to: f64,
-        duration: f64,
-        easing: Easing,
-    ) -> Result<(), String> {
-        let from = match scene.get(&name) {
-            Ok(Value::Float(from)) => from,
-            Ok(Value::Int(from)) => from as f64,
-            Ok(other) => {
-                return Err(format!(
-                    "tween({name:?}): the property is {other}, not a number"
-                ))
-            }
-            Err(e) => return Err(format!("tween: {e}")),
-        };
-        let tween = ActiveTween {
-            name,
-            from,
-            to,
-            start: self.now,
-            duration,
-            easing,
-        };
-        self.start_tween(tween, scene);
-        Ok(())
-    }
-
-    fn start_tween(&mut self, tween: ActiveTween, scene: &mut Scene) {
-        self.tweens.retain(|t| t.name != tween.name);
-        self.end = self.end.max(tween.start + tween.duration);
-        self.tweens.push(tween);
-        // Its first value applies now, so a zero-length tween is a plain set.
-        apply_tweens(&mut self.tweens, self.now, scene);
-    }
-
     /// A later event that a closure scheduled: it goes among the pending ones in time order.
     fn insert(&mut self, script: usize, event: Event) {
         self.end = self.end.max(event.t);
@@ -411,19 +372,6 @@ impl Player {
             .map_or(self.pending.len(), |i| self.next + i);
         self.pending.insert(at, Pending { script, event });
     }
-}
-
-/// Sets every tween's value at `now` (integers round) and drops the finished ones. A tween
-/// whose property went away (a param removed by a reload) just stops.
-fn apply_tweens(tweens: &mut Vec<ActiveTween>, now: f64, scene: &mut Scene) {
-    tweens.retain(|tw| {
-        let (v, done) = tw.at(now);
-        let value = match scene.get(&tw.name) {
-            Ok(Value::Int(_)) => Value::Int(v.round() as i64),
-            _ => Value::Float(v),
-        };
-        scene.set(&tw.name, value).is_ok() && !done
-    });
 }
 
 /// What an event fires into: the scripts, the scene it changes, the cues it leaves, and the
@@ -446,5 +394,8 @@ fn reborrow<'a>(host: &'a mut Option<&mut dyn Host>) -> Option<&'a mut dyn Host>
 mod tests;
 
 mod steps;
+mod tweens;
+
+use tweens::apply_tweens;
 
 pub use steps::{declared as steps_declared, StepMark};
