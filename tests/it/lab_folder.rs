@@ -280,3 +280,43 @@ fn the_shipped_labs_prove_themselves() {
     let toml = std::fs::read_to_string(ws.join("lab.toml")).unwrap();
     assert!(toml.contains("id = \"tess\""), "{toml}");
 }
+
+/// `relief lab check` tells an equivalent mutant from a survivor by `Case::observed`, what a
+/// check read from what was drawn: the same for the same drawing in two runs, or for a
+/// shader changed in its comments only, and another for a shader that draws otherwise.
+#[test]
+fn what_a_check_read_is_the_same_for_the_same_drawing_only() {
+    use relief::testrun::{Options, Runner};
+    let dir = common::fresh("lab-folder", "observed");
+    relief::workspace::Workspace::init(&dir).unwrap();
+    let check = dir.join("probe.rhai");
+    std::fs::write(
+        &check,
+        "at(0, || { let p = probe(450, 300); assert(p.hit, \"the surface\"); assert(get(\"primitives\") > 0, \"drawn\"); });\n",
+    )
+    .unwrap();
+    let observed = || {
+        let mut opts = Options::new(&dir);
+        opts.lab = None;
+        let case = Runner::new(opts).unwrap().run_one(&check);
+        assert!(case.failures.is_empty(), "{:?}", case.failures);
+        case.observed
+    };
+    let first = observed();
+    assert_eq!(
+        observed(),
+        first,
+        "two runs of the same drawing read the same"
+    );
+    let common_glsl = dir.join("shaders/surface_common.glsl");
+    let text = std::fs::read_to_string(&common_glsl).unwrap();
+    std::fs::write(&common_glsl, format!("// a comment\n{text}")).unwrap();
+    assert_eq!(observed(), first, "a comment changes nothing drawn");
+    let taller = text.replace(
+        "return uZScale * Fct(uFunction, p);",
+        "return 1.5 * uZScale * Fct(uFunction, p);",
+    );
+    assert_ne!(taller, text, "the mutated line is in the shader");
+    std::fs::write(&common_glsl, taller).unwrap();
+    assert_ne!(observed(), first, "a taller surface reads otherwise");
+}
