@@ -37,7 +37,7 @@ impl App {
     /// Whether the window presents: the scripts have steps (the ones a closure declares
     /// count once they have begun).
     pub(super) fn presenting(&self) -> bool {
-        !self.session.steps().is_empty()
+        self.session.has_steps()
     }
 
     /// What PAGEDOWN and PAGEUP mean while the window presents; None otherwise (the light's

@@ -92,6 +92,17 @@ impl Session {
         self.stops.held
     }
 
+    /// Whether the scripts have steps: one has begun, or a script declares one at its top
+    /// level. Cheap enough for every frame (the window asks it to know whether it presents).
+    pub fn has_steps(&self) -> bool {
+        !self.player.steps().is_empty()
+            || self
+                .scripts
+                .scripts
+                .iter()
+                .any(|s| s.timeline.steps().next().is_some())
+    }
+
     /// The steps known so far, in order: those that have begun, then those the scripts
     /// declare at their top level that have not.
     pub fn steps(&self) -> Vec<StepEntry> {
