@@ -359,7 +359,14 @@ impl Lab {
                 }
             }
         }
-        out.extend(self.check_files());
+        out.extend(self.own_files());
+        out
+    }
+
+    /// The checks (`checks/…`), `lab.toml` and the README.md: what a starter and a lab
+    /// folder both hold besides the reference.
+    fn own_files(&self) -> Vec<(String, Vec<u8>)> {
+        let mut out = self.check_files();
         out.push(("lab.toml".to_string(), self.manifest().into_bytes()));
         if let Some(readme) = &self.readme {
             out.push(("README.md".to_string(), readme.clone()));
@@ -382,11 +389,7 @@ impl Lab {
             .into_iter()
             .map(|(p, b)| (format!("reference/{p}"), b))
             .collect();
-        out.extend(self.check_files());
-        out.push(("lab.toml".to_string(), self.manifest().into_bytes()));
-        if let Some(readme) = &self.readme {
-            out.push(("README.md".to_string(), readme.clone()));
-        }
+        out.extend(self.own_files());
         out
     }
 }

@@ -88,10 +88,12 @@ pub struct MarkError {
     pub what: String,
 }
 
-/// One cut part: its requirement and where its reference lines were (1-based, inclusive).
+/// One cut part: its requirement, its first `//@lab` line, and where its reference lines
+/// were (1-based, inclusive).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Part {
     pub requirement: String,
+    pub opened: usize,
     pub first: usize,
     pub last: usize,
 }
@@ -264,6 +266,7 @@ impl Block {
         }
         Ok(Part {
             requirement: id.clone(),
+            opened,
             first,
             last,
         })
@@ -292,6 +295,7 @@ mod tests {
             parts,
             [Part {
                 requirement: "E3".into(),
+                opened: 2,
                 first: 4,
                 last: 5
             }]

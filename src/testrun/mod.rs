@@ -98,7 +98,7 @@ pub struct Shot {
     pub passed: bool,
 }
 
-#[derive(Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct Report {
     pub cases: Vec<Case>,
     /// The GL version and renderer the run drew with (empty when nothing was drawn).

@@ -20,6 +20,7 @@ use super::mutate::{self, Kind};
 use super::{folder, Lab};
 use crate::testrun::isolate::{self, Isolation};
 use crate::testrun::{self, Case, Options, Report};
+use std::borrow::Cow;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -116,7 +117,6 @@ pub fn prove(lab: &Lab, opts: &ProofOptions, say: &mut dyn FnMut(&str)) -> Proof
         &checks,
         lab.checks.iter().map(|(p, b)| (p.clone(), b.clone())),
     )
-    .map_err(|e| e.to_string())
     .and_then(|()| testrun::collect(std::slice::from_ref(&checks)).map_err(|e| e.to_string()))
     {
         Ok(s) => s,
@@ -159,17 +159,12 @@ fn prepare(scratch: &Path) -> Result<(), String> {
     std::fs::create_dir_all(scratch).map_err(|e| format!("{}: {e}", crate::paths::shown(scratch)))
 }
 
-fn write(dir: &Path, files: impl IntoIterator<Item = (String, Vec<u8>)>) -> std::io::Result<()> {
-    for (rel, bytes) in files {
-        let path = rel
-            .split('/')
-            .fold(dir.to_path_buf(), |p, part| p.join(part));
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent)?;
-        }
-        std::fs::write(&path, bytes)?;
-    }
-    Ok(())
+/// `files` written into `dir`, which the scratch folder's emptying left new.
+fn write(dir: &Path, files: impl IntoIterator<Item = (String, Vec<u8>)>) -> Result<(), String> {
+    let files = files.into_iter().map(|(p, b)| (p, Cow::Owned(b)));
+    crate::workspace::write_files(dir, files)
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 /// The workspace of `files` under the scratch folder, graded by every script in child
@@ -185,7 +180,7 @@ fn grade(
     if let Err(e) = write(&root, files) {
         let case = Case {
             file: crate::paths::shown(&root),
-            failures: vec![format!("{}: {e}", crate::paths::shown(&root))],
+            failures: vec![e],
             ..Case::default()
         };
         return Report {
@@ -230,17 +225,13 @@ fn declarations(reference: &Report) -> Declared {
 
 /// Every marked part's requirement is declared; the declared ones without a part are given.
 fn well_formed(lab: &Lab, declared: &Declared, proof: &mut Proof) {
-    let marked: BTreeSet<String> = lab
-        .parts()
-        .into_iter()
-        .map(|(_, p)| p.requirement)
-        .collect();
+    let parts = lab.parts();
+    let marked = marked(&parts);
     let ids = declared.order.join(", ");
-    for (name, part) in lab.parts() {
+    for (name, part) in &parts {
         if !declared.titles.contains_key(&part.requirement) {
             let at = folder::shown_in(&lab.shown, &format!("reference/shaders/{name}"));
-            // The part's first //@lab line is the one before its reference lines.
-            let line = mark_line(&lab.shaders[&name], part.first);
+            let line = part.opened;
             proof.problems.push(format!(
                 "{at}:{line}: //@lab {}: no check declares requirement {} (the checks declare {ids})",
                 part.requirement, part.requirement
@@ -257,17 +248,13 @@ fn well_formed(lab: &Lab, declared: &Declared, proof: &mut Proof) {
     proof.given = given.cloned().collect();
 }
 
-/// The `//@lab` line that opens the part whose reference lines start at `first`.
-fn mark_line(text: &str, first: usize) -> usize {
-    let lines: Vec<&str> = text.lines().collect();
-    (1..first)
-        .rev()
-        .find(|&n| !lines[n - 1].trim_start().starts_with("//@lab"))
-        .map_or(1, |n| n + 1)
+/// The requirements whose parts `parts` marks.
+fn marked(parts: &[(String, super::Part)]) -> BTreeSet<String> {
+    parts.iter().map(|(_, p)| p.requirement.clone()).collect()
 }
 
 fn held_to_full_marks(lab: &Lab, reference: &Report, proof: &mut Proof) {
-    let grades = testrun::grades::grade(&[(lab.id.clone(), clone_report(reference))]);
+    let grades = testrun::grades::grade(&[(lab.id.clone(), reference.clone())]);
     let earned = grades.rows.first().map_or(0.0, |r| r.total);
     proof.reference_points = (earned, grades.max);
     proof.problems.extend(grades.conflicts.iter().cloned());
@@ -281,14 +268,6 @@ fn held_to_full_marks(lab: &Lab, reference: &Report, proof: &mut Proof) {
     }
 }
 
-fn clone_report(r: &Report) -> Report {
-    Report {
-        cases: r.cases.clone(),
-        renderer: r.renderer.clone(),
-        shard: None,
-    }
-}
-
 /// The starter loses the requirements it cuts, and only those; a stub that does not compile
 /// is named at its reference line.
 fn loses_its_cuts(lab: &Lab, declared: &Declared, starter: &Report, proof: &mut Proof) {
@@ -298,11 +277,7 @@ fn loses_its_cuts(lab: &Lab, declared: &Declared, starter: &Report, proof: &mut 
         .filter(|c| !c.failures.is_empty())
         .flat_map(|c| c.requirements.iter().map(|r| r.id.as_str()))
         .collect();
-    let marked: BTreeSet<String> = lab
-        .parts()
-        .into_iter()
-        .map(|(_, p)| p.requirement)
-        .collect();
+    let marked = marked(&lab.parts());
     proof.starter_loses = declared
         .order
         .iter()
