@@ -320,3 +320,27 @@ fn what_a_check_read_is_the_same_for_the_same_drawing_only() {
     std::fs::write(&common_glsl, taller).unwrap();
     assert_ne!(observed(), first, "a taller surface reads otherwise");
 }
+
+/// Which lab grades a workspace: the one its lab.toml names, tp6 without one, none for a
+/// lab relief does not have or a lab.toml that is a link out of the workspace.
+#[test]
+fn a_workspace_is_graded_by_the_lab_its_lab_toml_names() {
+    use relief::lab::folder::of_workspace;
+    let dir = common::fresh("lab-folder", "of-workspace");
+    std::fs::create_dir_all(&dir).unwrap();
+    let id = |d: &Path| of_workspace(d).map(|lab| lab.id);
+    assert_eq!(id(&dir).as_deref(), Some("tp6"), "no lab.toml: tp6");
+    let toml = dir.join("lab.toml");
+    std::fs::write(&toml, "id = \"tess\"\ntitle = \"T\"\n").unwrap();
+    assert_eq!(id(&dir).as_deref(), Some("tess"));
+    std::fs::write(&toml, "id = \"mine\"\ntitle = \"M\"\n").unwrap();
+    assert_eq!(id(&dir), None, "a lab relief does not have");
+    #[cfg(unix)]
+    {
+        let outside = dir.with_extension("lab.toml");
+        std::fs::write(&outside, "id = \"tess\"\ntitle = \"T\"\n").unwrap();
+        std::fs::remove_file(&toml).unwrap();
+        std::os::unix::fs::symlink(&outside, &toml).unwrap();
+        assert_eq!(id(&dir), None, "a link out of the workspace is never read");
+    }
+}

@@ -4,10 +4,10 @@
 
 use super::*;
 
-#[test]
-fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
-    let mut h = Harness::new("texture");
-    // The real lighting shader, with colour texture 1 on a flat, evenly lit square.
+/// A harness drawing the real lighting shader, with colour texture 1 on a flat, evenly lit
+/// square: the probed pixel shows the texture.
+fn textured(name: &str) -> Harness {
+    let mut h = Harness::new(name);
     std::fs::write(
         h.path("surface.frag"),
         include_str!("../../../shaders/surface.frag"),
@@ -17,6 +17,12 @@ fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
     h.scene.set_str("color_texture", "1").unwrap();
     h.scene.set_str("function", "0").unwrap();
     h.scene.set_str("camera_phi", "10").unwrap();
+    h
+}
+
+#[test]
+fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
+    let mut h = textured("texture");
     let before = h.pixel();
     let file = h.dir.join("textures/01-dome-small.png");
     image::RgbImage::from_pixel(16, 16, image::Rgb([255, 0, 0]))
@@ -45,16 +51,7 @@ fn a_saved_texture_goes_live_and_a_broken_one_keeps_the_last() {
 #[cfg(unix)]
 #[test]
 fn a_texture_linked_from_outside_is_refused_on_reload() {
-    let mut h = Harness::new("texture-link");
-    std::fs::write(
-        h.path("surface.frag"),
-        include_str!("../../../shaders/surface.frag"),
-    )
-    .unwrap();
-    h.wait_until("the lit shader", |h| h.pixel() != [10, 20, 30]);
-    h.scene.set_str("color_texture", "1").unwrap();
-    h.scene.set_str("function", "0").unwrap();
-    h.scene.set_str("camera_phi", "10").unwrap();
+    let mut h = textured("texture-link");
     let before = h.pixel();
     let outside = h.dir.with_extension("outside.png");
     image::RgbImage::from_pixel(16, 16, image::Rgb([0, 0, 255]))
